@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.20)
+project(mjm VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+# Assertions stay on in RelWithDebInfo (programmer errors, DESIGN.md error channel 2).
+string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
+
+option(MJM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MJM_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(MJM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(MJM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# All dependencies are Debian packages (see scripts/setup.sh); nothing is downloaded.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+configure_file(mjm/version.hpp.in ${CMAKE_BINARY_DIR}/generated/mjm/version.hpp @ONLY)
+
+add_subdirectory(mjm/core)
+add_subdirectory(tissues)
+add_subdirectory(geometry)
+add_subdirectory(contact)
+add_subdirectory(mjm/io)
+add_subdirectory(mjm/case)
+add_subdirectory(mjm/app)
+
+# Umbrella target (Pinocchio style).
+add_library(mjm_all INTERFACE)
+target_link_libraries(mjm_all INTERFACE mjm_core mjm_tissues mjm_io mjm_case mjm_app)
+
+if(MJM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MJM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+# contact module arrives with issue 5 (see README.md)

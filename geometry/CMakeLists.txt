@@ -1,0 +1,1 @@
+# geometry module arrives with issue 4 (see README.md)

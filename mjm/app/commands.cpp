@@ -1,0 +1,212 @@
+#include "mjm/app/commands.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "mjm/case/case_spec.hpp"
+#include "mjm/core/integrator.hpp"
+#include "mjm/core/simulator.hpp"
+#include "mjm/core/stability.hpp"
+#include "mjm/io/writers.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mjm {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSignal(int) { g_stop.store(true); }
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+bool FixedStep(const Settings& s) {
+  return s.integrator != IntegratorKind::kDormandPrince || !s.adaptive;
+}
+
+// Refuses (throws InputError) or warns about a fixed step above the critical one.
+StabilityEstimate CheckStability(const CaseSpec& spec, const Model& model,
+                                 std::vector<std::string>& warnings) {
+  const Settings& s = model.settings;
+  const StabilityEstimate est = EstimateCriticalStep(model, s.integrator);
+  if (!FixedStep(s) || !(s.dt > est.dt_critical)) return est;
+  const std::string msg = "dt = " + Num(s.dt) + " s exceeds the critical step " +
+                          Num(est.dt_critical) + " s of " + IntegratorName(s.integrator) +
+                          " (body '" + est.body + "', element '" + est.element +
+                          "', omega = " + Num(est.omega_max) + " rad/s, zeta = " + Num(est.zeta) +
+                          "): use dt <= " + Num(est.dt_critical) + " s or integrator dopri5";
+  if (s.stability == StabilityPolicy::kRefuse)
+    throw InputError(spec.file, spec.settings_mark, "settings",
+                     msg + " (or set stability: warn to run anyway)");
+  warnings.push_back(msg);
+  return est;
+}
+
+void PrintProgress(double frac, double t_end) {
+  const int width = 30;
+  const int fill = static_cast<int>(frac * width + 0.5);
+  std::fprintf(stderr, "\r[%.*s%*s] %3.0f%%  t = %.4g / %.4g s", fill,
+               "##############################", width - fill, "", 100 * frac, frac * t_end,
+               t_end);
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+int CmdValidate(const std::string& case_path) {
+  try {
+    const CaseSpec spec = ParseCaseFile(case_path);
+    const Model model = Compile(spec);
+    std::vector<std::string> warnings;
+    const StabilityEstimate est = CheckStability(spec, model, warnings);
+    std::printf("%s: ok: %zu bodies, %zu tissues, %zu loads, %d states; critical step %s s "
+                "(%s), dt %s s\n",
+                case_path.c_str(), model.bodies.size(), model.elements.size(), model.loads.size(),
+                model.num_states, Num(est.dt_critical).c_str(),
+                IntegratorName(model.settings.integrator), Num(model.settings.dt).c_str());
+    for (const auto& w : warnings) std::printf("warning: %s\n", w.c_str());
+    return kExitOk;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  }
+}
+
+int CmdRun(const RunOptions& opt) {
+  CaseSpec spec;
+  Model model;
+  std::vector<std::string> warnings;
+  StabilityEstimate est;
+  try {
+    spec = ParseCaseFile(opt.case_path);
+    model = Compile(spec);
+    est = CheckStability(spec, model, warnings);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  }
+
+  // Output folder: never mix two runs' files.
+  const char* run_files[] = {"summary.json", "bodies.csv", "tissues.csv"};
+  std::error_code ec;
+  if (fs::exists(opt.out_dir, ec) && !fs::is_directory(opt.out_dir, ec)) {
+    std::fprintf(stderr, "%s: exists and is not a folder\n", opt.out_dir.c_str());
+    return kExitBadInput;
+  }
+  for (const char* f : run_files) {
+    const fs::path p = fs::path(opt.out_dir) / f;
+    if (!fs::exists(p, ec)) continue;
+    if (!opt.overwrite) {
+      std::fprintf(stderr, "%s: output folder already holds a run (%s); use --overwrite or another -o\n",
+                   opt.out_dir.c_str(), f);
+      return kExitBadInput;
+    }
+    fs::remove(p, ec);
+  }
+  fs::create_directories(opt.out_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "%s: cannot create the output folder: %s\n", opt.out_dir.c_str(),
+                 ec.message().c_str());
+    return kExitBadInput;
+  }
+
+  const bool show_progress = !opt.quiet && isatty(STDERR_FILENO);
+  const auto wall0 = std::chrono::steady_clock::now();
+  bool progress_shown = false;
+  RunControl control;
+  g_stop.store(false);
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  control.stop = &g_stop;
+  if (show_progress) {
+    control.progress = [&](double frac) {
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      if (wall < 1.0 && !progress_shown) return;  // only for runs longer than about a second
+      progress_shown = true;
+      PrintProgress(frac, model.settings.t_end);
+    };
+  }
+
+  RunResult res;
+  std::map<std::string, ColumnStats> stats;
+  try {
+    Data data(model);
+    CsvRunWriter writer(model, opt.out_dir);
+    res = Simulate(model, data, writer, control);
+    writer.Finish();
+    stats = writer.Stats();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", opt.out_dir.c_str(), e.what());
+    return kExitBadInput;
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (progress_shown) std::fprintf(stderr, "\n");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  res.warnings.insert(res.warnings.begin(), warnings.begin(), warnings.end());
+
+  nlohmann::json j = ToJson(res);
+  j["case"] = opt.case_path;
+  j["name"] = model.name;
+  j["integrator"] = IntegratorName(model.settings.integrator);
+  j["adaptive"] = model.settings.integrator == IntegratorKind::kDormandPrince && model.settings.adaptive;
+  j["dt"] = model.settings.dt;
+  j["t_end"] = model.settings.t_end;
+  j["output_dt"] = model.settings.output_dt;
+  j["wall_s"] = wall;
+  j["real_time_factor"] = res.t_reached > 0 ? wall / res.t_reached : 0.0;
+  j["stability"] = {{"dt_critical", est.dt_critical},
+                    {"omega_max", est.omega_max},
+                    {"zeta", est.zeta},
+                    {"body", est.body},
+                    {"element", est.element}};
+  if (!std::isfinite(est.dt_critical)) j["stability"]["dt_critical"] = nullptr;
+  nlohmann::json peaks = nlohmann::json::object();
+  for (const auto& [name, st] : stats)
+    if (st.seen) peaks[name] = {{"min", st.min}, {"t_min", st.t_min}, {"max", st.max}, {"t_max", st.t_max}};
+  j["channels"] = peaks;
+  j["outputs"] = {"bodies.csv", "tissues.csv"};
+  try {
+    WriteFileAtomic((fs::path(opt.out_dir) / "summary.json").string(), j.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  }
+
+  // Human summary.
+  std::printf("%s: %s — %s\n", model.name.empty() ? opt.case_path.c_str() : model.name.c_str(),
+              res.status.c_str(), res.message.c_str());
+  std::printf("  %s, %ld steps, %ld samples, wall %.3g s (%.3g x real time)\n",
+              IntegratorName(model.settings.integrator), res.steps, res.samples, wall,
+              res.t_reached > 0 ? wall / res.t_reached : 0.0);
+  std::printf("  energy [J]: initial %.6g, final %.6g, work in %.6g, dissipated %.6g, balance drift %.3g\n",
+              res.energy.initial, res.energy.final, res.energy.work_in, res.energy.dissipated,
+              res.energy.max_drift);
+  for (const auto& e : model.elements) {
+    const auto it = stats.find(e->name() + ".force");
+    if (it != stats.end())
+      std::printf("  %s: force %.4g .. %.4g N\n", e->name().c_str(), it->second.min, it->second.max);
+  }
+  for (const auto& w : res.warnings) std::printf("  warning: %s\n", w.c_str());
+  std::printf("  outputs: %s/{summary.json, bodies.csv, tissues.csv}\n", opt.out_dir.c_str());
+  if (res.status == "failed") {
+    std::fprintf(stderr, "%s: run failed: %s\n", opt.case_path.c_str(), res.message.c_str());
+    return kExitRunFailed;
+  }
+  if (res.status == "interrupted") return kExitInterrupted;
+  return kExitOk;
+}
+
+}  // namespace mjm

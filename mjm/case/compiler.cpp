@@ -1,0 +1,161 @@
+// CaseSpec → Model, in one place that checks the physics: positive masses, valid inertia
+// tensors (symmetric, positive definite, triangle inequality), existing and distinct bodies,
+// unique names, parameters the elements accept.
+#include <Eigen/Eigenvalues>
+#include <map>
+#include <sstream>
+
+#include "mjm/case/case_spec.hpp"
+#include "tissues/linear_bushing.hpp"
+#include "tissues/spring_dashpot.hpp"
+
+namespace mjm {
+
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+void CheckInertia(const CaseSpec& spec, const BodySpec& b, const Mat3& I) {
+  auto fail = [&](const std::string& m) { throw InputError(spec.file, b.inertia_mark, b.path, m); };
+  if (!I.allFinite()) fail("inertia has non-finite entries");
+  if ((I - I.transpose()).norm() > 1e-12 * I.norm()) fail("inertia tensor must be symmetric");
+  Eigen::SelfAdjointEigenSolver<Mat3> es(I, Eigen::EigenvaluesOnly);
+  const Vec3 p = es.eigenvalues();
+  if (!(p(0) > 0))
+    fail("inertia tensor is not positive definite (principal moments " + Num(p(0)) + ", " +
+         Num(p(1)) + ", " + Num(p(2)) + " kg*m^2)");
+  // Triangle inequality of principal moments: I3 ≤ I1 + I2 (equality: a flat lamina).
+  if (p(2) > (p(0) + p(1)) * (1 + 1e-9))
+    fail("principal moments " + Num(p(0)) + ", " + Num(p(1)) + ", " + Num(p(2)) +
+         " kg*m^2 violate the triangle inequality (largest > sum of the other two): no rigid "
+         "body has this inertia");
+}
+
+int Lookup(const CaseSpec& spec, const Model& m, const BodyRef& ref, const std::string& path,
+           const std::string& key) {
+  const int b = m.FindBody(ref.name);
+  if (b < 0) {
+    std::string known;
+    for (const auto& body : m.bodies) known += " " + body.name;
+    throw InputError(spec.file, ref.mark, path,
+                     "'" + key + "' names body '" + ref.name + "', which does not exist (bodies:" +
+                         known + ")");
+  }
+  return b;
+}
+
+}  // namespace
+
+Model Compile(const CaseSpec& spec) {
+  Model m;
+  m.name = spec.name;
+  m.gravity = spec.gravity;
+  m.settings = spec.settings;
+  const Settings& s = m.settings;
+  if (s.integrator == IntegratorKind::kDormandPrince && s.adaptive && s.dt_min > s.dt_max)
+    throw InputError(spec.file, spec.settings_mark, "settings", "dt_min is larger than dt_max");
+
+  std::map<std::string, std::string> names;  // name → path of the first use
+  for (const BodySpec& bs : spec.bodies) {
+    if (auto it = names.find(bs.name); it != names.end())
+      throw InputError(spec.file, bs.mark, bs.path,
+                       "duplicate body name '" + bs.name + "' (first used by " + it->second + ")");
+    names[bs.name] = bs.path;
+    Body b;
+    b.name = bs.name;
+    b.kind = bs.kind;
+    if (bs.kind == BodyKind::kFree) {
+      if (!(*bs.mass > 0))
+        throw InputError(spec.file, bs.mass_mark, bs.path,
+                         "mass must be positive, got " + Num(*bs.mass) + " kg");
+      CheckInertia(spec, bs, *bs.inertia);
+      b.mass = *bs.mass;
+      b.I_Bcm_B = *bs.inertia;
+    } else {
+      if (bs.mass && !(*bs.mass > 0))
+        throw InputError(spec.file, bs.mass_mark, bs.path,
+                         "mass must be positive, got " + Num(*bs.mass) + " kg");
+      if (bs.inertia) CheckInertia(spec, bs, *bs.inertia);
+      b.mass = bs.mass.value_or(1.0);
+      b.I_Bcm_B = bs.inertia.value_or(Mat3::Identity());
+    }
+    if (bs.kind == BodyKind::kPrescribed && !bs.has_motion)
+      throw InputError(spec.file, bs.mark, bs.path,
+                       "a prescribed body needs 'motion' (or use type: fixed)");
+    b.I_Bcm_B_inv = b.I_Bcm_B.inverse();
+    b.I_min = MinPrincipalMoment(b.I_Bcm_B);
+    b.p_BoBcm_B = bs.com;
+    b.p_WBo0 = bs.position;
+    b.q_WB0 = bs.orientation;
+    b.v_WBo0 = bs.velocity;
+    b.w_WB0 = bs.angular_velocity;
+    for (int a = 0; a < 6; ++a) b.motion[a] = {bs.motion[a].kind, bs.motion[a].f};
+    m.bodies.push_back(std::move(b));
+  }
+
+  names.clear();
+  for (const TissueSpec& t : spec.tissues) {
+    if (auto it = names.find(t.name); it != names.end())
+      throw InputError(spec.file, t.mark, t.path,
+                       "duplicate tissue name '" + t.name + "' (first used by " + it->second + ")");
+    names[t.name] = t.path;
+    const int a = Lookup(spec, m, t.body1, t.path, "body1");
+    const int b = Lookup(spec, m, t.body2, t.path, "body2");
+    if (a == b)
+      throw InputError(spec.file, t.body2.mark, t.path,
+                       "body1 and body2 are both '" + t.body1.name + "'");
+    try {
+      if (t.type == "spring_dashpot") {
+        const double L0 = t.rest_length ? *t.rest_length
+                                        : InitialDistance(m, a, t.point1, b, t.point2);
+        m.elements.push_back(std::make_unique<SpringDashpot>(t.name, m, a, t.point1, b, t.point2,
+                                                             t.stiffness, t.damping, L0));
+      } else {
+        FrameSpec f2;
+        if (t.frame2) {
+          f2 = *t.frame2;
+        } else {  // M coincides with F at the initial pose: X_BM = X_WB0⁻¹ X_WA0 X_AF
+          const Body& A = m.bodies[a];
+          const Body& B = m.bodies[b];
+          const Vec3 p_WFo = A.p_WBo0 + A.q_WB0 * t.frame1.position;
+          const Quat q_WF = A.q_WB0 * t.frame1.orientation;
+          f2.position = B.q_WB0.conjugate() * (p_WFo - B.p_WBo0);
+          f2.orientation = B.q_WB0.conjugate() * q_WF;
+        }
+        m.elements.push_back(std::make_unique<LinearBushing>(
+            t.name, m, a, t.frame1.position, t.frame1.orientation, b, f2.position, f2.orientation,
+            t.stiffness6, t.damping6));
+      }
+    } catch (const std::invalid_argument& e) {
+      throw InputError(spec.file, t.mark, t.path, e.what());
+    }
+  }
+
+  names.clear();
+  for (const LoadSpec& l : spec.loads) {
+    if (auto it = names.find(l.name); it != names.end())
+      throw InputError(spec.file, l.mark, l.path,
+                       "duplicate load name '" + l.name + "' (first used by " + it->second + ")");
+    names[l.name] = l.path;
+    Load L;
+    L.name = l.name;
+    L.kind = l.type == "force" ? Load::Kind::kForce : Load::Kind::kTorque;
+    L.body = Lookup(spec, m, l.body, l.path, "body");
+    L.p_BoP_B = l.point;
+    if (l.direction.norm() < 1e-12)
+      throw InputError(spec.file, l.direction_mark, l.path, "direction must not be zero");
+    L.direction = l.direction.normalized();
+    L.direction_in_body = l.direction_in_body;
+    L.magnitude = l.magnitude;
+    m.loads.push_back(std::move(L));
+  }
+  m.Finalize();
+  return m;
+}
+
+}  // namespace mjm

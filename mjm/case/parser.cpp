@@ -1,0 +1,600 @@
+// YAML case file → CaseSpec. Strict: unknown keys are errors, every message carries
+// file:line:col and the element path.
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "mjm/case/case_spec.hpp"
+#include "mjm/io/csv.hpp"
+#include "mjm/case/units.hpp"
+
+namespace mjm {
+
+namespace {
+
+Mark MarkOf(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  if (m.line < 0) return {};
+  return {m.line + 1, m.column + 1};
+}
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// Human name of the dimension a field expects.
+std::string DimensionName(const Dimension& d) {
+  static const std::vector<std::pair<Dimension, std::string>> names = {
+      {dim::kNone, "a dimensionless number or angle (rad, deg)"},
+      {dim::kLength, "a length (m, mm)"},
+      {dim::kMass, "a mass (kg, gram)"},
+      {dim::kTime, "a time (s, ms)"},
+      {dim::kVelocity, "a velocity (m/s)"},
+      {dim::kAcceleration, "an acceleration (m/s^2, g)"},
+      {dim::kAngularVelocity, "an angular velocity or frequency (rad/s, deg/s, Hz)"},
+      {dim::kAngularAcceleration, "an angular acceleration (rad/s^2)"},
+      {dim::kForce, "a force (N)"},
+      {dim::kTorque, "a torque or rotational stiffness (N*m, N*m/rad)"},
+      {dim::kStiffness, "a stiffness (N/m)"},
+      {dim::kDamping, "a damping coefficient (N*s/m)"},
+      {dim::kRotDamping, "a rotational damping coefficient (N*m*s/rad)"},
+      {dim::kInertia, "a moment of inertia (kg*m^2)"},
+      {dim::kDensity, "a density (kg/m^3)"},
+      {Dimension{1, 1, -1}, "a force-time (N*s)"},
+  };
+  for (const auto& [dd, n] : names)
+    if (dd == d) return n;
+  return "a quantity in " + DescribeDimension(d);
+}
+
+class Reader {
+ public:
+  Reader(std::string file, std::string base_dir)
+      : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& n, const std::string& path,
+                         const std::string& msg) const {
+    throw InputError(file_, MarkOf(n), path, msg);
+  }
+
+  void RequireMap(const YAML::Node& n, const std::string& path, const std::string& what) const {
+    if (!n.IsMap()) Fail(n, path, what + " must be a map of key: value");
+  }
+
+  // Unknown keys are errors, with the closest allowed key suggested.
+  void CheckKeys(const YAML::Node& n, const std::string& path,
+                 const std::vector<std::string>& allowed) const {
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      const std::string key = kv.first.as<std::string>();
+      if (!seen.insert(key).second) Fail(kv.first, path, "duplicate key '" + key + "'");
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      std::string best;
+      size_t best_d = 1000;
+      for (const auto& a : allowed) {
+        const size_t d = EditDistance(key, a);
+        if (d < best_d) {
+          best_d = d;
+          best = a;
+        }
+      }
+      std::string msg = "unknown key '" + key + "'";
+      if (best_d <= std::max<size_t>(2, key.size() / 3)) msg += " (did you mean '" + best + "'?)";
+      else {
+        msg += " (allowed:";
+        for (const auto& a : allowed) msg += " " + a;
+        msg += ")";
+      }
+      Fail(kv.first, path, msg);
+    }
+  }
+
+  YAML::Node Required(const YAML::Node& map, const std::string& key,
+                      const std::string& path) const {
+    const YAML::Node n = map[key];
+    if (!n) Fail(map, path, "missing required key '" + key + "'");
+    return n;
+  }
+
+  std::string String(const YAML::Node& n, const std::string& path, const std::string& key) const {
+    if (!n.IsScalar()) Fail(n, path, "'" + key + "' must be a string");
+    return n.as<std::string>();
+  }
+
+  bool Bool(const YAML::Node& n, const std::string& path, const std::string& key) const {
+    if (n.IsScalar()) {
+      const std::string s = n.as<std::string>();
+      if (s == "true" || s == "yes" || s == "on") return true;
+      if (s == "false" || s == "no" || s == "off") return false;
+    }
+    Fail(n, path, "'" + key + "' must be true or false");
+  }
+
+  std::string Choice(const YAML::Node& n, const std::string& path, const std::string& key,
+                     const std::vector<std::string>& options) const {
+    const std::string s = String(n, path, key);
+    if (std::find(options.begin(), options.end(), s) != options.end()) return s;
+    std::string msg = "'" + key + "' is '" + s + "'; expected one of:";
+    for (const auto& o : options) msg += " " + o;
+    Fail(n, path, msg);
+  }
+
+  // A number with an optional unit; the dimension must match.
+  double Quantity(const YAML::Node& n, const Dimension& expected, const std::string& path,
+                  const std::string& key) const {
+    if (!n.IsScalar())
+      Fail(n, path, "'" + key + "' must be " + DimensionName(expected) + ", got a " +
+                        (n.IsSequence() ? "list" : n.IsMap() ? "map" : "null"));
+    return QuantityText(n, n.as<std::string>(), expected, path, key);
+  }
+
+  double QuantityText(const YAML::Node& n, const std::string& text, const Dimension& expected,
+                      const std::string& path, const std::string& key) const {
+    std::string err;
+    auto q = ParseQuantity(text, err);
+    if (!q) Fail(n, path, "'" + key + "': " + err);
+    if (q->has_unit && q->dimension != expected) {
+      // a bare number is SI; a unit of the wrong kind is an error naming both
+      Fail(n, path, "'" + key + "' expects " + DimensionName(expected) + ", but '" + text +
+                        "' is " + DimensionName(q->dimension));
+    }
+    return q->si_value;
+  }
+
+  double Positive(const YAML::Node& n, const Dimension& d, const std::string& path,
+                  const std::string& key) const {
+    const double v = Quantity(n, d, path, key);
+    if (!(v > 0)) Fail(n, path, "'" + key + "' must be positive, got '" + n.as<std::string>() + "'");
+    return v;
+  }
+
+  // [x, y, z] with a unit per entry, or "x y z unit".
+  Eigen::VectorXd Vector(const YAML::Node& n, int size, const Dimension& d,
+                         const std::string& path, const std::string& key) const {
+    Eigen::VectorXd v(size);
+    if (n.IsSequence()) {
+      if (static_cast<int>(n.size()) != size)
+        Fail(n, path, "'" + key + "' must have " + std::to_string(size) + " entries, got " +
+                          std::to_string(n.size()));
+      for (int i = 0; i < size; ++i)
+        v[i] = Quantity(n[i], d, path, key + "[" + std::to_string(i) + "]");
+      return v;
+    }
+    if (n.IsScalar()) {
+      std::istringstream in(n.as<std::string>());
+      std::vector<std::string> tok;
+      for (std::string t; in >> t;) tok.push_back(t);
+      std::string unit;
+      if (static_cast<int>(tok.size()) == size + 1) {
+        unit = tok.back();
+        tok.pop_back();
+      }
+      if (static_cast<int>(tok.size()) == size) {
+        for (int i = 0; i < size; ++i)
+          v[i] = QuantityText(n, tok[i] + " " + unit, d, path, key);
+        return v;
+      }
+    }
+    Fail(n, path, "'" + key + "' must be a list of " + std::to_string(size) +
+                      " numbers (each may carry a unit) or a string \"x y z unit\"");
+  }
+
+  Vec3 Vector3(const YAML::Node& n, const Dimension& d, const std::string& path,
+               const std::string& key) const {
+    return Vector(n, 3, d, path, key);
+  }
+
+  // {quaternion: [w,x,y,z]} | {axis: [..], angle: ..} | {cardan_xyz: [a,b,c]}
+  Quat Orientation(const YAML::Node& n, const std::string& path, const std::string& key) const {
+    RequireMap(n, path, "'" + key + "'");
+    CheckKeys(n, path, {"quaternion", "axis", "angle", "cardan_xyz"});
+    if (n["quaternion"]) {
+      if (n.size() != 1) Fail(n, path, "'" + key + "': quaternion excludes other keys");
+      const Eigen::VectorXd q = Vector(n["quaternion"], 4, dim::kNone, path, "quaternion");
+      if (q.norm() < 1e-9) Fail(n["quaternion"], path, "quaternion must not be zero");
+      return Quat(q[0], q[1], q[2], q[3]).normalized();
+    }
+    if (n["cardan_xyz"]) {
+      if (n.size() != 1) Fail(n, path, "'" + key + "': cardan_xyz excludes other keys");
+      return Quat(RotationFromCardanXYZ(Vector3(n["cardan_xyz"], dim::kNone, path, "cardan_xyz")));
+    }
+    if (n["axis"] || n["angle"]) {
+      const Vec3 axis = Vector3(Required(n, "axis", path), dim::kNone, path, "axis");
+      const double angle = Quantity(Required(n, "angle", path), dim::kNone, path, "angle");
+      if (axis.norm() < 1e-12) Fail(n["axis"], path, "axis must not be zero");
+      return Quat(Eigen::AngleAxisd(angle, axis.normalized()));
+    }
+    Fail(n, path, "'" + key + "' needs quaternion, axis + angle, or cardan_xyz");
+  }
+
+  FrameSpec Frame(const YAML::Node& n, const std::string& path, const std::string& key) const {
+    RequireMap(n, path, "'" + key + "'");
+    CheckKeys(n, path, {"position", "orientation"});
+    FrameSpec f;
+    if (n["position"]) f.position = Vector3(n["position"], dim::kLength, path, key + ".position");
+    if (n["orientation"]) f.orientation = Orientation(n["orientation"], path, key + ".orientation");
+    return f;
+  }
+
+  // Inertia about the COM: [Ixx, Iyy, Izz], [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (tensor entries),
+  // or {principal: [I1, I2, I3], axes: <orientation of the principal axes in the body frame>}.
+  Mat3 Inertia(const YAML::Node& n, const std::string& path) const {
+    if (n.IsMap()) {
+      CheckKeys(n, path, {"principal", "axes"});
+      const Vec3 p = Vector3(Required(n, "principal", path), dim::kInertia, path, "inertia.principal");
+      const Quat q = n["axes"] ? Orientation(n["axes"], path, "inertia.axes") : Quat::Identity();
+      const Mat3 R = q.toRotationMatrix();
+      return R * p.asDiagonal() * R.transpose();
+    }
+    if (n.IsSequence() && n.size() == 3) {
+      return Vector3(n, dim::kInertia, path, "inertia").asDiagonal();
+    }
+    if (n.IsSequence() && n.size() == 6) {
+      const Eigen::VectorXd v = Vector(n, 6, dim::kInertia, path, "inertia");
+      Mat3 I;
+      I << v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2];
+      return I;
+    }
+    Fail(n, path, "'inertia' must be [Ixx, Iyy, Izz], [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] or "
+                  "{principal: [...], axes: ...}");
+  }
+
+  // 6×6 matrix: 6 diagonal entries, or {matrix: 6 rows of 6}. Block dimensions: translation
+  // rows/cols carry dt, rotation ones dr, the coupling blocks dc.
+  Mat6 Matrix6(const YAML::Node& n, const Dimension& dt, const Dimension& dc, const Dimension& dr,
+               const std::string& path, const std::string& key) const {
+    Mat6 m = Mat6::Zero();
+    auto d_of = [&](int i, int j) { return (i < 3 && j < 3) ? dt : (i >= 3 && j >= 3) ? dr : dc; };
+    if (n.IsSequence()) {
+      if (n.size() != 6)
+        Fail(n, path, "'" + key + "' must have 6 diagonal entries (x y z rx ry rz) or be "
+                          "{matrix: [[...] x6]}");
+      for (int i = 0; i < 6; ++i)
+        m(i, i) = Quantity(n[i], d_of(i, i), path, key + "[" + std::to_string(i) + "]");
+      return m;
+    }
+    RequireMap(n, path, "'" + key + "'");
+    CheckKeys(n, path, {"matrix"});
+    const YAML::Node rows = Required(n, "matrix", path);
+    if (!rows.IsSequence() || rows.size() != 6) Fail(rows, path, "'" + key + ".matrix' needs 6 rows");
+    for (int i = 0; i < 6; ++i) {
+      if (!rows[i].IsSequence() || rows[i].size() != 6)
+        Fail(rows[i], path, "'" + key + ".matrix' row " + std::to_string(i) + " needs 6 entries");
+      for (int j = 0; j < 6; ++j)
+        m(i, j) = Quantity(rows[i][j], d_of(i, j), path,
+                           key + ".matrix[" + std::to_string(i) + "][" + std::to_string(j) + "]");
+    }
+    return m;
+  }
+
+  // A time function whose values have dimension d.
+  TimeFunctionPtr Function(const YAML::Node& n, const Dimension& d, const std::string& path,
+                           const std::string& key) const {
+    if (n.IsScalar()) return MakeConstant(Quantity(n, d, path, key));
+    RequireMap(n, path, "'" + key + "'");
+    const std::string type = Choice(Required(n, "type", path), path, key + ".type",
+                                    {"constant", "ramp", "sine", "half_sine", "smooth_step", "table"});
+    const std::string k = key + ".";
+    try {
+      if (type == "constant") {
+        CheckKeys(n, path, {"type", "value"});
+        return MakeConstant(Quantity(Required(n, "value", path), d, path, k + "value"));
+      }
+      if (type == "ramp" || type == "smooth_step") {
+        CheckKeys(n, path, {"type", "start", "end", "from", "to"});
+        const double t0 = Quantity(Required(n, "start", path), dim::kTime, path, k + "start");
+        const double t1 = Quantity(Required(n, "end", path), dim::kTime, path, k + "end");
+        const double v0 = n["from"] ? Quantity(n["from"], d, path, k + "from") : 0.0;
+        const double v1 = Quantity(Required(n, "to", path), d, path, k + "to");
+        return type == "ramp" ? MakeRamp(t0, t1, v0, v1) : MakeSmoothStep(t0, t1, v0, v1);
+      }
+      if (type == "sine") {
+        CheckKeys(n, path, {"type", "amplitude", "frequency", "phase", "offset"});
+        return std::make_shared<Sine>(
+            Quantity(Required(n, "amplitude", path), d, path, k + "amplitude"),
+            Positive(Required(n, "frequency", path), dim::kFrequency, path, k + "frequency"),
+            n["phase"] ? Quantity(n["phase"], dim::kNone, path, k + "phase") : 0.0,
+            n["offset"] ? Quantity(n["offset"], d, path, k + "offset") : 0.0);
+      }
+      if (type == "half_sine") {
+        CheckKeys(n, path, {"type", "amplitude", "start", "duration"});
+        return std::make_shared<HalfSinePulse>(
+            Quantity(Required(n, "amplitude", path), d, path, k + "amplitude"),
+            n["start"] ? Quantity(n["start"], dim::kTime, path, k + "start") : 0.0,
+            Positive(Required(n, "duration", path), dim::kTime, path, k + "duration"));
+      }
+      // table
+      CheckKeys(n, path, {"type", "file", "time_column", "value_column", "time_unit", "value_unit",
+                          "scale", "time_shift", "interpolation"});
+      const std::string rel = String(Required(n, "file", path), path, k + "file");
+      const std::filesystem::path fp = std::filesystem::path(base_dir_) / rel;
+      const std::string time_col =
+          n["time_column"] ? String(n["time_column"], path, k + "time_column") : "";
+      const std::string value_col =
+          String(Required(n, "value_column", path), path, k + "value_column");
+      auto unit_of = [&](const char* field, const Dimension& want) {
+        if (!n[field]) return 1.0;
+        std::string err;
+        auto u = ParseUnit(String(n[field], path, k + field), err);
+        if (!u) Fail(n[field], path, k + field + ": " + err);
+        if (u->dimension != want)
+          Fail(n[field], path, "'" + k + field + "' must be " + DimensionName(want) + ", got " +
+                                   DimensionName(u->dimension));
+        return u->si_value;
+      };
+      const double ts = unit_of("time_unit", dim::kTime);
+      const double vs = unit_of("value_unit", d);
+      const double scale = n["scale"] ? Quantity(n["scale"], dim::kNone, path, k + "scale") : 1.0;
+      const double shift =
+          n["time_shift"] ? Quantity(n["time_shift"], dim::kTime, path, k + "time_shift") : 0.0;
+      Interpolation interp = Interpolation::kLinear;
+      if (n["interpolation"])
+        interp = Choice(n["interpolation"], path, k + "interpolation", {"linear", "cubic"}) == "cubic"
+                     ? Interpolation::kCubic
+                     : Interpolation::kLinear;
+      const CsvTable table = ReadCsv(fp.string(), rel);  // throws InputError with file:row
+      const std::vector<double>& tc =
+          time_col.empty() ? table.columns.at(0) : table.Column(time_col, rel);
+      const std::vector<double>& vc = table.Column(value_col, rel);
+      std::vector<double> t(tc.size()), y(vc.size());
+      for (size_t i = 0; i < t.size(); ++i) t[i] = tc[i] * ts + shift;
+      for (size_t i = 0; i < y.size(); ++i) y[i] = vc[i] * vs * scale;
+      return MakeTable(t, y, interp, "table(" + rel + ":" + value_col + ")");
+    } catch (const std::invalid_argument& e) {
+      Fail(n, path, "'" + key + "': " + e.what());
+    }
+  }
+
+  std::string file_, base_dir_;
+};
+
+std::string ElementPath(const std::string& section, size_t i, const std::string& name) {
+  std::string p = section + "[" + std::to_string(i) + "]";
+  if (!name.empty()) p += " '" + name + "'";
+  return p;
+}
+
+void ParseSettings(const Reader& r, const YAML::Node& n, CaseSpec& spec) {
+  const std::string path = "settings";
+  r.RequireMap(n, path, "'settings'");
+  r.CheckKeys(n, path, {"t_end", "integrator", "dt", "adaptive", "rtol", "atol", "dt_min",
+                        "dt_max", "stability", "energy_tolerance", "max_speed",
+                        "max_angular_speed"});
+  Settings& s = spec.settings;
+  spec.settings_mark = MarkOf(n);
+  s.t_end = r.Positive(r.Required(n, "t_end", path), dim::kTime, path, "t_end");
+  const std::string integ = r.Choice(r.Required(n, "integrator", path), path, "integrator",
+                                     {"symplectic_euler", "rk4", "dopri5"});
+  s.integrator = integ == "symplectic_euler" ? IntegratorKind::kSymplecticEuler
+                 : integ == "rk4"            ? IntegratorKind::kRk4
+                                             : IntegratorKind::kDormandPrince;
+  s.dt = r.Positive(r.Required(n, "dt", path), dim::kTime, path, "dt");
+  if (n["adaptive"]) s.adaptive = r.Bool(n["adaptive"], path, "adaptive");
+  if (n["rtol"]) s.rtol = r.Positive(n["rtol"], dim::kNone, path, "rtol");
+  if (n["atol"]) s.atol = r.Positive(n["atol"], dim::kNone, path, "atol");
+  if (n["dt_min"]) s.dt_min = r.Positive(n["dt_min"], dim::kTime, path, "dt_min");
+  if (n["dt_max"]) s.dt_max = r.Positive(n["dt_max"], dim::kTime, path, "dt_max");
+  if (n["stability"])
+    s.stability = r.Choice(n["stability"], path, "stability", {"refuse", "warn"}) == "warn"
+                      ? StabilityPolicy::kWarn
+                      : StabilityPolicy::kRefuse;
+  if (n["energy_tolerance"])
+    s.energy_growth_tolerance = r.Positive(n["energy_tolerance"], dim::kNone, path, "energy_tolerance");
+  if (n["max_speed"]) s.max_speed = r.Positive(n["max_speed"], dim::kVelocity, path, "max_speed");
+  if (n["max_angular_speed"])
+    s.max_angular_speed =
+        r.Positive(n["max_angular_speed"], dim::kAngularVelocity, path, "max_angular_speed");
+}
+
+void ParseOutput(const Reader& r, const YAML::Node& n, CaseSpec& spec) {
+  const std::string path = "output";
+  r.RequireMap(n, path, "'output'");
+  r.CheckKeys(n, path, {"dt", "wrenches"});
+  if (n["dt"]) spec.settings.output_dt = r.Positive(n["dt"], dim::kTime, path, "dt");
+  if (n["wrenches"]) spec.settings.output_wrenches = r.Bool(n["wrenches"], path, "wrenches");
+}
+
+BodyRef Ref(const Reader& r, const YAML::Node& map, const std::string& key,
+            const std::string& path) {
+  const YAML::Node n = r.Required(map, key, path);
+  return {r.String(n, path, key), MarkOf(n)};
+}
+
+BodySpec ParseBody(const Reader& r, const YAML::Node& n, size_t i) {
+  BodySpec b;
+  b.mark = MarkOf(n);
+  b.path = ElementPath("bodies", i, "");
+  r.RequireMap(n, b.path, "a body");
+  if (n["name"] && n["name"].IsScalar()) b.path = ElementPath("bodies", i, n["name"].as<std::string>());
+  const std::string& p = b.path;
+  r.CheckKeys(n, p, {"name", "type", "mass", "com", "inertia", "position", "orientation",
+                     "velocity", "angular_velocity", "motion"});
+  b.name = r.String(r.Required(n, "name", p), p, "name");
+  const std::string type =
+      n["type"] ? r.Choice(n["type"], p, "type", {"free", "fixed", "prescribed"}) : "free";
+  b.kind = type == "free" ? BodyKind::kFree : type == "fixed" ? BodyKind::kFixed : BodyKind::kPrescribed;
+  if (b.kind == BodyKind::kFree) r.Required(n, "mass", p), r.Required(n, "inertia", p);
+  if (n["mass"]) {
+    b.mass = r.Quantity(n["mass"], dim::kMass, p, "mass");
+    b.mass_mark = MarkOf(n["mass"]);
+  }
+  if (n["com"]) b.com = r.Vector3(n["com"], dim::kLength, p, "com");
+  if (n["inertia"]) {
+    b.inertia = r.Inertia(n["inertia"], p);
+    b.inertia_mark = MarkOf(n["inertia"]);
+  }
+  if (n["position"]) b.position = r.Vector3(n["position"], dim::kLength, p, "position");
+  if (n["orientation"]) b.orientation = r.Orientation(n["orientation"], p, "orientation");
+  if (n["velocity"]) b.velocity = r.Vector3(n["velocity"], dim::kVelocity, p, "velocity");
+  if (n["angular_velocity"])
+    b.angular_velocity = r.Vector3(n["angular_velocity"], dim::kAngularVelocity, p, "angular_velocity");
+  if (n["motion"]) {
+    const YAML::Node m = n["motion"];
+    b.has_motion = true;
+    b.motion_mark = MarkOf(m);
+    if (b.kind != BodyKind::kPrescribed)
+      r.Fail(m, p, "'motion' is only for bodies of type prescribed");
+    r.RequireMap(m, p, "'motion'");
+    const std::vector<std::string> axes = {"x", "y", "z", "rx", "ry", "rz"};
+    r.CheckKeys(m, p, axes);
+    for (int a = 0; a < 6; ++a) {
+      const YAML::Node ax = m[axes[a]];
+      if (!ax) continue;
+      const std::string key = "motion." + axes[a];
+      r.RequireMap(ax, p, "'" + key + "'");
+      r.CheckKeys(ax, p, {"position", "velocity", "acceleration"});
+      if (ax.size() != 1)
+        r.Fail(ax, p, "'" + key + "' needs exactly one of position, velocity, acceleration");
+      const bool rot = a >= 3;
+      const std::string kind = ax.begin()->first.as<std::string>();
+      MotionSpec& ms = b.motion[a];
+      Dimension d;
+      if (kind == "position") {
+        ms.kind = PrescribedKind::kPosition;
+        d = rot ? dim::kNone : dim::kLength;
+      } else if (kind == "velocity") {
+        ms.kind = PrescribedKind::kVelocity;
+        d = rot ? dim::kAngularVelocity : dim::kVelocity;
+      } else {
+        ms.kind = PrescribedKind::kAcceleration;
+        d = rot ? dim::kAngularAcceleration : dim::kAcceleration;
+      }
+      ms.f = r.Function(ax.begin()->second, d, p, key + "." + kind);
+    }
+  }
+  return b;
+}
+
+TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
+  TissueSpec t;
+  t.mark = MarkOf(n);
+  t.path = ElementPath("tissues", i, "");
+  r.RequireMap(n, t.path, "a tissue element");
+  if (n["name"] && n["name"].IsScalar())
+    t.path = ElementPath("tissues", i, n["name"].as<std::string>());
+  const std::string& p = t.path;
+  t.name = r.String(r.Required(n, "name", p), p, "name");
+  t.type = r.Choice(r.Required(n, "type", p), p, "type", {"spring_dashpot", "bushing"});
+  if (t.type == "spring_dashpot") {
+    r.CheckKeys(n, p, {"name", "type", "body1", "point1", "body2", "point2", "stiffness",
+                       "damping", "rest_length"});
+    t.body1 = Ref(r, n, "body1", p);
+    t.body2 = Ref(r, n, "body2", p);
+    if (n["point1"]) t.point1 = r.Vector3(n["point1"], dim::kLength, p, "point1");
+    if (n["point2"]) t.point2 = r.Vector3(n["point2"], dim::kLength, p, "point2");
+    t.stiffness = r.Quantity(r.Required(n, "stiffness", p), dim::kStiffness, p, "stiffness");
+    if (n["damping"]) t.damping = r.Quantity(n["damping"], dim::kDamping, p, "damping");
+    if (n["rest_length"]) t.rest_length = r.Quantity(n["rest_length"], dim::kLength, p, "rest_length");
+  } else {
+    r.CheckKeys(n, p, {"name", "type", "body1", "frame1", "body2", "frame2", "stiffness", "damping"});
+    t.body1 = Ref(r, n, "body1", p);
+    t.body2 = Ref(r, n, "body2", p);
+    if (n["frame1"]) t.frame1 = r.Frame(n["frame1"], p, "frame1");
+    if (n["frame2"]) t.frame2 = r.Frame(n["frame2"], p, "frame2");
+    t.stiffness6 = r.Matrix6(r.Required(n, "stiffness", p), dim::kStiffness, dim::kForce,
+                             dim::kTorque, p, "stiffness");
+    if (n["damping"])
+      t.damping6 = r.Matrix6(n["damping"], dim::kDamping, Dimension{1, 1, -1}, dim::kRotDamping, p,
+                             "damping");
+  }
+  return t;
+}
+
+LoadSpec ParseLoad(const Reader& r, const YAML::Node& n, size_t i) {
+  LoadSpec l;
+  l.mark = MarkOf(n);
+  l.path = ElementPath("loads", i, "");
+  r.RequireMap(n, l.path, "a load");
+  if (n["name"] && n["name"].IsScalar()) l.path = ElementPath("loads", i, n["name"].as<std::string>());
+  const std::string& p = l.path;
+  r.CheckKeys(n, p, {"name", "type", "body", "point", "direction", "frame", "magnitude"});
+  l.name = r.String(r.Required(n, "name", p), p, "name");
+  l.type = r.Choice(r.Required(n, "type", p), p, "type", {"force", "torque"});
+  l.body = Ref(r, n, "body", p);
+  if (n["point"]) {
+    if (l.type == "torque") r.Fail(n["point"], p, "a torque has no point of application");
+    l.point = r.Vector3(n["point"], dim::kLength, p, "point");
+  }
+  const YAML::Node dn = r.Required(n, "direction", p);
+  l.direction = r.Vector3(dn, dim::kNone, p, "direction");
+  l.direction_mark = MarkOf(dn);
+  if (n["frame"]) l.direction_in_body = r.Choice(n["frame"], p, "frame", {"world", "body"}) == "body";
+  l.magnitude = r.Function(r.Required(n, "magnitude", p),
+                           l.type == "force" ? dim::kForce : dim::kTorque, p, "magnitude");
+  return l;
+}
+
+template <class T, class F>
+std::vector<T> ParseList(const Reader& r, const YAML::Node& n, const std::string& section, F f) {
+  std::vector<T> out;
+  if (!n) return out;
+  if (!n.IsSequence()) r.Fail(n, section, "'" + section + "' must be a list");
+  for (size_t i = 0; i < n.size(); ++i) out.push_back(f(r, n[i], i));
+  return out;
+}
+
+CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
+  Reader r(file, base_dir);
+  CaseSpec spec;
+  spec.file = file;
+  if (!root || root.IsNull()) throw InputError(file, {}, "", "the case file is empty");
+  r.RequireMap(root, "", "the case file");
+  r.CheckKeys(root, "", {"mjm", "name", "description", "gravity", "settings", "output", "bodies",
+                         "tissues", "loads"});
+  if (root["mjm"]) {
+    const double v = r.Quantity(root["mjm"], dim::kNone, "", "mjm");
+    if (v != 1) r.Fail(root["mjm"], "", "unsupported case format version (this mjm reads 1)");
+  }
+  spec.name = root["name"] ? r.String(root["name"], "", "name") : "";
+  if (root["description"]) spec.description = r.String(root["description"], "", "description");
+  if (root["gravity"]) spec.gravity = r.Vector3(root["gravity"], dim::kAcceleration, "", "gravity");
+  ParseSettings(r, r.Required(root, "settings", ""), spec);
+  if (root["output"]) ParseOutput(r, root["output"], spec);
+  spec.bodies = ParseList<BodySpec>(r, r.Required(root, "bodies", ""), "bodies", ParseBody);
+  spec.tissues = ParseList<TissueSpec>(r, root["tissues"], "tissues", ParseTissue);
+  spec.loads = ParseList<LoadSpec>(r, root["loads"], "loads", ParseLoad);
+  return spec;
+}
+
+}  // namespace
+
+CaseSpec ParseCaseString(const std::string& yaml_text, const std::string& file_label,
+                         const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(file_label, {e.mark.line + 1, e.mark.column + 1}, "",
+                     "malformed YAML: " + e.msg);
+  }
+  try {
+    return ParseRoot(root, file_label, base_dir);
+  } catch (const YAML::Exception& e) {
+    throw InputError(file_label, {e.mark.line + 1, e.mark.column + 1}, "", e.msg);
+  }
+}
+
+CaseSpec ParseCaseFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, {}, "", "cannot open the case file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string base = std::filesystem::path(path).parent_path().string();
+  return ParseCaseString(ss.str(), path, base.empty() ? "." : base);
+}
+
+}  // namespace mjm

@@ -1,0 +1,217 @@
+#include "mjm/core/dynamics.hpp"
+
+namespace mjm {
+
+namespace {
+
+// Value, rate and second rate of one prescribed coordinate; x0, v0: initial values.
+void PrescribedCoordinate(const PrescribedAxis& ax, double t, double x0, double v0, double& x,
+                          double& v, double& a) {
+  if (!ax.f) {
+    x = x0;
+    v = 0;
+    a = 0;
+    return;
+  }
+  switch (ax.kind) {
+    case PrescribedKind::kPosition:  // displacement from the initial value
+      x = x0 + ax.f->Value(t);
+      v = ax.f->D1(t);
+      a = ax.f->D2(t);
+      return;
+    case PrescribedKind::kVelocity:
+      x = x0 + ax.f->Int1(t);
+      v = ax.f->Value(t);
+      a = ax.f->D1(t);
+      return;
+    case PrescribedKind::kAcceleration:
+      x = x0 + v0 * t + ax.f->Int2(t);
+      v = v0 + ax.f->Int1(t);
+      a = ax.f->Value(t);
+      return;
+  }
+}
+
+// Kinematics of a prescribed body. Rotation: R_WB = R_WB0 Rx(α) Ry(β) Rz(γ); with the
+// partial frames E1 = R0 x̂, E2 = R0 Rx ŷ, E3 = R0 Rx Ry ẑ the angular velocity is
+// ω = α̇ E1 + β̇ E2 + γ̇ E3 and ω̇ = Σ q̈ E + (α̇E1) × β̇E2 + (α̇E1 + β̇E2) × γ̇E3.
+void PrescribedKinematics(const Body& b, double t, BodyKinematics& k) {
+  Vec3 p, v, a, q, qd, qdd;
+  for (int i = 0; i < 3; ++i) {
+    const double v0 = (b.motion[i].kind == PrescribedKind::kAcceleration) ? b.v_WBo0[i] : 0.0;
+    PrescribedCoordinate(b.motion[i], t, b.p_WBo0[i], v0, p[i], v[i], a[i]);
+  }
+  for (int i = 0; i < 3; ++i) PrescribedCoordinate(b.motion[3 + i], t, 0.0, 0.0, q[i], qd[i], qdd[i]);
+  const Mat3 R0 = b.q_WB0.toRotationMatrix();
+  const Mat3 Rx = Eigen::AngleAxisd(q[0], Vec3::UnitX()).toRotationMatrix();
+  const Mat3 Ry = Eigen::AngleAxisd(q[1], Vec3::UnitY()).toRotationMatrix();
+  const Mat3 Rz = Eigen::AngleAxisd(q[2], Vec3::UnitZ()).toRotationMatrix();
+  const Vec3 E1 = R0 * Vec3::UnitX();
+  const Vec3 E2 = R0 * Rx * Vec3::UnitY();
+  const Vec3 E3 = R0 * Rx * Ry * Vec3::UnitZ();
+  const Vec3 w1 = qd[0] * E1, w2 = qd[1] * E2, w3 = qd[2] * E3;
+  k.R_WB = R0 * Rx * Ry * Rz;
+  k.q_WB = Quat(k.R_WB);
+  k.w_WB = w1 + w2 + w3;
+  k.alpha_WB = qdd[0] * E1 + qdd[1] * E2 + qdd[2] * E3 + w1.cross(w2) + (w1 + w2).cross(w3);
+  const Vec3 r = k.R_WB * b.p_BoBcm_B;
+  k.p_WBcm = p + r;
+  k.v_WBcm = v + k.w_WB.cross(r);
+  k.a_WBcm = a + k.alpha_WB.cross(r) + k.w_WB.cross(k.w_WB.cross(r));
+}
+
+}  // namespace
+
+void UpdateKinematics(const Model& model, Data& data, double t, const Eigen::VectorXd& x) {
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    const Body& b = model.bodies[i];
+    BodyKinematics& k = data.kin[i];
+    switch (b.kind) {
+      case BodyKind::kFree: {
+        const int o = b.state_offset;
+        k.p_WBcm = x.segment<3>(o);
+        k.q_WB = Quat(x[o + 3], x[o + 4], x[o + 5], x[o + 6]).normalized();
+        k.R_WB = k.q_WB.toRotationMatrix();
+        k.v_WBcm = x.segment<3>(o + 7);
+        k.w_WB = k.R_WB * x.segment<3>(o + 10);
+        break;
+      }
+      case BodyKind::kFixed:
+        k.q_WB = b.q_WB0;
+        k.R_WB = b.q_WB0.toRotationMatrix();
+        k.p_WBcm = b.p_WBo0 + k.R_WB * b.p_BoBcm_B;
+        k.v_WBcm.setZero();
+        k.w_WB.setZero();
+        k.a_WBcm.setZero();
+        k.alpha_WB.setZero();
+        break;
+      case BodyKind::kPrescribed:
+        PrescribedKinematics(b, t, k);
+        break;
+    }
+  }
+}
+
+void InitializeState(const Model& model, Data& data) {
+  data.t = 0;
+  data.x.setZero();
+  for (const Body& b : model.bodies) {
+    if (b.kind != BodyKind::kFree) continue;
+    const int o = b.state_offset;
+    const Mat3 R = b.q_WB0.toRotationMatrix();
+    const Vec3 r = R * b.p_BoBcm_B;
+    data.x.segment<3>(o) = b.p_WBo0 + r;
+    const Quat q = b.q_WB0.normalized();
+    data.x[o + 3] = q.w();
+    data.x[o + 4] = q.x();
+    data.x[o + 5] = q.y();
+    data.x[o + 6] = q.z();
+    data.x.segment<3>(o + 7) = b.v_WBo0 + b.w_WB0.cross(r);
+    data.x.segment<3>(o + 10) = R.transpose() * b.w_WB0;
+  }
+  for (size_t e = 0; e < model.elements.size(); ++e)
+    model.elements[e]->InitialStates(data.x.data() + model.num_body_states +
+                                     model.element_state_offset[e]);
+  Evaluate(model, data, 0.0, data.x, data.xdot);
+}
+
+void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x,
+              Eigen::VectorXd& xdot) {
+  // 1. kinematics
+  UpdateKinematics(model, data, t, x);
+  for (auto& w : data.wrench) w.Clear();
+
+  // 2. force elements
+  double dissipation = 0;
+  const double* xe = x.data() + model.num_body_states;
+  double* xedot = xdot.data() + model.num_body_states;
+  for (size_t e = 0; e < model.elements.size(); ++e) {
+    const int so = model.element_state_offset[e];
+    data.element_energy[e] = model.elements[e]->Apply(
+        model, data, xe + so, xedot + so, data.element_out.data() + model.element_output_offset[e]);
+    dissipation += data.element_energy[e].dissipation;
+  }
+
+  // 3. loads and gravity (gravity acts on free bodies only; others are driven)
+  double power_in = 0;
+  for (const Load& L : model.loads) {
+    const BodyKinematics& k = data.kin[L.body];
+    const Vec3 dir = L.direction_in_body ? Vec3(k.R_WB * L.direction) : L.direction;
+    const double m = L.magnitude->Value(t);
+    const bool free = model.bodies[L.body].kind == BodyKind::kFree;
+    if (L.kind == Load::Kind::kForce) {
+      const Vec3 p_BcmP_B = L.p_BoP_B - model.bodies[L.body].p_BoBcm_B;
+      const Vec3 f = m * dir;
+      data.AddForce(L.body, kLoadCat, f, k.PointW(p_BcmP_B));
+      if (free) power_in += f.dot(k.PointVelocityW(p_BcmP_B));
+    } else {
+      data.AddTorque(L.body, kLoadCat, m * dir);
+      if (free) power_in += m * dir.dot(k.w_WB);
+    }
+  }
+
+  // 4. Newton–Euler per free body; power delivered by driven bodies to the system
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    const Body& b = model.bodies[i];
+    BodyKinematics& k = data.kin[i];
+    const BodyWrench& w = data.wrench[i];
+    if (b.kind != BodyKind::kFree) {
+      // Elements push the driven body with F; the body does work −F·v on the elements.
+      const Vec3 F = w.f_W[kTissue] + w.f_W[kDamping] + w.f_W[kContact];
+      const Vec3 T = w.t_W[kTissue] + w.t_W[kDamping] + w.t_W[kContact];
+      power_in -= F.dot(k.v_WBcm) + T.dot(k.w_WB);
+      continue;
+    }
+    Vec3 F = model.gravity * b.mass, T = Vec3::Zero();
+    for (int c = 0; c < kNumCategories; ++c) {
+      F += w.f_W[c];
+      T += w.t_W[c];
+    }
+    power_in += b.mass * model.gravity.dot(k.v_WBcm);
+    const int o = b.state_offset;
+    const Vec3 wB = x.segment<3>(o + 10);
+    const Vec3 tB = k.R_WB.transpose() * T;
+    const Vec3 wdotB = b.I_Bcm_B_inv * (tB - wB.cross(b.I_Bcm_B * wB));
+    k.a_WBcm = F / b.mass;
+    k.alpha_WB = k.R_WB * wdotB;
+    // q̇ = ½ q ⊗ (0, ω_B), on the stored (not renormalised) quaternion
+    const double qw = x[o + 3];
+    const Vec3 qv = x.segment<3>(o + 4);
+    xdot.segment<3>(o) = x.segment<3>(o + 7);
+    xdot[o + 3] = -0.5 * qv.dot(wB);
+    xdot.segment<3>(o + 4) = 0.5 * (qw * wB + qv.cross(wB));
+    xdot.segment<3>(o + 7) = k.a_WBcm;
+    xdot.segment<3>(o + 10) = wdotB;
+  }
+  xdot[model.work_state] = power_in;
+  xdot[model.dissipation_state] = dissipation;
+  data.power_in = power_in;
+}
+
+double KineticEnergy(const Model& model, const Data& data) {
+  double T = 0;
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    const Body& b = model.bodies[i];
+    if (b.kind != BodyKind::kFree) continue;
+    const BodyKinematics& k = data.kin[i];
+    const Vec3 wB = k.R_WB.transpose() * k.w_WB;
+    T += 0.5 * b.mass * k.v_WBcm.squaredNorm() + 0.5 * wB.dot(b.I_Bcm_B * wB);
+  }
+  return T;
+}
+
+double PotentialEnergy(const Model& model, const Data& data) {
+  double V = 0;
+  for (size_t e = 0; e < model.elements.size(); ++e) V += data.element_energy[e].potential;
+  return V;
+}
+
+void NormalizeQuaternions(const Model& model, Eigen::VectorXd& x) {
+  for (const Body& b : model.bodies) {
+    if (b.kind != BodyKind::kFree) continue;
+    auto q = x.segment<4>(b.state_offset + 3);
+    q /= q.norm();
+  }
+}
+
+}  // namespace mjm

@@ -1,0 +1,34 @@
+// The evaluation pipeline, one short script of named stages (Box2D v3 style):
+//   kinematics → force elements → loads and gravity → per-body Newton–Euler → state derivative.
+// No global mass or stiffness matrix: each free body solves m a = F and
+// I ω̇ + ω × I ω = τ (body axes) on its own.
+#pragma once
+
+#include "mjm/core/model.hpp"
+
+namespace mjm {
+
+// Per-stage wall time accumulated over a run [s].
+struct StageProfile {
+  double kinematics = 0, elements = 0, loads = 0, bodies = 0;
+};
+
+// Fills data.x with the model's initial state and evaluates once at t = 0.
+void InitializeState(const Model& model, Data& data);
+
+// Kinematics of every body at time t from the state x (free bodies) or the motion (others).
+void UpdateKinematics(const Model& model, Data& data, double t, const Eigen::VectorXd& x);
+
+// Full evaluation: xdot = f(t, x). Leaves kin, wrenches, element outputs and energies of
+// (t, x) in data. Does not allocate.
+void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x,
+              Eigen::VectorXd& xdot);
+
+// Energies of the last evaluation: kinetic of free bodies, potential of elements. [J]
+double KineticEnergy(const Model& model, const Data& data);
+double PotentialEnergy(const Model& model, const Data& data);
+
+// Renormalises the quaternions of free bodies in x.
+void NormalizeQuaternions(const Model& model, Eigen::VectorXd& x);
+
+}  // namespace mjm

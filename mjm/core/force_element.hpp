@@ -1,0 +1,57 @@
+// The one force-element interface (Drake's ForceElement, MuJoCo's passive forces):
+// an element reads the kinematics of the bodies it joins and adds wrenches to their
+// accumulators by category. It also returns its potential energy and dissipated power so one
+// energy-balance test covers every element type.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mjm/core/spatial.hpp"
+
+namespace mjm {
+
+struct Model;
+struct Data;
+
+// A spring-like connection, for the critical time-step estimate: stiffness k [N/m] and damping
+// c [N·s/m] acting between points r_a, r_b (offsets from each body's centre of mass, body
+// axes [m]), and rotational stiffness k_rot [N·m/rad] / damping c_rot [N·m·s/rad] between the
+// two bodies. body_b may be −1 (ground).
+struct StiffnessLink {
+  int body_a = -1, body_b = -1;
+  Vec3 r_a = Vec3::Zero(), r_b = Vec3::Zero();
+  double k = 0, c = 0, k_rot = 0, c_rot = 0;
+};
+
+struct ElementEnergy {
+  double potential = 0;  // [J]
+  double dissipation = 0;  // dissipated power, ≥ 0 [W]
+};
+
+class ForceElement {
+ public:
+  explicit ForceElement(std::string name) : name_(std::move(name)) {}
+  virtual ~ForceElement() = default;
+  const std::string& name() const { return name_; }
+  virtual std::string type() const = 0;
+
+  // Names of the per-sample output channels, e.g. "length", "force".
+  virtual std::vector<std::string> OutputNames() const = 0;
+  // Number of internal continuous states (activation, viscous strain, …); default none.
+  virtual int NumStates() const { return 0; }
+  virtual void InitialStates(double* /*x*/) const {}
+
+  // Adds the element's wrenches to data's accumulators. x: its internal states, xdot: their
+  // time derivatives (written), out: OutputNames().size() channel values (written).
+  virtual ElementEnergy Apply(const Model& model, Data& data, const double* x, double* xdot,
+                              double* out) const = 0;
+
+  // Links for the stability guard at the model's initial pose.
+  virtual void StiffnessLinks(const Model& model, std::vector<StiffnessLink>& links) const = 0;
+
+ private:
+  std::string name_;
+};
+
+}  // namespace mjm

@@ -1,0 +1,64 @@
+#include "mjm/core/model.hpp"
+
+#include <stdexcept>
+
+namespace mjm {
+
+int Model::FindBody(const std::string& body_name) const {
+  for (size_t i = 0; i < bodies.size(); ++i)
+    if (bodies[i].name == body_name) return static_cast<int>(i);
+  return -1;
+}
+
+void Model::Finalize() {
+  num_free = 0;
+  for (auto& b : bodies) {
+    if (b.kind == BodyKind::kFree) {
+      b.state_offset = 13 * num_free;
+      ++num_free;
+    } else {
+      b.state_offset = -1;
+    }
+  }
+  num_body_states = 13 * num_free;
+  num_element_states = 0;
+  num_element_outputs = 0;
+  element_state_offset.clear();
+  element_output_offset.clear();
+  for (const auto& e : elements) {
+    element_state_offset.push_back(num_element_states);
+    element_output_offset.push_back(num_element_outputs);
+    num_element_states += e->NumStates();
+    num_element_outputs += static_cast<int>(e->OutputNames().size());
+  }
+  work_state = num_body_states + num_element_states;
+  dissipation_state = work_state + 1;
+  num_states = dissipation_state + 1;
+}
+
+Data::Data(const Model& model)
+    : x(Eigen::VectorXd::Zero(model.num_states)),
+      xdot(Eigen::VectorXd::Zero(model.num_states)),
+      kin(model.bodies.size()),
+      wrench(model.bodies.size()),
+      element_out(model.num_element_outputs, 0.0),
+      element_energy(model.elements.size()),
+      stage(7, Eigen::VectorXd::Zero(model.num_states)),
+      xtmp(Eigen::VectorXd::Zero(model.num_states)),
+      xerr(Eigen::VectorXd::Zero(model.num_states)) {
+  if (model.num_states == 0 && !model.bodies.empty())
+    throw std::logic_error("Data built from a model that was not finalised");
+}
+
+Vec3 OriginPosition(const Body& body, const BodyKinematics& k) {
+  return k.p_WBcm - k.R_WB * body.p_BoBcm_B;
+}
+Vec3 OriginVelocity(const Body& body, const BodyKinematics& k) {
+  return k.v_WBcm - k.w_WB.cross(k.R_WB * body.p_BoBcm_B);
+}
+Vec3 OriginAcceleration(const Body& body, const BodyKinematics& k) {
+  const Vec3 r = k.R_WB * body.p_BoBcm_B;
+  return k.a_WBcm - k.alpha_WB.cross(r) - k.w_WB.cross(k.w_WB.cross(r));
+}
+
+}  // namespace mjm

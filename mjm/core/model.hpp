@@ -1,0 +1,160 @@
+// Model (immutable after compilation) and Data (mutable scratch pad), after MuJoCo's
+// mjModel/mjData. Pipeline functions take (const Model&, Data&); Data is sized once from the
+// Model so that no step allocates.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mjm/core/force_element.hpp"
+#include "mjm/core/spatial.hpp"
+#include "mjm/core/time_function.hpp"
+
+namespace mjm {
+
+enum class BodyKind { kFree, kFixed, kPrescribed };
+
+// One prescribed coordinate of a prescribed body: the function gives the position [m or rad],
+// the velocity, or the acceleration of that coordinate.
+enum class PrescribedKind { kPosition, kVelocity, kAcceleration };
+struct PrescribedAxis {
+  PrescribedKind kind = PrescribedKind::kPosition;
+  TimeFunctionPtr f;  // null: coordinate held at its initial value
+};
+
+// Frame conventions: B is the body frame given in the case (origin Bo), Bcm the centre of
+// mass with the axes of B. Internally a free body's state is that of Bcm.
+struct Body {
+  std::string name;
+  BodyKind kind = BodyKind::kFree;
+  double mass = 0;                           // [kg]
+  Vec3 p_BoBcm_B = Vec3::Zero();             // centre of mass in B [m]
+  Mat3 I_Bcm_B = Mat3::Identity();           // inertia about Bcm, B axes [kg m²]
+  Mat3 I_Bcm_B_inv = Mat3::Identity();       // [1/(kg m²)]
+  double I_min = 1;                          // smallest principal moment [kg m²]
+  // Initial state of the body frame: origin position and orientation in world, origin velocity
+  // and angular velocity in world.
+  Vec3 p_WBo0 = Vec3::Zero();  // [m]
+  Quat q_WB0 = Quat::Identity();
+  Vec3 v_WBo0 = Vec3::Zero();  // [m/s]
+  Vec3 w_WB0 = Vec3::Zero();   // [rad/s]
+  // Prescribed bodies: x, y, z of Bo in world, then Cardan angles (x-y'-z'') of R_WB about
+  // the initial orientation: R_WB(t) = R_WB0 · Rx(a) Ry(b) Rz(c).
+  std::array<PrescribedAxis, 6> motion;
+  int state_offset = -1;  // start of the 13 states of a free body, −1 otherwise
+};
+
+// External load on a body: force at a point, or a pure torque; magnitude f(t) along a fixed
+// direction expressed in world or in the body frame.
+struct Load {
+  enum class Kind { kForce, kTorque };
+  std::string name;
+  Kind kind = Kind::kForce;
+  int body = -1;
+  Vec3 p_BoP_B = Vec3::Zero();  // application point in B [m] (forces)
+  Vec3 direction = Vec3::UnitX();  // unit vector
+  bool direction_in_body = false;  // false: world frame
+  TimeFunctionPtr magnitude;  // [N] or [N m]
+};
+
+enum class IntegratorKind { kSymplecticEuler, kRk4, kDormandPrince };
+enum class StabilityPolicy { kRefuse, kWarn };
+
+struct Settings {
+  IntegratorKind integrator = IntegratorKind::kRk4;
+  double t_end = 1.0;     // [s]
+  double dt = 1e-4;       // fixed step; initial step for the adaptive integrator [s]
+  bool adaptive = true;   // Dormand–Prince only: false runs it at the fixed step dt
+  double rtol = 1e-6, atol = 1e-9;
+  double dt_min = 1e-12, dt_max = 1e-2;  // adaptive step limits [s]
+  StabilityPolicy stability = StabilityPolicy::kRefuse;
+  double output_dt = 1e-3;  // output sampling interval [s]
+  bool output_wrenches = false;
+  // Divergence bounds: energy created beyond this fraction of the energy scale, speeds.
+  double energy_growth_tolerance = 0.5;
+  double max_speed = 1e3;           // [m/s]
+  double max_angular_speed = 1e5;   // [rad/s]
+};
+
+struct Model {
+  std::string name;
+  Vec3 gravity = Vec3::Zero();  // [m/s²]
+  std::vector<Body> bodies;
+  std::vector<std::unique_ptr<ForceElement>> elements;
+  std::vector<Load> loads;
+  Settings settings;
+
+  // Derived at Finalize(): state layout and output offsets.
+  int num_free = 0;
+  int num_body_states = 0;     // 13 per free body: p(3) q(4) v(3) ω_B(3)
+  int num_element_states = 0;
+  std::vector<int> element_state_offset;   // into the element part of the state
+  std::vector<int> element_output_offset;  // into Data::element_out
+  int num_element_outputs = 0;
+  // Three extra states integrated with the rest: work of loads and prescribed bodies on the
+  // system [J], dissipated energy [J].
+  int work_state = 0, dissipation_state = 0;
+  int num_states = 0;
+
+  int FindBody(const std::string& body_name) const;
+  // Computes the derived layout; call once after filling bodies and elements.
+  void Finalize();
+};
+
+enum WrenchCategory { kTissue = 0, kDamping = 1, kContact = 2, kLoadCat = 3, kNumCategories = 4 };
+
+// Per-body kinematics in world, all bodies (free, fixed, prescribed).
+struct BodyKinematics {
+  Mat3 R_WB = Mat3::Identity();
+  Vec3 p_WBcm = Vec3::Zero();   // [m]
+  Vec3 v_WBcm = Vec3::Zero();   // [m/s]
+  Vec3 w_WB = Vec3::Zero();     // [rad/s]
+  Vec3 a_WBcm = Vec3::Zero();   // [m/s²] (prescribed: from the motion; free: after dynamics)
+  Vec3 alpha_WB = Vec3::Zero(); // [rad/s²]
+  Quat q_WB = Quat::Identity();
+
+  // Point P given as an offset from the centre of mass in body axes.
+  Vec3 PointW(const Vec3& p_BcmP_B) const { return p_WBcm + R_WB * p_BcmP_B; }
+  Vec3 PointVelocityW(const Vec3& p_BcmP_B) const { return v_WBcm + w_WB.cross(R_WB * p_BcmP_B); }
+};
+
+struct BodyWrench {
+  std::array<Vec3, kNumCategories> f_W;  // force [N]
+  std::array<Vec3, kNumCategories> t_W;  // torque about Bcm [N m]
+  void Clear() {
+    for (auto& f : f_W) f.setZero();
+    for (auto& t : t_W) t.setZero();
+  }
+};
+
+struct Data {
+  explicit Data(const Model& model);
+
+  double t = 0;                 // [s]
+  Eigen::VectorXd x;            // full state (bodies, element states, work, dissipation)
+  Eigen::VectorXd xdot;         // derivative at (t, x) after Evaluate
+  std::vector<BodyKinematics> kin;
+  std::vector<BodyWrench> wrench;
+  std::vector<double> element_out;
+  std::vector<ElementEnergy> element_energy;
+  double power_in = 0;  // power of loads and prescribed bodies into the system [W]
+  // Integrator scratch, sized once.
+  std::vector<Eigen::VectorXd> stage;
+  Eigen::VectorXd xtmp, xerr;
+
+  // Adds force f_W [N] applied at world point p_W [m] to body b.
+  void AddForce(int b, WrenchCategory c, const Vec3& f_W, const Vec3& p_W) {
+    wrench[b].f_W[c] += f_W;
+    wrench[b].t_W[c] += (p_W - kin[b].p_WBcm).cross(f_W);
+  }
+  void AddTorque(int b, WrenchCategory c, const Vec3& t_W) { wrench[b].t_W[c] += t_W; }
+};
+
+// Origin kinematics of the body frame from the centre-of-mass kinematics.
+Vec3 OriginPosition(const Body& body, const BodyKinematics& k);
+Vec3 OriginVelocity(const Body& body, const BodyKinematics& k);
+Vec3 OriginAcceleration(const Body& body, const BodyKinematics& k);
+
+}  // namespace mjm

@@ -1,0 +1,185 @@
+#include "mjm/core/simulator.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "mjm/core/dynamics.hpp"
+#include "mjm/core/integrator.hpp"
+
+namespace mjm {
+
+EnergyState CurrentEnergy(const Model& model, const Data& data) {
+  return {KineticEnergy(model, data), PotentialEnergy(model, data), data.x[model.work_state],
+          data.x[model.dissipation_state]};
+}
+
+namespace {
+
+// Names what a non-finite state entry belongs to.
+std::string DescribeStateIndex(const Model& model, int i) {
+  if (i < model.num_body_states) {
+    const int free_index = i / 13;
+    for (const Body& b : model.bodies)
+      if (b.state_offset == 13 * free_index) return "body '" + b.name + "'";
+  }
+  if (i < model.num_body_states + model.num_element_states) {
+    const int j = i - model.num_body_states;
+    for (size_t e = model.elements.size(); e-- > 0;)
+      if (model.element_state_offset[e] <= j) return "element '" + model.elements[e]->name() + "'";
+  }
+  return "the energy accounts";
+}
+
+std::string Fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunControl& control) {
+  const Settings& s = model.settings;
+  RunResult res;
+  InitializeState(model, data);
+  const EnergyState e0 = CurrentEnergy(model, data);
+  const double E0 = e0.Balance();
+  res.energy.initial = e0.kinetic + e0.potential;
+  res.energy.scale = e0.kinetic + std::abs(e0.potential);
+  sink.Sample(model, data);
+  res.samples = 1;
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_progress = wall0;
+  double h_adaptive = s.dt;
+  res.dt_min_taken = std::numeric_limits<double>::infinity();
+  const bool adaptive = s.integrator == IntegratorKind::kDormandPrince && s.adaptive;
+
+  auto fail = [&](const std::string& msg) {
+    res.status = "failed";
+    res.message = msg;
+  };
+
+  long k = 0;
+  while (data.t < s.t_end * (1 - 1e-12)) {
+    ++k;
+    const double t_target = std::min(k * s.output_dt, s.t_end);
+    // advance to the next sample time
+    if (adaptive) {
+      while (data.t < t_target) {
+        const double remaining = t_target - data.t;
+        if (remaining <= 1e-12 * std::max(1.0, t_target)) {
+          data.t = t_target;
+          break;
+        }
+        const double h_before = h_adaptive;
+        const double taken = StepDormandPrinceAdaptive(model, data, h_adaptive, remaining);
+        // a step shortened only to land on the sample time does not shrink the next one
+        if (taken > 0 && taken >= remaining && h_before > remaining)
+          h_adaptive = std::max(h_adaptive, h_before);
+        if (taken < 0) {
+          fail("adaptive step fell below dt_min = " + Fmt(s.dt_min) + " s at t = " +
+               Fmt(data.t) + " s; the model is too stiff or singular here (check element " +
+               "stiffness, contact, or lower settings.dt_min)");
+          break;
+        }
+        ++res.steps;
+        if (remaining - taken <= 1e-12 * std::max(1.0, t_target)) data.t = t_target;
+        if (taken < remaining) {
+          res.dt_min_taken = std::min(res.dt_min_taken, taken);
+        }
+        res.dt_max_taken = std::max(res.dt_max_taken, taken);
+        if (!data.x.allFinite()) break;
+      }
+    } else {
+      const double span = t_target - data.t;
+      const long n = std::max(1L, static_cast<long>(std::ceil(span / s.dt - 1e-9)));
+      const double h = span / n;
+      const double t_start = data.t;
+      for (long j = 0; j < n; ++j) {
+        switch (s.integrator) {
+          case IntegratorKind::kSymplecticEuler:
+            StepSymplecticEuler(model, data, h);
+            break;
+          case IntegratorKind::kRk4:
+            StepRk4(model, data, h);
+            break;
+          case IntegratorKind::kDormandPrince:
+            StepDormandPrinceFixed(model, data, h);
+            break;
+        }
+        data.t = t_start + (j + 1) * h;  // no drift from repeated addition
+        ++res.steps;
+        if (!data.x.allFinite()) break;
+        if (control.stop && control.stop->load(std::memory_order_relaxed)) break;
+      }
+      data.t = data.x.allFinite() ? t_target : data.t;
+      res.dt_min_taken = std::min(res.dt_min_taken, h);
+      res.dt_max_taken = std::max(res.dt_max_taken, h);
+    }
+    if (res.status == "failed") break;
+    if (!data.x.allFinite()) {
+      int i = 0;
+      while (i < data.x.size() && std::isfinite(data.x[i])) ++i;
+      fail("state became NaN/Inf at t = " + Fmt(data.t) + " s in " + DescribeStateIndex(model, i) +
+           "; likely the time step is too large for the stiffest element or an element reached " +
+           "zero length: reduce settings.dt, the stiffness, or add damping");
+      break;
+    }
+    if (control.stop && control.stop->load(std::memory_order_relaxed)) {
+      res.status = "interrupted";
+      res.message = "interrupted at t = " + Fmt(data.t) + " s";
+      break;
+    }
+    // sample: evaluate at the state reached so outputs are consistent with it
+    Evaluate(model, data, data.t, data.x, data.xdot);
+    const EnergyState e = CurrentEnergy(model, data);
+    const double drift = e.Balance() - E0;
+    res.energy.scale = std::max(res.energy.scale, e.kinetic + std::abs(e.potential) +
+                                                      std::abs(e.work_in) + e.dissipated);
+    res.energy.max_drift = std::max(res.energy.max_drift, std::abs(drift));
+    if (drift > s.energy_growth_tolerance * res.energy.scale && drift > 1e-9) {
+      fail("energy grew by " + Fmt(drift) + " J (" + Fmt(100 * drift / res.energy.scale) +
+           " % of the run's energy scale) by t = " + Fmt(data.t) +
+           " s: the integration is unstable; reduce settings.dt or the stiffest element's " +
+           "stiffness, or use dopri5");
+      break;
+    }
+    for (size_t b = 0; b < model.bodies.size(); ++b) {
+      if (model.bodies[b].kind != BodyKind::kFree) continue;
+      const double v = data.kin[b].v_WBcm.norm(), w = data.kin[b].w_WB.norm();
+      if (v > s.max_speed || w > s.max_angular_speed) {
+        fail("body '" + model.bodies[b].name + "' reached " + Fmt(v) + " m/s, " + Fmt(w) +
+             " rad/s at t = " + Fmt(data.t) + " s, beyond settings.max_speed = " +
+             Fmt(s.max_speed) + " m/s / max_angular_speed = " + Fmt(s.max_angular_speed) +
+             " rad/s: the run diverged (reduce settings.dt, check stiffness and loads)");
+        break;
+      }
+    }
+    if (res.status == "failed") break;
+    sink.Sample(model, data);
+    ++res.samples;
+    res.t_reached = data.t;
+    res.energy.final = e.kinetic + e.potential;
+    res.energy.work_in = e.work_in;
+    res.energy.dissipated = e.dissipated;
+    if (control.progress) {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_progress).count() > 0.1) {
+        last_progress = now;
+        control.progress(data.t / s.t_end);
+      }
+    }
+  }
+  if (!std::isfinite(res.dt_min_taken)) res.dt_min_taken = 0;
+  if (res.status == "completed") {
+    res.message = "reached t_end = " + Fmt(s.t_end) + " s in " + std::to_string(res.steps) +
+                  " steps";
+    if (control.progress) control.progress(1.0);
+  }
+  return res;
+}
+
+}  // namespace mjm

@@ -1,0 +1,57 @@
+// The run loop: integrate from 0 to t_end, sample outputs every output_dt, watch for
+// divergence (NaN/Inf, energy created, runaway speeds) and for a stop request.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mjm/core/model.hpp"
+
+namespace mjm {
+
+class SampleSink {
+ public:
+  virtual ~SampleSink() = default;
+  // Called at t = 0 and every output interval with data evaluated at (t, x).
+  virtual void Sample(const Model& model, const Data& data) = 0;
+};
+
+struct EnergyReport {
+  double initial = 0;     // kinetic + potential at t = 0 [J]
+  double final = 0;       // at the last sample [J]
+  double work_in = 0;     // work of loads, gravity and driven bodies on the system [J]
+  double dissipated = 0;  // energy dissipated by dampers [J]
+  double max_drift = 0;   // max |E + D − W − E0| over the samples [J]
+  double scale = 0;       // max of KE + |PE| + |W| + D over the samples [J]
+};
+
+struct RunResult {
+  std::string status = "completed";  // completed | failed | interrupted
+  std::string message;
+  long steps = 0;
+  long samples = 0;
+  double t_reached = 0;     // time of the last sample [s]
+  double dt_min_taken = 0, dt_max_taken = 0;  // [s]
+  EnergyReport energy;
+  std::vector<std::string> warnings;
+};
+
+struct RunControl {
+  const std::atomic<bool>* stop = nullptr;      // set asynchronously to interrupt
+  std::function<void(double fraction)> progress;  // called a few times per second at most
+};
+
+// Initialises data from the model and runs. The caller has checked stability.
+RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunControl& control);
+
+// Current energy balance E + D − W (conserved quantity) and its parts, from the last
+// evaluation in data. [J]
+struct EnergyState {
+  double kinetic, potential, work_in, dissipated;
+  double Balance() const { return kinetic + potential + dissipated - work_in; }
+};
+EnergyState CurrentEnergy(const Model& model, const Data& data);
+
+}  // namespace mjm

@@ -1,0 +1,22 @@
+// Numeric CSV tables with a header row ("time_ms,subject_1635,mean,sd"). Lines starting with
+// '#' are comments. Every cell must be a finite number; errors name the file and row.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mjm {
+
+struct CsvTable {
+  std::string label;  // file name used in messages
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+  // Column by name; throws InputError "file: no column 'x' (columns: …)".
+  const std::vector<double>& Column(const std::string& name, const std::string& label) const;
+};
+
+// path: where to read; label: how to name the file in messages.
+CsvTable ReadCsv(const std::string& path, const std::string& label);
+CsvTable ParseCsv(const std::string& text, const std::string& label);
+
+}  // namespace mjm

@@ -1,0 +1,168 @@
+#include "mjm/io/writers.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace mjm {
+
+namespace {
+const char* kBodyQuantities[] = {"x",  "y",  "z",  "qw", "qx", "qy", "qz", "rx",     "ry",     "rz",
+                                 "vx", "vy", "vz", "wx", "wy", "wz", "ax", "ay",     "az",     "alphax",
+                                 "alphay", "alphaz"};
+const char* kCategories[] = {"tissue", "damping", "contact", "load"};
+}  // namespace
+
+std::vector<std::string> BodyColumns(const Model& model) {
+  std::vector<std::string> c = {"t"};
+  for (const Body& b : model.bodies) {
+    for (const char* q : kBodyQuantities) c.push_back(b.name + "." + q);
+    if (model.settings.output_wrenches) {
+      for (const char* cat : kCategories)
+        for (const char* part : {"f", "t"})
+          for (const char* ax : {"x", "y", "z"})
+            c.push_back(b.name + "." + part + "_" + cat + "_" + ax);
+    }
+  }
+  return c;
+}
+
+std::vector<std::string> TissueColumns(const Model& model) {
+  std::vector<std::string> c = {"t"};
+  for (const auto& e : model.elements)
+    for (const auto& n : e->OutputNames()) c.push_back(e->name() + "." + n);
+  return c;
+}
+
+void ColumnStats::Add(double t, double v) {
+  if (!seen || v < min) {
+    min = v;
+    t_min = t;
+  }
+  if (!seen || v > max) {
+    max = v;
+    t_max = t;
+  }
+  seen = true;
+}
+
+CsvRunWriter::CsvRunWriter(const Model& model, const std::string& out_dir) : out_dir_(out_dir) {
+  auto open = [&](File& f, const std::string& name, std::vector<std::string> cols) {
+    f.final_path = (std::filesystem::path(out_dir) / name).string();
+    f.partial_path = f.final_path + ".partial";
+    f.columns = std::move(cols);
+    f.stats.resize(f.columns.size());
+    f.f = std::fopen(f.partial_path.c_str(), "wb");
+    if (!f.f)
+      throw std::runtime_error("cannot write '" + f.partial_path + "': " + std::strerror(errno));
+    std::setvbuf(f.f, nullptr, _IOFBF, 1 << 16);
+    for (size_t i = 0; i < f.columns.size(); ++i)
+      std::fprintf(f.f, "%s%s", i ? "," : "", f.columns[i].c_str());
+    std::fputc('\n', f.f);
+  };
+  open(bodies_, "bodies.csv", BodyColumns(model));
+  open(tissues_, "tissues.csv", TissueColumns(model));
+}
+
+CsvRunWriter::~CsvRunWriter() {
+  for (File* f : {&bodies_, &tissues_})
+    if (f->f) std::fclose(f->f);
+}
+
+void CsvRunWriter::Row(File& file, const std::vector<double>& values) {
+  char buf[32];
+  for (size_t i = 0; i < values.size(); ++i) {
+    const int n = std::snprintf(buf, sizeof buf, i ? ",%.10g" : "%.10g", values[i] + 0.0);  // no "-0"
+    std::fwrite(buf, 1, n, file.f);
+    file.stats[i].Add(values[0], values[i]);
+  }
+  std::fputc('\n', file.f);
+}
+
+void CsvRunWriter::Sample(const Model& model, const Data& data) {
+  row_.clear();
+  row_.push_back(data.t);
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    const Body& b = model.bodies[i];
+    const BodyKinematics& k = data.kin[i];
+    const Vec3 p = OriginPosition(b, k), v = OriginVelocity(b, k), a = OriginAcceleration(b, k);
+    const Vec3 cardan = CardanXYZFromRotation(k.R_WB) * (180.0 / kPi);
+    Quat q = k.q_WB;
+    if (q.w() < 0) q.coeffs() = -q.coeffs();
+    for (double x : {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), cardan.x(), cardan.y(),
+                     cardan.z(), v.x(), v.y(), v.z(), k.w_WB.x(), k.w_WB.y(), k.w_WB.z(), a.x(),
+                     a.y(), a.z(), k.alpha_WB.x(), k.alpha_WB.y(), k.alpha_WB.z()})
+      row_.push_back(x);
+    if (model.settings.output_wrenches) {
+      for (int c = 0; c < kNumCategories; ++c) {
+        for (const Vec3* w : {&data.wrench[i].f_W[c], &data.wrench[i].t_W[c]})
+          for (int ax = 0; ax < 3; ++ax) row_.push_back((*w)[ax]);
+      }
+    }
+  }
+  Row(bodies_, row_);
+  row_.clear();
+  row_.push_back(data.t);
+  for (double v : data.element_out) row_.push_back(v);
+  Row(tissues_, row_);
+  if (++rows_ % 64 == 0) {
+    std::fflush(bodies_.f);
+    std::fflush(tissues_.f);
+  }
+}
+
+std::map<std::string, ColumnStats> CsvRunWriter::Stats() const {
+  std::map<std::string, ColumnStats> m;
+  for (const File* f : {&bodies_, &tissues_})
+    for (size_t i = 1; i < f->columns.size(); ++i) m[f->columns[i]] = f->stats[i];
+  return m;
+}
+
+void CsvRunWriter::Finish() {
+  for (File* f : {&bodies_, &tissues_}) {
+    if (!f->f) continue;
+    const bool ok = std::fflush(f->f) == 0;
+    std::fclose(f->f);
+    f->f = nullptr;
+    if (!ok) throw std::runtime_error("write error on '" + f->partial_path + "'");
+    std::filesystem::rename(f->partial_path, f->final_path);
+  }
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".partial";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("write error on '" + tmp + "'");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+nlohmann::json ToJson(const RunResult& r) {
+  nlohmann::json j;
+  j["status"] = r.status;
+  j["message"] = r.message;
+  j["steps"] = r.steps;
+  j["samples"] = r.samples;
+  j["t_reached"] = r.t_reached;
+  j["dt_min_taken"] = r.dt_min_taken;
+  j["dt_max_taken"] = r.dt_max_taken;
+  j["warnings"] = r.warnings;
+  j["energy"] = {{"unit", "J"},
+                 {"initial", r.energy.initial},
+                 {"final", r.energy.final},
+                 {"work_in", r.energy.work_in},
+                 {"dissipated", r.energy.dissipated},
+                 {"balance_max_drift", r.energy.max_drift},
+                 {"scale", r.energy.scale},
+                 {"note", "balance = kinetic + potential + dissipated - work_in, conserved"}};
+  return j;
+}
+
+}  // namespace mjm
