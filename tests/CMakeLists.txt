@@ -1,1 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+function(mjm_test name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE mjm_all GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+mjm_test(test_core
+  core/test_time_function.cpp
+  core/test_rigid_body.cpp
+  core/test_oscillator.cpp
+  core/test_convergence.cpp
+  core/test_prescribed.cpp
+  core/test_stability.cpp)
+mjm_test(test_tissues
+  tissues/test_bushing.cpp
+  tissues/test_energy_balance.cpp)
+mjm_test(test_case
+  case/test_units.cpp
+  case/test_parser.cpp)
+mjm_test(test_app app/test_cli.cpp)
+target_compile_definitions(test_app PRIVATE MJM_EXE="$<TARGET_FILE:mjm>" MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(test_app PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(test_app mjm)

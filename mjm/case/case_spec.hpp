@@ -76,6 +76,7 @@ struct CaseSpec {
   Vec3 gravity = Vec3::Zero();
   Settings settings;
   Mark settings_mark;
+  Mark output_dt_mark;  // line 0: output.dt not given
   std::vector<BodySpec> bodies;
   std::vector<TissueSpec> tissues;
   std::vector<LoadSpec> loads;

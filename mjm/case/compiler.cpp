@@ -2,6 +2,7 @@
 // tensors (symmetric, positive definite, triangle inequality), existing and distinct bodies,
 // unique names, parameters the elements accept.
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -59,6 +60,18 @@ Model Compile(const CaseSpec& spec) {
   const Settings& s = m.settings;
   if (s.integrator == IntegratorKind::kDormandPrince && s.adaptive && s.dt_min > s.dt_max)
     throw InputError(spec.file, spec.settings_mark, "settings", "dt_min is larger than dt_max");
+
+  // Output sampling. Fixed steps are shortened (never lengthened) so that samples fall on
+  // exact times; a sampling interval below the fixed step would silently shrink the step.
+  const bool fixed_step = s.integrator != IntegratorKind::kDormandPrince || !s.adaptive;
+  if (spec.output_dt_mark.line == 0) {
+    const double target = s.t_end / 1000;  // about 1000 samples by default
+    m.settings.output_dt = fixed_step ? std::max(1.0, std::round(target / s.dt)) * s.dt : target;
+  } else if (fixed_step && s.output_dt < s.dt * (1 - 1e-9)) {
+    throw InputError(spec.file, spec.output_dt_mark, "output",
+                     "dt = " + Num(s.output_dt) + " s is shorter than the fixed step settings.dt = " +
+                         Num(s.dt) + " s: sample at dt or longer, or reduce settings.dt");
+  }
 
   std::map<std::string, std::string> names;  // name → path of the first use
   for (const BodySpec& bs : spec.bodies) {

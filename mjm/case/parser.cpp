@@ -152,7 +152,7 @@ class Reader {
       Fail(n, path, "'" + key + "' expects " + DimensionName(expected) + ", but '" + text +
                         "' is " + DimensionName(q->dimension));
     }
-    return q->si_value;
+    return q->value;
   }
 
   double Positive(const YAML::Node& n, const Dimension& d, const std::string& path,
@@ -334,7 +334,7 @@ class Reader {
         if (u->dimension != want)
           Fail(n[field], path, "'" + k + field + "' must be " + DimensionName(want) + ", got " +
                                    DimensionName(u->dimension));
-        return u->si_value;
+        return u->value;
       };
       const double ts = unit_of("time_unit", dim::kTime);
       const double vs = unit_of("value_unit", d);
@@ -404,7 +404,10 @@ void ParseOutput(const Reader& r, const YAML::Node& n, CaseSpec& spec) {
   const std::string path = "output";
   r.RequireMap(n, path, "'output'");
   r.CheckKeys(n, path, {"dt", "wrenches"});
-  if (n["dt"]) spec.settings.output_dt = r.Positive(n["dt"], dim::kTime, path, "dt");
+  if (n["dt"]) {
+    spec.settings.output_dt = r.Positive(n["dt"], dim::kTime, path, "dt");
+    spec.output_dt_mark = MarkOf(n["dt"]);
+  }
   if (n["wrenches"]) spec.settings.output_wrenches = r.Bool(n["wrenches"], path, "wrenches");
 }
 

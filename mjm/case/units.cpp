@@ -159,7 +159,7 @@ std::optional<ParsedQuantity> ParseUnit(const std::string& unit_in, std::string&
       j = p - unit.data();
     }
     expo *= sign;
-    q.si_value *= std::pow(it->second.factor, expo);
+    q.value *= std::pow(it->second.factor, expo);
     q.dimension = q.dimension * it->second.dim.Pow(expo);
     sign = +1;
     expect_factor = false;
@@ -190,7 +190,7 @@ std::optional<ParsedQuantity> ParseQuantity(const std::string& text_in, std::str
   auto u = ParseUnit(std::string(p, e), error);
   if (!u) return std::nullopt;
   const bool has_unit = p != e && !Trim(std::string(p, e)).empty();
-  return ParsedQuantity{v * u->si_value, u->dimension, has_unit};
+  return ParsedQuantity{v * u->value, u->dimension, has_unit};
 }
 
 }  // namespace mjm

@@ -43,7 +43,7 @@ inline constexpr Dimension kForcePerAngle{1, 1, -2};      // N/rad (bushing coup
 std::string DescribeDimension(const Dimension& d);
 
 struct ParsedQuantity {
-  double si_value;
+  double value;
   Dimension dimension;
   bool has_unit = false;  // false: a bare number, SI in whatever dimension is expected
 };

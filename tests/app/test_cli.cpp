@@ -1,0 +1,156 @@
+// The mjm command end to end: exit codes, one-line errors on stderr, outputs that are either
+// complete or absent.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Result Mjm(const std::string& args) {
+  const fs::path dir = fs::temp_directory_path() / ("mjm_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string cmd = std::string(MJM_EXE) + " " + args + " >" + (dir / "out").string() +
+                          " 2>" + (dir / "err").string();
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(dir / "out"), Slurp(dir / "err")};
+}
+
+fs::path Scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("mjm_cli_" + std::to_string(::getpid())) / name;
+  fs::remove_all(p);
+  return p;
+}
+
+fs::path WriteCase(const std::string& name, const std::string& text) {
+  const fs::path p = Scratch(name);
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+  return p;
+}
+
+const std::string kExamples = std::string(MJM_SOURCE_DIR) + "/cases/examples/";
+
+int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+}  // namespace
+
+TEST(Cli, VersionAndHelp) {
+  const Result v = Mjm("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_EQ(v.out, "mjm 0.1.0\n");
+  const Result h = Mjm("run --help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("--overwrite"), std::string::npos);
+  const Result bad = Mjm("frobnicate");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+}
+
+TEST(Cli, RunsTheExamplesAndWritesCompleteOutputs) {
+  for (const char* name : {"spring_pendulum", "bushing_block"}) {
+    const fs::path out = Scratch(std::string("run_") + name);
+    const Result r = Mjm("run -q " + kExamples + name + ".yaml -o " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    const auto j = nlohmann::json::parse(Slurp(out / "summary.json"));
+    EXPECT_EQ(j["status"], "completed");
+    for (const char* key : {"message", "case", "integrator", "steps", "t_end", "wall_s", "warnings", "energy"})
+      EXPECT_TRUE(j.contains(key)) << key;
+    const std::string bodies = Slurp(out / "bodies.csv");
+    EXPECT_EQ(bodies.rfind("t,", 0), 0u);
+    EXPECT_FALSE(fs::exists(out / "bodies.csv.partial"));
+    // one header + one row per sample
+    EXPECT_EQ(Lines(bodies), 1 + j["samples"].get<int>());
+    // the same folder again is refused: two runs never mix
+    const Result again = Mjm("run -q " + kExamples + name + ".yaml -o " + out.string());
+    EXPECT_EQ(again.code, 2);
+    EXPECT_EQ(Lines(again.err), 1);
+    EXPECT_EQ(Mjm("run -q --overwrite " + kExamples + name + ".yaml -o " + out.string()).code, 0);
+  }
+}
+
+TEST(Cli, ValidateTheExamples) {
+  for (const char* name : {"spring_pendulum", "bushing_block"}) {
+    const Result r = Mjm(std::string("validate ") + kExamples + name + ".yaml");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find(": ok:"), std::string::npos) << r.out;
+  }
+}
+
+namespace {
+const std::string kStiff =
+    "settings:\n"
+    "  t_end: 2 s\n"
+    "  integrator: symplectic_euler\n"
+    "  dt: 25 ms\n"
+    "bodies:\n"
+    "  - {name: ground, type: fixed}\n"
+    "  - {name: bob, mass: 1 kg, inertia: [1, 1, 1], position: [1.1, 0, 0]}\n"
+    "tissues:\n"
+    "  - {name: spring, type: spring_dashpot, body1: ground, body2: bob, stiffness: 10000 N/m, "
+    "rest_length: 1 m}\n";
+}
+
+TEST(Cli, StabilityGuardRefusesAStepAboveTheCriticalOne) {
+  // ω = 100 rad/s → critical step 2/ω = 20 ms for symplectic Euler; 25 ms is refused.
+  const fs::path c = WriteCase("stiff.yaml", kStiff);
+  const fs::path out = Scratch("stiff_out");
+  const Result r = Mjm("run -q " + c.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("stiff.yaml:2:3: settings: dt = 0.025 s exceeds the critical step 0.02 s"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
+TEST(Cli, DivergenceStopsTheRunKeepsOutputsAndSaysFailed) {
+  const fs::path c =
+      WriteCase("stiff_warn.yaml", kStiff + std::string("  # run anyway\n")).string();
+  std::string text = kStiff;
+  text.replace(text.find("  dt: 25 ms\n"), 12, "  dt: 25 ms\n  stability: warn\n");
+  std::ofstream(c) << text;
+  const fs::path out = Scratch("warn_out");
+  const Result r = Mjm("run -q " + c.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  const auto j = nlohmann::json::parse(Slurp(out / "summary.json"));
+  EXPECT_EQ(j["status"], "failed");
+  EXPECT_NE(j["message"].get<std::string>().find("energy grew"), std::string::npos) << j["message"];
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  // outputs up to the failure are complete CSV rows
+  const std::string bodies = Slurp(out / "bodies.csv");
+  EXPECT_EQ(Lines(bodies), 1 + j["samples"].get<int>());
+  EXPECT_GE(j["samples"].get<int>(), 1);
+}
+
+TEST(Cli, BadInputIsOneLineAndExitTwo) {
+  const fs::path missing = Scratch("nope.yaml");
+  const Result r = Mjm("run " + missing.string() + " -o " + Scratch("o").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, missing.string() + ": cannot open the case file\n");
+  EXPECT_FALSE(fs::exists(Scratch("o")));
+
+  const fs::path c = WriteCase("bad.yaml", "settings: {t_end: 1 s, integrator: rk4, dt: 1 ms}\nbodies:\n  - {name: a, mass: 0 kg, inertia: [1,1,1]}\n");
+  const Result v = Mjm("validate " + c.string());
+  EXPECT_EQ(v.code, 2);
+  EXPECT_EQ(v.err, c.string() + ":3:21: bodies[0] 'a': mass must be positive, got 0 kg\n");
+}

@@ -1,0 +1,133 @@
+// 6-DOF linear bushing: the global stiffness at the reference pose equals seed 002 eq. 8,
+// K = T k Tᵀ with T = diag(R_WF, R_WF), measured by central differences of the wrench; at a
+// large deflection the wrench equals −∇V (finite differences of the potential), and the
+// wrenches on the two bodies balance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_util.hpp"
+#include "tissues/linear_bushing.hpp"
+
+using namespace mjm;
+using namespace mjm::test;
+
+namespace {
+
+Mat6 LocalStiffness() {
+  Mat6 k = Mat6::Zero();
+  k.diagonal() << 2000, 5000, 800, 30, 12, 45;
+  k(0, 4) = k(4, 0) = 40;  // translation–rotation coupling [N/rad]
+  k(1, 2) = k(2, 1) = 300;
+  return k;
+}
+
+const Quat kQ_AF(Eigen::AngleAxisd(0.7, Vec3(0.3, -0.5, 0.8).normalized()));
+
+// Ground A with the bushing frame F at p_AF rotated by q_AF; body B free with its COM and
+// origin at the bushing point, initially coincident with F.
+Model BushingModel(const Mat6& k, const Mat6& c) {
+  Model m;
+  m.bodies.push_back(FixedBody("ground"));
+  const Vec3 p_AF(0.1, 0.2, -0.05);
+  m.bodies.push_back(FreeBody("bone", 0.5, Vec3(1e-3, 2e-3, 2.5e-3), p_AF));
+  m.bodies[1].q_WB0 = kQ_AF;
+  m.elements.push_back(std::make_unique<LinearBushing>("disc", m, 0, p_AF, kQ_AF, 1, Vec3::Zero(),
+                                                       Quat::Identity(), k, c));
+  m.Finalize();
+  return m;
+}
+
+// Wrench on body 1 (force, torque about its COM, world) after displacing it by δx and
+// rotating it by δφ (world), from state x.
+Vec6 WrenchAfter(const Model& m, Data& d, const Eigen::VectorXd& x, const Vec3& dx,
+                 const Vec3& dphi, double* V = nullptr) {
+  Eigen::VectorXd y = x;
+  const int o = m.bodies[1].state_offset;
+  y.segment<3>(o) += dx;
+  const Quat q(y[o + 3], y[o + 4], y[o + 5], y[o + 6]);
+  const Quat q2 = QuatFromRotationVector(dphi) * q;
+  y[o + 3] = q2.w(), y[o + 4] = q2.x(), y[o + 5] = q2.y(), y[o + 6] = q2.z();
+  Eigen::VectorXd ydot(y.size());
+  Evaluate(m, d, 0, y, ydot);
+  if (V) *V = d.element_energy[0].potential;
+  Vec6 w;
+  w << d.wrench[1].f_W[kTissue], d.wrench[1].t_W[kTissue];
+  return w;
+}
+
+}  // namespace
+
+TEST(LinearBushing, GlobalStiffnessIsTkTransposedSeed002Eq8) {
+  const Mat6 k = LocalStiffness();
+  const Model m = BushingModel(k, Mat6::Zero());
+  Data d(m);
+  InitializeState(m, d);
+  Mat6 K_fd;
+  const double h = 1e-7;
+  for (int j = 0; j < 6; ++j) {
+    Vec3 dx = Vec3::Zero(), dphi = Vec3::Zero();
+    (j < 3 ? dx : dphi)[j % 3] = h;
+    const Vec6 wp = WrenchAfter(m, d, d.x, dx, dphi);
+    const Vec6 wm = WrenchAfter(m, d, d.x, -dx, -dphi);
+    K_fd.col(j) = -(wp - wm) / (2 * h);
+  }
+  Mat6 T = Mat6::Zero();
+  T.topLeftCorner<3, 3>() = T.bottomRightCorner<3, 3>() = kQ_AF.toRotationMatrix();
+  const Mat6 K = T * k * T.transpose();
+  EXPECT_LT((K_fd - K).cwiseAbs().maxCoeff(), 1e-5 * K.cwiseAbs().maxCoeff())
+      << "finite differences:\n" << K_fd << "\nT k T^T:\n" << K;
+}
+
+TEST(LinearBushing, WrenchIsMinusGradientOfPotentialAtLargeDeflection) {
+  const Mat6 k = LocalStiffness();
+  const Model m = BushingModel(k, Mat6::Zero());
+  Data d(m);
+  InitializeState(m, d);
+  // a large deflection: 20 mm and 0.9 rad
+  Eigen::VectorXd x = d.x;
+  double V0;
+  WrenchAfter(m, d, x, Vec3(0.02, -0.01, 0.015), Vec3(0.5, -0.6, 0.4), &V0);
+  {
+    const int o = m.bodies[1].state_offset;
+    x.segment<3>(o) += Vec3(0.02, -0.01, 0.015);
+    const Quat q2 = QuatFromRotationVector(Vec3(0.5, -0.6, 0.4)) * Quat(x[o + 3], x[o + 4], x[o + 5], x[o + 6]);
+    x[o + 3] = q2.w(), x[o + 4] = q2.x(), x[o + 5] = q2.y(), x[o + 6] = q2.z();
+  }
+  const Vec6 w = WrenchAfter(m, d, x, Vec3::Zero(), Vec3::Zero());
+  const Vec3 f_ground = d.wrench[0].f_W[kTissue];
+  const Vec3 t_ground = d.wrench[0].t_W[kTissue];
+  const double h = 1e-6;
+  Vec6 grad;
+  for (int j = 0; j < 6; ++j) {
+    Vec3 dx = Vec3::Zero(), dphi = Vec3::Zero();
+    (j < 3 ? dx : dphi)[j % 3] = h;
+    double Vp, Vm;
+    WrenchAfter(m, d, x, dx, dphi, &Vp);
+    WrenchAfter(m, d, x, -dx, -dphi, &Vm);
+    grad[j] = (Vp - Vm) / (2 * h);
+  }
+  EXPECT_LT((w + grad).norm(), 1e-6 * grad.norm()) << "wrench " << w.transpose() << "\n-gradV "
+                                                    << -grad.transpose();
+  // Newton's third law: forces opposite, moments about a common point balance.
+  EXPECT_LT((f_ground + w.head<3>()).norm(), 1e-9);
+  const Vec3 p_ground = d.kin[0].p_WBcm, p_bone = d.kin[1].p_WBcm;
+  const Vec3 moment_total = t_ground + w.tail<3>() + (p_bone - p_ground).cross(Vec3(w.head<3>()));
+  EXPECT_LT(moment_total.norm(), 1e-9);
+}
+
+TEST(LinearBushing, RejectsAsymmetricOrIndefiniteMatrices) {
+  Model m;
+  m.bodies.push_back(FixedBody("a"));
+  m.bodies.push_back(FreeBody("b", 1, Vec3(1, 1, 1)));
+  Mat6 k = Mat6::Identity();
+  k(0, 1) = 1;
+  EXPECT_THROW(LinearBushing("x", m, 0, Vec3::Zero(), Quat::Identity(), 1, Vec3::Zero(),
+                             Quat::Identity(), k, Mat6::Zero()),
+               std::invalid_argument);
+  k = Mat6::Identity();
+  k(2, 2) = -1;
+  EXPECT_THROW(LinearBushing("x", m, 0, Vec3::Zero(), Quat::Identity(), 1, Vec3::Zero(),
+                             Quat::Identity(), k, Mat6::Zero()),
+               std::invalid_argument);
+}
