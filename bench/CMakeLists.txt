@@ -1,1 +1,5 @@
-
+# Benchmarks (Google Benchmark): built with the project, run by hand, never by ctest.
+find_package(benchmark REQUIRED)
+add_executable(bench_chain bench_chain.cpp)
+target_link_libraries(bench_chain PRIVATE mjm_core mjm_tissues benchmark::benchmark)
+set_target_properties(bench_chain PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

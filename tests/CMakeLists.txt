@@ -5,6 +5,7 @@ function(mjm_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE mjm_all GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE MJM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -14,7 +15,10 @@ mjm_test(test_core
   core/test_oscillator.cpp
   core/test_convergence.cpp
   core/test_prescribed.cpp
-  core/test_stability.cpp)
+  core/test_stability.cpp
+  core/test_divergence.cpp)
+# own binary: it replaces the global operator new
+mjm_test(test_no_allocation core/test_no_allocation.cpp)
 mjm_test(test_tissues
   tissues/test_bushing.cpp
   tissues/test_energy_balance.cpp)

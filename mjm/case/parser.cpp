@@ -347,9 +347,16 @@ class Reader {
                      ? Interpolation::kCubic
                      : Interpolation::kLinear;
       const CsvTable table = ReadCsv(fp.string(), rel);  // throws InputError with file:row
+      auto column = [&](const std::string& name, const char* field) -> const std::vector<double>& {
+        for (size_t c = 0; c < table.names.size(); ++c)
+          if (table.names[c] == name) return table.columns[c];
+        std::string msg = "'" + k + field + "': " + rel + " has no column '" + name + "' (columns:";
+        for (const auto& cn : table.names) msg += " " + cn;
+        Fail(n[field], path, msg + ")");
+      };
       const std::vector<double>& tc =
-          time_col.empty() ? table.columns.at(0) : table.Column(time_col, rel);
-      const std::vector<double>& vc = table.Column(value_col, rel);
+          time_col.empty() ? table.columns.at(0) : column(time_col, "time_column");
+      const std::vector<double>& vc = column(value_col, "value_column");
       std::vector<double> t(tc.size()), y(vc.size());
       for (size_t i = 0; i < t.size(); ++i) t[i] = tc[i] * ts + shift;
       for (size_t i = 0; i < y.size(); ++i) y[i] = vc[i] * vs * scale;

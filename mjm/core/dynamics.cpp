@@ -118,6 +118,7 @@ void InitializeState(const Model& model, Data& data) {
 void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x,
               Eigen::VectorXd& xdot) {
   // 1. kinematics
+  data.t_eval = t;
   UpdateKinematics(model, data, t, x);
   for (auto& w : data.wrench) w.Clear();
 

@@ -132,7 +132,8 @@ struct BodyWrench {
 struct Data {
   explicit Data(const Model& model);
 
-  double t = 0;                 // [s]
+  double t = 0;                 // time of the state x [s]
+  double t_eval = 0;            // time of the evaluation in progress (stages differ from t) [s]
   Eigen::VectorXd x;            // full state (bodies, element states, work, dissipation)
   Eigen::VectorXd xdot;         // derivative at (t, x) after Evaluate
   std::vector<BodyKinematics> kin;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "mjm/case/case_spec.hpp"
+#include "mjm/io/csv.hpp"
 
 using namespace mjm;
 
@@ -129,3 +130,75 @@ TEST(CaseParser, NonFiniteNumber) {
 }
 
 TEST(CaseParser, EmptyFile) { EXPECT_EQ(ErrorOf(""), "case.yaml: the case file is empty"); }
+
+namespace {
+const std::string kPrescribed =
+    "settings: {t_end: 50 ms, integrator: rk4, dt: 0.1 ms}\n"       // 1
+    "bodies:\n"                                                     // 2
+    "  - name: T1\n"                                                // 3
+    "    type: prescribed\n"                                        // 4
+    "    motion:\n"                                                 // 5
+    "      x:\n"                                                    // 6
+    "        acceleration:\n"                                       // 7
+    "          type: table\n"                                       // 8
+    "          file: pulse.csv\n"                                   // 9
+    "          time_column: time_ms\n"                              // 10
+    "          value_column: accel_g\n"                             // 11
+    "          time_unit: ms\n"                                     // 12
+    "          value_unit: g\n"                                     // 13
+    "      ry: {position: {type: half_sine, amplitude: 10 deg, duration: 20 ms}}\n";  // 14
+}
+
+TEST(CaseParser, PrescribedMotionFromAMeasuredTable) {
+  const Model m = Compile(ParseCaseString(kPrescribed, "case.yaml", MJM_TEST_DATA));
+  const Body& b = m.bodies.at(0);
+  ASSERT_TRUE(b.motion[0].f);
+  EXPECT_EQ(b.motion[0].kind, PrescribedKind::kAcceleration);
+  // 15 ms is halfway between −2 g and −4 g
+  EXPECT_NEAR(b.motion[0].f->Value(0.015), -3 * 9.80665, 1e-12);
+  EXPECT_NEAR(b.motion[0].f->Value(0.1), 0.0, 1e-12);  // held after the table
+  // velocity change = trapezoid rule on the table: −(1 + 3 + 2) g · 10 ms
+  EXPECT_NEAR(b.motion[0].f->Int1(0.05), -0.06 * 9.80665, 1e-12);
+  EXPECT_NEAR(b.motion[4].f->Value(0.01), 10 * 3.14159265358979323846 / 180, 1e-12);
+  EXPECT_FALSE(b.motion[1].f);  // not given: held
+}
+
+std::string ErrorIn(const std::string& text, const std::string& dir) {
+  try {
+    Compile(ParseCaseString(text, "case.yaml", dir));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CaseParser, TableErrorsPointAtTheCaseOrTheCsv) {
+  EXPECT_EQ(ErrorIn(Replace(kPrescribed, "value_column: accel_g", "value_column: accel"), MJM_TEST_DATA),
+            "case.yaml:11:25: bodies[0] 'T1': 'motion.x.acceleration.value_column': pulse.csv has "
+            "no column 'accel' (columns: time_ms accel_g other)");
+  EXPECT_EQ(ErrorIn(Replace(kPrescribed, "value_unit: g", "value_unit: mm"), MJM_TEST_DATA),
+            "case.yaml:13:23: bodies[0] 'T1': 'motion.x.acceleration.value_unit' must be an "
+            "acceleration (m/s^2, g), got a length (m, mm)");
+  EXPECT_EQ(ErrorIn(kPrescribed, "/nonexistent"),
+            "pulse.csv: cannot open the CSV file '/nonexistent/pulse.csv'");
+  EXPECT_EQ(ErrorIn(Replace(kPrescribed, "      x:", "      q:"), MJM_TEST_DATA),
+            "case.yaml:6:7: bodies[0] 'T1': unknown key 'q' (did you mean 'x'?)");
+}
+
+std::string CsvError(const std::string& text) {
+  try {
+    ParseCsv(text, "f.csv");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Csv, BadCellsNameFileRowAndColumn) {
+  EXPECT_EQ(CsvError("a,b\n1,2\n3,x\n"), "f.csv:3:2: column 'b': 'x' is not a number");
+  EXPECT_EQ(CsvError("a,b\n1,2\n3,nan\n"), "f.csv:3:2: column 'b': 'nan' is not finite");
+  EXPECT_EQ(CsvError("a,b\n1,2,3\n"), "f.csv:2:1: row has 3 cells, the header has 2");
+  EXPECT_EQ(CsvError("# only a comment\n"), "f.csv: empty CSV file (no header row)");
+  EXPECT_EQ(CsvError("a,b\n"), "f.csv: CSV file has a header but no data rows");
+  EXPECT_EQ(CsvError("a,b\n1,2\n"), "");
+}

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# One command from a fresh Debian 12 machine (as root) to a result:
+#   bash scripts/setup.sh run    install missing packages, build, run the default case
+#   bash scripts/setup.sh test   install missing packages, build, run the whole test suite
+# Packages come from Debian only; nothing is downloaded at configure or build time.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mode=${1:-run}
+case "$mode" in run | test) ;; *) echo "usage: $0 [run|test]" >&2; exit 2 ;; esac
+
+packages=(g++ cmake ninja-build pkg-config
+  libeigen3-dev libfcl-dev libccd-dev libassimp-dev libcgal-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo=sudo
+  echo "installing: ${missing[*]}"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+jobs=$(nproc)
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+cmake --build build -j"$jobs"
+
+if [ "$mode" = run ]; then
+  ./build/bin/mjm run cases/examples/spring_pendulum.yaml -o out/spring_pendulum --overwrite
+else
+  ctest --test-dir build --output-on-failure -j"$jobs"
+fi
