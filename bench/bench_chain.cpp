@@ -48,19 +48,28 @@ void BM_Chain(benchmark::State& state) {
   InitializeState(m, d);
   const double h = 1e-5;
   for (auto _ : state) {
-    if constexpr (kInteg == IntegratorKind::kRk4) StepRk4(m, d, h);
-    else StepSymplecticEuler(m, d, h);
+    if constexpr (kInteg == IntegratorKind::kRk4)
+      StepRk4(m, d, h);
+    else
+      StepSymplecticEuler(m, d, h);
     benchmark::DoNotOptimize(d.x.data());
   }
   state.SetItemsProcessed(state.iterations());  // steps
   // seconds per (element · step), shown with an SI prefix (n = ns)
-  state.counters["s_per_element_step"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * n, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["s_per_element_step"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * n,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 }  // namespace
 
-BENCHMARK(BM_Chain<IntegratorKind::kSymplecticEuler>)->RangeMultiplier(10)->Range(10, 10000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Chain<IntegratorKind::kRk4>)->RangeMultiplier(10)->Range(10, 10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Chain<IntegratorKind::kSymplecticEuler>)
+    ->RangeMultiplier(10)
+    ->Range(10, 10000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Chain<IntegratorKind::kRk4>)
+    ->RangeMultiplier(10)
+    ->Range(10, 10000)
+    ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

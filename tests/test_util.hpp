@@ -58,7 +58,8 @@ inline std::vector<double> UpwardZeroCrossings(const std::vector<double>& t,
                                                const std::vector<double>& y) {
   std::vector<double> z;
   for (size_t i = 1; i < y.size(); ++i)
-    if (y[i - 1] < 0 && y[i] >= 0) z.push_back(t[i - 1] + (t[i] - t[i - 1]) * (-y[i - 1]) / (y[i] - y[i - 1]));
+    if (y[i - 1] < 0 && y[i] >= 0)
+      z.push_back(t[i - 1] + (t[i] - t[i - 1]) * (-y[i - 1]) / (y[i] - y[i - 1]));
   return z;
 }
 

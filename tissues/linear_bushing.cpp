@@ -20,10 +20,9 @@ double MaxEigen(const Mat3& m) {
 }
 }  // namespace
 
-LinearBushing::LinearBushing(std::string name, const Model& model, int body_a,
-                             const Vec3& p_AoFo_A, const Quat& q_AF, int body_b,
-                             const Vec3& p_BoMo_B, const Quat& q_BM, const Mat6& stiffness,
-                             const Mat6& damping)
+LinearBushing::LinearBushing(std::string name, const Model& model, int body_a, const Vec3& p_AoFo_A,
+                             const Quat& q_AF, int body_b, const Vec3& p_BoMo_B, const Quat& q_BM,
+                             const Mat6& stiffness, const Mat6& damping)
     : ForceElement(std::move(name)), a_(body_a), b_(body_b), k_(stiffness), c_(damping) {
   if (body_a == body_b) throw std::invalid_argument("both frames on the same body");
   CheckSymmetricPsd(stiffness, "stiffness");

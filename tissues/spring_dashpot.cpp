@@ -14,10 +14,14 @@ double InitialDistance(const Model& model, int body_a, const Vec3& p_AoP_A, int 
   return (p_WQ - p_WP).norm();
 }
 
-SpringDashpot::SpringDashpot(std::string name, const Model& model, int body_a,
-                             const Vec3& p_AoP_A, int body_b, const Vec3& p_BoQ_B,
-                             double stiffness, double damping, double rest_length)
-    : ForceElement(std::move(name)), a_(body_a), b_(body_b), k_(stiffness), c_(damping),
+SpringDashpot::SpringDashpot(std::string name, const Model& model, int body_a, const Vec3& p_AoP_A,
+                             int body_b, const Vec3& p_BoQ_B, double stiffness, double damping,
+                             double rest_length)
+    : ForceElement(std::move(name)),
+      a_(body_a),
+      b_(body_b),
+      k_(stiffness),
+      c_(damping),
       L0_(rest_length) {
   if (!(stiffness >= 0) || !std::isfinite(stiffness))
     throw std::invalid_argument("stiffness must be finite and ≥ 0 N/m");

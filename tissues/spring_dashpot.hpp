@@ -13,9 +13,8 @@ class SpringDashpot final : public ForceElement {
  public:
   // body_a/body_b: body indices; p_AoP_A, p_BoQ_B attachment points in the body frames [m];
   // stiffness [N/m] ≥ 0, damping [N·s/m] ≥ 0, rest_length [m] ≥ 0.
-  SpringDashpot(std::string name, const Model& model, int body_a, const Vec3& p_AoP_A,
-                int body_b, const Vec3& p_BoQ_B, double stiffness, double damping,
-                double rest_length);
+  SpringDashpot(std::string name, const Model& model, int body_a, const Vec3& p_AoP_A, int body_b,
+                const Vec3& p_BoQ_B, double stiffness, double damping, double rest_length);
 
   std::string type() const override { return "spring_dashpot"; }
   std::vector<std::string> OutputNames() const override {

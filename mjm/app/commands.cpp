@@ -23,7 +23,9 @@ namespace mjm {
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void OnSignal(int) { g_stop.store(true); }
+extern "C" void OnSignal(int) {
+  g_stop.store(true);
+}
 
 std::string Num(double v) {
   std::ostringstream s;
@@ -58,8 +60,7 @@ void PrintProgress(double frac, double t_end) {
   const int width = 30;
   const int fill = static_cast<int>(frac * width + 0.5);
   std::fprintf(stderr, "\r[%.*s%*s] %3.0f%%  t = %.4g / %.4g s", fill,
-               "##############################", width - fill, "", 100 * frac, frac * t_end,
-               t_end);
+               "##############################", width - fill, "", 100 * frac, frac * t_end, t_end);
   std::fflush(stderr);
 }
 
@@ -71,11 +72,12 @@ int CmdValidate(const std::string& case_path) {
     const Model model = Compile(spec);
     std::vector<std::string> warnings;
     const StabilityEstimate est = CheckStability(spec, model, warnings);
-    std::printf("%s: ok: %zu bodies, %zu tissues, %zu loads, %d states; critical step %s s "
-                "(%s), dt %s s\n",
-                case_path.c_str(), model.bodies.size(), model.elements.size(), model.loads.size(),
-                model.num_states, Num(est.dt_critical).c_str(),
-                IntegratorName(model.settings.integrator), Num(model.settings.dt).c_str());
+    std::printf(
+        "%s: ok: %zu bodies, %zu tissues, %zu loads, %d states; critical step %s s "
+        "(%s), dt %s s\n",
+        case_path.c_str(), model.bodies.size(), model.elements.size(), model.loads.size(),
+        model.num_states, Num(est.dt_critical).c_str(), IntegratorName(model.settings.integrator),
+        Num(model.settings.dt).c_str());
     for (const auto& w : warnings) std::printf("warning: %s\n", w.c_str());
     return kExitOk;
   } catch (const InputError& e) {
@@ -109,7 +111,8 @@ int CmdRun(const RunOptions& opt) {
     const fs::path p = fs::path(opt.out_dir) / f;
     if (!fs::exists(p, ec)) continue;
     if (!opt.overwrite) {
-      std::fprintf(stderr, "%s: output folder already holds a run (%s); use --overwrite or another -o\n",
+      std::fprintf(stderr,
+                   "%s: output folder already holds a run (%s); use --overwrite or another -o\n",
                    opt.out_dir.c_str(), f);
       return kExitBadInput;
     }
@@ -132,7 +135,8 @@ int CmdRun(const RunOptions& opt) {
   control.stop = &g_stop;
   if (show_progress) {
     control.progress = [&](double frac) {
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       if (wall < 1.0 && !progress_shown) return;  // only for runs longer than about a second
       progress_shown = true;
       PrintProgress(frac, model.settings.t_end);
@@ -154,14 +158,16 @@ int CmdRun(const RunOptions& opt) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (progress_shown) std::fprintf(stderr, "\n");
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   res.warnings.insert(res.warnings.begin(), warnings.begin(), warnings.end());
 
   nlohmann::json j = ToJson(res);
   j["case"] = opt.case_path;
   j["name"] = model.name;
   j["integrator"] = IntegratorName(model.settings.integrator);
-  j["adaptive"] = model.settings.integrator == IntegratorKind::kDormandPrince && model.settings.adaptive;
+  j["adaptive"] =
+      model.settings.integrator == IntegratorKind::kDormandPrince && model.settings.adaptive;
   j["dt"] = model.settings.dt;
   j["t_end"] = model.settings.t_end;
   j["output_dt"] = model.settings.output_dt;
@@ -175,7 +181,8 @@ int CmdRun(const RunOptions& opt) {
   if (!std::isfinite(est.dt_critical)) j["stability"]["dt_critical"] = nullptr;
   nlohmann::json peaks = nlohmann::json::object();
   for (const auto& [name, st] : stats)
-    if (st.seen) peaks[name] = {{"min", st.min}, {"t_min", st.t_min}, {"max", st.max}, {"t_max", st.t_max}};
+    if (st.seen)
+      peaks[name] = {{"min", st.min}, {"t_min", st.t_min}, {"max", st.max}, {"t_max", st.t_max}};
   j["channels"] = peaks;
   j["outputs"] = {"bodies.csv", "tissues.csv"};
   try {
@@ -191,13 +198,15 @@ int CmdRun(const RunOptions& opt) {
   std::printf("  %s, %ld steps, %ld samples, wall %.3g s (%.3g x real time)\n",
               IntegratorName(model.settings.integrator), res.steps, res.samples, wall,
               res.t_reached > 0 ? wall / res.t_reached : 0.0);
-  std::printf("  energy [J]: initial %.6g, final %.6g, work in %.6g, dissipated %.6g, balance drift %.3g\n",
-              res.energy.initial, res.energy.final, res.energy.work_in, res.energy.dissipated,
-              res.energy.max_drift);
+  std::printf(
+      "  energy [J]: initial %.6g, final %.6g, work in %.6g, dissipated %.6g, balance drift %.3g\n",
+      res.energy.initial, res.energy.final, res.energy.work_in, res.energy.dissipated,
+      res.energy.max_drift);
   for (const auto& e : model.elements) {
     const auto it = stats.find(e->name() + ".force");
     if (it != stats.end())
-      std::printf("  %s: force %.4g .. %.4g N\n", e->name().c_str(), it->second.min, it->second.max);
+      std::printf("  %s: force %.4g .. %.4g N\n", e->name().c_str(), it->second.min,
+                  it->second.max);
   }
   for (const auto& w : res.warnings) std::printf("  warning: %s\n", w.c_str());
   std::printf("  outputs: %s/{summary.json, bodies.csv, tissues.csv}\n", opt.out_dir.c_str());

@@ -6,20 +6,24 @@
 #include "mjm/version.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"mjm — musculoskeletal joint modeller: rigid bones joined by tissue elements, "
-               "explicit dynamics, no global matrices"};
+  CLI::App app{
+      "mjm — musculoskeletal joint modeller: rigid bones joined by tissue elements, "
+      "explicit dynamics, no global matrices"};
   app.set_version_flag("--version", std::string("mjm ") + MJM_VERSION);
   app.require_subcommand(1);
 
   mjm::RunOptions run;
-  auto* cmd_run = app.add_subcommand("run", "Run a case file and write summary.json, bodies.csv, tissues.csv");
+  auto* cmd_run =
+      app.add_subcommand("run", "Run a case file and write summary.json, bodies.csv, tissues.csv");
   cmd_run->add_option("case", run.case_path, "Case file (YAML)")->required();
   cmd_run->add_option("-o,--out", run.out_dir, "Output folder")->required();
   cmd_run->add_flag("-q,--quiet", run.quiet, "No progress bar");
-  cmd_run->add_flag("--overwrite", run.overwrite, "Replace the outputs of an earlier run in the folder");
+  cmd_run->add_flag("--overwrite", run.overwrite,
+                    "Replace the outputs of an earlier run in the folder");
 
   std::string validate_case;
-  auto* cmd_val = app.add_subcommand("validate", "Check a case file (syntax, units, physics, stability) without running it");
+  auto* cmd_val = app.add_subcommand(
+      "validate", "Check a case file (syntax, units, physics, stability) without running it");
   cmd_val->add_option("case", validate_case, "Case file (YAML)")->required();
 
   try {

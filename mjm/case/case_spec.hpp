@@ -23,8 +23,8 @@ struct BodySpec {
   BodyKind kind = BodyKind::kFree;
   std::optional<double> mass;  // [kg]
   Mark mass_mark;
-  Vec3 com = Vec3::Zero();     // [m], body frame
-  std::optional<Mat3> inertia; // [kg m²] about the COM, body axes
+  Vec3 com = Vec3::Zero();      // [m], body frame
+  std::optional<Mat3> inertia;  // [kg m²] about the COM, body axes
   Mark inertia_mark;
   Vec3 position = Vec3::Zero();  // [m]
   Quat orientation = Quat::Identity();
@@ -51,8 +51,8 @@ struct TissueSpec {
   BodyRef body1, body2;
   // spring_dashpot
   Vec3 point1 = Vec3::Zero(), point2 = Vec3::Zero();  // [m], body frames
-  double stiffness = 0, damping = 0;                   // [N/m], [N·s/m]
-  std::optional<double> rest_length;                   // [m]
+  double stiffness = 0, damping = 0;                  // [N/m], [N·s/m]
+  std::optional<double> rest_length;                  // [m]
   // bushing
   FrameSpec frame1;
   std::optional<FrameSpec> frame2;
@@ -63,11 +63,11 @@ struct LoadSpec {
   std::string name, type, path;
   Mark mark;
   BodyRef body;
-  Vec3 point = Vec3::Zero();      // [m], body frame
+  Vec3 point = Vec3::Zero();  // [m], body frame
   Vec3 direction = Vec3::UnitX();
   Mark direction_mark;
   bool direction_in_body = false;
-  TimeFunctionPtr magnitude;      // [N] or [N m]
+  TimeFunctionPtr magnitude;  // [N] or [N m]
 };
 
 struct CaseSpec {

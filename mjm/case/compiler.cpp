@@ -43,9 +43,9 @@ int Lookup(const CaseSpec& spec, const Model& m, const BodyRef& ref, const std::
   if (b < 0) {
     std::string known;
     for (const auto& body : m.bodies) known += " " + body.name;
-    throw InputError(spec.file, ref.mark, path,
-                     "'" + key + "' names body '" + ref.name + "', which does not exist (bodies:" +
-                         known + ")");
+    throw InputError(
+        spec.file, ref.mark, path,
+        "'" + key + "' names body '" + ref.name + "', which does not exist (bodies:" + known + ")");
   }
   return b;
 }
@@ -69,8 +69,9 @@ Model Compile(const CaseSpec& spec) {
     m.settings.output_dt = fixed_step ? std::max(1.0, std::round(target / s.dt)) * s.dt : target;
   } else if (fixed_step && s.output_dt < s.dt * (1 - 1e-9)) {
     throw InputError(spec.file, spec.output_dt_mark, "output",
-                     "dt = " + Num(s.output_dt) + " s is shorter than the fixed step settings.dt = " +
-                         Num(s.dt) + " s: sample at dt or longer, or reduce settings.dt");
+                     "dt = " + Num(s.output_dt) +
+                         " s is shorter than the fixed step settings.dt = " + Num(s.dt) +
+                         " s: sample at dt or longer, or reduce settings.dt");
   }
 
   std::map<std::string, std::string> names;  // name → path of the first use
@@ -124,8 +125,8 @@ Model Compile(const CaseSpec& spec) {
                        "body1 and body2 are both '" + t.body1.name + "'");
     try {
       if (t.type == "spring_dashpot") {
-        const double L0 = t.rest_length ? *t.rest_length
-                                        : InitialDistance(m, a, t.point1, b, t.point2);
+        const double L0 =
+            t.rest_length ? *t.rest_length : InitialDistance(m, a, t.point1, b, t.point2);
         m.elements.push_back(std::make_unique<SpringDashpot>(t.name, m, a, t.point1, b, t.point2,
                                                              t.stiffness, t.damping, L0));
       } else {

@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "mjm/case/case_spec.hpp"
-#include "mjm/io/csv.hpp"
 #include "mjm/case/units.hpp"
+#include "mjm/io/csv.hpp"
 
 namespace mjm {
 
@@ -93,7 +93,8 @@ class Reader {
         }
       }
       std::string msg = "unknown key '" + key + "'";
-      if (best_d <= std::max<size_t>(2, key.size() / 3)) msg += " (did you mean '" + best + "'?)";
+      if (best_d <= std::max<size_t>(2, key.size() / 3))
+        msg += " (did you mean '" + best + "'?)";
       else {
         msg += " (allowed:";
         for (const auto& a : allowed) msg += " " + a;
@@ -137,8 +138,11 @@ class Reader {
   double Quantity(const YAML::Node& n, const Dimension& expected, const std::string& path,
                   const std::string& key) const {
     if (!n.IsScalar())
-      Fail(n, path, "'" + key + "' must be " + DimensionName(expected) + ", got a " +
-                        (n.IsSequence() ? "list" : n.IsMap() ? "map" : "null"));
+      Fail(n, path,
+           "'" + key + "' must be " + DimensionName(expected) + ", got a " +
+               (n.IsSequence() ? "list"
+                : n.IsMap()    ? "map"
+                               : "null"));
     return QuantityText(n, n.as<std::string>(), expected, path, key);
   }
 
@@ -149,8 +153,9 @@ class Reader {
     if (!q) Fail(n, path, "'" + key + "': " + err);
     if (q->has_unit && q->dimension != expected) {
       // a bare number is SI; a unit of the wrong kind is an error naming both
-      Fail(n, path, "'" + key + "' expects " + DimensionName(expected) + ", but '" + text +
-                        "' is " + DimensionName(q->dimension));
+      Fail(n, path,
+           "'" + key + "' expects " + DimensionName(expected) + ", but '" + text + "' is " +
+               DimensionName(q->dimension));
     }
     return q->value;
   }
@@ -158,18 +163,20 @@ class Reader {
   double Positive(const YAML::Node& n, const Dimension& d, const std::string& path,
                   const std::string& key) const {
     const double v = Quantity(n, d, path, key);
-    if (!(v > 0)) Fail(n, path, "'" + key + "' must be positive, got '" + n.as<std::string>() + "'");
+    if (!(v > 0))
+      Fail(n, path, "'" + key + "' must be positive, got '" + n.as<std::string>() + "'");
     return v;
   }
 
   // [x, y, z] with a unit per entry, or "x y z unit".
-  Eigen::VectorXd Vector(const YAML::Node& n, int size, const Dimension& d,
-                         const std::string& path, const std::string& key) const {
+  Eigen::VectorXd Vector(const YAML::Node& n, int size, const Dimension& d, const std::string& path,
+                         const std::string& key) const {
     Eigen::VectorXd v(size);
     if (n.IsSequence()) {
       if (static_cast<int>(n.size()) != size)
-        Fail(n, path, "'" + key + "' must have " + std::to_string(size) + " entries, got " +
-                          std::to_string(n.size()));
+        Fail(n, path,
+             "'" + key + "' must have " + std::to_string(size) + " entries, got " +
+                 std::to_string(n.size()));
       for (int i = 0; i < size; ++i)
         v[i] = Quantity(n[i], d, path, key + "[" + std::to_string(i) + "]");
       return v;
@@ -184,13 +191,13 @@ class Reader {
         tok.pop_back();
       }
       if (static_cast<int>(tok.size()) == size) {
-        for (int i = 0; i < size; ++i)
-          v[i] = QuantityText(n, tok[i] + " " + unit, d, path, key);
+        for (int i = 0; i < size; ++i) v[i] = QuantityText(n, tok[i] + " " + unit, d, path, key);
         return v;
       }
     }
-    Fail(n, path, "'" + key + "' must be a list of " + std::to_string(size) +
-                      " numbers (each may carry a unit) or a string \"x y z unit\"");
+    Fail(n, path,
+         "'" + key + "' must be a list of " + std::to_string(size) +
+             " numbers (each may carry a unit) or a string \"x y z unit\"");
   }
 
   Vec3 Vector3(const YAML::Node& n, const Dimension& d, const std::string& path,
@@ -235,7 +242,8 @@ class Reader {
   Mat3 Inertia(const YAML::Node& n, const std::string& path) const {
     if (n.IsMap()) {
       CheckKeys(n, path, {"principal", "axes"});
-      const Vec3 p = Vector3(Required(n, "principal", path), dim::kInertia, path, "inertia.principal");
+      const Vec3 p =
+          Vector3(Required(n, "principal", path), dim::kInertia, path, "inertia.principal");
       const Quat q = n["axes"] ? Orientation(n["axes"], path, "inertia.axes") : Quat::Identity();
       const Mat3 R = q.toRotationMatrix();
       return R * p.asDiagonal() * R.transpose();
@@ -249,8 +257,9 @@ class Reader {
       I << v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2];
       return I;
     }
-    Fail(n, path, "'inertia' must be [Ixx, Iyy, Izz], [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] or "
-                  "{principal: [...], axes: ...}");
+    Fail(n, path,
+         "'inertia' must be [Ixx, Iyy, Izz], [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] or "
+         "{principal: [...], axes: ...}");
   }
 
   // 6×6 matrix: 6 diagonal entries, or {matrix: 6 rows of 6}. Block dimensions: translation
@@ -261,8 +270,10 @@ class Reader {
     auto d_of = [&](int i, int j) { return (i < 3 && j < 3) ? dt : (i >= 3 && j >= 3) ? dr : dc; };
     if (n.IsSequence()) {
       if (n.size() != 6)
-        Fail(n, path, "'" + key + "' must have 6 diagonal entries (x y z rx ry rz) or be "
-                          "{matrix: [[...] x6]}");
+        Fail(n, path,
+             "'" + key +
+                 "' must have 6 diagonal entries (x y z rx ry rz) or be "
+                 "{matrix: [[...] x6]}");
       for (int i = 0; i < 6; ++i)
         m(i, i) = Quantity(n[i], d_of(i, i), path, key + "[" + std::to_string(i) + "]");
       return m;
@@ -270,7 +281,8 @@ class Reader {
     RequireMap(n, path, "'" + key + "'");
     CheckKeys(n, path, {"matrix"});
     const YAML::Node rows = Required(n, "matrix", path);
-    if (!rows.IsSequence() || rows.size() != 6) Fail(rows, path, "'" + key + ".matrix' needs 6 rows");
+    if (!rows.IsSequence() || rows.size() != 6)
+      Fail(rows, path, "'" + key + ".matrix' needs 6 rows");
     for (int i = 0; i < 6; ++i) {
       if (!rows[i].IsSequence() || rows[i].size() != 6)
         Fail(rows[i], path, "'" + key + ".matrix' row " + std::to_string(i) + " needs 6 entries");
@@ -286,8 +298,9 @@ class Reader {
                            const std::string& key) const {
     if (n.IsScalar()) return MakeConstant(Quantity(n, d, path, key));
     RequireMap(n, path, "'" + key + "'");
-    const std::string type = Choice(Required(n, "type", path), path, key + ".type",
-                                    {"constant", "ramp", "sine", "half_sine", "smooth_step", "table"});
+    const std::string type =
+        Choice(Required(n, "type", path), path, key + ".type",
+               {"constant", "ramp", "sine", "half_sine", "smooth_step", "table"});
     const std::string k = key + ".";
     try {
       if (type == "constant") {
@@ -318,8 +331,9 @@ class Reader {
             Positive(Required(n, "duration", path), dim::kTime, path, k + "duration"));
       }
       // table
-      CheckKeys(n, path, {"type", "file", "time_column", "value_column", "time_unit", "value_unit",
-                          "scale", "time_shift", "interpolation"});
+      CheckKeys(n, path,
+                {"type", "file", "time_column", "value_column", "time_unit", "value_unit", "scale",
+                 "time_shift", "interpolation"});
       const std::string rel = String(Required(n, "file", path), path, k + "file");
       const std::filesystem::path fp = std::filesystem::path(base_dir_) / rel;
       const std::string time_col =
@@ -332,8 +346,9 @@ class Reader {
         auto u = ParseUnit(String(n[field], path, k + field), err);
         if (!u) Fail(n[field], path, k + field + ": " + err);
         if (u->dimension != want)
-          Fail(n[field], path, "'" + k + field + "' must be " + DimensionName(want) + ", got " +
-                                   DimensionName(u->dimension));
+          Fail(n[field], path,
+               "'" + k + field + "' must be " + DimensionName(want) + ", got " +
+                   DimensionName(u->dimension));
         return u->value;
       };
       const double ts = unit_of("time_unit", dim::kTime);
@@ -343,9 +358,10 @@ class Reader {
           n["time_shift"] ? Quantity(n["time_shift"], dim::kTime, path, k + "time_shift") : 0.0;
       Interpolation interp = Interpolation::kLinear;
       if (n["interpolation"])
-        interp = Choice(n["interpolation"], path, k + "interpolation", {"linear", "cubic"}) == "cubic"
-                     ? Interpolation::kCubic
-                     : Interpolation::kLinear;
+        interp =
+            Choice(n["interpolation"], path, k + "interpolation", {"linear", "cubic"}) == "cubic"
+                ? Interpolation::kCubic
+                : Interpolation::kLinear;
       const CsvTable table = ReadCsv(fp.string(), rel);  // throws InputError with file:row
       auto column = [&](const std::string& name, const char* field) -> const std::vector<double>& {
         for (size_t c = 0; c < table.names.size(); ++c)
@@ -378,9 +394,9 @@ std::string ElementPath(const std::string& section, size_t i, const std::string&
 void ParseSettings(const Reader& r, const YAML::Node& n, CaseSpec& spec) {
   const std::string path = "settings";
   r.RequireMap(n, path, "'settings'");
-  r.CheckKeys(n, path, {"t_end", "integrator", "dt", "adaptive", "rtol", "atol", "dt_min",
-                        "dt_max", "stability", "energy_tolerance", "max_speed",
-                        "max_angular_speed"});
+  r.CheckKeys(n, path,
+              {"t_end", "integrator", "dt", "adaptive", "rtol", "atol", "dt_min", "dt_max",
+               "stability", "energy_tolerance", "max_speed", "max_angular_speed"});
   Settings& s = spec.settings;
   spec.settings_mark = MarkOf(n);
   s.t_end = r.Positive(r.Required(n, "t_end", path), dim::kTime, path, "t_end");
@@ -400,7 +416,8 @@ void ParseSettings(const Reader& r, const YAML::Node& n, CaseSpec& spec) {
                       ? StabilityPolicy::kWarn
                       : StabilityPolicy::kRefuse;
   if (n["energy_tolerance"])
-    s.energy_growth_tolerance = r.Positive(n["energy_tolerance"], dim::kNone, path, "energy_tolerance");
+    s.energy_growth_tolerance =
+        r.Positive(n["energy_tolerance"], dim::kNone, path, "energy_tolerance");
   if (n["max_speed"]) s.max_speed = r.Positive(n["max_speed"], dim::kVelocity, path, "max_speed");
   if (n["max_angular_speed"])
     s.max_angular_speed =
@@ -429,14 +446,18 @@ BodySpec ParseBody(const Reader& r, const YAML::Node& n, size_t i) {
   b.mark = MarkOf(n);
   b.path = ElementPath("bodies", i, "");
   r.RequireMap(n, b.path, "a body");
-  if (n["name"] && n["name"].IsScalar()) b.path = ElementPath("bodies", i, n["name"].as<std::string>());
+  if (n["name"] && n["name"].IsScalar())
+    b.path = ElementPath("bodies", i, n["name"].as<std::string>());
   const std::string& p = b.path;
-  r.CheckKeys(n, p, {"name", "type", "mass", "com", "inertia", "position", "orientation",
-                     "velocity", "angular_velocity", "motion"});
+  r.CheckKeys(n, p,
+              {"name", "type", "mass", "com", "inertia", "position", "orientation", "velocity",
+               "angular_velocity", "motion"});
   b.name = r.String(r.Required(n, "name", p), p, "name");
   const std::string type =
       n["type"] ? r.Choice(n["type"], p, "type", {"free", "fixed", "prescribed"}) : "free";
-  b.kind = type == "free" ? BodyKind::kFree : type == "fixed" ? BodyKind::kFixed : BodyKind::kPrescribed;
+  b.kind = type == "free"    ? BodyKind::kFree
+           : type == "fixed" ? BodyKind::kFixed
+                             : BodyKind::kPrescribed;
   if (b.kind == BodyKind::kFree) r.Required(n, "mass", p), r.Required(n, "inertia", p);
   if (n["mass"]) {
     b.mass = r.Quantity(n["mass"], dim::kMass, p, "mass");
@@ -451,7 +472,8 @@ BodySpec ParseBody(const Reader& r, const YAML::Node& n, size_t i) {
   if (n["orientation"]) b.orientation = r.Orientation(n["orientation"], p, "orientation");
   if (n["velocity"]) b.velocity = r.Vector3(n["velocity"], dim::kVelocity, p, "velocity");
   if (n["angular_velocity"])
-    b.angular_velocity = r.Vector3(n["angular_velocity"], dim::kAngularVelocity, p, "angular_velocity");
+    b.angular_velocity =
+        r.Vector3(n["angular_velocity"], dim::kAngularVelocity, p, "angular_velocity");
   if (n["motion"]) {
     const YAML::Node m = n["motion"];
     b.has_motion = true;
@@ -500,17 +522,20 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
   t.name = r.String(r.Required(n, "name", p), p, "name");
   t.type = r.Choice(r.Required(n, "type", p), p, "type", {"spring_dashpot", "bushing"});
   if (t.type == "spring_dashpot") {
-    r.CheckKeys(n, p, {"name", "type", "body1", "point1", "body2", "point2", "stiffness",
-                       "damping", "rest_length"});
+    r.CheckKeys(n, p,
+                {"name", "type", "body1", "point1", "body2", "point2", "stiffness", "damping",
+                 "rest_length"});
     t.body1 = Ref(r, n, "body1", p);
     t.body2 = Ref(r, n, "body2", p);
     if (n["point1"]) t.point1 = r.Vector3(n["point1"], dim::kLength, p, "point1");
     if (n["point2"]) t.point2 = r.Vector3(n["point2"], dim::kLength, p, "point2");
     t.stiffness = r.Quantity(r.Required(n, "stiffness", p), dim::kStiffness, p, "stiffness");
     if (n["damping"]) t.damping = r.Quantity(n["damping"], dim::kDamping, p, "damping");
-    if (n["rest_length"]) t.rest_length = r.Quantity(n["rest_length"], dim::kLength, p, "rest_length");
+    if (n["rest_length"])
+      t.rest_length = r.Quantity(n["rest_length"], dim::kLength, p, "rest_length");
   } else {
-    r.CheckKeys(n, p, {"name", "type", "body1", "frame1", "body2", "frame2", "stiffness", "damping"});
+    r.CheckKeys(n, p,
+                {"name", "type", "body1", "frame1", "body2", "frame2", "stiffness", "damping"});
     t.body1 = Ref(r, n, "body1", p);
     t.body2 = Ref(r, n, "body2", p);
     if (n["frame1"]) t.frame1 = r.Frame(n["frame1"], p, "frame1");
@@ -529,7 +554,8 @@ LoadSpec ParseLoad(const Reader& r, const YAML::Node& n, size_t i) {
   l.mark = MarkOf(n);
   l.path = ElementPath("loads", i, "");
   r.RequireMap(n, l.path, "a load");
-  if (n["name"] && n["name"].IsScalar()) l.path = ElementPath("loads", i, n["name"].as<std::string>());
+  if (n["name"] && n["name"].IsScalar())
+    l.path = ElementPath("loads", i, n["name"].as<std::string>());
   const std::string& p = l.path;
   r.CheckKeys(n, p, {"name", "type", "body", "point", "direction", "frame", "magnitude"});
   l.name = r.String(r.Required(n, "name", p), p, "name");
@@ -542,7 +568,8 @@ LoadSpec ParseLoad(const Reader& r, const YAML::Node& n, size_t i) {
   const YAML::Node dn = r.Required(n, "direction", p);
   l.direction = r.Vector3(dn, dim::kNone, p, "direction");
   l.direction_mark = MarkOf(dn);
-  if (n["frame"]) l.direction_in_body = r.Choice(n["frame"], p, "frame", {"world", "body"}) == "body";
+  if (n["frame"])
+    l.direction_in_body = r.Choice(n["frame"], p, "frame", {"world", "body"}) == "body";
   l.magnitude = r.Function(r.Required(n, "magnitude", p),
                            l.type == "force" ? dim::kForce : dim::kTorque, p, "magnitude");
   return l;
@@ -563,8 +590,9 @@ CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::s
   spec.file = file;
   if (!root || root.IsNull()) throw InputError(file, {}, "", "the case file is empty");
   r.RequireMap(root, "", "the case file");
-  r.CheckKeys(root, "", {"mjm", "name", "description", "gravity", "settings", "output", "bodies",
-                         "tissues", "loads"});
+  r.CheckKeys(root, "",
+              {"mjm", "name", "description", "gravity", "settings", "output", "bodies", "tissues",
+               "loads"});
   if (root["mjm"]) {
     const double v = r.Quantity(root["mjm"], dim::kNone, "", "mjm");
     if (v != 1) r.Fail(root["mjm"], "", "unsupported case format version (this mjm reads 1)");

@@ -20,38 +20,22 @@ const std::map<std::string, UnitDef>& Units() {
   constexpr double kLbf = 4.4482216152605;  // [N], international avoirdupois pound-force
   constexpr double kIn = 0.0254;            // [m]
   static const std::map<std::string, UnitDef> u = {
-      {"1", {1, dim::kNone}},
-      {"rad", {1, dim::kNone}},
-      {"deg", {kPi / 180, dim::kNone}},
-      {"rev", {2 * kPi, dim::kNone}},
-      {"%", {0.01, dim::kNone}},
-      {"m", {1, dim::kLength}},
-      {"cm", {1e-2, dim::kLength}},
-      {"mm", {1e-3, dim::kLength}},
-      {"um", {1e-6, dim::kLength}},
-      {"km", {1e3, dim::kLength}},
-      {"in", {kIn, dim::kLength}},
-      {"ft", {0.3048, dim::kLength}},
-      {"kg", {1, dim::kMass}},
-      {"gram", {1e-3, dim::kMass}},
-      {"lb", {0.45359237, dim::kMass}},
-      {"s", {1, dim::kTime}},
-      {"ms", {1e-3, dim::kTime}},
-      {"us", {1e-6, dim::kTime}},
-      {"min", {60, dim::kTime}},
-      {"h", {3600, dim::kTime}},
-      {"Hz", {1, dim::kFrequency}},
-      {"N", {1, dim::kForce}},
-      {"mN", {1e-3, dim::kForce}},
-      {"kN", {1e3, dim::kForce}},
-      {"lbf", {kLbf, dim::kForce}},
-      {"Pa", {1, {1, -1, -2}}},
-      {"kPa", {1e3, {1, -1, -2}}},
-      {"MPa", {1e6, {1, -1, -2}}},
-      {"GPa", {1e9, {1, -1, -2}}},
-      {"J", {1, {1, 2, -2}}},
-      {"W", {1, {1, 2, -3}}},
-      {"g", {9.80665, dim::kAcceleration}},  // standard gravity
+      {"1", {1, dim::kNone}},           {"rad", {1, dim::kNone}},
+      {"deg", {kPi / 180, dim::kNone}}, {"rev", {2 * kPi, dim::kNone}},
+      {"%", {0.01, dim::kNone}},        {"m", {1, dim::kLength}},
+      {"cm", {1e-2, dim::kLength}},     {"mm", {1e-3, dim::kLength}},
+      {"um", {1e-6, dim::kLength}},     {"km", {1e3, dim::kLength}},
+      {"in", {kIn, dim::kLength}},      {"ft", {0.3048, dim::kLength}},
+      {"kg", {1, dim::kMass}},          {"gram", {1e-3, dim::kMass}},
+      {"lb", {0.45359237, dim::kMass}}, {"s", {1, dim::kTime}},
+      {"ms", {1e-3, dim::kTime}},       {"us", {1e-6, dim::kTime}},
+      {"min", {60, dim::kTime}},        {"h", {3600, dim::kTime}},
+      {"Hz", {1, dim::kFrequency}},     {"N", {1, dim::kForce}},
+      {"mN", {1e-3, dim::kForce}},      {"kN", {1e3, dim::kForce}},
+      {"lbf", {kLbf, dim::kForce}},     {"Pa", {1, {1, -1, -2}}},
+      {"kPa", {1e3, {1, -1, -2}}},      {"MPa", {1e6, {1, -1, -2}}},
+      {"GPa", {1e9, {1, -1, -2}}},      {"J", {1, {1, 2, -2}}},
+      {"W", {1, {1, 2, -3}}},           {"g", {9.80665, dim::kAcceleration}},  // standard gravity
   };
   return u;
 }
@@ -122,7 +106,8 @@ std::optional<ParsedQuantity> ParseUnit(const std::string& unit_in, std::string&
     const char ch = unit[i];
     if (ch == '*' || ch == '/') {
       if (expect_factor) {
-        error = "unit '" + unit + "': operator '" + std::string(1, ch) + "' without a unit before it";
+        error =
+            "unit '" + unit + "': operator '" + std::string(1, ch) + "' without a unit before it";
         return std::nullopt;
       }
       sign = (ch == '/') ? -1 : +1;
@@ -135,8 +120,8 @@ std::optional<ParsedQuantity> ParseUnit(const std::string& unit_in, std::string&
       return std::nullopt;
     }
     size_t j = i;
-    while (j < unit.size() && (std::isalpha(static_cast<unsigned char>(unit[j])) || unit[j] == '%' ||
-                               (j == i && unit[j] == '1')))
+    while (j < unit.size() && (std::isalpha(static_cast<unsigned char>(unit[j])) ||
+                               unit[j] == '%' || (j == i && unit[j] == '1')))
       ++j;
     const std::string name = unit.substr(i, j - i);
     auto it = Units().find(name);

@@ -29,14 +29,14 @@ inline constexpr Dimension kAngularVelocity{0, 0, -1};
 inline constexpr Dimension kAngularAcceleration{0, 0, -2};
 inline constexpr Dimension kForce{1, 1, -2};
 inline constexpr Dimension kTorque{1, 2, -2};
-inline constexpr Dimension kStiffness{1, 0, -2};          // N/m
-inline constexpr Dimension kDamping{1, 0, -1};            // N·s/m
-inline constexpr Dimension kRotStiffness{1, 2, -2};       // N·m/rad
-inline constexpr Dimension kRotDamping{1, 2, -1};         // N·m·s/rad
-inline constexpr Dimension kInertia{1, 2, 0};             // kg·m²
+inline constexpr Dimension kStiffness{1, 0, -2};     // N/m
+inline constexpr Dimension kDamping{1, 0, -1};       // N·s/m
+inline constexpr Dimension kRotStiffness{1, 2, -2};  // N·m/rad
+inline constexpr Dimension kRotDamping{1, 2, -1};    // N·m·s/rad
+inline constexpr Dimension kInertia{1, 2, 0};        // kg·m²
 inline constexpr Dimension kDensity{1, -3, 0};
 inline constexpr Dimension kFrequency{0, 0, -1};
-inline constexpr Dimension kForcePerAngle{1, 1, -2};      // N/rad (bushing coupling)
+inline constexpr Dimension kForcePerAngle{1, 1, -2};  // N/rad (bushing coupling)
 }  // namespace dim
 
 // "kg*m^2/s^2" style description of a dimension, e.g. for error messages.

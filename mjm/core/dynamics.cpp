@@ -41,7 +41,8 @@ void PrescribedKinematics(const Body& b, double t, BodyKinematics& k) {
     const double v0 = (b.motion[i].kind == PrescribedKind::kAcceleration) ? b.v_WBo0[i] : 0.0;
     PrescribedCoordinate(b.motion[i], t, b.p_WBo0[i], v0, p[i], v[i], a[i]);
   }
-  for (int i = 0; i < 3; ++i) PrescribedCoordinate(b.motion[3 + i], t, 0.0, 0.0, q[i], qd[i], qdd[i]);
+  for (int i = 0; i < 3; ++i)
+    PrescribedCoordinate(b.motion[3 + i], t, 0.0, 0.0, q[i], qd[i], qdd[i]);
   const Mat3 R0 = b.q_WB0.toRotationMatrix();
   const Mat3 Rx = Eigen::AngleAxisd(q[0], Vec3::UnitX()).toRotationMatrix();
   const Mat3 Ry = Eigen::AngleAxisd(q[1], Vec3::UnitY()).toRotationMatrix();

@@ -25,7 +25,7 @@ struct StiffnessLink {
 };
 
 struct ElementEnergy {
-  double potential = 0;  // [J]
+  double potential = 0;    // [J]
   double dissipation = 0;  // dissipated power, ≥ 0 [W]
 };
 

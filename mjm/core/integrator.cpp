@@ -120,14 +120,12 @@ double StepDormandPrinceAdaptive(const Model& model, Data& data, double& h, doub
     double sum = 0;
     const int n = model.num_states;
     for (int i = 0; i < n; ++i) {
-      const double sc =
-          s.atol + s.rtol * std::max(std::abs(data.x[i]), std::abs(data.xtmp[i]));
+      const double sc = s.atol + s.rtol * std::max(std::abs(data.x[i]), std::abs(data.xtmp[i]));
       const double r = data.xerr[i] / sc;
       sum += r * r;
     }
     const double err = n > 0 ? std::sqrt(sum / n) : 0.0;
-    const double factor =
-        err == 0 ? 5.0 : std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0);
+    const double factor = err == 0 ? 5.0 : std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0);
     if (std::isfinite(err) && err <= 1.0) {
       const double taken = h;
       data.x = data.xtmp;

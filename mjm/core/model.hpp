@@ -29,11 +29,11 @@ struct PrescribedAxis {
 struct Body {
   std::string name;
   BodyKind kind = BodyKind::kFree;
-  double mass = 0;                           // [kg]
-  Vec3 p_BoBcm_B = Vec3::Zero();             // centre of mass in B [m]
-  Mat3 I_Bcm_B = Mat3::Identity();           // inertia about Bcm, B axes [kg m²]
-  Mat3 I_Bcm_B_inv = Mat3::Identity();       // [1/(kg m²)]
-  double I_min = 1;                          // smallest principal moment [kg m²]
+  double mass = 0;                      // [kg]
+  Vec3 p_BoBcm_B = Vec3::Zero();        // centre of mass in B [m]
+  Mat3 I_Bcm_B = Mat3::Identity();      // inertia about Bcm, B axes [kg m²]
+  Mat3 I_Bcm_B_inv = Mat3::Identity();  // [1/(kg m²)]
+  double I_min = 1;                     // smallest principal moment [kg m²]
   // Initial state of the body frame: origin position and orientation in world, origin velocity
   // and angular velocity in world.
   Vec3 p_WBo0 = Vec3::Zero();  // [m]
@@ -53,10 +53,10 @@ struct Load {
   std::string name;
   Kind kind = Kind::kForce;
   int body = -1;
-  Vec3 p_BoP_B = Vec3::Zero();  // application point in B [m] (forces)
+  Vec3 p_BoP_B = Vec3::Zero();     // application point in B [m] (forces)
   Vec3 direction = Vec3::UnitX();  // unit vector
   bool direction_in_body = false;  // false: world frame
-  TimeFunctionPtr magnitude;  // [N] or [N m]
+  TimeFunctionPtr magnitude;       // [N] or [N m]
 };
 
 enum class IntegratorKind { kSymplecticEuler, kRk4, kDormandPrince };
@@ -64,9 +64,9 @@ enum class StabilityPolicy { kRefuse, kWarn };
 
 struct Settings {
   IntegratorKind integrator = IntegratorKind::kRk4;
-  double t_end = 1.0;     // [s]
-  double dt = 1e-4;       // fixed step; initial step for the adaptive integrator [s]
-  bool adaptive = true;   // Dormand–Prince only: false runs it at the fixed step dt
+  double t_end = 1.0;    // [s]
+  double dt = 1e-4;      // fixed step; initial step for the adaptive integrator [s]
+  bool adaptive = true;  // Dormand–Prince only: false runs it at the fixed step dt
   double rtol = 1e-6, atol = 1e-9;
   double dt_min = 1e-12, dt_max = 1e-2;  // adaptive step limits [s]
   StabilityPolicy stability = StabilityPolicy::kRefuse;
@@ -74,8 +74,8 @@ struct Settings {
   bool output_wrenches = false;
   // Divergence bounds: energy created beyond this fraction of the energy scale, speeds.
   double energy_growth_tolerance = 0.5;
-  double max_speed = 1e3;           // [m/s]
-  double max_angular_speed = 1e5;   // [rad/s]
+  double max_speed = 1e3;          // [m/s]
+  double max_angular_speed = 1e5;  // [rad/s]
 };
 
 struct Model {
@@ -88,7 +88,7 @@ struct Model {
 
   // Derived at Finalize(): state layout and output offsets.
   int num_free = 0;
-  int num_body_states = 0;     // 13 per free body: p(3) q(4) v(3) ω_B(3)
+  int num_body_states = 0;  // 13 per free body: p(3) q(4) v(3) ω_B(3)
   int num_element_states = 0;
   std::vector<int> element_state_offset;   // into the element part of the state
   std::vector<int> element_output_offset;  // into Data::element_out
@@ -108,11 +108,11 @@ enum WrenchCategory { kTissue = 0, kDamping = 1, kContact = 2, kLoadCat = 3, kNu
 // Per-body kinematics in world, all bodies (free, fixed, prescribed).
 struct BodyKinematics {
   Mat3 R_WB = Mat3::Identity();
-  Vec3 p_WBcm = Vec3::Zero();   // [m]
-  Vec3 v_WBcm = Vec3::Zero();   // [m/s]
-  Vec3 w_WB = Vec3::Zero();     // [rad/s]
-  Vec3 a_WBcm = Vec3::Zero();   // [m/s²] (prescribed: from the motion; free: after dynamics)
-  Vec3 alpha_WB = Vec3::Zero(); // [rad/s²]
+  Vec3 p_WBcm = Vec3::Zero();    // [m]
+  Vec3 v_WBcm = Vec3::Zero();    // [m/s]
+  Vec3 w_WB = Vec3::Zero();      // [rad/s]
+  Vec3 a_WBcm = Vec3::Zero();    // [m/s²] (prescribed: from the motion; free: after dynamics)
+  Vec3 alpha_WB = Vec3::Zero();  // [rad/s²]
   Quat q_WB = Quat::Identity();
 
   // Point P given as an offset from the centre of mass in body axes.
@@ -132,10 +132,10 @@ struct BodyWrench {
 struct Data {
   explicit Data(const Model& model);
 
-  double t = 0;                 // time of the state x [s]
-  double t_eval = 0;            // time of the evaluation in progress (stages differ from t) [s]
-  Eigen::VectorXd x;            // full state (bodies, element states, work, dissipation)
-  Eigen::VectorXd xdot;         // derivative at (t, x) after Evaluate
+  double t = 0;          // time of the state x [s]
+  double t_eval = 0;     // time of the evaluation in progress (stages differ from t) [s]
+  Eigen::VectorXd x;     // full state (bodies, element states, work, dissipation)
+  Eigen::VectorXd xdot;  // derivative at (t, x) after Evaluate
   std::vector<BodyKinematics> kin;
   std::vector<BodyWrench> wrench;
   std::vector<double> element_out;

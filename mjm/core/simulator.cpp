@@ -80,8 +80,8 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
         if (taken > 0 && taken >= remaining && h_before > remaining)
           h_adaptive = std::max(h_adaptive, h_before);
         if (taken < 0) {
-          fail("adaptive step fell below dt_min = " + Fmt(s.dt_min) + " s at t = " +
-               Fmt(data.t) + " s; the model is too stiff or singular here (check element " +
+          fail("adaptive step fell below dt_min = " + Fmt(s.dt_min) + " s at t = " + Fmt(data.t) +
+               " s; the model is too stiff or singular here (check element " +
                "stiffness, contact, or lower settings.dt_min)");
           break;
         }
@@ -137,14 +137,26 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
     Evaluate(model, data, data.t, data.x, data.xdot);
     const EnergyState e = CurrentEnergy(model, data);
     const double drift = e.Balance() - E0;
-    res.energy.scale = std::max(res.energy.scale, e.kinetic + std::abs(e.potential) +
-                                                      std::abs(e.work_in) + e.dissipated);
+    res.energy.scale = std::max(
+        res.energy.scale, e.kinetic + std::abs(e.potential) + std::abs(e.work_in) + e.dissipated);
     res.energy.max_drift = std::max(res.energy.max_drift, std::abs(drift));
     if (drift > s.energy_growth_tolerance * res.energy.scale && drift > 1e-9) {
+      // name the body holding the most kinetic energy: where the instability shows
+      std::string fastest;
+      double ke_max = -1;
+      for (size_t b = 0; b < model.bodies.size(); ++b) {
+        const Body& B = model.bodies[b];
+        if (B.kind != BodyKind::kFree) continue;
+        const BodyKinematics& k = data.kin[b];
+        const Vec3 wB = k.R_WB.transpose() * k.w_WB;
+        const double ke = 0.5 * B.mass * k.v_WBcm.squaredNorm() + 0.5 * wB.dot(B.I_Bcm_B * wB);
+        if (ke > ke_max) ke_max = ke, fastest = B.name;
+      }
       fail("energy grew by " + Fmt(drift) + " J (" + Fmt(100 * drift / res.energy.scale) +
            " % of the run's energy scale) by t = " + Fmt(data.t) +
-           " s: the integration is unstable; reduce settings.dt or the stiffest element's " +
-           "stiffness, or use dopri5");
+           " s, most kinetic energy in body '" + fastest +
+           "': the integration is unstable; reduce settings.dt or the stiffest " +
+           "element's stiffness, or use dopri5");
       break;
     }
     for (size_t b = 0; b < model.bodies.size(); ++b) {
@@ -175,8 +187,8 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
   }
   if (!std::isfinite(res.dt_min_taken)) res.dt_min_taken = 0;
   if (res.status == "completed") {
-    res.message = "reached t_end = " + Fmt(s.t_end) + " s in " + std::to_string(res.steps) +
-                  " steps";
+    res.message =
+        "reached t_end = " + Fmt(s.t_end) + " s in " + std::to_string(res.steps) + " steps";
     if (control.progress) control.progress(1.0);
   }
   return res;

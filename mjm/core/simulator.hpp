@@ -32,14 +32,14 @@ struct RunResult {
   std::string message;
   long steps = 0;
   long samples = 0;
-  double t_reached = 0;     // time of the last sample [s]
+  double t_reached = 0;                       // time of the last sample [s]
   double dt_min_taken = 0, dt_max_taken = 0;  // [s]
   EnergyReport energy;
   std::vector<std::string> warnings;
 };
 
 struct RunControl {
-  const std::atomic<bool>* stop = nullptr;      // set asynchronously to interrupt
+  const std::atomic<bool>* stop = nullptr;        // set asynchronously to interrupt
   std::function<void(double fraction)> progress;  // called a few times per second at most
 };
 

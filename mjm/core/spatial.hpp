@@ -64,7 +64,8 @@ inline Mat3 LeftJacobianInverse(const Vec3& theta) {
 
 // Cardan angles of the intrinsic x-y'-z'' sequence: R = Rx(a) Ry(b) Rz(c). [rad]
 inline Vec3 CardanXYZFromRotation(const Mat3& R) {
-  // R(0,2) = sin b; R(1,2) = −sin a cos b; R(2,2) = cos a cos b; R(0,1) = −cos b sin c; R(0,0) = cos b cos c.
+  // R(0,2) = sin b; R(1,2) = −sin a cos b; R(2,2) = cos a cos b; R(0,1) = −cos b sin c; R(0,0) =
+  // cos b cos c.
   const double b = std::asin(std::clamp(R(0, 2), -1.0, 1.0));
   const double a = std::atan2(-R(1, 2), R(2, 2));
   const double c = std::atan2(-R(0, 1), R(0, 0));

@@ -17,11 +17,11 @@
 namespace mjm {
 
 struct StabilityEstimate {
-  double dt_critical = 0;   // [s]; +∞ when nothing is stiff
-  double omega_max = 0;     // [rad/s]
-  double zeta = 0;          // damping ratio of the limiting row
-  std::string body;         // body of the limiting row
-  std::string element;      // element contributing most to that row
+  double dt_critical = 0;  // [s]; +∞ when nothing is stiff
+  double omega_max = 0;    // [rad/s]
+  double zeta = 0;         // damping ratio of the limiting row
+  std::string body;        // body of the limiting row
+  std::string element;     // element contributing most to that row
 };
 
 StabilityEstimate EstimateCriticalStep(const Model& model, IntegratorKind integrator);

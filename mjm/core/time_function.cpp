@@ -88,9 +88,15 @@ Sine::Sine(double amplitude, double frequency_hz, double phase_rad, double offse
   if (!(frequency_hz > 0) || !std::isfinite(frequency_hz))
     throw std::invalid_argument("sine: frequency must be positive");
 }
-double Sine::Value(double t) const { return A_ * std::sin(w_ * t + phi_) + c_; }
-double Sine::D1(double t) const { return A_ * w_ * std::cos(w_ * t + phi_); }
-double Sine::D2(double t) const { return -A_ * w_ * w_ * std::sin(w_ * t + phi_); }
+double Sine::Value(double t) const {
+  return A_ * std::sin(w_ * t + phi_) + c_;
+}
+double Sine::D1(double t) const {
+  return A_ * w_ * std::cos(w_ * t + phi_);
+}
+double Sine::D2(double t) const {
+  return -A_ * w_ * w_ * std::sin(w_ * t + phi_);
+}
 double Sine::Int1(double t) const {
   return -A_ / w_ * (std::cos(w_ * t + phi_) - std::cos(phi_)) + c_ * t;
 }
@@ -157,8 +163,8 @@ std::string HalfSinePulse::Describe() const {
 TimeFunctionPtr MakeConstant(double value) {
   std::ostringstream s;
   s << "constant(" << value << ")";
-  return std::make_shared<PiecewiseCubic>(
-      std::vector<PiecewiseCubic::Piece>{{0.0, value, 0, 0, 0}}, s.str());
+  return std::make_shared<PiecewiseCubic>(std::vector<PiecewiseCubic::Piece>{{0.0, value, 0, 0, 0}},
+                                          s.str());
 }
 
 TimeFunctionPtr MakeRamp(double t0, double t1, double v0, double v1) {

@@ -43,7 +43,7 @@ class PiecewiseCubic final : public TimeFunction {
  private:
   int Find(double t) const;  // index of piece containing t, −1 before the first
   std::vector<Piece> pieces_;
-  std::vector<double> i1_, i2_;  // Int1, Int2 at each piece start
+  std::vector<double> i1_, i2_;         // Int1, Int2 at each piece start
   double i1_first_ = 0, i2_first_ = 0;  // Int1, Int2 at pieces_[0].t0
   std::string description_;
 };

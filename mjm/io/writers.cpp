@@ -10,9 +10,9 @@
 namespace mjm {
 
 namespace {
-const char* kBodyQuantities[] = {"x",  "y",  "z",  "qw", "qx", "qy", "qz", "rx",     "ry",     "rz",
-                                 "vx", "vy", "vz", "wx", "wy", "wz", "ax", "ay",     "az",     "alphax",
-                                 "alphay", "alphaz"};
+const char* kBodyQuantities[] = {"x",  "y",  "z",  "qw",     "qx",     "qy",    "qz", "rx",
+                                 "ry", "rz", "vx", "vy",     "vz",     "wx",    "wy", "wz",
+                                 "ax", "ay", "az", "alphax", "alphay", "alphaz"};
 const char* kCategories[] = {"tissue", "damping", "contact", "load"};
 }  // namespace
 
@@ -75,7 +75,8 @@ CsvRunWriter::~CsvRunWriter() {
 void CsvRunWriter::Row(File& file, const std::vector<double>& values) {
   char buf[32];
   for (size_t i = 0; i < values.size(); ++i) {
-    const int n = std::snprintf(buf, sizeof buf, i ? ",%.10g" : "%.10g", values[i] + 0.0);  // no "-0"
+    const int n =
+        std::snprintf(buf, sizeof buf, i ? ",%.10g" : "%.10g", values[i] + 0.0);  // no "-0"
     std::fwrite(buf, 1, n, file.f);
     file.stats[i].Add(values[0], values[i]);
   }
@@ -92,9 +93,10 @@ void CsvRunWriter::Sample(const Model& model, const Data& data) {
     const Vec3 cardan = CardanXYZFromRotation(k.R_WB) * (180.0 / kPi);
     Quat q = k.q_WB;
     if (q.w() < 0) q.coeffs() = -q.coeffs();
-    for (double x : {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), cardan.x(), cardan.y(),
-                     cardan.z(), v.x(), v.y(), v.z(), k.w_WB.x(), k.w_WB.y(), k.w_WB.z(), a.x(),
-                     a.y(), a.z(), k.alpha_WB.x(), k.alpha_WB.y(), k.alpha_WB.z()})
+    for (double x : {p.x(), p.y(),          p.z(),          q.w(),         q.x(), q.y(),
+                     q.z(), cardan.x(),     cardan.y(),     cardan.z(),    v.x(), v.y(),
+                     v.z(), k.w_WB.x(),     k.w_WB.y(),     k.w_WB.z(),    a.x(), a.y(),
+                     a.z(), k.alpha_WB.x(), k.alpha_WB.y(), k.alpha_WB.z()})
       row_.push_back(x);
     if (model.settings.output_wrenches) {
       for (int c = 0; c < kNumCategories; ++c) {

@@ -49,7 +49,9 @@ fs::path WriteCase(const std::string& name, const std::string& text) {
 
 const std::string kExamples = std::string(MJM_SOURCE_DIR) + "/cases/examples/";
 
-int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+int Lines(const std::string& s) {
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
 
 }  // namespace
 
@@ -73,7 +75,8 @@ TEST(Cli, RunsTheExamplesAndWritesCompleteOutputs) {
     EXPECT_TRUE(r.err.empty()) << r.err;
     const auto j = nlohmann::json::parse(Slurp(out / "summary.json"));
     EXPECT_EQ(j["status"], "completed");
-    for (const char* key : {"message", "case", "integrator", "steps", "t_end", "wall_s", "warnings", "energy"})
+    for (const char* key :
+         {"message", "case", "integrator", "steps", "t_end", "wall_s", "warnings", "energy"})
       EXPECT_TRUE(j.contains(key)) << key;
     const std::string bodies = Slurp(out / "bodies.csv");
     EXPECT_EQ(bodies.rfind("t,", 0), 0u);
@@ -149,7 +152,9 @@ TEST(Cli, BadInputIsOneLineAndExitTwo) {
   EXPECT_EQ(r.err, missing.string() + ": cannot open the case file\n");
   EXPECT_FALSE(fs::exists(Scratch("o")));
 
-  const fs::path c = WriteCase("bad.yaml", "settings: {t_end: 1 s, integrator: rk4, dt: 1 ms}\nbodies:\n  - {name: a, mass: 0 kg, inertia: [1,1,1]}\n");
+  const fs::path c = WriteCase("bad.yaml",
+                               "settings: {t_end: 1 s, integrator: rk4, dt: 1 ms}\nbodies:\n  - "
+                               "{name: a, mass: 0 kg, inertia: [1,1,1]}\n");
   const Result v = Mjm("validate " + c.string());
   EXPECT_EQ(v.code, 2);
   EXPECT_EQ(v.err, c.string() + ":3:21: bodies[0] 'a': mass must be positive, got 0 kg\n");

@@ -10,23 +10,23 @@ using namespace mjm;
 namespace {
 
 const std::string kBase =
-    "settings:\n"                  // 1
-    "  t_end: 1 s\n"               // 2
-    "  integrator: rk4\n"          // 3
-    "  dt: 1 ms\n"                 // 4
-    "bodies:\n"                    // 5
-    "  - name: ground\n"           // 6
-    "    type: fixed\n"            // 7
-    "  - name: bob\n"              // 8
-    "    mass: 1 kg\n"             // 9
-    "    inertia: [1, 1, 1]\n"     // 10
-    "    position: [1, 0, 0]\n"    // 11
-    "tissues:\n"                   // 12
-    "  - name: spring\n"           // 13
-    "    type: spring_dashpot\n"   // 14
-    "    body1: ground\n"          // 15
-    "    body2: bob\n"             // 16
-    "    stiffness: 100 N/m\n";    // 17
+    "settings:\n"                 // 1
+    "  t_end: 1 s\n"              // 2
+    "  integrator: rk4\n"         // 3
+    "  dt: 1 ms\n"                // 4
+    "bodies:\n"                   // 5
+    "  - name: ground\n"          // 6
+    "    type: fixed\n"           // 7
+    "  - name: bob\n"             // 8
+    "    mass: 1 kg\n"            // 9
+    "    inertia: [1, 1, 1]\n"    // 10
+    "    position: [1, 0, 0]\n"   // 11
+    "tissues:\n"                  // 12
+    "  - name: spring\n"          // 13
+    "    type: spring_dashpot\n"  // 14
+    "    body1: ground\n"         // 15
+    "    body2: bob\n"            // 16
+    "    stiffness: 100 N/m\n";   // 17
 
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
   const auto p = s.find(from);
@@ -56,8 +56,9 @@ TEST(CaseParser, ValidBaseCompiles) {
 }
 
 TEST(CaseParser, TypoedKey) {
-  EXPECT_EQ(ErrorOf(Replace(kBase, "stiffness: 100", "stifness: 100")),
-            "case.yaml:17:5: tissues[0] 'spring': unknown key 'stifness' (did you mean 'stiffness'?)");
+  EXPECT_EQ(
+      ErrorOf(Replace(kBase, "stiffness: 100", "stifness: 100")),
+      "case.yaml:17:5: tissues[0] 'spring': unknown key 'stifness' (did you mean 'stiffness'?)");
 }
 
 TEST(CaseParser, BadUnit) {
@@ -116,9 +117,10 @@ TEST(CaseParser, MalformedYaml) {
 TEST(CaseParser, WrongTypeAndChoice) {
   EXPECT_EQ(ErrorOf(Replace(kBase, "mass: 1 kg", "mass: [1]")),
             "case.yaml:9:11: bodies[1] 'bob': 'mass' must be a mass (kg, gram), got a list");
-  EXPECT_EQ(ErrorOf(Replace(kBase, "integrator: rk4", "integrator: rk5")),
-            "case.yaml:3:15: settings: 'integrator' is 'rk5'; expected one of: symplectic_euler rk4 "
-            "dopri5");
+  EXPECT_EQ(
+      ErrorOf(Replace(kBase, "integrator: rk4", "integrator: rk5")),
+      "case.yaml:3:15: settings: 'integrator' is 'rk5'; expected one of: symplectic_euler rk4 "
+      "dopri5");
 }
 
 TEST(CaseParser, NonFiniteNumber) {
@@ -129,23 +131,25 @@ TEST(CaseParser, NonFiniteNumber) {
             "case.yaml:17:16: tissues[0] 'spring': 'stiffness': 'inf N/m' is not a finite number");
 }
 
-TEST(CaseParser, EmptyFile) { EXPECT_EQ(ErrorOf(""), "case.yaml: the case file is empty"); }
+TEST(CaseParser, EmptyFile) {
+  EXPECT_EQ(ErrorOf(""), "case.yaml: the case file is empty");
+}
 
 namespace {
 const std::string kPrescribed =
-    "settings: {t_end: 50 ms, integrator: rk4, dt: 0.1 ms}\n"       // 1
-    "bodies:\n"                                                     // 2
-    "  - name: T1\n"                                                // 3
-    "    type: prescribed\n"                                        // 4
-    "    motion:\n"                                                 // 5
-    "      x:\n"                                                    // 6
-    "        acceleration:\n"                                       // 7
-    "          type: table\n"                                       // 8
-    "          file: pulse.csv\n"                                   // 9
-    "          time_column: time_ms\n"                              // 10
-    "          value_column: accel_g\n"                             // 11
-    "          time_unit: ms\n"                                     // 12
-    "          value_unit: g\n"                                     // 13
+    "settings: {t_end: 50 ms, integrator: rk4, dt: 0.1 ms}\n"                         // 1
+    "bodies:\n"                                                                       // 2
+    "  - name: T1\n"                                                                  // 3
+    "    type: prescribed\n"                                                          // 4
+    "    motion:\n"                                                                   // 5
+    "      x:\n"                                                                      // 6
+    "        acceleration:\n"                                                         // 7
+    "          type: table\n"                                                         // 8
+    "          file: pulse.csv\n"                                                     // 9
+    "          time_column: time_ms\n"                                                // 10
+    "          value_column: accel_g\n"                                               // 11
+    "          time_unit: ms\n"                                                       // 12
+    "          value_unit: g\n"                                                       // 13
     "      ry: {position: {type: half_sine, amplitude: 10 deg, duration: 20 ms}}\n";  // 14
 }
 
@@ -173,9 +177,10 @@ std::string ErrorIn(const std::string& text, const std::string& dir) {
 }
 
 TEST(CaseParser, TableErrorsPointAtTheCaseOrTheCsv) {
-  EXPECT_EQ(ErrorIn(Replace(kPrescribed, "value_column: accel_g", "value_column: accel"), MJM_TEST_DATA),
-            "case.yaml:11:25: bodies[0] 'T1': 'motion.x.acceleration.value_column': pulse.csv has "
-            "no column 'accel' (columns: time_ms accel_g other)");
+  EXPECT_EQ(
+      ErrorIn(Replace(kPrescribed, "value_column: accel_g", "value_column: accel"), MJM_TEST_DATA),
+      "case.yaml:11:25: bodies[0] 'T1': 'motion.x.acceleration.value_column': pulse.csv has "
+      "no column 'accel' (columns: time_ms accel_g other)");
   EXPECT_EQ(ErrorIn(Replace(kPrescribed, "value_unit: g", "value_unit: mm"), MJM_TEST_DATA),
             "case.yaml:13:23: bodies[0] 'T1': 'motion.x.acceleration.value_unit' must be an "
             "acceleration (m/s^2, g), got a length (m, mm)");

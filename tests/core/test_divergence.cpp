@@ -45,7 +45,8 @@ TEST(Divergence, NanStopsWithTimeAndBody) {
   Recorder rec([](const Model&, const Data&) { return std::vector<double>{}; });
   const RunResult r = Simulate(m, d, rec, {});
   EXPECT_EQ(r.status, "failed");
-  EXPECT_NE(r.message.find("state became NaN/Inf at t = 0.031 s in body 'femur'"), std::string::npos)
+  EXPECT_NE(r.message.find("state became NaN/Inf at t = 0.031 s in body 'femur'"),
+            std::string::npos)
       << r.message;
   EXPECT_NE(r.message.find("reduce settings.dt"), std::string::npos);
   EXPECT_EQ(rec.t.size(), 4u);  // samples at 0, 0.01, 0.02, 0.03 kept

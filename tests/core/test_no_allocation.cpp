@@ -40,15 +40,18 @@ Model Mixed() {
   Model m;
   Body base = FixedBody("base");
   base.kind = BodyKind::kPrescribed;
-  base.motion[0] = {PrescribedKind::kAcceleration, std::make_shared<HalfSinePulse>(-100.0, 0.0, 0.1)};
-  base.motion[4] = {PrescribedKind::kPosition, MakeTable({0, 0.1, 0.2}, {0, 0.1, 0.05}, Interpolation::kCubic, "t")};
+  base.motion[0] = {PrescribedKind::kAcceleration,
+                    std::make_shared<HalfSinePulse>(-100.0, 0.0, 0.1)};
+  base.motion[4] = {PrescribedKind::kPosition,
+                    MakeTable({0, 0.1, 0.2}, {0, 0.1, 0.05}, Interpolation::kCubic, "t")};
   m.bodies.push_back(base);
   m.bodies.push_back(FreeBody("a", 1.0, Vec3(1e-3, 2e-3, 3e-3), Vec3(0, 0, 0.1)));
   m.bodies.push_back(FreeBody("b", 0.5, Vec3(1e-3, 1e-3, 1e-3), Vec3(0, 0, 0.2)));
-  m.elements.push_back(std::make_unique<SpringDashpot>("s", m, 0, Vec3(0.01, 0, 0), 1, Vec3::Zero(), 1e3, 1.0, 0.09));
+  m.elements.push_back(std::make_unique<SpringDashpot>("s", m, 0, Vec3(0.01, 0, 0), 1, Vec3::Zero(),
+                                                       1e3, 1.0, 0.09));
   Mat6 k = Mat6::Identity() * 1e3, c = Mat6::Identity();
-  m.elements.push_back(std::make_unique<LinearBushing>("j", m, 1, Vec3(0, 0, 0.05), Quat::Identity(), 2,
-                                                       Vec3(0, 0, -0.05), Quat::Identity(), k, c));
+  m.elements.push_back(std::make_unique<LinearBushing>(
+      "j", m, 1, Vec3(0, 0, 0.05), Quat::Identity(), 2, Vec3(0, 0, -0.05), Quat::Identity(), k, c));
   Load L;
   L.body = 2;
   L.magnitude = std::make_shared<Sine>(1.0, 3.0, 0.0, 0.0);

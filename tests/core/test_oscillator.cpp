@@ -21,8 +21,8 @@ Model Oscillator(double zeta, IntegratorKind integ, double dt, double t_end, dou
   m.bodies.push_back(FixedBody("ground"));
   m.bodies.push_back(FreeBody("mass", kM, Vec3(1, 1, 1), Vec3(kL0 + kX0, 0, 0)));
   const double c = 2 * zeta * std::sqrt(kK * kM);
-  m.elements.push_back(std::make_unique<SpringDashpot>("spring", m, 0, Vec3::Zero(), 1,
-                                                       Vec3::Zero(), kK, c, kL0));
+  m.elements.push_back(
+      std::make_unique<SpringDashpot>("spring", m, 0, Vec3::Zero(), 1, Vec3::Zero(), kK, c, kL0));
   m.settings.integrator = integ;
   m.settings.dt = dt;
   m.settings.t_end = t_end;
@@ -38,7 +38,8 @@ double Analytic(double zeta, double t) {
   const double w = kOmega;
   if (zeta < 1) {
     const double wd = w * std::sqrt(1 - zeta * zeta);
-    return std::exp(-zeta * w * t) * (kX0 * std::cos(wd * t) + zeta * w * kX0 / wd * std::sin(wd * t));
+    return std::exp(-zeta * w * t) *
+           (kX0 * std::cos(wd * t) + zeta * w * kX0 / wd * std::sin(wd * t));
   }
   if (zeta == 1) return (kX0 + w * kX0 * t) * std::exp(-w * t);
   const double s = std::sqrt(zeta * zeta - 1);
@@ -71,7 +72,8 @@ TEST_P(DampedOscillator, MatchesClosedForm) {
   EXPECT_LT(err, 1e-7) << "zeta " << zeta;
 }
 
-INSTANTIATE_TEST_SUITE_P(UnderCriticalOver, DampedOscillator, ::testing::Values(0.05, 0.3, 1.0, 2.0));
+INSTANTIATE_TEST_SUITE_P(UnderCriticalOver, DampedOscillator,
+                         ::testing::Values(0.05, 0.3, 1.0, 2.0));
 
 TEST(DampedOscillatorSignal, FrequencyAndDampingRatioFromTheSignal) {
   const double zeta = 0.05;

@@ -13,8 +13,8 @@ using namespace mjm::test;
 
 namespace {
 
-const Vec3 kI(1.0, 2.0, 3.0);          // principal moments I1 < I2 < I3 [kg m²]
-const Vec3 kW0_B(0.05, 2.0, 0.05);     // spin near the intermediate axis [rad/s]
+const Vec3 kI(1.0, 2.0, 3.0);       // principal moments I1 < I2 < I3 [kg m²]
+const Vec3 kW0_B(0.05, 2.0, 0.05);  // spin near the intermediate axis [rad/s]
 
 Model TorqueFreeModel(IntegratorKind integ, double dt, double t_end) {
   Model m;
@@ -69,7 +69,9 @@ SpinRun SimulateSpin(IntegratorKind integ, double dt, double t_end) {
   return out;
 }
 
-double MaxOf(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
+double MaxOf(const std::vector<double>& v) {
+  return *std::max_element(v.begin(), v.end());
+}
 
 }  // namespace
 

@@ -74,11 +74,12 @@ TEST(StabilityGuard, ChainEstimateIsConservativeButClose) {
   for (int i = 0; i < N; ++i) {
     mass[i] = 0.5 + 0.25 * (i % 3);
     k[i] = 1000.0 * (1 + (i % 4));
-    m.bodies.push_back(FreeBody("b" + std::to_string(i), mass[i], Vec3(1, 1, 1), Vec3(i + 1.0, 0, 0)));
+    m.bodies.push_back(
+        FreeBody("b" + std::to_string(i), mass[i], Vec3(1, 1, 1), Vec3(i + 1.0, 0, 0)));
   }
   for (int i = 0; i < N; ++i)
-    m.elements.push_back(std::make_unique<SpringDashpot>("s" + std::to_string(i), m, i, Vec3::Zero(),
-                                                         i + 1, Vec3::Zero(), k[i], 0.0, 1.0));
+    m.elements.push_back(std::make_unique<SpringDashpot>(
+        "s" + std::to_string(i), m, i, Vec3::Zero(), i + 1, Vec3::Zero(), k[i], 0.0, 1.0));
   m.settings.integrator = IntegratorKind::kSymplecticEuler;
   m.Finalize();
   // True ω_max² = largest eigenvalue of M^-1/2 K M^-1/2 (axial motion).

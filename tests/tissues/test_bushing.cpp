@@ -76,7 +76,9 @@ TEST(LinearBushing, GlobalStiffnessIsTkTransposedSeed002Eq8) {
   T.topLeftCorner<3, 3>() = T.bottomRightCorner<3, 3>() = kQ_AF.toRotationMatrix();
   const Mat6 K = T * k * T.transpose();
   EXPECT_LT((K_fd - K).cwiseAbs().maxCoeff(), 1e-5 * K.cwiseAbs().maxCoeff())
-      << "finite differences:\n" << K_fd << "\nT k T^T:\n" << K;
+      << "finite differences:\n"
+      << K_fd << "\nT k T^T:\n"
+      << K;
 }
 
 TEST(LinearBushing, WrenchIsMinusGradientOfPotentialAtLargeDeflection) {
@@ -91,7 +93,8 @@ TEST(LinearBushing, WrenchIsMinusGradientOfPotentialAtLargeDeflection) {
   {
     const int o = m.bodies[1].state_offset;
     x.segment<3>(o) += Vec3(0.02, -0.01, 0.015);
-    const Quat q2 = QuatFromRotationVector(Vec3(0.5, -0.6, 0.4)) * Quat(x[o + 3], x[o + 4], x[o + 5], x[o + 6]);
+    const Quat q2 =
+        QuatFromRotationVector(Vec3(0.5, -0.6, 0.4)) * Quat(x[o + 3], x[o + 4], x[o + 5], x[o + 6]);
     x[o + 3] = q2.w(), x[o + 4] = q2.x(), x[o + 5] = q2.y(), x[o + 6] = q2.z();
   }
   const Vec6 w = WrenchAfter(m, d, x, Vec3::Zero(), Vec3::Zero());
@@ -107,8 +110,8 @@ TEST(LinearBushing, WrenchIsMinusGradientOfPotentialAtLargeDeflection) {
     WrenchAfter(m, d, x, -dx, -dphi, &Vm);
     grad[j] = (Vp - Vm) / (2 * h);
   }
-  EXPECT_LT((w + grad).norm(), 1e-6 * grad.norm()) << "wrench " << w.transpose() << "\n-gradV "
-                                                    << -grad.transpose();
+  EXPECT_LT((w + grad).norm(), 1e-6 * grad.norm())
+      << "wrench " << w.transpose() << "\n-gradV " << -grad.transpose();
   // Newton's third law: forces opposite, moments about a common point balance.
   EXPECT_LT((f_ground + w.head<3>()).norm(), 1e-9);
   const Vec3 p_ground = d.kin[0].p_WBcm, p_bone = d.kin[1].p_WBcm;

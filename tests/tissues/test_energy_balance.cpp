@@ -18,7 +18,8 @@ Model TwoBodyChain(bool bushing) {
   Model m;
   Body torso = FixedBody("torso");
   torso.kind = BodyKind::kPrescribed;
-  torso.motion[0] = {PrescribedKind::kAcceleration, std::make_shared<HalfSinePulse>(-50.0, 0.05, 0.1)};
+  torso.motion[0] = {PrescribedKind::kAcceleration,
+                     std::make_shared<HalfSinePulse>(-50.0, 0.05, 0.1)};
   torso.motion[4] = {PrescribedKind::kPosition, std::make_shared<Sine>(0.1, 2.0, 0.0, 0.0)};
   m.bodies.push_back(torso);
   Body b1 = FreeBody("b1", 0.8, Vec3(2e-3, 3e-3, 4e-3), Vec3(0.0, 0.0, 0.1));
@@ -34,15 +35,16 @@ Model TwoBodyChain(bool bushing) {
     const Quat q(Eigen::AngleAxisd(0.3, Vec3::UnitY()));
     m.elements.push_back(std::make_unique<LinearBushing>("j1", m, 0, Vec3(0, 0, 0.05), q, 1,
                                                          Vec3(0, 0, -0.05), q, k, c));
-    m.elements.push_back(std::make_unique<LinearBushing>("j2", m, 1, Vec3(0, 0, 0.06), Quat::Identity(), 2,
-                                                         Vec3(-0.02, -0.01, -0.06), Quat::Identity(), k, c));
+    m.elements.push_back(
+        std::make_unique<LinearBushing>("j2", m, 1, Vec3(0, 0, 0.06), Quat::Identity(), 2,
+                                        Vec3(-0.02, -0.01, -0.06), Quat::Identity(), k, c));
   } else {
     for (int i = 0; i < 3; ++i) {
       const Vec3 off(0.03 * std::cos(2.1 * i), 0.03 * std::sin(2.1 * i), 0);
-      m.elements.push_back(std::make_unique<SpringDashpot>("a" + std::to_string(i), m, 0, off, 1, off,
-                                                           3e3, 4.0, 0.1));
-      m.elements.push_back(std::make_unique<SpringDashpot>("b" + std::to_string(i), m, 1, off, 2, off,
-                                                           2e3, 3.0, 0.12));
+      m.elements.push_back(std::make_unique<SpringDashpot>("a" + std::to_string(i), m, 0, off, 1,
+                                                           off, 3e3, 4.0, 0.1));
+      m.elements.push_back(std::make_unique<SpringDashpot>("b" + std::to_string(i), m, 1, off, 2,
+                                                           off, 2e3, 3.0, 0.12));
     }
   }
   Load push;
@@ -85,20 +87,25 @@ void CheckBalance(const Model& m) {
 
 }  // namespace
 
-TEST(EnergyBalance, SpringDashpotsWithDrivenBaseLoadsAndGravity) { CheckBalance(TwoBodyChain(false)); }
+TEST(EnergyBalance, SpringDashpotsWithDrivenBaseLoadsAndGravity) {
+  CheckBalance(TwoBodyChain(false));
+}
 
-TEST(EnergyBalance, BushingsWithDrivenBaseLoadsAndGravity) { CheckBalance(TwoBodyChain(true)); }
+TEST(EnergyBalance, BushingsWithDrivenBaseLoadsAndGravity) {
+  CheckBalance(TwoBodyChain(true));
+}
 
 TEST(SpringDashpot, ForceIsMinusDerivativeOfPotential) {
   Model m;
   m.bodies.push_back(FixedBody("a"));
   m.bodies.push_back(FreeBody("b", 1, Vec3(1, 1, 1), Vec3(0.3, 0.4, 0.0)));  // L = 0.5
-  m.elements.push_back(std::make_unique<SpringDashpot>("s", m, 0, Vec3::Zero(), 1, Vec3::Zero(), 250.0, 0.0, 0.4));
+  m.elements.push_back(
+      std::make_unique<SpringDashpot>("s", m, 0, Vec3::Zero(), 1, Vec3::Zero(), 250.0, 0.0, 0.4));
   m.Finalize();
   Data d(m);
   InitializeState(m, d);
   const Vec3 f = d.wrench[1].f_W[kTissue];
-  EXPECT_NEAR(d.element_out[0], 0.5, 1e-15);       // length
+  EXPECT_NEAR(d.element_out[0], 0.5, 1e-15);          // length
   EXPECT_NEAR(d.element_out[2], 250.0 * 0.1, 1e-12);  // tension k (L − L0)
   const double h = 1e-7;
   for (int j = 0; j < 3; ++j) {
@@ -117,7 +124,10 @@ TEST(SpringDashpot, RejectsBadParameters) {
   Model m;
   m.bodies.push_back(FixedBody("a"));
   m.bodies.push_back(FreeBody("b", 1, Vec3(1, 1, 1)));
-  EXPECT_THROW(SpringDashpot("s", m, 0, Vec3::Zero(), 1, Vec3::Zero(), -1.0, 0.0, 1.0), std::invalid_argument);
-  EXPECT_THROW(SpringDashpot("s", m, 0, Vec3::Zero(), 1, Vec3::Zero(), 1.0, -2.0, 1.0), std::invalid_argument);
-  EXPECT_THROW(SpringDashpot("s", m, 0, Vec3::Zero(), 0, Vec3::Zero(), 1.0, 0.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(SpringDashpot("s", m, 0, Vec3::Zero(), 1, Vec3::Zero(), -1.0, 0.0, 1.0),
+               std::invalid_argument);
+  EXPECT_THROW(SpringDashpot("s", m, 0, Vec3::Zero(), 1, Vec3::Zero(), 1.0, -2.0, 1.0),
+               std::invalid_argument);
+  EXPECT_THROW(SpringDashpot("s", m, 0, Vec3::Zero(), 0, Vec3::Zero(), 1.0, 0.0, 1.0),
+               std::invalid_argument);
 }
