@@ -1,5 +1,13 @@
-# mjm_tissues: force elements (spring-dashpots, bushings, …). Depends on mjm_core.
+# mjm_tissues: force elements (spring-dashpots, bushings, ligaments, joint limits, muscles,
+# paths with wrapping) and their force laws. Depends on mjm_core.
 add_library(mjm_tissues
   spring_dashpot.cpp
-  linear_bushing.cpp)
+  bushing_frames.cpp
+  linear_bushing.cpp
+  nonlinear_bushing.cpp
+  force_law.cpp
+  path.cpp
+  ligament.cpp
+  joint_limit.cpp
+  muscle.cpp)
 target_link_libraries(mjm_tissues PUBLIC mjm_core)

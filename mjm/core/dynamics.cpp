@@ -1,5 +1,7 @@
 #include "mjm/core/dynamics.hpp"
 
+#include <algorithm>
+
 namespace mjm {
 
 namespace {
@@ -96,6 +98,8 @@ void UpdateKinematics(const Model& model, Data& data, double t, const Eigen::Vec
 void InitializeState(const Model& model, Data& data) {
   data.t = 0;
   data.x.setZero();
+  std::fill(data.element_discrete.begin(), data.element_discrete.end(), 0.0);
+  data.events.clear();
   for (const Body& b : model.bodies) {
     if (b.kind != BodyKind::kFree) continue;
     const int o = b.state_offset;
@@ -124,7 +128,7 @@ void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x
   for (auto& w : data.wrench) w.Clear();
 
   // 2. force elements
-  double dissipation = 0;
+  double dissipation = 0, active_power = 0;
   const double* xe = x.data() + model.num_body_states;
   double* xedot = xdot.data() + model.num_body_states;
   for (size_t e = 0; e < model.elements.size(); ++e) {
@@ -132,10 +136,11 @@ void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x
     data.element_energy[e] = model.elements[e]->Apply(
         model, data, xe + so, xedot + so, data.element_out.data() + model.element_output_offset[e]);
     dissipation += data.element_energy[e].dissipation;
+    active_power += data.element_energy[e].active_power;
   }
 
   // 3. loads and gravity (gravity acts on free bodies only; others are driven)
-  double power_in = 0;
+  double power_in = active_power;
   for (const Load& L : model.loads) {
     const BodyKinematics& k = data.kin[L.body];
     const Vec3 dir = L.direction_in_body ? Vec3(k.R_WB * L.direction) : L.direction;
@@ -206,6 +211,13 @@ double PotentialEnergy(const Model& model, const Data& data) {
   double V = 0;
   for (size_t e = 0; e < model.elements.size(); ++e) V += data.element_energy[e].potential;
   return V;
+}
+
+void PostStep(const Model& model, Data& data) {
+  if (model.num_element_discrete == 0) return;
+  UpdateKinematics(model, data, data.t, data.x);
+  for (const auto& e : model.elements)
+    if (e->NumDiscreteStates() > 0) e->PostStep(model, data, data.Discrete(model, *e), data.events);
 }
 
 void NormalizeQuaternions(const Model& model, Eigen::VectorXd& x) {

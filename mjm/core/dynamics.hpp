@@ -28,6 +28,9 @@ void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x
 double KineticEnergy(const Model& model, const Data& data);
 double PotentialEnergy(const Model& model, const Data& data);
 
+// After an accepted step: lets elements with discrete states update them (failure latches).
+void PostStep(const Model& model, Data& data);
+
 // Renormalises the quaternions of free bodies in x.
 void NormalizeQuaternions(const Model& model, Eigen::VectorXd& x);
 

@@ -25,8 +25,15 @@ struct StiffnessLink {
 };
 
 struct ElementEnergy {
-  double potential = 0;    // [J]
-  double dissipation = 0;  // dissipated power, ≥ 0 [W]
+  double potential = 0;     // [J]
+  double dissipation = 0;   // dissipated power, ≥ 0 [W]
+  double active_power = 0;  // power put in by an active source (muscle) [W]
+};
+
+// Something that happened to an element during a run (a ligament failed, …).
+struct ElementEvent {
+  double t = 0;  // [s]
+  std::string element, what;
 };
 
 class ForceElement {
@@ -34,6 +41,8 @@ class ForceElement {
   explicit ForceElement(std::string name) : name_(std::move(name)) {}
   virtual ~ForceElement() = default;
   const std::string& name() const { return name_; }
+  int index() const { return index_; }          // position in Model::elements
+  void set_index(int i) { index_ = i; }          // by Model::Finalize
   virtual std::string type() const = 0;
 
   // Names of the per-sample output channels, e.g. "length", "force".
@@ -41,6 +50,13 @@ class ForceElement {
   // Number of internal continuous states (activation, viscous strain, …); default none.
   virtual int NumStates() const { return 0; }
   virtual void InitialStates(double* /*x*/) const {}
+  // Discrete states (latches such as failure), changed only between steps by PostStep, read
+  // in Apply through DiscreteStates(data).
+  virtual int NumDiscreteStates() const { return 0; }
+  // Called after every accepted step with the kinematics of the new state; may change the
+  // element's discrete states and report events.
+  virtual void PostStep(const Model& /*model*/, Data& /*data*/, double* /*discrete*/,
+                        std::vector<ElementEvent>& /*events*/) const {}
 
   // Adds the element's wrenches to data's accumulators. x: its internal states, xdot: their
   // time derivatives (written), out: OutputNames().size() channel values (written).
@@ -52,6 +68,7 @@ class ForceElement {
 
  private:
   std::string name_;
+  int index_ = -1;
 };
 
 }  // namespace mjm

@@ -23,13 +23,19 @@ void Model::Finalize() {
   num_body_states = 13 * num_free;
   num_element_states = 0;
   num_element_outputs = 0;
+  num_element_discrete = 0;
   element_state_offset.clear();
   element_output_offset.clear();
-  for (const auto& e : elements) {
+  element_discrete_offset.clear();
+  for (size_t i = 0; i < elements.size(); ++i) {
+    auto& e = elements[i];
+    e->set_index(static_cast<int>(i));
     element_state_offset.push_back(num_element_states);
     element_output_offset.push_back(num_element_outputs);
+    element_discrete_offset.push_back(num_element_discrete);
     num_element_states += e->NumStates();
     num_element_outputs += static_cast<int>(e->OutputNames().size());
+    num_element_discrete += e->NumDiscreteStates();
   }
   work_state = num_body_states + num_element_states;
   dissipation_state = work_state + 1;
@@ -43,11 +49,19 @@ Data::Data(const Model& model)
       wrench(model.bodies.size()),
       element_out(model.num_element_outputs, 0.0),
       element_energy(model.elements.size()),
+      element_discrete(model.num_element_discrete, 0.0),
       stage(7, Eigen::VectorXd::Zero(model.num_states)),
       xtmp(Eigen::VectorXd::Zero(model.num_states)),
       xerr(Eigen::VectorXd::Zero(model.num_states)) {
   if (model.num_states == 0 && !model.bodies.empty())
     throw std::logic_error("Data built from a model that was not finalised");
+}
+
+double* Data::Discrete(const Model& model, const ForceElement& e) {
+  return element_discrete.data() + model.element_discrete_offset[e.index()];
+}
+const double* Data::Discrete(const Model& model, const ForceElement& e) const {
+  return element_discrete.data() + model.element_discrete_offset[e.index()];
 }
 
 Vec3 OriginPosition(const Body& body, const BodyKinematics& k) {

@@ -92,6 +92,8 @@ struct Model {
   int num_element_states = 0;
   std::vector<int> element_state_offset;   // into the element part of the state
   std::vector<int> element_output_offset;  // into Data::element_out
+  std::vector<int> element_discrete_offset;  // into Data::element_discrete
+  int num_element_discrete = 0;
   int num_element_outputs = 0;
   // Three extra states integrated with the rest: work of loads and prescribed bodies on the
   // system [J], dissipated energy [J].
@@ -140,6 +142,8 @@ struct Data {
   std::vector<BodyWrench> wrench;
   std::vector<double> element_out;
   std::vector<ElementEnergy> element_energy;
+  std::vector<double> element_discrete;  // discrete element states (latches)
+  std::vector<ElementEvent> events;      // reported by elements during the run
   double power_in = 0;  // power of loads and prescribed bodies into the system [W]
   // Integrator scratch, sized once.
   std::vector<Eigen::VectorXd> stage;
@@ -151,6 +155,9 @@ struct Data {
     wrench[b].t_W[c] += (p_W - kin[b].p_WBcm).cross(f_W);
   }
   void AddTorque(int b, WrenchCategory c, const Vec3& t_W) { wrench[b].t_W[c] += t_W; }
+  // The discrete states of element e.
+  double* Discrete(const Model& model, const ForceElement& e);
+  const double* Discrete(const Model& model, const ForceElement& e) const;
 };
 
 // Origin kinematics of the body frame from the centre-of-mass kinematics.

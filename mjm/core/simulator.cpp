@@ -86,6 +86,7 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
           break;
         }
         ++res.steps;
+        PostStep(model, data);
         if (remaining - taken <= 1e-12 * std::max(1.0, t_target)) data.t = t_target;
         if (taken < remaining) {
           res.dt_min_taken = std::min(res.dt_min_taken, taken);
@@ -112,6 +113,7 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
         }
         data.t = t_start + (j + 1) * h;  // no drift from repeated addition
         ++res.steps;
+        PostStep(model, data);
         if (!data.x.allFinite()) break;
         if (control.stop && control.stop->load(std::memory_order_relaxed)) break;
       }
@@ -186,6 +188,7 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
     }
   }
   if (!std::isfinite(res.dt_min_taken)) res.dt_min_taken = 0;
+  res.events = data.events;
   if (res.status == "completed") {
     res.message =
         "reached t_end = " + Fmt(s.t_end) + " s in " + std::to_string(res.steps) + " steps";

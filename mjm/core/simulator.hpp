@@ -36,6 +36,7 @@ struct RunResult {
   double dt_min_taken = 0, dt_max_taken = 0;  // [s]
   EnergyReport energy;
   std::vector<std::string> warnings;
+  std::vector<ElementEvent> events;  // e.g. ligament failures, with their times
 };
 
 struct RunControl {

@@ -1,0 +1,53 @@
+// Scalar force laws f(x) of a generalised deflection x (a deflection [m], a strain [1] or a
+// rotation [rad]), with the stiffness df/dx and the energy V(x) = ∫₀ˣ f. Laws used by
+// tension-only ligaments satisfy f(x ≤ 0) = 0; bushing laws are two-sided.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mjm {
+
+class ForceLaw {
+ public:
+  virtual ~ForceLaw() = default;
+  virtual double Force(double x) const = 0;      // [N] or [N·m]
+  virtual double Stiffness(double x) const = 0;  // df/dx
+  virtual double Energy(double x) const = 0;     // ∫₀ˣ f(s) ds
+  virtual std::string Describe() const = 0;
+};
+using ForceLawPtr = std::shared_ptr<const ForceLaw>;
+
+// f = k x for x > 0, else 0 (tension-only linear). k [N per unit of x].
+ForceLawPtr MakeLinearTensionLaw(double k);
+
+// Blankevoort et al. (1991) ligament law in strain ε: f = k ε² / (4 ε_l) for 0 ≤ ε ≤ 2 ε_l,
+// f = k (ε − ε_l) for ε > 2 ε_l, 0 for ε < 0. k [N per unit strain], ε_l the transition
+// (linear) strain parameter (Blankevoort: 0.03).
+ForceLawPtr MakeBlankevoortLaw(double k, double eps_l);
+
+// Polynomial f = Σ_{i≥1} c_i xⁱ (two-sided), coefficients c_1, c_2, … in SI per power of x.
+ForceLawPtr MakePolynomialLaw(std::vector<double> coefficients);
+
+// Tabulated f(x) through (x_i, f_i), strictly increasing x, monotone piecewise-cubic Hermite
+// interpolation (Fritsch & Carlson 1980): the curve is monotone wherever the data are.
+// Extrapolation: linear with the end slopes beyond both ends. Throws std::invalid_argument.
+ForceLawPtr MakeTabulatedLaw(std::vector<double> x, std::vector<double> f, std::string label);
+
+// Mattucci & Cronin (2015) three-region cervical ligament law, deflection d [m] (the paper's
+// constants are in mm and N):
+//   toe        F = C3 (exp(C4 d) − 1) d^m           0 ≤ d ≤ d_toe
+//   linear     F = F_D + C5 (d − d_toe)             d_toe < d ≤ d_lin
+//   post-lin.  F = A d³ + B d² + C d + D            d_lin < d ≤ d_fail
+// Beyond d_fail the law continues linearly with its slope at d_fail (the ligament element may
+// instead fail there). The energy of the toe region is integrated numerically once.
+struct MattucciParams {
+  std::string name;
+  double C3, C4, m, d_toe, F_D, C5, d_lin, A, B, C, D, d_fail;  // paper units: mm, N
+};
+ForceLawPtr MakeMattucciLaw(const MattucciParams& p);
+// Rows of ../shared/reference/cervical/mattucci2015_ligaments.csv (ALL, PLL, LF, CL, ISL).
+MattucciParams MattucciCervical(const std::string& ligament);
+
+}  // namespace mjm

@@ -1,0 +1,75 @@
+// Hill-type muscle along a TissuePath (seeds 003 and 004).
+//   contractile element  F_CE = F_max a f_L(l̃) f_V(ṽ)
+//     f_L = exp(−(l̃ − 1)²/γ_L), γ_L = 0.45 (Thelen 2003), l̃ = l_M / l_opt
+//     f_V = (1 + ṽ)/(1 − ṽ/A_f) shortening (Hill 1938, A_f = 0.25),
+//           (1 + ṽ f_ecc/B)/(1 + ṽ/B) lengthening, B = (f_ecc − 1)/(1 + 1/A_f) (C¹ at 0),
+//     ṽ = v_M / (v_max l_opt)
+//   parallel elastic element (seed 003, Luo & Goldsmith 1991, linear-hyperbolic):
+//     F_PE = k_PE A ε / (1 − ε/ε_max), ε = l̃ − 1 ≥ 0, k_PE = 33 400 N/m², ε_max = 0.7, valid
+//     to ε = 0.65 and continued linearly beyond (the equation is garbled in the seed's text;
+//     this is our reading of it)
+//   activation (Zajac 1989 form): ȧ = (u − a)(u/τ_act + (1 − u)/τ_deact), u = excitation(t),
+//     an exponential step response with τ_act (rise) and τ_deact (fall)
+//   tendon: rigid (l_M = L − l_ts) or elastic (Thelen 2003 exponential toe + linear, strain
+//     ε0 at F_max); with an elastic tendon the fibre length is a state and its velocity follows
+//     from F_T = F_CE + F_PE + β F_max ṽ (damped equilibrium, Millard et al. 2013, β = 0.1)
+//   short-range stiffness (seed 004 eq. 7): K = γ φ / x₀, γ = 23.4 (Cui et al. 2008).
+// Energy: V = V_PE (+ V_tendon); the contractile element's power −F_CE v_M is active input,
+// the fibre damper's β F_max ṽ v_M is dissipated.
+#pragma once
+
+#include "mjm/core/time_function.hpp"
+#include "tissues/path.hpp"
+
+namespace mjm {
+
+struct MuscleParams {
+  double max_force = 0;          // F_max = φ₀ [N]
+  double optimal_length = 0;     // l_opt = x₀ [m]
+  double tendon_slack = 0;       // l_ts [m]
+  double max_velocity = 10;      // v_max [l_opt/s]
+  double pe_area = 0;            // A, cross-section for the seed 003 parallel element [m²]; 0: none
+  double pe_k = 33400;           // k_PE [N/m²]
+  bool elastic_tendon = false;
+  double tendon_strain_at_fmax = 0.04;  // ε0
+  double tau_act = 0.010, tau_deact = 0.040;  // [s]
+  double min_activation = 0.01;
+  double fiber_damping = 0.1;    // β
+  double srs_gamma = 23.4;       // γ of K = γ φ / x₀
+  double initial_activation = 0.01;
+};
+
+class HillMuscle final : public ForceElement {
+ public:
+  // excitation u(t) in [0, 1] (clamped); the model gives the initial path length.
+  HillMuscle(std::string name, const Model& model, TissuePath path, const MuscleParams& p,
+             TimeFunctionPtr excitation);
+
+  std::string type() const override { return "muscle"; }
+  std::vector<std::string> OutputNames() const override {
+    return {"length", "fiber_length", "fiber_velocity", "tendon_strain", "excitation",
+            "activation", "force", "active_force", "passive_force", "srs_stiffness", "power"};
+  }
+  int NumStates() const override { return p_.elastic_tendon ? 2 : 1; }
+  void InitialStates(double* x) const override;
+  ElementEnergy Apply(const Model& model, Data& data, const double* x, double* xdot,
+                      double* out) const override;
+  void StiffnessLinks(const Model& model, std::vector<StiffnessLink>& links) const override;
+
+  // The normalised curves, for tests and plots.
+  static double ForceLength(double l_norm);
+  static double ForceVelocity(double v_norm);
+  double ParallelForce(double l_fiber) const;       // [N]
+  double ParallelEnergy(double l_fiber) const;      // [J]
+  double TendonForce(double l_tendon) const;        // [N]
+  double TendonEnergy(double l_tendon) const;       // [J]
+  const MuscleParams& params() const { return p_; }
+
+ private:
+  TissuePath path_;
+  MuscleParams p_;
+  TimeFunctionPtr u_;
+  double l_M0_ = 0;  // initial fibre length (elastic tendon: from static equilibrium)
+};
+
+}  // namespace mjm
