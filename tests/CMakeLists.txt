@@ -21,7 +21,11 @@ mjm_test(test_core
 mjm_test(test_no_allocation core/test_no_allocation.cpp)
 mjm_test(test_tissues
   tissues/test_bushing.cpp
-  tissues/test_energy_balance.cpp)
+  tissues/test_energy_balance.cpp
+  tissues/test_force_laws.cpp
+  tissues/test_path.cpp
+  tissues/test_ligament.cpp
+  tissues/test_joint_limit_muscle.cpp)
 mjm_test(test_case
   case/test_units.cpp
   case/test_parser.cpp)

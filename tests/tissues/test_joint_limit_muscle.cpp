@@ -1,0 +1,173 @@
+// Joint-limit torque against the Winters & Stark formula and its potential; Hill muscle:
+// isometric force–length, force–velocity, activation step response time constants, elastic
+// tendon equilibrium, short-range stiffness, and energy balance with active work.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_util.hpp"
+#include "tissues/joint_limit.hpp"
+#include "tissues/muscle.hpp"
+
+using namespace mjm;
+using namespace mjm::test;
+
+TEST(JointLimit, TorqueIsTheWintersStarkDoubleExponential) {
+  Model m;
+  m.bodies.push_back(FixedBody("humerus"));
+  m.bodies.push_back(FreeBody("ulna", 1, Vec3(1e-3, 1e-3, 1e-3)));
+  m.Finalize();
+  JointLimitParams p{2.0, 20.0, 3.0, 25.0, -1.0, 1.2, 0.05};
+  BushingFrames f(m, 0, Vec3::Zero(), Quat::Identity(), 1, Vec3::Zero(), Quat::Identity());
+  JointLimit jl("elbow_limit", f, Vec3::UnitZ(), p);
+  for (double th : {-1.1, -0.5, 0.0, 0.9, 1.25}) {
+    const double expected = 2.0 * std::exp(-20.0 * (th + 1.0)) - 3.0 * std::exp(-25.0 * (1.2 - th));
+    EXPECT_NEAR(jl.Torque(th, 0.0), expected, 1e-12 * std::max(1.0, std::abs(expected)));
+  }
+  EXPECT_LT(std::abs(jl.Torque(0.1, 0.0)), 1e-7);  // near zero in the normal range
+  EXPECT_NEAR(jl.Torque(0.0, 2.0), jl.Torque(0.0, 0.0) - 0.1, 1e-12);
+  // the applied torque at θ = 1.25 rad about z equals the formula (restoring: negative)
+  m.bodies[1].q_WB0 = Quat(Eigen::AngleAxisd(1.25, Vec3::UnitZ()));
+  m.elements.push_back(std::make_unique<JointLimit>("lim", f, Vec3::UnitZ(), p));
+  m.Finalize();
+  Data d(m);
+  InitializeState(m, d);
+  EXPECT_NEAR(d.element_out[0], 1.25, 1e-12);
+  EXPECT_NEAR(d.wrench[1].t_W[kTissue].z(), jl.Torque(1.25, 0.0), 1e-9);
+  EXPECT_LT(d.wrench[1].t_W[kTissue].z(), -1.0);
+}
+
+namespace {
+
+MuscleParams Params(bool elastic) {
+  MuscleParams p;
+  p.max_force = 200;        // [N]
+  p.optimal_length = 0.08;  // [m]
+  p.tendon_slack = 0.12;    // [m]
+  p.pe_area = 5e-4;         // 5 cm²
+  p.elastic_tendon = elastic;
+  p.initial_activation = 1.0;
+  return p;
+}
+
+// Origin on ground at 0, insertion on a prescribed body moving along x at speed v from x0.
+Model MuscleModel(const MuscleParams& p, double x0, double v, TimeFunctionPtr u) {
+  Model m;
+  m.bodies.push_back(FixedBody("ground"));
+  Body ins = FixedBody("insertion", Vec3(x0, 0, 0));
+  ins.kind = BodyKind::kPrescribed;
+  ins.motion[0] = {PrescribedKind::kVelocity, MakeConstant(v)};
+  m.bodies.push_back(ins);
+  TissuePath path(m, {{0, Vec3::Zero()}, {1, Vec3::Zero()}}, {});
+  m.elements.push_back(std::make_unique<HillMuscle>("m", m, std::move(path), p, u));
+  m.settings.integrator = IntegratorKind::kRk4;
+  m.settings.dt = 1e-5;
+  m.settings.output_dt = 1e-3;
+  m.Finalize();
+  return m;
+}
+
+}  // namespace
+
+TEST(HillMuscle, IsometricForceLengthMatchesTheCurves) {
+  const MuscleParams p = Params(false);
+  for (double ln : {0.7, 1.0, 1.3}) {
+    const Model m = MuscleModel(p, p.tendon_slack + ln * p.optimal_length, 0.0, MakeConstant(1.0));
+    Data d(m);
+    InitializeState(m, d);
+    const double eps = ln - 1;
+    const double kA = 33400 * 5e-4;
+    const double pe = eps > 0 ? kA * eps / (1 - eps / 0.7) : 0.0;
+    const double fl = std::exp(-(ln - 1) * (ln - 1) / 0.45);
+    EXPECT_NEAR(d.element_out[6], 200 * fl + pe, 1e-9) << "l~ = " << ln;
+  }
+  EXPECT_NEAR(HillMuscle::ForceLength(1.3), std::exp(-0.2), 1e-15);
+}
+
+TEST(HillMuscle, ForceVelocityMatchesHillsHyperbola) {
+  EXPECT_NEAR(HillMuscle::ForceVelocity(0.0), 1.0, 1e-15);
+  EXPECT_NEAR(HillMuscle::ForceVelocity(-1.0), 0.0, 1e-15);
+  EXPECT_NEAR(HillMuscle::ForceVelocity(-0.5), 0.5 / 3.0, 1e-15);  // (1 + v)/(1 − v/0.25)
+  EXPECT_NEAR(HillMuscle::ForceVelocity(0.5), (1 + 0.5 * 1.8 / 0.16) / (1 + 0.5 / 0.16), 1e-15);
+  // slope continuous at 0 (both sides 1 + 1/A_f = 5)
+  const double h = 1e-7;
+  EXPECT_NEAR((HillMuscle::ForceVelocity(h) - 1) / h, (1 - HillMuscle::ForceVelocity(-h)) / h, 1e-5);
+  // in a run: shortening at half of v_max at optimal length gives F = F_max f_V(−0.5)
+  MuscleParams p = Params(false);
+  p.pe_area = 0;
+  const double v = -0.5 * p.max_velocity * p.optimal_length;
+  const Model m = MuscleModel(p, p.tendon_slack + p.optimal_length, v, MakeConstant(1.0));
+  Data d(m);
+  InitializeState(m, d);
+  EXPECT_NEAR(d.element_out[6], 200 * HillMuscle::ForceVelocity(-0.5), 1e-9);
+}
+
+TEST(HillMuscle, ActivationStepResponseTimeConstants) {
+  MuscleParams p = Params(false);
+  p.initial_activation = 0.01;
+  // excitation on at t = 0 and off at 0.1 s
+  auto u = MakeTable({0.0, 0.1, 0.1 + 1e-9}, {1.0, 1.0, 0.0}, Interpolation::kLinear, "step");
+  Model m = MuscleModel(p, p.tendon_slack + p.optimal_length, 0.0, u);
+  // adaptive steps resolve the excitation's jump (a fixed RK4 step across it errs by O(h))
+  m.settings.integrator = IntegratorKind::kDormandPrince;
+  m.settings.rtol = 1e-10;
+  m.settings.atol = 1e-12;
+  m.settings.t_end = 0.25;
+  Data d(m);
+  Recorder rec([](const Model&, const Data& data) { return std::vector<double>{data.element_out[5]}; });
+  Simulate(m, d, rec, {});
+  for (size_t i = 0; i < rec.t.size(); ++i) {
+    const double t = rec.t[i];
+    if (t <= 0.1 && t > 0) {
+      EXPECT_NEAR(rec.rows[i][0], 1 - 0.99 * std::exp(-t / 0.010), 1e-6) << t;
+    } else if (t > 0.101) {
+      const double a1 = 1 - 0.99 * std::exp(-0.1 / 0.010);
+      EXPECT_NEAR(rec.rows[i][0], std::max(0.01, a1 * std::exp(-(t - 0.1) / 0.040)), 2e-5) << t;
+    }
+  }
+}
+
+TEST(HillMuscle, ElasticTendonEquilibriumAndShortRangeStiffness) {
+  const MuscleParams p = Params(true);
+  const double L = p.tendon_slack * 1.02 + p.optimal_length;
+  Model m = MuscleModel(p, L, 0.0, MakeConstant(1.0));
+  m.settings.t_end = 0.2;
+  Data d(m);
+  const HillMuscle& mus = static_cast<const HillMuscle&>(*m.elements[0]);
+  Recorder rec([](const Model&, const Data& data) {
+    return std::vector<double>{data.element_out[1], data.element_out[6], data.element_out[9]};
+  });
+  Simulate(m, d, rec, {});
+  // at rest: F_T(L − l_M) = F_max f_L(l_M) + F_PE(l_M) (fibre velocity 0)
+  const double lM = rec.rows.back()[0], T = rec.rows.back()[1];
+  EXPECT_NEAR(T, mus.TendonForce(L - lM), 1e-9);
+  EXPECT_NEAR(T, 200 * HillMuscle::ForceLength(lM / p.optimal_length) + mus.ParallelForce(lM), 1e-6 * T);
+  // seed 004 eq. 7: K = γ φ / x₀
+  EXPECT_NEAR(rec.rows.back()[2], 23.4 * T / p.optimal_length, 1e-9);
+}
+
+TEST(HillMuscle, EnergyBalanceIncludesActiveWork) {
+  for (bool elastic : {false, true}) {
+    MuscleParams p = Params(elastic);
+    p.initial_activation = 0.2;
+    Model m;
+    m.bodies.push_back(FixedBody("ground"));
+    m.bodies.push_back(FreeBody("forearm", 1.5, Vec3(1e-2, 1e-2, 1e-2),
+                                Vec3(p.tendon_slack * 1.01 + p.optimal_length, 0, 0)));
+    TissuePath path(m, {{0, Vec3::Zero()}, {1, Vec3(0, 0.01, 0)}}, {});
+    m.elements.push_back(std::make_unique<HillMuscle>("m", m, std::move(path), p,
+                                                      std::make_shared<Sine>(0.5, 4.0, 0.0, 0.5)));
+    m.settings.integrator = IntegratorKind::kDormandPrince;
+    m.settings.rtol = 1e-10;
+    m.settings.atol = 1e-12;
+    m.settings.t_end = 0.5;
+    m.settings.output_dt = 1e-3;
+    m.Finalize();
+    Data d(m);
+    Recorder rec([](const Model&, const Data&) { return std::vector<double>{}; });
+    const RunResult r = Simulate(m, d, rec, {});
+    ASSERT_EQ(r.status, "completed") << r.message;
+    EXPECT_GT(std::abs(r.energy.work_in), 1e-3) << "elastic " << elastic;
+    EXPECT_LT(r.energy.max_drift, 1e-6 * r.energy.scale) << "elastic " << elastic;
+  }
+}

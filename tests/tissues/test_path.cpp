@@ -1,0 +1,150 @@
+// Tissue paths: via points and wrapping against analytic lengths (sphere: tangent lines plus
+// a great-circle arc; cylinder: a helix), the force distribution against −T ∂L/∂x, the rate
+// against finite differences, and continuity of length and slope as contact starts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_util.hpp"
+#include "tissues/path.hpp"
+
+using namespace mjm;
+using namespace mjm::test;
+
+namespace {
+
+// Three bodies: ground (0), a free "bone" (1) carrying the obstacle, and a free end (2).
+Model ThreeBodies(const Vec3& p_end) {
+  Model m;
+  m.bodies.push_back(FixedBody("ground"));
+  m.bodies.push_back(FreeBody("bone", 1, Vec3(1, 1, 1), Vec3(0, 0, 0)));
+  m.bodies.push_back(FreeBody("end", 1, Vec3(1, 1, 1), p_end));
+  m.Finalize();
+  return m;
+}
+
+double LengthAt(const Model& m, const TissuePath& path) {
+  Data d(m);
+  InitializeState(m, d);
+  return path.Evaluate(d).length;
+}
+
+}  // namespace
+
+TEST(TissuePath, ViaPointsSumTheirSegments) {
+  Model m = ThreeBodies(Vec3(3, 4, 0));
+  TissuePath path(m, {{0, Vec3(0, 0, 0)}, {1, Vec3(0, 0, 1)}, {2, Vec3(0, 0, 0)}}, {});
+  EXPECT_NEAR(LengthAt(m, path), 1.0 + std::sqrt(9 + 16 + 1), 1e-14);
+}
+
+TEST(TissuePath, SphereWrapMatchesTangentsPlusGreatCircle) {
+  const double R = 0.02, r = 0.05, alpha = 2.4;  // both ends at distance r, 2.4 rad apart
+  Model m = ThreeBodies(Vec3(r * std::cos(alpha), r * std::sin(alpha), 0));
+  WrapObstacle w;
+  w.kind = WrapObstacle::Kind::kSphere;
+  w.body = 1;
+  w.radius = R;
+  w.segment = 0;
+  TissuePath path(m, {{0, Vec3(r, 0, 0)}, {2, Vec3::Zero()}}, {w});
+  const double expected = 2 * std::sqrt(r * r - R * R) + R * (alpha - 2 * std::acos(R / r));
+  EXPECT_NEAR(LengthAt(m, path), expected, 1e-14);
+}
+
+TEST(TissuePath, CylinderWrapIsAHelix) {
+  // both ends just outside the surface: the path is (nearly) the helix of angle φ and rise h
+  const double R = 0.015, phi = 2.0, h = 0.03, r = R * (1 + 1e-9);
+  Model m = ThreeBodies(Vec3(r * std::cos(phi), r * std::sin(phi), h));
+  WrapObstacle w;
+  w.kind = WrapObstacle::Kind::kCylinder;
+  w.body = 1;
+  w.radius = R;
+  w.axis_B = Vec3::UnitZ();
+  TissuePath path(m, {{0, Vec3(r, 0, 0)}, {2, Vec3::Zero()}}, {w});
+  EXPECT_NEAR(LengthAt(m, path), std::hypot(R * phi, h), 1e-9 * R);
+}
+
+TEST(TissuePath, LengthAndSlopeContinuousAsContactStarts) {
+  // the end slides along y at x = 0.1, z = 0; the straight line from (−0.1, s, 0) … crosses the
+  // sphere of radius 0.02 at the origin when |s| < 0.02 at the midpoint
+  const double R = 0.02;
+  auto length = [&](double s) {
+    Model m = ThreeBodies(Vec3(0.1, s, 0));
+    WrapObstacle w;
+    w.body = 1;
+    w.radius = R;
+    TissuePath path(m, {{0, Vec3(-0.1, s, 0)}, {2, Vec3::Zero()}}, {w});
+    return LengthAt(m, path);
+  };
+  // onset where the segment's distance to the centre equals R: s = R
+  const double s0 = R, h = 1e-7;
+  EXPECT_NEAR(length(s0 + 1e-12), length(s0 - 1e-12), 1e-12);
+  const double slope_out = (length(s0 + 2 * h) - length(s0 + h)) / h;
+  const double slope_in = (length(s0 - h) - length(s0 - 2 * h)) / h;
+  EXPECT_NEAR(slope_out, slope_in, 1e-5);  // no kink: the gradient is continuous
+  EXPECT_GT(length(0.0), 0.2);              // wrapped is longer than straight
+}
+
+TEST(TissuePath, WrenchIsMinusTensionTimesLengthGradientAndRateMatches) {
+  Model m = ThreeBodies(Vec3(0.08, 0.03, 0.02));
+  m.bodies[1].w_WB0 = Vec3(0.3, -0.2, 0.5);
+  m.bodies[1].v_WBo0 = Vec3(0.01, 0.0, -0.02);
+  m.bodies[2].v_WBo0 = Vec3(-0.05, 0.02, 0.01);
+  m.bodies[2].w_WB0 = Vec3(0.1, 0.4, 0.0);
+  m.Finalize();
+  for (auto kind : {WrapObstacle::Kind::kSphere, WrapObstacle::Kind::kCylinder}) {
+    WrapObstacle w;
+    w.kind = kind;
+    w.body = 1;
+    w.radius = 0.025;  // the straight segment passes 22 mm from the centre: wrapped
+    w.axis_B = Vec3(0.2, 0.1, 1).normalized();
+    w.segment = 1;
+    TissuePath path(m, {{0, Vec3(-0.06, 0.01, 0)}, {0, Vec3(-0.05, 0.005, 0.01)}, {2, Vec3(0, 0.01, 0)}},
+                    {w});
+    Data d(m);
+    InitializeState(m, d);
+    const auto pk = path.Evaluate(d);
+    ASSERT_EQ(pk.wrapped, 1);
+    for (auto& wr : d.wrench) wr.Clear();
+    const double T = 7.0;
+    path.ApplyTension(d, T, kTissue);
+    // rate: L(t + h) with the free bodies advanced rigidly
+    const double h = 1e-7;
+    auto advanced = [&](double dt) {
+      Eigen::VectorXd x = d.x;
+      for (int b : {1, 2}) {
+        const int o = m.bodies[b].state_offset;
+        x.segment<3>(o) += dt * x.segment<3>(o + 7);
+        Quat q(x[o + 3], x[o + 4], x[o + 5], x[o + 6]);
+        q = q * QuatFromRotationVector(dt * Vec3(x.segment<3>(o + 10)));
+        x[o + 3] = q.w(), x[o + 4] = q.x(), x[o + 5] = q.y(), x[o + 6] = q.z();
+      }
+      Data d2(m);
+      UpdateKinematics(m, d2, 0, x);
+      return path.Evaluate(d2).length;
+    };
+    EXPECT_NEAR(pk.rate, (advanced(h) - advanced(-h)) / (2 * h), 1e-7);
+    // force on each free body = −T ∂L/∂x_body (translation), torque = −T ∂L/∂φ
+    for (int b : {1, 2}) {
+      for (int j = 0; j < 6; ++j) {
+        auto moved = [&](double e) {
+          Eigen::VectorXd x = d.x;
+          const int o = m.bodies[b].state_offset;
+          if (j < 3) {
+            x[o + j] += e;
+          } else {
+            Vec3 dphi = Vec3::Zero();
+            dphi[j - 3] = e;
+            const Quat q = QuatFromRotationVector(dphi) * Quat(x[o + 3], x[o + 4], x[o + 5], x[o + 6]);
+            x[o + 3] = q.w(), x[o + 4] = q.x(), x[o + 5] = q.y(), x[o + 6] = q.z();
+          }
+          Data d2(m);
+          UpdateKinematics(m, d2, 0, x);
+          return path.Evaluate(d2).length;
+        };
+        const double grad = (moved(h) - moved(-h)) / (2 * h);
+        const double gen = j < 3 ? d.wrench[b].f_W[kTissue][j] : d.wrench[b].t_W[kTissue][j - 3];
+        EXPECT_NEAR(gen, -T * grad, 1e-6) << "body " << b << " dof " << j;
+      }
+    }
+  }
+}
