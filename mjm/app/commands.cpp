@@ -15,6 +15,7 @@
 #include "mjm/core/simulator.hpp"
 #include "mjm/core/stability.hpp"
 #include "mjm/io/writers.hpp"
+#include "tissues/ligament.hpp"
 
 namespace fs = std::filesystem;
 
@@ -78,6 +79,11 @@ int CmdValidate(const std::string& case_path) {
         case_path.c_str(), model.bodies.size(), model.elements.size(), model.loads.size(),
         model.num_states, Num(est.dt_critical).c_str(), IntegratorName(model.settings.integrator),
         Num(model.settings.dt).c_str());
+    for (const auto& e : model.elements)
+      if (const auto* lig = dynamic_cast<const Ligament*>(e.get()))
+        std::printf("  ligament %s: slack length %.6g mm (path length %.6g mm at the initial pose)\n",
+                    lig->name().c_str(), lig->slack_length() * 1e3,
+                    lig->path().InitialLength(model) * 1e3);
     for (const auto& w : warnings) std::printf("warning: %s\n", w.c_str());
     return kExitOk;
   } catch (const InputError& e) {

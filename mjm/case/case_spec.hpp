@@ -9,6 +9,10 @@
 
 #include "mjm/core/input_error.hpp"
 #include "mjm/core/model.hpp"
+#include "tissues/force_law.hpp"
+#include "tissues/joint_limit.hpp"
+#include "tissues/ligament.hpp"
+#include "tissues/muscle.hpp"
 
 namespace mjm {
 
@@ -45,8 +49,30 @@ struct FrameSpec {
   Quat orientation = Quat::Identity();
 };
 
+struct PathPointSpec {
+  BodyRef body;
+  Vec3 point = Vec3::Zero();  // [m], body frame
+};
+
+struct WrapSpec {
+  BodyRef body;
+  Mark mark;
+  WrapObstacle::Kind kind = WrapObstacle::Kind::kSphere;
+  Vec3 center = Vec3::Zero();  // [m], body frame
+  Vec3 axis = Vec3::UnitZ();   // cylinder axis, body frame
+  double radius = 0;           // [m]
+  int segment = 0;
+};
+
+struct LawSpec {
+  ForceLawPtr law;
+  LawVariable variable = LawVariable::kDeflection;
+  std::optional<double> fail_deflection;  // [m] (Mattucci with failure: true)
+  Mark mark;
+};
+
 struct TissueSpec {
-  std::string name, type, path;
+  std::string name, type, path_text;  // path_text: "tissues[3] 'ALL_C4C5'"
   Mark mark;
   BodyRef body1, body2;
   // spring_dashpot
@@ -57,6 +83,19 @@ struct TissueSpec {
   FrameSpec frame1;
   std::optional<FrameSpec> frame2;
   Mat6 stiffness6 = Mat6::Zero(), damping6 = Mat6::Zero();
+  // ligament, muscle
+  std::vector<PathPointSpec> path;
+  std::vector<WrapSpec> wraps;
+  LawSpec law;
+  std::optional<double> reference_strain, reference_force;  // slack-length calibration
+  // nonlinear_bushing
+  std::array<ForceLawPtr, 6> axis_laws;
+  // joint_limit
+  Vec3 axis = Vec3::UnitZ();
+  JointLimitParams limit;
+  // muscle
+  MuscleParams muscle;
+  TimeFunctionPtr excitation;
 };
 
 struct LoadSpec {

@@ -7,7 +7,11 @@
 #include <sstream>
 
 #include "mjm/case/case_spec.hpp"
+#include "tissues/joint_limit.hpp"
+#include "tissues/ligament.hpp"
 #include "tissues/linear_bushing.hpp"
+#include "tissues/muscle.hpp"
+#include "tissues/nonlinear_bushing.hpp"
 #include "tissues/spring_dashpot.hpp"
 
 namespace mjm {
@@ -48,6 +52,18 @@ int Lookup(const CaseSpec& spec, const Model& m, const BodyRef& ref, const std::
         "'" + key + "' names body '" + ref.name + "', which does not exist (bodies:" + known + ")");
   }
   return b;
+}
+
+// Frame on body b coinciding with frame1 on body a at the initial pose: X_BM = X_WB0⁻¹ X_WA0 X_AF.
+FrameSpec CoincidentFrame(const Model& m, int a, const FrameSpec& f1, int b) {
+  const Body& A = m.bodies[a];
+  const Body& B = m.bodies[b];
+  const Vec3 p_WFo = A.p_WBo0 + A.q_WB0 * f1.position;
+  const Quat q_WF = A.q_WB0 * f1.orientation;
+  FrameSpec f2;
+  f2.position = B.q_WB0.conjugate() * (p_WFo - B.p_WBo0);
+  f2.orientation = B.q_WB0.conjugate() * q_WF;
+  return f2;
 }
 
 }  // namespace
@@ -114,39 +130,72 @@ Model Compile(const CaseSpec& spec) {
 
   names.clear();
   for (const TissueSpec& t : spec.tissues) {
+    const std::string& tp = t.path_text;
     if (auto it = names.find(t.name); it != names.end())
-      throw InputError(spec.file, t.mark, t.path,
+      throw InputError(spec.file, t.mark, tp,
                        "duplicate tissue name '" + t.name + "' (first used by " + it->second + ")");
-    names[t.name] = t.path;
-    const int a = Lookup(spec, m, t.body1, t.path, "body1");
-    const int b = Lookup(spec, m, t.body2, t.path, "body2");
-    if (a == b)
-      throw InputError(spec.file, t.body2.mark, t.path,
-                       "body1 and body2 are both '" + t.body1.name + "'");
+    names[t.name] = tp;
+    const int a = Lookup(spec, m, t.body1, tp, "body1");
+    const int b = Lookup(spec, m, t.body2, tp, "body2");
+    if (a == b && t.path.size() <= 2)
+      throw InputError(spec.file, t.body2.mark, tp, "body1 and body2 are both '" + t.body1.name + "'");
     try {
       if (t.type == "spring_dashpot") {
-        const double L0 =
-            t.rest_length ? *t.rest_length : InitialDistance(m, a, t.point1, b, t.point2);
+        const double L0 = t.rest_length ? *t.rest_length : InitialDistance(m, a, t.point1, b, t.point2);
         m.elements.push_back(std::make_unique<SpringDashpot>(t.name, m, a, t.point1, b, t.point2,
                                                              t.stiffness, t.damping, L0));
-      } else {
-        FrameSpec f2;
-        if (t.frame2) {
-          f2 = *t.frame2;
-        } else {  // M coincides with F at the initial pose: X_BM = X_WB0⁻¹ X_WA0 X_AF
-          const Body& A = m.bodies[a];
-          const Body& B = m.bodies[b];
-          const Vec3 p_WFo = A.p_WBo0 + A.q_WB0 * t.frame1.position;
-          const Quat q_WF = A.q_WB0 * t.frame1.orientation;
-          f2.position = B.q_WB0.conjugate() * (p_WFo - B.p_WBo0);
-          f2.orientation = B.q_WB0.conjugate() * q_WF;
+      } else if (t.type == "bushing" || t.type == "nonlinear_bushing" || t.type == "joint_limit") {
+        const FrameSpec f2 = t.frame2 ? *t.frame2 : CoincidentFrame(m, a, t.frame1, b);
+        if (t.type == "bushing") {
+          m.elements.push_back(std::make_unique<LinearBushing>(
+              t.name, m, a, t.frame1.position, t.frame1.orientation, b, f2.position, f2.orientation,
+              t.stiffness6, t.damping6));
+        } else {
+          BushingFrames frames(m, a, t.frame1.position, t.frame1.orientation, b, f2.position, f2.orientation);
+          if (t.type == "nonlinear_bushing")
+            m.elements.push_back(std::make_unique<NonlinearBushing>(t.name, frames, t.axis_laws,
+                                                                    t.stiffness6, t.damping6));
+          else
+            m.elements.push_back(std::make_unique<JointLimit>(t.name, frames, t.axis, t.limit));
         }
-        m.elements.push_back(std::make_unique<LinearBushing>(
-            t.name, m, a, t.frame1.position, t.frame1.orientation, b, f2.position, f2.orientation,
-            t.stiffness6, t.damping6));
+      } else {  // ligament, muscle: a path
+        std::vector<PathPoint> pts;
+        for (size_t k = 0; k < t.path.size(); ++k)
+          pts.push_back({Lookup(spec, m, t.path[k].body, tp, "path[" + std::to_string(k) + "].body"),
+                         t.path[k].point});
+        std::vector<WrapObstacle> wraps;
+        for (size_t k = 0; k < t.wraps.size(); ++k) {
+          const WrapSpec& w = t.wraps[k];
+          WrapObstacle o;
+          o.kind = w.kind;
+          o.body = Lookup(spec, m, w.body, tp, "wrap[" + std::to_string(k) + "].body");
+          o.p_BoC_B = w.center;
+          o.axis_B = w.axis;
+          o.radius = w.radius;
+          o.segment = w.segment;
+          wraps.push_back(o);
+        }
+        TissuePath path(m, pts, wraps);
+        if (t.type == "muscle") {
+          m.elements.push_back(std::make_unique<HillMuscle>(t.name, m, std::move(path), t.muscle, t.excitation));
+        } else {
+          const double L_ref = path.InitialLength(m);
+          double L0;
+          if (t.rest_length) {
+            L0 = *t.rest_length;
+          } else if (t.reference_strain) {
+            L0 = L_ref / (1 + *t.reference_strain);
+          } else if (t.reference_force) {
+            L0 = SlackLengthForReferenceForce(*t.law.law, t.law.variable, L_ref, *t.reference_force);
+          } else {
+            L0 = L_ref;  // taut but unloaded at the initial pose
+          }
+          m.elements.push_back(std::make_unique<Ligament>(t.name, std::move(path), t.law.law, t.law.variable,
+                                                          L0, t.damping, t.law.fail_deflection));
+        }
       }
     } catch (const std::invalid_argument& e) {
-      throw InputError(spec.file, t.mark, t.path, e.what());
+      throw InputError(spec.file, t.mark, tp, e.what());
     }
   }
 

@@ -13,6 +13,7 @@
 #include "mjm/case/case_spec.hpp"
 #include "mjm/case/units.hpp"
 #include "mjm/io/csv.hpp"
+#include "tissues/force_law.hpp"
 
 namespace mjm {
 
@@ -511,40 +512,270 @@ BodySpec ParseBody(const Reader& r, const YAML::Node& n, size_t i) {
   return b;
 }
 
+// Path: `path: [{body, point}, …]` or the two-point shorthand body1/point1/body2/point2; wraps.
+void ParsePath(const Reader& r, const YAML::Node& n, TissueSpec& t) {
+  const std::string& p = t.path_text;
+  if (n["path"]) {
+    if (n["body1"] || n["body2"] || n["point1"] || n["point2"])
+      r.Fail(n["path"], p, "give either 'path' or body1/point1/body2/point2, not both");
+    const YAML::Node pn = n["path"];
+    if (!pn.IsSequence() || pn.size() < 2) r.Fail(pn, p, "'path' must be a list of at least 2 points");
+    for (size_t k = 0; k < pn.size(); ++k) {
+      const std::string key = "path[" + std::to_string(k) + "]";
+      r.RequireMap(pn[k], p, "'" + key + "'");
+      r.CheckKeys(pn[k], p, {"body", "point"});
+      PathPointSpec pt;
+      pt.body = Ref(r, pn[k], "body", p);
+      if (pn[k]["point"]) pt.point = r.Vector3(pn[k]["point"], dim::kLength, p, key + ".point");
+      t.path.push_back(pt);
+    }
+  } else {
+    PathPointSpec a, b;
+    a.body = Ref(r, n, "body1", p);
+    b.body = Ref(r, n, "body2", p);
+    if (n["point1"]) a.point = r.Vector3(n["point1"], dim::kLength, p, "point1");
+    if (n["point2"]) b.point = r.Vector3(n["point2"], dim::kLength, p, "point2");
+    t.path = {a, b};
+  }
+  t.body1 = t.path.front().body;
+  t.body2 = t.path.back().body;
+  if (const YAML::Node wn = n["wrap"]) {
+    if (!wn.IsSequence()) r.Fail(wn, p, "'wrap' must be a list of obstacles");
+    for (size_t k = 0; k < wn.size(); ++k) {
+      const std::string key = "wrap[" + std::to_string(k) + "]";
+      r.RequireMap(wn[k], p, "'" + key + "'");
+      r.CheckKeys(wn[k], p, {"type", "body", "center", "axis", "radius", "segment"});
+      WrapSpec w;
+      w.mark = MarkOf(wn[k]);
+      w.kind = r.Choice(r.Required(wn[k], "type", p), p, key + ".type", {"sphere", "cylinder"}) == "sphere"
+                   ? WrapObstacle::Kind::kSphere
+                   : WrapObstacle::Kind::kCylinder;
+      w.body = Ref(r, wn[k], "body", p);
+      if (wn[k]["center"]) w.center = r.Vector3(wn[k]["center"], dim::kLength, p, key + ".center");
+      if (wn[k]["axis"]) {
+        if (w.kind == WrapObstacle::Kind::kSphere) r.Fail(wn[k]["axis"], p, "a sphere has no axis");
+        w.axis = r.Vector3(wn[k]["axis"], dim::kNone, p, key + ".axis");
+      }
+      w.radius = r.Positive(r.Required(wn[k], "radius", p), dim::kLength, p, key + ".radius");
+      w.segment = wn[k]["segment"] ? static_cast<int>(r.Quantity(wn[k]["segment"], dim::kNone, p, key + ".segment")) : 0;
+      t.wraps.push_back(w);
+    }
+  }
+}
+
+// Dimension of the i-th polynomial coefficient (i ≥ 1): force per xⁱ.
+Dimension CoefficientDim(const Dimension& force, bool length_variable, int i) {
+  return length_variable ? Dimension{force.M, force.L - i, force.T} : force;
+}
+
+// A force law. `force` is the dimension of the law's output (force or torque);
+// length_variable: x is a length (deflection) rather than a strain or angle.
+// two_sided: bushing axes (linear means f = k x for all x).
+LawSpec ParseLaw(const Reader& r, const YAML::Node& n, const std::string& p, const std::string& key,
+                 Dimension force, bool allow_strain, bool two_sided, bool rotational) {
+  LawSpec ls;
+  ls.mark = MarkOf(n);
+  r.RequireMap(n, p, "'" + key + "'");
+  std::vector<std::string> types = {"linear", "polynomial", "table"};
+  if (!two_sided) types.insert(types.end(), {"blankevoort", "mattucci"});
+  const std::string type = r.Choice(r.Required(n, "type", p), p, key + ".type", types);
+  const std::string k = key + ".";
+  // variable: strain (ligaments, optional) or deflection; bushing rotation axes: angle
+  bool strain = false;
+  auto read_variable = [&]() {
+    if (!n["variable"]) return;
+    if (!allow_strain) r.Fail(n["variable"], p, "'" + k + "variable' only applies to ligaments");
+    strain = r.Choice(n["variable"], p, k + "variable", {"strain", "deflection"}) == "strain";
+  };
+  const Dimension x_dim = (rotational || strain) ? dim::kNone : dim::kLength;
+  try {
+    if (type == "linear") {
+      r.CheckKeys(n, p, {"type", "stiffness", "variable"});
+      read_variable();
+      const bool len = !(rotational || strain);
+      const double kk = r.Quantity(r.Required(n, "stiffness", p), CoefficientDim(force, len, 1), p, k + "stiffness");
+      ls.law = two_sided ? MakePolynomialLaw({kk}) : MakeLinearTensionLaw(kk);
+    } else if (type == "polynomial") {
+      r.CheckKeys(n, p, {"type", "coefficients", "variable"});
+      read_variable();
+      const bool len = !(rotational || strain);
+      const YAML::Node cn = r.Required(n, "coefficients", p);
+      if (!cn.IsSequence() || cn.size() == 0) r.Fail(cn, p, "'" + k + "coefficients' must be a list c1, c2, …");
+      std::vector<double> c;
+      for (size_t i = 0; i < cn.size(); ++i)
+        c.push_back(r.Quantity(cn[i], CoefficientDim(force, len, static_cast<int>(i) + 1), p,
+                               k + "coefficients[" + std::to_string(i) + "]"));
+      ls.law = MakePolynomialLaw(c);
+    } else if (type == "table") {
+      r.CheckKeys(n, p, {"type", "points", "variable"});
+      read_variable();
+      const Dimension xd = (rotational || strain) ? dim::kNone : dim::kLength;
+      const YAML::Node pts = r.Required(n, "points", p);
+      if (!pts.IsSequence() || pts.size() < 2) r.Fail(pts, p, "'" + k + "points' must list at least 2 [x, f] pairs");
+      std::vector<double> xs, fs;
+      for (size_t i = 0; i < pts.size(); ++i) {
+        if (!pts[i].IsSequence() || pts[i].size() != 2)
+          r.Fail(pts[i], p, "'" + k + "points[" + std::to_string(i) + "]' must be [x, f]");
+        xs.push_back(r.Quantity(pts[i][0], xd, p, k + "points[" + std::to_string(i) + "][0]"));
+        fs.push_back(r.Quantity(pts[i][1], force, p, k + "points[" + std::to_string(i) + "][1]"));
+      }
+      ls.law = MakeTabulatedLaw(xs, fs, p + " " + key);
+    } else if (type == "blankevoort") {
+      r.CheckKeys(n, p, {"type", "stiffness", "transition_strain"});
+      strain = true;
+      ls.law = MakeBlankevoortLaw(
+          r.Quantity(r.Required(n, "stiffness", p), dim::kForce, p, k + "stiffness"),
+          n["transition_strain"] ? r.Positive(n["transition_strain"], dim::kNone, p, k + "transition_strain")
+                                 : 0.03);
+    } else {  // mattucci
+      r.CheckKeys(n, p, {"type", "ligament", "failure"});
+      const MattucciParams mp = MattucciCervical(
+          r.Choice(r.Required(n, "ligament", p), p, k + "ligament", {"ALL", "PLL", "LF", "CL", "ISL"}));
+      ls.law = MakeMattucciLaw(mp);
+      if (n["failure"] && r.Bool(n["failure"], p, k + "failure")) ls.fail_deflection = mp.d_fail * 1e-3;
+    }
+  } catch (const std::invalid_argument& e) {
+    r.Fail(n, p, "'" + key + "': " + e.what());
+  }
+  (void)x_dim;
+  ls.variable = strain ? LawVariable::kStrain : LawVariable::kDeflection;
+  return ls;
+}
+
+void ParseBushingFrames(const Reader& r, const YAML::Node& n, TissueSpec& t) {
+  const std::string& p = t.path_text;
+  t.body1 = Ref(r, n, "body1", p);
+  t.body2 = Ref(r, n, "body2", p);
+  if (n["frame1"]) t.frame1 = r.Frame(n["frame1"], p, "frame1");
+  if (n["frame2"]) t.frame2 = r.Frame(n["frame2"], p, "frame2");
+}
+
+// Table C of seed 004 (Yamaguchi et al. 1990) or any CSV with the same columns.
+void LoadMuscleRow(const Reader& r, const YAML::Node& n, const std::string& p, MuscleParams& m) {
+  r.RequireMap(n, p, "'parameters'");
+  r.CheckKeys(n, p, {"file", "muscle"});
+  const std::string rel = r.String(r.Required(n, "file", p), p, "parameters.file");
+  const std::string want = r.String(r.Required(n, "muscle", p), p, "parameters.muscle");
+  const CsvText t = ReadCsvText((std::filesystem::path(r.base_dir_) / rel).string(), rel);
+  auto col = [&](const char* name) {
+    for (size_t c = 0; c < t.names.size(); ++c)
+      if (t.names[c] == name) return c;
+    r.Fail(n["file"], p, rel + " has no column '" + name + "'");
+  };
+  const size_t cm = col("muscle"), cf = col("max_force_N"), cl = col("fiber_length_cm"),
+               ct = col("tendon_length_cm"), ca = col("pcsa_cm2");
+  for (size_t i = 0; i < t.rows.size(); ++i) {
+    if (t.rows[i][cm] != want) continue;
+    auto num = [&](size_t c) {
+      std::string err;
+      auto q = ParseQuantity(t.rows[i][c], err);
+      if (!q) throw InputError(rel, {t.line[i], static_cast<int>(c) + 1}, "", err);
+      return q->value;
+    };
+    m.max_force = num(cf);
+    m.optimal_length = num(cl) * 1e-2;
+    m.tendon_slack = num(ct) * 1e-2;
+    m.pe_area = num(ca) * 1e-4;
+    return;
+  }
+  r.Fail(n["muscle"], p, "muscle '" + want + "' is not in " + rel);
+}
+
 TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
   TissueSpec t;
   t.mark = MarkOf(n);
-  t.path = ElementPath("tissues", i, "");
-  r.RequireMap(n, t.path, "a tissue element");
+  t.path_text = ElementPath("tissues", i, "");
+  r.RequireMap(n, t.path_text, "a tissue element");
   if (n["name"] && n["name"].IsScalar())
-    t.path = ElementPath("tissues", i, n["name"].as<std::string>());
-  const std::string& p = t.path;
+    t.path_text = ElementPath("tissues", i, n["name"].as<std::string>());
+  const std::string& p = t.path_text;
   t.name = r.String(r.Required(n, "name", p), p, "name");
-  t.type = r.Choice(r.Required(n, "type", p), p, "type", {"spring_dashpot", "bushing"});
+  t.type = r.Choice(r.Required(n, "type", p), p, "type",
+                    {"spring_dashpot", "bushing", "ligament", "nonlinear_bushing", "joint_limit", "muscle"});
   if (t.type == "spring_dashpot") {
-    r.CheckKeys(n, p,
-                {"name", "type", "body1", "point1", "body2", "point2", "stiffness", "damping",
-                 "rest_length"});
+    r.CheckKeys(n, p, {"name", "type", "body1", "point1", "body2", "point2", "stiffness",
+                       "damping", "rest_length"});
     t.body1 = Ref(r, n, "body1", p);
     t.body2 = Ref(r, n, "body2", p);
     if (n["point1"]) t.point1 = r.Vector3(n["point1"], dim::kLength, p, "point1");
     if (n["point2"]) t.point2 = r.Vector3(n["point2"], dim::kLength, p, "point2");
     t.stiffness = r.Quantity(r.Required(n, "stiffness", p), dim::kStiffness, p, "stiffness");
     if (n["damping"]) t.damping = r.Quantity(n["damping"], dim::kDamping, p, "damping");
-    if (n["rest_length"])
-      t.rest_length = r.Quantity(n["rest_length"], dim::kLength, p, "rest_length");
-  } else {
-    r.CheckKeys(n, p,
-                {"name", "type", "body1", "frame1", "body2", "frame2", "stiffness", "damping"});
-    t.body1 = Ref(r, n, "body1", p);
-    t.body2 = Ref(r, n, "body2", p);
-    if (n["frame1"]) t.frame1 = r.Frame(n["frame1"], p, "frame1");
-    if (n["frame2"]) t.frame2 = r.Frame(n["frame2"], p, "frame2");
+    if (n["rest_length"]) t.rest_length = r.Quantity(n["rest_length"], dim::kLength, p, "rest_length");
+  } else if (t.type == "bushing") {
+    r.CheckKeys(n, p, {"name", "type", "body1", "frame1", "body2", "frame2", "stiffness", "damping"});
+    ParseBushingFrames(r, n, t);
     t.stiffness6 = r.Matrix6(r.Required(n, "stiffness", p), dim::kStiffness, dim::kForce,
                              dim::kTorque, p, "stiffness");
     if (n["damping"])
       t.damping6 = r.Matrix6(n["damping"], dim::kDamping, Dimension{1, 1, -1}, dim::kRotDamping, p,
                              "damping");
+  } else if (t.type == "ligament") {
+    r.CheckKeys(n, p, {"name", "type", "path", "body1", "point1", "body2", "point2", "wrap", "law",
+                       "slack_length", "reference_strain", "reference_force", "damping"});
+    ParsePath(r, n, t);
+    t.law = ParseLaw(r, r.Required(n, "law", p), p, "law", dim::kForce, true, false, false);
+    const int given = (n["slack_length"] ? 1 : 0) + (n["reference_strain"] ? 1 : 0) + (n["reference_force"] ? 1 : 0);
+    if (given > 1)
+      r.Fail(n, p, "give one of slack_length, reference_strain, reference_force");
+    if (n["slack_length"]) t.rest_length = r.Positive(n["slack_length"], dim::kLength, p, "slack_length");
+    if (n["reference_strain"]) t.reference_strain = r.Quantity(n["reference_strain"], dim::kNone, p, "reference_strain");
+    if (n["reference_force"]) t.reference_force = r.Positive(n["reference_force"], dim::kForce, p, "reference_force");
+    if (n["damping"]) t.damping = r.Quantity(n["damping"], dim::kDamping, p, "damping");
+  } else if (t.type == "nonlinear_bushing") {
+    r.CheckKeys(n, p, {"name", "type", "body1", "frame1", "body2", "frame2", "axes", "coupling", "damping"});
+    ParseBushingFrames(r, n, t);
+    const YAML::Node an = r.Required(n, "axes", p);
+    r.RequireMap(an, p, "'axes'");
+    const std::vector<std::string> axes = {"x", "y", "z", "rx", "ry", "rz"};
+    r.CheckKeys(an, p, axes);
+    for (int a = 0; a < 6; ++a)
+      if (an[axes[a]])
+        t.axis_laws[a] = ParseLaw(r, an[axes[a]], p, "axes." + axes[a], a < 3 ? dim::kForce : dim::kTorque,
+                                  false, true, a >= 3).law;
+    if (n["coupling"])
+      t.stiffness6 = r.Matrix6(n["coupling"], dim::kStiffness, dim::kForce, dim::kTorque, p, "coupling");
+    if (n["damping"])
+      t.damping6 = r.Matrix6(n["damping"], dim::kDamping, Dimension{1, 1, -1}, dim::kRotDamping, p, "damping");
+  } else if (t.type == "joint_limit") {
+    r.CheckKeys(n, p, {"name", "type", "body1", "frame1", "body2", "frame2", "axis", "lower", "upper",
+                       "k_lower", "rate_lower", "k_upper", "rate_upper", "damping"});
+    ParseBushingFrames(r, n, t);
+    if (n["axis"]) t.axis = r.Vector3(n["axis"], dim::kNone, p, "axis");
+    JointLimitParams& L = t.limit;
+    L.theta_lo = r.Quantity(r.Required(n, "lower", p), dim::kNone, p, "lower");
+    L.theta_hi = r.Quantity(r.Required(n, "upper", p), dim::kNone, p, "upper");
+    L.k1 = r.Quantity(r.Required(n, "k_lower", p), dim::kTorque, p, "k_lower");
+    L.k2 = r.Quantity(r.Required(n, "rate_lower", p), dim::kNone, p, "rate_lower");
+    L.k3 = r.Quantity(r.Required(n, "k_upper", p), dim::kTorque, p, "k_upper");
+    L.k4 = r.Quantity(r.Required(n, "rate_upper", p), dim::kNone, p, "rate_upper");
+    if (n["damping"]) L.damping = r.Quantity(n["damping"], dim::kRotDamping, p, "damping");
+  } else {  // muscle
+    r.CheckKeys(n, p, {"name", "type", "path", "body1", "point1", "body2", "point2", "wrap", "parameters",
+                       "max_force", "optimal_length", "tendon_slack", "max_velocity", "pe_area",
+                       "elastic_tendon", "tendon_strain", "tau_act", "tau_deact", "min_activation",
+                       "fiber_damping", "srs_gamma", "initial_activation", "excitation"});
+    ParsePath(r, n, t);
+    MuscleParams& m = t.muscle;
+    if (n["parameters"]) LoadMuscleRow(r, n["parameters"], p, m);
+    if (!n["parameters"]) {
+      r.Required(n, "max_force", p);
+      r.Required(n, "optimal_length", p);
+    }
+    if (n["max_force"]) m.max_force = r.Positive(n["max_force"], dim::kForce, p, "max_force");
+    if (n["optimal_length"]) m.optimal_length = r.Positive(n["optimal_length"], dim::kLength, p, "optimal_length");
+    if (n["tendon_slack"]) m.tendon_slack = r.Quantity(n["tendon_slack"], dim::kLength, p, "tendon_slack");
+    if (n["max_velocity"]) m.max_velocity = r.Positive(n["max_velocity"], dim::kNone, p, "max_velocity");
+    if (n["pe_area"]) m.pe_area = r.Quantity(n["pe_area"], Dimension{0, 2, 0}, p, "pe_area");
+    if (n["elastic_tendon"]) m.elastic_tendon = r.Bool(n["elastic_tendon"], p, "elastic_tendon");
+    if (n["tendon_strain"]) m.tendon_strain_at_fmax = r.Positive(n["tendon_strain"], dim::kNone, p, "tendon_strain");
+    if (n["tau_act"]) m.tau_act = r.Positive(n["tau_act"], dim::kTime, p, "tau_act");
+    if (n["tau_deact"]) m.tau_deact = r.Positive(n["tau_deact"], dim::kTime, p, "tau_deact");
+    if (n["min_activation"]) m.min_activation = r.Quantity(n["min_activation"], dim::kNone, p, "min_activation");
+    if (n["fiber_damping"]) m.fiber_damping = r.Positive(n["fiber_damping"], dim::kNone, p, "fiber_damping");
+    if (n["srs_gamma"]) m.srs_gamma = r.Positive(n["srs_gamma"], dim::kNone, p, "srs_gamma");
+    if (n["initial_activation"]) m.initial_activation = r.Quantity(n["initial_activation"], dim::kNone, p, "initial_activation");
+    if (n["excitation"]) t.excitation = r.Function(n["excitation"], dim::kNone, p, "excitation");
   }
   return t;
 }

@@ -76,6 +76,32 @@ CsvTable ParseCsv(const std::string& text, const std::string& label) {
   return t;
 }
 
+CsvText ReadCsvText(const std::string& path, const std::string& label) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(label, {}, "", "cannot open the CSV file '" + path + "'");
+  CsvText t;
+  std::string line;
+  int row = 0;
+  while (std::getline(in, line)) {
+    ++row;
+    const std::string tl = Trim(line);
+    if (tl.empty() || tl[0] == '#') continue;
+    auto cells = Split(line);
+    if (t.names.empty()) {
+      t.names = cells;
+      continue;
+    }
+    if (cells.size() != t.names.size())
+      throw InputError(label, {row, 1}, "",
+                       "row has " + std::to_string(cells.size()) + " cells, the header has " +
+                           std::to_string(t.names.size()));
+    t.rows.push_back(cells);
+    t.line.push_back(row);
+  }
+  if (t.names.empty()) throw InputError(label, {}, "", "empty CSV file (no header row)");
+  return t;
+}
+
 CsvTable ReadCsv(const std::string& path, const std::string& label) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(label, {}, "", "cannot open the CSV file '" + path + "'");

@@ -15,6 +15,14 @@ struct CsvTable {
   const std::vector<double>& Column(const std::string& name, const std::string& label) const;
 };
 
+// A CSV table kept as text (for tables with name columns, e.g. muscle parameters).
+struct CsvText {
+  std::vector<std::string> names;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<int> line;  // file line of each row
+};
+CsvText ReadCsvText(const std::string& path, const std::string& label);
+
 // path: where to read; label: how to name the file in messages.
 CsvTable ReadCsv(const std::string& path, const std::string& label);
 CsvTable ParseCsv(const std::string& text, const std::string& label);

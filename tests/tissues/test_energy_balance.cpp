@@ -6,7 +6,10 @@
 #include <cmath>
 
 #include "test_util.hpp"
+#include "tissues/joint_limit.hpp"
+#include "tissues/ligament.hpp"
 #include "tissues/linear_bushing.hpp"
+#include "tissues/nonlinear_bushing.hpp"
 #include "tissues/spring_dashpot.hpp"
 
 using namespace mjm;
@@ -66,8 +69,10 @@ Model TwoBodyChain(bool bushing) {
   return m;
 }
 
-void CheckBalance(const Model& m) {
+// Checks the balance and returns the largest |value| of every tissues.csv channel.
+std::vector<double> CheckBalance(const Model& m) {
   Data d(m);
+  std::vector<double> peak(m.num_element_outputs, 0.0);
   double e0 = NAN, max_dev = 0, max_scale = 0, min_diss_rate = 0;
   Recorder rec([&](const Model& mm, const Data& data) {
     const EnergyState e = CurrentEnergy(mm, data);
@@ -75,14 +80,16 @@ void CheckBalance(const Model& m) {
     max_dev = std::max(max_dev, std::abs(e.Balance() - e0));
     max_scale = std::max(max_scale, e.kinetic + std::abs(e.potential) + std::abs(e.work_in));
     min_diss_rate = std::min(min_diss_rate, data.xdot[mm.dissipation_state]);
+    for (size_t i = 0; i < peak.size(); ++i) peak[i] = std::max(peak[i], std::abs(data.element_out[i]));
     return std::vector<double>{};
   });
   const RunResult r = Simulate(m, d, rec, {});
-  ASSERT_EQ(r.status, "completed") << r.message;
+  EXPECT_EQ(r.status, "completed") << r.message;
   EXPECT_GT(r.energy.dissipated, 0);
   EXPECT_GT(std::abs(r.energy.work_in), 0);
   EXPECT_LT(max_dev, 1e-7 * max_scale) << "scale " << max_scale;
   EXPECT_GE(min_diss_rate, 0.0);  // dissipated power never negative
+  return peak;
 }
 
 }  // namespace
@@ -93,6 +100,49 @@ TEST(EnergyBalance, SpringDashpotsWithDrivenBaseLoadsAndGravity) {
 
 TEST(EnergyBalance, BushingsWithDrivenBaseLoadsAndGravity) {
   CheckBalance(TwoBodyChain(true));
+}
+
+TEST(EnergyBalance, NonlinearBushingJointLimitAndWrappedDampedLigament) {
+  Model m = TwoBodyChain(false);
+  m.elements.clear();
+  // nonlinear bushing torso–b1: tabulated flexion curve, cubic polynomial elsewhere
+  std::array<ForceLawPtr, 6> laws;
+  for (int i = 0; i < 3; ++i) laws[i] = MakePolynomialLaw({3e3, 0.0, 4e7});
+  laws[3] = MakePolynomialLaw({15.0, 0.0, 300.0});
+  laws[4] = MakeTabulatedLaw({-0.3, -0.1, 0.0, 0.1, 0.3}, {-30, -2, 0, 1.5, 20}, "flex");
+  laws[5] = MakePolynomialLaw({20.0, 5.0});
+  Mat6 c = Mat6::Zero();
+  c.diagonal() << 5, 5, 5, 0.02, 0.02, 0.02;
+  m.elements.push_back(std::make_unique<NonlinearBushing>(
+      "disc", BushingFrames(m, 0, Vec3(0, 0, 0.05), Quat::Identity(), 1, Vec3(0, 0, -0.05), Quat::Identity()),
+      laws, Mat6::Zero(), c));
+  // joint limit b1–b2 about y, limits close to the start so it engages
+  m.elements.push_back(std::make_unique<JointLimit>(
+      "limit", BushingFrames(m, 1, Vec3(0, 0, 0.06), Quat::Identity(), 2, Vec3(-0.02, -0.01, -0.06), Quat::Identity()),
+      Vec3::UnitY(), JointLimitParams{0.5, 30.0, 0.5, 30.0, -0.05, 0.05, 0.01}));
+  m.elements.push_back(std::make_unique<LinearBushing>(
+      "hold", m, 1, Vec3(0, 0, 0.06), Quat::Identity(), 2, Vec3(-0.02, -0.01, -0.06), Quat::Identity(),
+      [] { Mat6 k = Mat6::Zero(); k.diagonal() << 5e3, 5e3, 5e3, 0, 0, 0; return k; }(), Mat6::Zero()));
+  // a damped Blankevoort ligament from the torso over a cylinder on b1 to b2
+  WrapObstacle w;
+  w.kind = WrapObstacle::Kind::kCylinder;
+  w.body = 1;
+  w.p_BoC_B = Vec3(0.035, 0.0, 0.0);  // the straight line passes through the axis
+  w.axis_B = Vec3::UnitY();
+  w.radius = 0.012;
+  w.segment = 0;
+  TissuePath path(m, {{0, Vec3(0.03, 0, 0.06)}, {2, Vec3(0.03, 0, 0.0)}}, {w});
+  const double L_init = path.InitialLength(m);
+  m.elements.push_back(std::make_unique<Ligament>("lig", std::move(path), MakeBlankevoortLaw(2000, 0.03),
+                                                  LawVariable::kStrain, 0.97 * L_init, 3.0, std::nullopt));
+  m.Finalize();
+  const std::vector<double> peak = CheckBalance(m);
+  // the interesting regimes were visited: the limit torque engaged, the ligament wrapped
+  const int limit_torque = m.element_output_offset[1] + 1;
+  const int lig_force = m.element_output_offset[3] + 4, lig_wrapped = m.element_output_offset[3] + 9;
+  EXPECT_GT(peak[limit_torque], 0.05);
+  EXPECT_GT(peak[lig_force], 0.1);
+  EXPECT_EQ(peak[lig_wrapped], 1.0);
 }
 
 TEST(SpringDashpot, ForceIsMinusDerivativeOfPotential) {
