@@ -157,6 +157,17 @@ void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x
     }
   }
 
+  // analyses' applied wrenches (free bodies)
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    if (model.bodies[i].kind != BodyKind::kFree) continue;
+    const Vec3& f = data.applied_f_W[i];
+    const Vec3& tq = data.applied_t_W[i];
+    if (f.isZero(0) && tq.isZero(0)) continue;
+    data.wrench[i].f_W[kLoadCat] += f;
+    data.wrench[i].t_W[kLoadCat] += tq;
+    power_in += f.dot(data.kin[i].v_WBcm) + tq.dot(data.kin[i].w_WB);
+  }
+
   // 4. Newton–Euler per free body; power delivered by driven bodies to the system
   for (size_t i = 0; i < model.bodies.size(); ++i) {
     const Body& b = model.bodies[i];

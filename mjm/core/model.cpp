@@ -50,6 +50,8 @@ Data::Data(const Model& model)
       element_out(model.num_element_outputs, 0.0),
       element_energy(model.elements.size()),
       element_discrete(model.num_element_discrete, 0.0),
+      applied_f_W(model.bodies.size(), Vec3::Zero()),
+      applied_t_W(model.bodies.size(), Vec3::Zero()),
       stage(7, Eigen::VectorXd::Zero(model.num_states)),
       xtmp(Eigen::VectorXd::Zero(model.num_states)),
       xerr(Eigen::VectorXd::Zero(model.num_states)) {

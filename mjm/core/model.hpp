@@ -144,6 +144,9 @@ struct Data {
   std::vector<ElementEnergy> element_energy;
   std::vector<double> element_discrete;  // discrete element states (latches)
   std::vector<ElementEvent> events;      // reported by elements during the run
+  // Extra wrench per body at its centre of mass (world), set by analyses such as laxity tests;
+  // zero in ordinary runs. Counted as load.
+  std::vector<Vec3> applied_f_W, applied_t_W;
   double power_in = 0;  // power of loads and prescribed bodies into the system [W]
   // Integrator scratch, sized once.
   std::vector<Eigen::VectorXd> stage;
