@@ -1,5 +1,7 @@
 #include "tissues/path.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -21,12 +23,19 @@ TissuePath::TissuePath(const Model& model, std::vector<PathPoint> points,
     if (wrap_of_segment_[w.segment] >= 0)
       throw std::invalid_argument("two obstacles on segment " + std::to_string(w.segment) +
                                   " (add a via point between them)");
-    if (!(w.radius > 0) || !std::isfinite(w.radius))
+    Mat3 Q = Mat3::Zero();
+    if (w.kind == WrapObstacle::Kind::kEllipsoid) {
+      if (!(w.radii.minCoeff() > 0) || !w.radii.allFinite())
+        throw std::invalid_argument("ellipsoid radii must be positive");
+      const Mat3 R = w.q_BE.normalized().toRotationMatrix();
+      Q = R * w.radii.cwiseInverse().cwiseAbs2().asDiagonal() * R.transpose();
+    } else if (!(w.radius > 0) || !std::isfinite(w.radius)) {
       throw std::invalid_argument("wrap obstacle radius must be positive");
+    }
     if (w.axis_B.norm() < 1e-12) throw std::invalid_argument("cylinder axis must not be zero");
     wrap_of_segment_[w.segment] = static_cast<int>(wraps_.size());
     wraps_.push_back({w.kind, w.body, w.p_BoC_B - model.bodies[w.body].p_BoBcm_B,
-                      w.axis_B.normalized(), w.radius});
+                      w.axis_B.normalized(), w.radius, Q});
   }
 }
 
@@ -42,6 +51,7 @@ int TissuePath::Segment(const std::vector<BodyKinematics>& kin, size_t i, Leg le
   const W& w = wraps_[wi];
   const BodyKinematics& ko = kin[w.body];
   const Vec3 C = ko.PointW(w.r);
+  if (w.kind == WrapObstacle::Kind::kEllipsoid) return EllipsoidSegment(ko, w, pa.body, pb.body, A, B, C, legs, arc);
   const double R = w.R;
   Vec3 a = A - C, b = B - C;
   Vec3 k = Vec3::Zero();
@@ -86,6 +96,69 @@ int TissuePath::Segment(const std::vector<BodyKinematics>& kin, size_t i, Leg le
   }
   legs[0] = {pa.body, w.body, A, T1};
   legs[1] = {w.body, pb.body, T2, B};
+  return 2;
+}
+
+namespace {
+// Arc length of the ellipse (α cos φ, β sin φ) from φ0 to φ1 > φ0: 16-point Gauss–Legendre
+// on 8 panels (relative error < 1e-12 for axis ratios up to ~10).
+double EllipseArc(double al, double be, double f0, double f1) {
+  static const double x[8] = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274,
+                              0.6178762444026438, 0.7554044083550030, 0.8656312023878318,
+                              0.9445750230732326, 0.9894009349916499};
+  static const double wts[8] = {0.1894506104550685, 0.1826034150449236, 0.1691565193950025,
+                                0.1495959888165767, 0.1246289712555339, 0.0951585116824928,
+                                0.0622535239386479, 0.0271524594117541};
+  const int panels = 8;
+  const double h = (f1 - f0) / panels;
+  double L = 0;
+  for (int p = 0; p < panels; ++p) {
+    const double mid = f0 + (p + 0.5) * h;
+    for (int i = 0; i < 8; ++i)
+      for (int sg : {-1, 1}) {
+        const double f = mid + sg * x[i] * h / 2;
+        L += wts[i] * h / 2 * std::hypot(al * std::sin(f), be * std::cos(f));
+      }
+  }
+  return L;
+}
+}  // namespace
+
+int TissuePath::EllipsoidSegment(const BodyKinematics& ko, const W& w, int body_a, int body_b,
+                                 const Vec3& A, const Vec3& B, const Vec3& C, Leg legs[2],
+                                 double& arc) const {
+  const Vec3 a = A - C, b = B - C;
+  const Mat3 Q = ko.R_WB * w.Q_B * ko.R_WB.transpose();  // world axes
+  if (a.dot(Q * a) <= 1 || b.dot(Q * b) <= 1) return 1;  // an end inside
+  // in-plane orthonormal basis (e1, e2) with b on the positive side of e2
+  const Vec3 e1 = a.normalized();
+  Vec3 n = a.cross(b);
+  if (n.norm() < 1e-14 * a.norm() * b.norm()) n = e1.unitOrthogonal();
+  const Vec3 e2 = n.normalized().cross(e1);
+  // section ellipse [s t] M [s t]ᵀ = 1, principal axes f1, f2 (right-handed in the plane)
+  Eigen::Matrix2d M;
+  M << e1.dot(Q * e1), e1.dot(Q * e2), e2.dot(Q * e1), e2.dot(Q * e2);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(M);
+  Eigen::Matrix2d V = es.eigenvectors();
+  if (V.determinant() < 0) V.col(1) = -V.col(1);
+  const double al = 1 / std::sqrt(es.eigenvalues()(0)), be = 1 / std::sqrt(es.eigenvalues()(1));
+  const Eigen::Vector2d a2 = V.transpose() * Eigen::Vector2d(a.dot(e1), a.dot(e2));
+  const Eigen::Vector2d b2 = V.transpose() * Eigen::Vector2d(b.dot(e1), b.dot(e2));
+  // tangent parameter from p: (p_x/α) cos φ + (p_y/β) sin φ = 1 → φ = atan2(B, A) ± acos(1/r)
+  const double Aa = a2.x() / al, Ba = a2.y() / be, Ab = b2.x() / al, Bb = b2.y() / be;
+  const double psi_a = std::atan2(Ba, Aa);
+  double dpsi = std::atan2(Bb, Ab) - psi_a;  // orientation kept by the map: in (0, π)
+  while (dpsi < 0) dpsi += 2 * kPi;
+  const double ga = std::acos(1 / std::hypot(Aa, Ba)), gb = std::acos(1 / std::hypot(Ab, Bb));
+  const double fa = psi_a + ga, fb = psi_a + dpsi - gb;
+  if (fb <= fa) return 1;  // the straight segment clears the section
+  auto point = [&](double f) {
+    const Eigen::Vector2d q = V * Eigen::Vector2d(al * std::cos(f), be * std::sin(f));
+    return Vec3(C + q.x() * e1 + q.y() * e2);
+  };
+  arc = EllipseArc(al, be, fa, fb);
+  legs[0] = {body_a, w.body, A, point(fa)};
+  legs[1] = {w.body, body_b, point(fb), B};
   return 2;
 }
 

@@ -6,8 +6,12 @@
 //   the obstacle body; the sliding terms cancel by tangency), so the wrench is exactly −T ∂L.
 // Sphere: the great circle in the plane of the centre and the two points (the shortest path).
 // Cylinder (infinite): the circle in the plane normal to the axis, unrolled into a helix; the
-// shorter side. Contact starts when the straight segment touches the obstacle: L and its
-// gradient are continuous there.
+// shorter side. Ellipsoid: the path in the plane through the centre and the two points
+// (tangent lines to the section ellipse, closed form, plus its arc, Gauss–Legendre); this is
+// the geodesic when the ends lie in a symmetry plane and a close upper bound otherwise — there
+// the legs' forces are not the exact gradient of L (documented approximation).
+// Contact starts when the straight segment touches the obstacle: L and its gradient are
+// continuous there.
 #pragma once
 
 #include <vector>
@@ -22,12 +26,14 @@ struct PathPoint {
 };
 
 struct WrapObstacle {
-  enum class Kind { kSphere, kCylinder };
+  enum class Kind { kSphere, kCylinder, kEllipsoid };
   Kind kind = Kind::kSphere;
   int body = -1;
   Vec3 p_BoC_B = Vec3::Zero();  // centre [m]
   Vec3 axis_B = Vec3::UnitZ();  // cylinder axis, unit, body frame
-  double radius = 0;            // [m]
+  double radius = 0;            // [m] sphere, cylinder
+  Vec3 radii = Vec3::Zero();    // [m] ellipsoid semi-axes along its frame's x, y, z
+  Quat q_BE = Quat::Identity(); // ellipsoid frame in the body frame
   int segment = 0;              // wraps the segment from point `segment` to `segment + 1`
 };
 
@@ -63,6 +69,7 @@ class TissuePath {
     Vec3 r;     // centre offset from the COM, body axes
     Vec3 axis;  // body axes
     double R;
+    Mat3 Q_B;   // ellipsoid: xᵀ Q x = 1 in body axes (centre at the origin)
   };
   struct Leg {
     int b1, b2;
@@ -70,6 +77,8 @@ class TissuePath {
   };
   // Legs and arc length of segment i at the given kinematics.
   int Segment(const std::vector<BodyKinematics>& kin, size_t i, Leg legs[2], double& arc) const;
+  int EllipsoidSegment(const BodyKinematics& ko, const W& w, int body_a, int body_b, const Vec3& A,
+                       const Vec3& B, const Vec3& C, Leg legs[2], double& arc) const;
   std::vector<P> pts_;
   std::vector<int> wrap_of_segment_;  // −1 or index into wraps_
   std::vector<W> wraps_;

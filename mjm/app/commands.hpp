@@ -13,7 +13,20 @@ struct RunOptions {
   bool quiet = false, overwrite = false;
 };
 
+struct LaxityOptions {
+  std::string case_path, out_dir, body, reference, direction = "0 1 0", max, point;
+  bool force = false, one_sided = false;
+  int steps = 10;
+};
+
+struct StiffnessOptions {
+  std::string case_path, body1, body2, point, out_file;
+  bool world_frame = false;
+};
+
 int CmdRun(const RunOptions& opt);
+int CmdLaxity(const LaxityOptions& opt);
+int CmdStiffness(const StiffnessOptions& opt);
 int CmdValidate(const std::string& case_path);
 
 }  // namespace mjm

@@ -61,6 +61,8 @@ struct WrapSpec {
   Vec3 center = Vec3::Zero();  // [m], body frame
   Vec3 axis = Vec3::UnitZ();   // cylinder axis, body frame
   double radius = 0;           // [m]
+  Vec3 radii = Vec3::Zero();   // ellipsoid semi-axes [m]
+  Quat orientation = Quat::Identity();  // ellipsoid axes in the body frame
   int segment = 0;
 };
 

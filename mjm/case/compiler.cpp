@@ -172,6 +172,8 @@ Model Compile(const CaseSpec& spec) {
           o.p_BoC_B = w.center;
           o.axis_B = w.axis;
           o.radius = w.radius;
+          o.radii = w.radii;
+          o.q_BE = w.orientation;
           o.segment = w.segment;
           wraps.push_back(o);
         }

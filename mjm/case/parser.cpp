@@ -544,19 +544,29 @@ void ParsePath(const Reader& r, const YAML::Node& n, TissueSpec& t) {
     for (size_t k = 0; k < wn.size(); ++k) {
       const std::string key = "wrap[" + std::to_string(k) + "]";
       r.RequireMap(wn[k], p, "'" + key + "'");
-      r.CheckKeys(wn[k], p, {"type", "body", "center", "axis", "radius", "segment"});
+      r.CheckKeys(wn[k], p, {"type", "body", "center", "axis", "radius", "radii", "orientation", "segment"});
       WrapSpec w;
       w.mark = MarkOf(wn[k]);
-      w.kind = r.Choice(r.Required(wn[k], "type", p), p, key + ".type", {"sphere", "cylinder"}) == "sphere"
-                   ? WrapObstacle::Kind::kSphere
-                   : WrapObstacle::Kind::kCylinder;
+      const std::string kind =
+          r.Choice(r.Required(wn[k], "type", p), p, key + ".type", {"sphere", "cylinder", "ellipsoid"});
+      w.kind = kind == "sphere"     ? WrapObstacle::Kind::kSphere
+               : kind == "cylinder" ? WrapObstacle::Kind::kCylinder
+                                    : WrapObstacle::Kind::kEllipsoid;
       w.body = Ref(r, wn[k], "body", p);
       if (wn[k]["center"]) w.center = r.Vector3(wn[k]["center"], dim::kLength, p, key + ".center");
       if (wn[k]["axis"]) {
         if (w.kind == WrapObstacle::Kind::kSphere) r.Fail(wn[k]["axis"], p, "a sphere has no axis");
         w.axis = r.Vector3(wn[k]["axis"], dim::kNone, p, key + ".axis");
       }
-      w.radius = r.Positive(r.Required(wn[k], "radius", p), dim::kLength, p, key + ".radius");
+      if (w.kind == WrapObstacle::Kind::kEllipsoid) {
+        if (wn[k]["radius"]) r.Fail(wn[k]["radius"], p, "an ellipsoid takes 'radii' (three semi-axes)");
+        w.radii = r.Vector3(r.Required(wn[k], "radii", p), dim::kLength, p, key + ".radii");
+        if (wn[k]["orientation"]) w.orientation = r.Orientation(wn[k]["orientation"], p, key + ".orientation");
+      } else {
+        if (wn[k]["radii"] || wn[k]["orientation"])
+          r.Fail(wn[k], p, "'radii' and 'orientation' are for ellipsoids");
+        w.radius = r.Positive(r.Required(wn[k], "radius", p), dim::kLength, p, key + ".radius");
+      }
       w.segment = wn[k]["segment"] ? static_cast<int>(r.Quantity(wn[k]["segment"], dim::kNone, p, key + ".segment")) : 0;
       t.wraps.push_back(w);
     }

@@ -148,3 +148,67 @@ TEST(TissuePath, WrenchIsMinusTensionTimesLengthGradientAndRateMatches) {
     }
   }
 }
+
+namespace {
+double EllipsoidPathLength(const Vec3& radii, const Vec3& A_W, const Vec3& B_W) {
+  Model m = ThreeBodies(B_W);
+  WrapObstacle w;
+  w.kind = WrapObstacle::Kind::kEllipsoid;
+  w.body = 1;
+  w.radii = radii;
+  TissuePath path(m, {{0, A_W}, {2, Vec3::Zero()}}, {w});
+  return LengthAt(m, path);
+}
+}  // namespace
+
+TEST(TissuePath, EllipsoidWithEqualRadiiIsTheSphere) {
+  const double R = 0.02;
+  const Vec3 A(0.05, 0.01, 0.0), B(-0.03, 0.04, 0.01);
+  Model m = ThreeBodies(B);
+  WrapObstacle w;
+  w.body = 1;
+  w.radius = R;
+  TissuePath sphere(m, {{0, A}, {2, Vec3::Zero()}}, {w});
+  EXPECT_NEAR(EllipsoidPathLength(Vec3(R, R, R), A, B), LengthAt(m, sphere), 1e-12);
+}
+
+TEST(TissuePath, EllipsoidInASymmetryPlaneMatchesAConstrainedShortestPath) {
+  // ends in the z = 0 symmetry plane of an ellipsoid with semi-axes 30, 15, 20 mm: the shortest
+  // path goes around the section ellipse x²/a² + y²/b² = 1. Oracle: a pattern search over the
+  // two contact parameters of leg–arc–leg paths whose legs may not enter the ellipse (no
+  // tangent formulas used).
+  const double a = 0.03, b = 0.015;
+  const Vec3 A(0.06, 0.02, 0.0), B(-0.05, -0.01, 0.0);  // the straight line crosses the ellipse
+  const double L = EllipsoidPathLength(Vec3(a, b, 0.02), A, B);
+  auto P = [&](double f) { return Vec3(a * std::cos(f), b * std::sin(f), 0); };
+  auto arc = [&](double f0, double f1) {
+    double s = 0;
+    const int n = 4000;
+    for (int i = 0; i < n; ++i) s += (P(f0 + (i + 1) * (f1 - f0) / n) - P(f0 + i * (f1 - f0) / n)).norm();
+    return s;
+  };
+  auto outside = [&](const Vec3& p, const Vec3& q) {  // the open segment stays outside
+    for (int i = 1; i < 400; ++i) {
+      const Vec3 x = p + (q - p) * (i / 400.0);
+      if (x.x() * x.x() / (a * a) + x.y() * x.y() / (b * b) < 1 - 1e-12) return false;
+    }
+    return true;
+  };
+  auto total = [&](double f0, double f1) {
+    if (!(f1 > f0) || !outside(A, P(f0)) || !outside(P(f1), B)) return 1e9;
+    return (A - P(f0)).norm() + arc(f0, f1) + (P(f1) - B).norm();
+  };
+  double f0 = 1.0, f1 = 3.2, step = 0.1;  // a feasible start, contacts on the near sides
+  double best = total(f0, f1);
+  ASSERT_LT(best, 1.0);
+  while (step > 1e-8) {
+    bool moved = false;
+    for (auto [d0, d1] : {std::pair{step, 0.0}, {-step, 0.0}, {0.0, step}, {0.0, -step}}) {
+      const double v = total(f0 + d0, f1 + d1);
+      if (v < best) best = v, f0 += d0, f1 += d1, moved = true;
+    }
+    if (!moved) step /= 2;
+  }
+  EXPECT_NEAR(L, best, 1e-7);  // the oracle's 4000-chord arc and 400-sample leg test limit it
+  EXPECT_GT(L, (A - B).norm() + 1e-3);
+}
