@@ -4,8 +4,8 @@
 
 namespace mjm {
 
-BushingFrames::BushingFrames(const Model& model, int body_a, const Vec3& p_AoFo_A,
-                             const Quat& q_AF, int body_b, const Vec3& p_BoMo_B, const Quat& q_BM)
+BushingFrames::BushingFrames(const Model& model, int body_a, const Vec3& p_AoFo_A, const Quat& q_AF,
+                             int body_b, const Vec3& p_BoMo_B, const Quat& q_BM)
     : a(body_a), b(body_b) {
   if (body_a == body_b) throw std::invalid_argument("both frames on the same body");
   r_aF = p_AoFo_A - model.bodies.at(body_a).p_BoBcm_B;

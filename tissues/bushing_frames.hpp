@@ -14,8 +14,8 @@ struct BushingFrames {
   Mat3 R_AF = Mat3::Identity(), R_BM = Mat3::Identity();
 
   BushingFrames() = default;
-  BushingFrames(const Model& model, int body_a, const Vec3& p_AoFo_A, const Quat& q_AF,
-                int body_b, const Vec3& p_BoMo_B, const Quat& q_BM);
+  BushingFrames(const Model& model, int body_a, const Vec3& p_AoFo_A, const Quat& q_AF, int body_b,
+                const Vec3& p_BoMo_B, const Quat& q_BM);
 
   struct State {
     Vec6 u, udot;

@@ -220,7 +220,9 @@ class Mattucci final : public ForceLaw {
 
  private:
   static double Sq(double v) { return v * v; }
-  double ToeMm(double d) const { return d <= 0 ? 0.0 : p_.C3 * std::expm1(p_.C4 * d) * std::pow(d, p_.m); }
+  double ToeMm(double d) const {
+    return d <= 0 ? 0.0 : p_.C3 * std::expm1(p_.C4 * d) * std::pow(d, p_.m);
+  }
   double ToeStiffMm(double d) const {
     if (d <= 0) return 0.0;
     return p_.C3 * (p_.C4 * std::exp(p_.C4 * d) * std::pow(d, p_.m) +
@@ -268,7 +270,9 @@ class Mattucci final : public ForceLaw {
 
 }  // namespace
 
-ForceLawPtr MakeLinearTensionLaw(double k) { return std::make_shared<LinearTension>(k); }
+ForceLawPtr MakeLinearTensionLaw(double k) {
+  return std::make_shared<LinearTension>(k);
+}
 ForceLawPtr MakeBlankevoortLaw(double k, double eps_l) {
   return std::make_shared<Blankevoort>(k, eps_l);
 }
@@ -278,15 +282,19 @@ ForceLawPtr MakePolynomialLaw(std::vector<double> c) {
 ForceLawPtr MakeTabulatedLaw(std::vector<double> x, std::vector<double> f, std::string label) {
   return std::make_shared<Tabulated>(std::move(x), std::move(f), std::move(label));
 }
-ForceLawPtr MakeMattucciLaw(const MattucciParams& p) { return std::make_shared<Mattucci>(p); }
+ForceLawPtr MakeMattucciLaw(const MattucciParams& p) {
+  return std::make_shared<Mattucci>(p);
+}
 
 MattucciParams MattucciCervical(const std::string& lig) {
   // Mattucci & Cronin (2015), J Mech Behav Biomed Mater 41:251–260, characteristic average
   // quasi-static curves (../shared/reference/cervical/mattucci2015_ligaments.csv).
   static const std::vector<MattucciParams> rows = {
-      {"ALL", 1839710, 1.79e-5, 1.167, 1.79, 116.0, 140.4, 2.70, 0.47, -48.37, 390.97, -468.41, 4.12},
+      {"ALL", 1839710, 1.79e-5, 1.167, 1.79, 116.0, 140.4, 2.70, 0.47, -48.37, 390.97, -468.41,
+       4.12},
       {"PLL", 3353314, 3.49e-5, 1.167, 0.79, 69, 217.6, 1.26, 0.63, -72.94, 397.73, -215.29, 2.69},
-      {"LF", 2513946, 3.07e-7, 2.761, 3.82, 119.7, 117.7, 4.29, -0.10, -46.69, 523.98, -1206.13, 5.53},
+      {"LF", 2513946, 3.07e-7, 2.761, 3.82, 119.7, 117.7, 4.29, -0.10, -46.69, 523.98, -1206.13,
+       5.53},
       {"CL", 1726474, 1.55e-5, 1.184, 1.33, 50.2, 82.2, 1.76, -0.17, -14.72, 135.58, -106.90, 4.16},
       {"ISL", 610863, 4.86e-6, 1.050, 3.02, 28.6, 19.4, 3.60, 0.32, -8.06, 64.90, -104.41, 6.93},
   };

@@ -11,10 +11,10 @@
 namespace mjm {
 
 struct JointLimitParams {
-  double k1 = 0, k2 = 0;  // lower-limit torque [N·m] and its rate [1/rad]
-  double k3 = 0, k4 = 0;  // upper-limit torque [N·m] and its rate [1/rad]
+  double k1 = 0, k2 = 0;              // lower-limit torque [N·m] and its rate [1/rad]
+  double k3 = 0, k4 = 0;              // upper-limit torque [N·m] and its rate [1/rad]
   double theta_lo = 0, theta_hi = 0;  // [rad]
-  double damping = 0;     // [N·m·s/rad]
+  double damping = 0;                 // [N·m·s/rad]
 };
 
 class JointLimit final : public ForceElement {

@@ -7,15 +7,22 @@ namespace mjm {
 
 Ligament::Ligament(std::string name, TissuePath path, ForceLawPtr law, LawVariable variable,
                    double slack_length, double damping, std::optional<double> fail_deflection)
-    : ForceElement(std::move(name)), path_(std::move(path)), law_(std::move(law)), var_(variable),
-      L0_(slack_length), c_(damping), fail_(fail_deflection) {
+    : ForceElement(std::move(name)),
+      path_(std::move(path)),
+      law_(std::move(law)),
+      var_(variable),
+      L0_(slack_length),
+      c_(damping),
+      fail_(fail_deflection) {
   if (!(slack_length > 0) || !std::isfinite(slack_length))
     throw std::invalid_argument("slack length must be positive");
   if (!(damping >= 0) || !std::isfinite(damping))
     throw std::invalid_argument("damping must be finite and >= 0 N*s/m");
   if (std::abs(law_->Force(0.0)) > 1e-9 || law_->Force(-1e-3) > 1e-9)
-    throw std::invalid_argument("a ligament law must give zero force at zero and negative "
-                                "deflection (" + law_->Describe() + ")");
+    throw std::invalid_argument(
+        "a ligament law must give zero force at zero and negative "
+        "deflection (" +
+        law_->Describe() + ")");
   if (fail_ && !(*fail_ > 0)) throw std::invalid_argument("failure deflection must be positive");
 }
 

@@ -23,8 +23,8 @@ class Ligament final : public ForceElement {
 
   std::string type() const override { return "ligament"; }
   std::vector<std::string> OutputNames() const override {
-    return {"length", "slack_length", "strain", "deflection", "force", "elastic_force",
-            "damping_force", "power", "failed", "wrapped"};
+    return {"length",        "slack_length",  "strain", "deflection", "force",
+            "elastic_force", "damping_force", "power",  "failed",     "wrapped"};
   }
   int NumDiscreteStates() const override { return fail_ ? 1 : 0; }
   ElementEnergy Apply(const Model& model, Data& data, const double* x, double* xdot,
@@ -39,7 +39,9 @@ class Ligament final : public ForceElement {
   double ElasticForce(double L) const;
 
  private:
-  double Variable(double L) const { return var_ == LawVariable::kStrain ? (L - L0_) / L0_ : L - L0_; }
+  double Variable(double L) const {
+    return var_ == LawVariable::kStrain ? (L - L0_) / L0_ : L - L0_;
+  }
   TissuePath path_;
   ForceLawPtr law_;
   LawVariable var_;
@@ -49,6 +51,7 @@ class Ligament final : public ForceElement {
 
 // Slack length L0 at which the ligament carries force F_ref [N] at path length L_ref [m]
 // (bisection on the monotone law). Throws std::invalid_argument if unreachable.
-double SlackLengthForReferenceForce(const ForceLaw& law, LawVariable var, double L_ref, double F_ref);
+double SlackLengthForReferenceForce(const ForceLaw& law, LawVariable var, double L_ref,
+                                    double F_ref);
 
 }  // namespace mjm

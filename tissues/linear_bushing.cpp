@@ -29,10 +29,9 @@ void WriteBushingOutputs(const Vec6& u, const Vec6& f, double power, double* out
   out[12] = power;
 }
 
-LinearBushing::LinearBushing(std::string name, const Model& model, int body_a,
-                             const Vec3& p_AoFo_A, const Quat& q_AF, int body_b,
-                             const Vec3& p_BoMo_B, const Quat& q_BM, const Mat6& stiffness,
-                             const Mat6& damping)
+LinearBushing::LinearBushing(std::string name, const Model& model, int body_a, const Vec3& p_AoFo_A,
+                             const Quat& q_AF, int body_b, const Vec3& p_BoMo_B, const Quat& q_BM,
+                             const Mat6& stiffness, const Mat6& damping)
     : ForceElement(std::move(name)),
       frames_(model, body_a, p_AoFo_A, q_AF, body_b, p_BoMo_B, q_BM),
       k_(stiffness),
@@ -41,7 +40,9 @@ LinearBushing::LinearBushing(std::string name, const Model& model, int body_a,
   CheckSymmetricPsd(damping, "damping");
 }
 
-std::vector<std::string> LinearBushing::OutputNames() const { return BushingOutputNames(); }
+std::vector<std::string> LinearBushing::OutputNames() const {
+  return BushingOutputNames();
+}
 
 ElementEnergy LinearBushing::Apply(const Model&, Data& data, const double*, double*,
                                    double* out) const {

@@ -14,7 +14,9 @@ constexpr double kEpsMax = 0.7, kEpsLim = 0.65;
 constexpr double kFtoe = 0.33, kKtoe = 3.0;
 }  // namespace
 
-double HillMuscle::ForceLength(double l) { return std::exp(-(l - 1) * (l - 1) / kGammaL); }
+double HillMuscle::ForceLength(double l) {
+  return std::exp(-(l - 1) * (l - 1) / kGammaL);
+}
 
 double HillMuscle::ForceVelocity(double v) {
   if (v < -1) return (v + 1) / (1 + 1 / kAf);  // continued with its slope at −1 (monotone)
@@ -68,8 +70,8 @@ double HillMuscle::TendonEnergy(double lt) const {
   return W * p_.max_force * p_.tendon_slack;
 }
 
-HillMuscle::HillMuscle(std::string name, const Model& model, TissuePath path,
-                       const MuscleParams& p, TimeFunctionPtr excitation)
+HillMuscle::HillMuscle(std::string name, const Model& model, TissuePath path, const MuscleParams& p,
+                       TimeFunctionPtr excitation)
     : ForceElement(std::move(name)), path_(std::move(path)), p_(p), u_(std::move(excitation)) {
   if (!(p.max_force > 0)) throw std::invalid_argument("max_force must be positive");
   if (!(p.optimal_length > 0)) throw std::invalid_argument("optimal_length must be positive");
@@ -77,7 +79,8 @@ HillMuscle::HillMuscle(std::string name, const Model& model, TissuePath path,
   if (p.elastic_tendon && !(p.tendon_slack > 0))
     throw std::invalid_argument("an elastic tendon needs tendon_slack > 0");
   if (!(p.max_velocity > 0)) throw std::invalid_argument("max_velocity must be positive");
-  if (!(p.tau_act > 0 && p.tau_deact > 0)) throw std::invalid_argument("time constants must be positive");
+  if (!(p.tau_act > 0 && p.tau_deact > 0))
+    throw std::invalid_argument("time constants must be positive");
   if (!(p.min_activation >= 0 && p.min_activation < 1))
     throw std::invalid_argument("min_activation must be in [0, 1)");
   if (!(p.pe_area >= 0)) throw std::invalid_argument("pe_area must be >= 0");
@@ -93,7 +96,8 @@ HillMuscle::HillMuscle(std::string name, const Model& model, TissuePath path,
              ParallelForce(lM);
     };
     double hi = L - p_.tendon_slack;
-    double lo = std::max(0.05 * p_.optimal_length, L - p_.tendon_slack * (1 + 10 * p_.tendon_strain_at_fmax));
+    double lo = std::max(0.05 * p_.optimal_length,
+                         L - p_.tendon_slack * (1 + 10 * p_.tendon_strain_at_fmax));
     if (hi <= lo || g(lo) <= 0) {
       l_M0_ = std::max(hi, 0.05 * p_.optimal_length);  // slack tendon
     } else {
@@ -135,7 +139,8 @@ ElementEnergy HillMuscle::Apply(const Model&, Data& data, const double* x, doubl
     const double FT = TendonForce(lT);
     F_PE = ParallelForce(lM);
     // solve a f_L f_V(ṽ) + β ṽ = (F_T − F_PE)/F_max for ṽ: monotone, bracketed, Newton–bisection
-    const double afl = a * ForceLength(lM / lopt), rhs = (FT - F_PE) / Fmax, beta = p_.fiber_damping;
+    const double afl = a * ForceLength(lM / lopt), rhs = (FT - F_PE) / Fmax,
+                 beta = p_.fiber_damping;
     auto g = [&](double v) { return afl * ForceVelocity(v) + beta * v - rhs; };
     double lo = -1.0 - (std::abs(rhs) + 2) / beta, hi = (std::abs(rhs) + 2) / beta, v = 0;
     for (int it = 0; it < 100; ++it) {

@@ -24,18 +24,18 @@
 namespace mjm {
 
 struct MuscleParams {
-  double max_force = 0;          // F_max = φ₀ [N]
-  double optimal_length = 0;     // l_opt = x₀ [m]
-  double tendon_slack = 0;       // l_ts [m]
-  double max_velocity = 10;      // v_max [l_opt/s]
-  double pe_area = 0;            // A, cross-section for the seed 003 parallel element [m²]; 0: none
-  double pe_k = 33400;           // k_PE [N/m²]
+  double max_force = 0;       // F_max = φ₀ [N]
+  double optimal_length = 0;  // l_opt = x₀ [m]
+  double tendon_slack = 0;    // l_ts [m]
+  double max_velocity = 10;   // v_max [l_opt/s]
+  double pe_area = 0;         // A, cross-section for the seed 003 parallel element [m²]; 0: none
+  double pe_k = 33400;        // k_PE [N/m²]
   bool elastic_tendon = false;
-  double tendon_strain_at_fmax = 0.04;  // ε0
+  double tendon_strain_at_fmax = 0.04;        // ε0
   double tau_act = 0.010, tau_deact = 0.040;  // [s]
   double min_activation = 0.01;
-  double fiber_damping = 0.1;    // β
-  double srs_gamma = 23.4;       // γ of K = γ φ / x₀
+  double fiber_damping = 0.1;  // β
+  double srs_gamma = 23.4;     // γ of K = γ φ / x₀
   double initial_activation = 0.01;
 };
 
@@ -47,8 +47,8 @@ class HillMuscle final : public ForceElement {
 
   std::string type() const override { return "muscle"; }
   std::vector<std::string> OutputNames() const override {
-    return {"length", "fiber_length", "fiber_velocity", "tendon_strain", "excitation",
-            "activation", "force", "active_force", "passive_force", "srs_stiffness", "power"};
+    return {"length", "fiber_length", "fiber_velocity", "tendon_strain", "excitation", "activation",
+            "force",  "active_force", "passive_force",  "srs_stiffness", "power"};
   }
   int NumStates() const override { return p_.elastic_tendon ? 2 : 1; }
   void InitialStates(double* x) const override;
@@ -59,10 +59,10 @@ class HillMuscle final : public ForceElement {
   // The normalised curves, for tests and plots.
   static double ForceLength(double l_norm);
   static double ForceVelocity(double v_norm);
-  double ParallelForce(double l_fiber) const;       // [N]
-  double ParallelEnergy(double l_fiber) const;      // [J]
-  double TendonForce(double l_tendon) const;        // [N]
-  double TendonEnergy(double l_tendon) const;       // [J]
+  double ParallelForce(double l_fiber) const;   // [N]
+  double ParallelEnergy(double l_fiber) const;  // [J]
+  double TendonForce(double l_tendon) const;    // [N]
+  double TendonEnergy(double l_tendon) const;   // [J]
   const MuscleParams& params() const { return p_; }
 
  private:

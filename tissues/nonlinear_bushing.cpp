@@ -9,13 +9,18 @@ namespace mjm {
 NonlinearBushing::NonlinearBushing(std::string name, BushingFrames frames,
                                    std::array<ForceLawPtr, 6> laws, const Mat6& coupling,
                                    const Mat6& damping)
-    : ForceElement(std::move(name)), frames_(frames), laws_(std::move(laws)), kc_(coupling),
+    : ForceElement(std::move(name)),
+      frames_(frames),
+      laws_(std::move(laws)),
+      kc_(coupling),
       c_(damping) {
   CheckSymmetricPsd(coupling, "coupling stiffness");
   CheckSymmetricPsd(damping, "damping");
 }
 
-std::vector<std::string> NonlinearBushing::OutputNames() const { return BushingOutputNames(); }
+std::vector<std::string> NonlinearBushing::OutputNames() const {
+  return BushingOutputNames();
+}
 
 ElementEnergy NonlinearBushing::Apply(const Model&, Data& data, const double*, double*,
                                       double* out) const {

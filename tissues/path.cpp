@@ -51,7 +51,8 @@ int TissuePath::Segment(const std::vector<BodyKinematics>& kin, size_t i, Leg le
   const W& w = wraps_[wi];
   const BodyKinematics& ko = kin[w.body];
   const Vec3 C = ko.PointW(w.r);
-  if (w.kind == WrapObstacle::Kind::kEllipsoid) return EllipsoidSegment(ko, w, pa.body, pb.body, A, B, C, legs, arc);
+  if (w.kind == WrapObstacle::Kind::kEllipsoid)
+    return EllipsoidSegment(ko, w, pa.body, pb.body, A, B, C, legs, arc);
   const double R = w.R;
   Vec3 a = A - C, b = B - C;
   Vec3 k = Vec3::Zero();

@@ -29,12 +29,12 @@ struct WrapObstacle {
   enum class Kind { kSphere, kCylinder, kEllipsoid };
   Kind kind = Kind::kSphere;
   int body = -1;
-  Vec3 p_BoC_B = Vec3::Zero();  // centre [m]
-  Vec3 axis_B = Vec3::UnitZ();  // cylinder axis, unit, body frame
-  double radius = 0;            // [m] sphere, cylinder
-  Vec3 radii = Vec3::Zero();    // [m] ellipsoid semi-axes along its frame's x, y, z
-  Quat q_BE = Quat::Identity(); // ellipsoid frame in the body frame
-  int segment = 0;              // wraps the segment from point `segment` to `segment + 1`
+  Vec3 p_BoC_B = Vec3::Zero();   // centre [m]
+  Vec3 axis_B = Vec3::UnitZ();   // cylinder axis, unit, body frame
+  double radius = 0;             // [m] sphere, cylinder
+  Vec3 radii = Vec3::Zero();     // [m] ellipsoid semi-axes along its frame's x, y, z
+  Quat q_BE = Quat::Identity();  // ellipsoid frame in the body frame
+  int segment = 0;               // wraps the segment from point `segment` to `segment + 1`
 };
 
 class TissuePath {
@@ -69,7 +69,7 @@ class TissuePath {
     Vec3 r;     // centre offset from the COM, body axes
     Vec3 axis;  // body axes
     double R;
-    Mat3 Q_B;   // ellipsoid: xᵀ Q x = 1 in body axes (centre at the origin)
+    Mat3 Q_B;  // ellipsoid: xᵀ Q x = 1 in body axes (centre at the origin)
   };
   struct Leg {
     int b1, b2;

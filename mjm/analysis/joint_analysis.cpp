@@ -121,8 +121,10 @@ CentreOfStiffness FindCentreOfStiffness(const Mat6& K, const JointFrame& j) {
   c.coupling_left = n0 > 0 ? Kr.topRightCorner<3, 3>().norm() / n0 : 0.0;
   c.K_tt = Kr.topLeftCorner<3, 3>();
   c.K_rr = Kr.bottomRightCorner<3, 3>();
-  c.principal_tt = Eigen::SelfAdjointEigenSolver<Mat3>(0.5 * (c.K_tt + c.K_tt.transpose())).eigenvalues();
-  c.principal_rr = Eigen::SelfAdjointEigenSolver<Mat3>(0.5 * (c.K_rr + c.K_rr.transpose())).eigenvalues();
+  c.principal_tt =
+      Eigen::SelfAdjointEigenSolver<Mat3>(0.5 * (c.K_tt + c.K_tt.transpose())).eigenvalues();
+  c.principal_rr =
+      Eigen::SelfAdjointEigenSolver<Mat3>(0.5 * (c.K_rr + c.K_rr.transpose())).eigenvalues();
   return c;
 }
 

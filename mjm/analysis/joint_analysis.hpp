@@ -19,13 +19,13 @@ namespace mjm {
 
 struct JointFrame {
   int body_a = -1, body_b = -1;
-  Vec3 p_WO = Vec3::Zero();        // the point O [m], world
-  Mat3 R_WF = Mat3::Identity();    // the frame F in which K is expressed
+  Vec3 p_WO = Vec3::Zero();      // the point O [m], world
+  Mat3 R_WF = Mat3::Identity();  // the frame F in which K is expressed
 };
 
 struct JointStiffness {
-  Mat6 K = Mat6::Zero();  // [N/m, N/rad; N·m/m, N·m/rad]
-  Mat6 C = Mat6::Zero();  // damping, same blocks with ·s
+  Mat6 K = Mat6::Zero();              // [N/m, N/rad; N·m/m, N·m/rad]
+  Mat6 C = Mat6::Zero();              // damping, same blocks with ·s
   std::vector<std::string> elements;  // the elements joining the two bodies
 };
 
@@ -37,7 +37,7 @@ struct CentreOfStiffness {
   Vec3 rho_F = Vec3::Zero();  // centre from O, in F [m]
   Vec3 p_W = Vec3::Zero();    // centre in world [m]
   double coupling_left = 0;   // ‖K_tθ(ρ)‖ / ‖K_tθ(O)‖ (0: fully decoupled)
-  Mat3 K_tt = Mat3::Zero(), K_rr = Mat3::Zero();  // decoupled blocks about ρ
+  Mat3 K_tt = Mat3::Zero(), K_rr = Mat3::Zero();                  // decoupled blocks about ρ
   Vec3 principal_tt = Vec3::Zero(), principal_rr = Vec3::Zero();  // their eigenvalues
 };
 CentreOfStiffness FindCentreOfStiffness(const Mat6& K, const JointFrame& j);
@@ -47,11 +47,11 @@ Mat6 ShiftStiffness(const Mat6& K, const Vec3& rho_F);
 
 struct MuscleJointStiffness {
   std::vector<std::string> muscles;
-  Eigen::MatrixXd B;        // moment arms ∂x_m/∂q_i [m/m, m/rad], muscles × 6
-  Eigen::VectorXd phi;      // muscle forces [N]
-  Eigen::VectorXd K_M;      // short-range stiffness γ φ / x₀ [N/m]
+  Eigen::MatrixXd B;    // moment arms ∂x_m/∂q_i [m/m, m/rad], muscles × 6
+  Eigen::VectorXd phi;  // muscle forces [N]
+  Eigen::VectorXd K_M;  // short-range stiffness γ φ / x₀ [N/m]
   Mat6 Gamma = Mat6::Zero();
-  Mat6 R = Mat6::Zero();    // Bᵀ K_M B + Γ
+  Mat6 R = Mat6::Zero();  // Bᵀ K_M B + Γ
 };
 MuscleJointStiffness MuscleStiffness(const Model& model, const Data& data, const JointFrame& j,
                                      double h_lin = 1e-5, double h_rot = 1e-4);

@@ -8,7 +8,9 @@
 namespace mjm {
 
 namespace {
-Mat3 RotRef(const Data& d, int ref) { return ref < 0 ? Mat3::Identity() : d.kin[ref].R_WB; }
+Mat3 RotRef(const Data& d, int ref) {
+  return ref < 0 ? Mat3::Identity() : d.kin[ref].R_WB;
+}
 Vec3 PosRef(const Model& m, const Data& d, int ref) {
   return ref < 0 ? Vec3::Zero() : OriginPosition(m.bodies[ref], d.kin[ref]);
 }
@@ -39,7 +41,8 @@ std::vector<LaxityRow> RunLaxity(const Model& m, const LaxitySpec& spec, RelaxOp
   auto measure = [&](LaxityRow& row, const Vec3& p0_R, const Mat3& R0_RB) {
     UpdateKinematics(m, d, opt.time, d.x);
     const Mat3 R_WR = RotRef(d, spec.reference);
-    const Vec3 p_R = R_WR.transpose() * (d.kin[spec.body].PointW(r_P) - PosRef(m, d, spec.reference));
+    const Vec3 p_R =
+        R_WR.transpose() * (d.kin[spec.body].PointW(r_P) - PosRef(m, d, spec.reference));
     const Mat3 R_RB = R_WR.transpose() * d.kin[spec.body].R_WB;
     row.displacement_R = p_R - p0_R;
     row.rotation_R = RotationVectorFromQuat(Quat(R_RB * R0_RB.transpose()));
@@ -50,7 +53,8 @@ std::vector<LaxityRow> RunLaxity(const Model& m, const LaxitySpec& spec, RelaxOp
   RelaxResult r0 = Relax(m, d, opt);
   UpdateKinematics(m, d, opt.time, d.x);
   const Mat3 R_WR0 = RotRef(d, spec.reference);
-  const Vec3 p0_R = R_WR0.transpose() * (d.kin[spec.body].PointW(r_P) - PosRef(m, d, spec.reference));
+  const Vec3 p0_R =
+      R_WR0.transpose() * (d.kin[spec.body].PointW(r_P) - PosRef(m, d, spec.reference));
   const Mat3 R0_RB = R_WR0.transpose() * d.kin[spec.body].R_WB;
   const Eigen::VectorXd x_unloaded = d.x;
   std::vector<LaxityRow> rows;
@@ -74,7 +78,8 @@ std::vector<LaxityRow> RunLaxity(const Model& m, const LaxitySpec& spec, RelaxOp
       rows.push_back(row);
     }
   }
-  std::sort(rows.begin(), rows.end(), [](const LaxityRow& a, const LaxityRow& b) { return a.load < b.load; });
+  std::sort(rows.begin(), rows.end(),
+            [](const LaxityRow& a, const LaxityRow& b) { return a.load < b.load; });
   return rows;
 }
 

@@ -12,20 +12,20 @@
 namespace mjm {
 
 struct LaxitySpec {
-  int body = -1;                    // loaded body
-  int reference = -1;               // −1: world
-  bool moment = true;               // moment [N·m] or force [N]
-  Vec3 direction = Vec3::UnitY();   // unit, in the reference frame
-  Vec3 p_BoP_B = Vec3::Zero();      // force point / displacement point on the body [m]
-  double max_load = 1;              // [N] or [N·m]
-  int steps = 10;                   // levels per direction
+  int body = -1;                   // loaded body
+  int reference = -1;              // −1: world
+  bool moment = true;              // moment [N·m] or force [N]
+  Vec3 direction = Vec3::UnitY();  // unit, in the reference frame
+  Vec3 p_BoP_B = Vec3::Zero();     // force point / displacement point on the body [m]
+  double max_load = 1;             // [N] or [N·m]
+  int steps = 10;                  // levels per direction
   bool both_directions = true;
 };
 
 struct LaxityRow {
-  double load = 0;            // signed, along the direction
-  double displacement = 0;    // of P along the direction, relative to the unloaded state [m]
-  double rotation = 0;        // about the direction [rad]
+  double load = 0;          // signed, along the direction
+  double displacement = 0;  // of P along the direction, relative to the unloaded state [m]
+  double rotation = 0;      // about the direction [rad]
   Vec3 displacement_R = Vec3::Zero(), rotation_R = Vec3::Zero();  // full vectors, reference frame
   bool converged = false;
   double residual_force = 0, residual_torque = 0;

@@ -12,10 +12,10 @@
 namespace mjm {
 
 struct RelaxOptions {
-  double force_tol = 1e-6;    // [N]
-  double torque_tol = 1e-7;   // [N·m]
+  double force_tol = 1e-6;   // [N]
+  double torque_tol = 1e-7;  // [N·m]
   long max_steps = 2000000;
-  double time = 0;            // drivers and loads are evaluated at this time [s]
+  double time = 0;  // drivers and loads are evaluated at this time [s]
   // step = factor × critical step of symplectic Euler. Zeroing velocities can raise the
   // integrator's modified energy by ~h ω x v, so large steps (ω h near 2) make the resets
   // themselves unstable: 0.5 diverged on a 2-DOF translation–rotation test, 0.3 converged.

@@ -26,9 +26,9 @@ double OptionQuantity(const std::string& opt, const std::string& text, const Dim
   auto q = ParseQuantity(text, err);
   if (!q) throw InputError("command line", {}, opt, err);
   if (q->has_unit && q->dimension != want)
-    throw InputError("command line", {}, opt, "'" + text + "' has the wrong unit (" +
-                                                   DescribeDimension(q->dimension) + ", expected " +
-                                                   DescribeDimension(want) + ")");
+    throw InputError("command line", {}, opt,
+                     "'" + text + "' has the wrong unit (" + DescribeDimension(q->dimension) +
+                         ", expected " + DescribeDimension(want) + ")");
   return q->value;
 }
 
@@ -41,7 +41,8 @@ Vec3 OptionVector(const std::string& opt, std::string text, const Dimension& wan
   for (std::string t; in >> t;) tok.push_back(t);
   std::string unit;
   if (tok.size() == 4) unit = tok.back(), tok.pop_back();
-  if (tok.size() != 3) throw InputError("command line", {}, opt, "expected three numbers and an optional unit");
+  if (tok.size() != 3)
+    throw InputError("command line", {}, opt, "expected three numbers and an optional unit");
   Vec3 v;
   for (int i = 0; i < 3; ++i) v[i] = OptionQuantity(opt, tok[i] + " " + unit, want);
   return v;
@@ -76,7 +77,8 @@ int CmdLaxity(const LaxityOptions& o) {
     s.reference = o.reference.empty() ? -1 : BodyIndex(model, "--reference", o.reference);
     s.moment = !o.force;
     s.direction = OptionVector("--direction", o.direction, dim::kNone);
-    if (s.direction.norm() < 1e-12) throw InputError("command line", {}, "--direction", "must not be zero");
+    if (s.direction.norm() < 1e-12)
+      throw InputError("command line", {}, "--direction", "must not be zero");
     s.max_load = OptionQuantity("--max", o.max, s.moment ? dim::kTorque : dim::kForce);
     if (!(s.max_load > 0)) throw InputError("command line", {}, "--max", "must be positive");
     s.steps = o.steps;
@@ -88,11 +90,14 @@ int CmdLaxity(const LaxityOptions& o) {
     fs::create_directories(o.out_dir);
     std::ostringstream csv;
     csv << (s.moment ? "moment_Nm" : "force_N")
-        << ",displacement_mm,rotation_deg,dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg,converged,residual_force_N,residual_torque_Nm\n";
+        << ",displacement_mm,rotation_deg,dx_mm,dy_mm,dz_mm,rx_deg,ry_deg,rz_deg,converged,"
+           "residual_force_N,residual_torque_Nm\n";
     csv.precision(9);
     Plot plot;
-    plot.title = std::string("Laxity of ") + o.body + (o.reference.empty() ? "" : " relative to " + o.reference);
-    plot.x_label = s.moment ? "rotation about the load direction [deg]" : "displacement along the load direction [mm]";
+    plot.title = std::string("Laxity of ") + o.body +
+                 (o.reference.empty() ? "" : " relative to " + o.reference);
+    plot.x_label = s.moment ? "rotation about the load direction [deg]"
+                            : "displacement along the load direction [mm]";
     plot.y_label = s.moment ? "moment [N·m]" : "force [N]";
     PlotSeries ser;
     ser.label = o.case_path;
@@ -101,9 +106,10 @@ int CmdLaxity(const LaxityOptions& o) {
     for (const auto& r : rows) {
       const double deg = 180 / kPi;
       csv << r.load << "," << r.displacement * 1e3 << "," << r.rotation * deg << ","
-          << r.displacement_R.x() * 1e3 << "," << r.displacement_R.y() * 1e3 << "," << r.displacement_R.z() * 1e3 << ","
-          << r.rotation_R.x() * deg << "," << r.rotation_R.y() * deg << "," << r.rotation_R.z() * deg << ","
-          << (r.converged ? 1 : 0) << "," << r.residual_force << "," << r.residual_torque << "\n";
+          << r.displacement_R.x() * 1e3 << "," << r.displacement_R.y() * 1e3 << ","
+          << r.displacement_R.z() * 1e3 << "," << r.rotation_R.x() * deg << ","
+          << r.rotation_R.y() * deg << "," << r.rotation_R.z() * deg << "," << (r.converged ? 1 : 0)
+          << "," << r.residual_force << "," << r.residual_torque << "\n";
       ser.x.push_back(s.moment ? r.rotation * deg : r.displacement * 1e3);
       ser.y.push_back(r.load);
       unconverged += r.converged ? 0 : 1;
@@ -111,11 +117,12 @@ int CmdLaxity(const LaxityOptions& o) {
     plot.series.push_back(ser);
     WriteFileAtomic((fs::path(o.out_dir) / "laxity.csv").string(), csv.str());
     WriteFileAtomic((fs::path(o.out_dir) / "laxity.svg").string(), RenderSvg(plot));
-    std::printf("%s: laxity of '%s', %zu load levels, %d not converged\n", o.case_path.c_str(), o.body.c_str(),
-                rows.size(), unconverged);
+    std::printf("%s: laxity of '%s', %zu load levels, %d not converged\n", o.case_path.c_str(),
+                o.body.c_str(), rows.size(), unconverged);
     for (const auto& r : rows)
       std::printf("  %+9.4g %s  ->  %+10.5g mm  %+10.5g deg%s\n", r.load, s.moment ? "N*m" : "N  ",
-                  r.displacement * 1e3, r.rotation * 180 / kPi, r.converged ? "" : "  (not converged)");
+                  r.displacement * 1e3, r.rotation * 180 / kPi,
+                  r.converged ? "" : "  (not converged)");
     std::printf("  outputs: %s/{laxity.csv, laxity.svg}\n", o.out_dir.c_str());
     return unconverged ? kExitRunFailed : kExitOk;
   } catch (const InputError& e) {
@@ -134,15 +141,17 @@ int CmdStiffness(const StiffnessOptions& o) {
     JointFrame j;
     j.body_a = BodyIndex(model, "--body1", o.body1);
     j.body_b = BodyIndex(model, "--body2", o.body2);
-    if (j.body_a == j.body_b) throw InputError("command line", {}, "--body2", "must differ from --body1");
+    if (j.body_a == j.body_b)
+      throw InputError("command line", {}, "--body2", "must differ from --body1");
     Data d(model);
     InitializeState(model, d);
     const BodyKinematics& ka = d.kin[j.body_a];
     const Body& A = model.bodies[j.body_a];
     // O: a point in body1's frame (default: body2's origin); F: body1's axes (default) or world
     const Vec3 p_WAo = OriginPosition(A, ka);
-    j.p_WO = o.point.empty() ? OriginPosition(model.bodies[j.body_b], d.kin[j.body_b])
-                             : Vec3(p_WAo + ka.R_WB * OptionVector("--point", o.point, dim::kLength));
+    j.p_WO = o.point.empty()
+                 ? OriginPosition(model.bodies[j.body_b], d.kin[j.body_b])
+                 : Vec3(p_WAo + ka.R_WB * OptionVector("--point", o.point, dim::kLength));
     j.R_WF = o.world_frame ? Mat3::Identity() : ka.R_WB;
     const JointStiffness js = LinearizeJoint(model, d, j);
     const CentreOfStiffness cs = FindCentreOfStiffness(js.K, j);
@@ -157,35 +166,42 @@ int CmdStiffness(const StiffnessOptions& o) {
     out["units"] = "K: [N/m, N/rad; N*m/m, N*m/rad]; C: the same with *s; order x y z rx ry rz";
     out["stiffness"] = MatJson(js.K);
     out["damping"] = MatJson(js.C);
-    out["centre_of_stiffness"] = {{"from_point_in_frame_m", {cs.rho_F.x(), cs.rho_F.y(), cs.rho_F.z()}},
-                                  {"world_m", {cs.p_W.x(), cs.p_W.y(), cs.p_W.z()}},
-                                  {"coupling_left", cs.coupling_left},
-                                  {"translational_principal_N_per_m", {cs.principal_tt[0], cs.principal_tt[1], cs.principal_tt[2]}},
-                                  {"rotational_principal_Nm_per_rad", {cs.principal_rr[0], cs.principal_rr[1], cs.principal_rr[2]}}};
+    out["centre_of_stiffness"] = {
+        {"from_point_in_frame_m", {cs.rho_F.x(), cs.rho_F.y(), cs.rho_F.z()}},
+        {"world_m", {cs.p_W.x(), cs.p_W.y(), cs.p_W.z()}},
+        {"coupling_left", cs.coupling_left},
+        {"translational_principal_N_per_m",
+         {cs.principal_tt[0], cs.principal_tt[1], cs.principal_tt[2]}},
+        {"rotational_principal_Nm_per_rad",
+         {cs.principal_rr[0], cs.principal_rr[1], cs.principal_rr[2]}}};
     if (!ms.muscles.empty()) {
-      out["muscle_stiffness"] = {{"muscles", ms.muscles},
-                                 {"moment_arms_B", MatJson(ms.B)},
-                                 {"forces_N", std::vector<double>(ms.phi.data(), ms.phi.data() + ms.phi.size())},
-                                 {"K_M_N_per_m", std::vector<double>(ms.K_M.data(), ms.K_M.data() + ms.K_M.size())},
-                                 {"Gamma", MatJson(ms.Gamma)},
-                                 {"R", MatJson(ms.R)}};
+      out["muscle_stiffness"] = {
+          {"muscles", ms.muscles},
+          {"moment_arms_B", MatJson(ms.B)},
+          {"forces_N", std::vector<double>(ms.phi.data(), ms.phi.data() + ms.phi.size())},
+          {"K_M_N_per_m", std::vector<double>(ms.K_M.data(), ms.K_M.data() + ms.K_M.size())},
+          {"Gamma", MatJson(ms.Gamma)},
+          {"R", MatJson(ms.R)}};
     }
     const std::string text = out.dump(2) + "\n";
     if (!o.out_file.empty()) WriteFileAtomic(o.out_file, text);
-    std::printf("%s: stiffness of '%s' relative to '%s' at (%.6g, %.6g, %.6g) m, %s axes, %zu elements\n",
-                o.case_path.c_str(), o.body2.c_str(), o.body1.c_str(), j.p_WO.x(), j.p_WO.y(), j.p_WO.z(),
-                o.world_frame ? "world" : "body1", js.elements.size());
+    std::printf(
+        "%s: stiffness of '%s' relative to '%s' at (%.6g, %.6g, %.6g) m, %s axes, %zu elements\n",
+        o.case_path.c_str(), o.body2.c_str(), o.body1.c_str(), j.p_WO.x(), j.p_WO.y(), j.p_WO.z(),
+        o.world_frame ? "world" : "body1", js.elements.size());
     for (int i = 0; i < 6; ++i) {
       std::printf("  ");
       for (int k = 0; k < 6; ++k) std::printf("%12.5g", js.K(i, k));
       std::printf("\n");
     }
-    std::printf("  centre of stiffness (world): %.6g %.6g %.6g m, coupling left %.3g\n", cs.p_W.x(), cs.p_W.y(),
-                cs.p_W.z(), cs.coupling_left);
+    std::printf("  centre of stiffness (world): %.6g %.6g %.6g m, coupling left %.3g\n", cs.p_W.x(),
+                cs.p_W.y(), cs.p_W.z(), cs.coupling_left);
     std::printf("  decoupled translational %.5g %.5g %.5g N/m, rotational %.5g %.5g %.5g N*m/rad\n",
-                cs.principal_tt[0], cs.principal_tt[1], cs.principal_tt[2], cs.principal_rr[0], cs.principal_rr[1],
-                cs.principal_rr[2]);
-    if (!ms.muscles.empty()) std::printf("  muscle-based R = B^T K_M B + Gamma from %zu muscles (see JSON)\n", ms.muscles.size());
+                cs.principal_tt[0], cs.principal_tt[1], cs.principal_tt[2], cs.principal_rr[0],
+                cs.principal_rr[1], cs.principal_rr[2]);
+    if (!ms.muscles.empty())
+      std::printf("  muscle-based R = B^T K_M B + Gamma from %zu muscles (see JSON)\n",
+                  ms.muscles.size());
     return kExitOk;
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -81,9 +81,9 @@ int CmdValidate(const std::string& case_path) {
         Num(model.settings.dt).c_str());
     for (const auto& e : model.elements)
       if (const auto* lig = dynamic_cast<const Ligament*>(e.get()))
-        std::printf("  ligament %s: slack length %.6g mm (path length %.6g mm at the initial pose)\n",
-                    lig->name().c_str(), lig->slack_length() * 1e3,
-                    lig->path().InitialLength(model) * 1e3);
+        std::printf(
+            "  ligament %s: slack length %.6g mm (path length %.6g mm at the initial pose)\n",
+            lig->name().c_str(), lig->slack_length() * 1e3, lig->path().InitialLength(model) * 1e3);
     for (const auto& w : warnings) std::printf("warning: %s\n", w.c_str());
     return kExitOk;
   } catch (const InputError& e) {

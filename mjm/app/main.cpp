@@ -27,24 +27,36 @@ int main(int argc, char** argv) {
   cmd_val->add_option("case", validate_case, "Case file (YAML)")->required();
 
   mjm::LaxityOptions lax;
-  auto* cmd_lax = app.add_subcommand("laxity", "Quasi-static laxity test: step a force or moment on a body, record displacement and rotation (CSV + SVG)");
+  auto* cmd_lax = app.add_subcommand("laxity",
+                                     "Quasi-static laxity test: step a force or moment on a body, "
+                                     "record displacement and rotation (CSV + SVG)");
   cmd_lax->add_option("case", lax.case_path, "Case file (YAML)")->required();
   cmd_lax->add_option("-o,--out", lax.out_dir, "Output folder")->required();
   cmd_lax->add_option("--body", lax.body, "Loaded (free) body")->required();
-  cmd_lax->add_option("--reference", lax.reference, "Body whose frame gives the direction and measures the motion (default: world)");
+  cmd_lax->add_option(
+      "--reference", lax.reference,
+      "Body whose frame gives the direction and measures the motion (default: world)");
   cmd_lax->add_flag("--force", lax.force, "Apply a force (default: a moment)");
-  cmd_lax->add_option("--direction", lax.direction, "Load direction \"x y z\" in the reference frame")->capture_default_str();
-  cmd_lax->add_option("--max", lax.max, "Largest load, with unit (\"3.5 N*m\", \"50 N\")")->required();
+  cmd_lax
+      ->add_option("--direction", lax.direction, "Load direction \"x y z\" in the reference frame")
+      ->capture_default_str();
+  cmd_lax->add_option("--max", lax.max, "Largest load, with unit (\"3.5 N*m\", \"50 N\")")
+      ->required();
   cmd_lax->add_option("--steps", lax.steps, "Load levels per direction")->capture_default_str();
-  cmd_lax->add_option("--point", lax.point, "Force point / measured point on the body, \"x y z unit\" (default: body origin)");
+  cmd_lax->add_option(
+      "--point", lax.point,
+      "Force point / measured point on the body, \"x y z unit\" (default: body origin)");
   cmd_lax->add_flag("--one-sided", lax.one_sided, "Only positive loads");
 
   mjm::StiffnessOptions stf;
-  auto* cmd_stf = app.add_subcommand("stiffness", "Linearised 6x6 joint stiffness and damping, centre of stiffness, muscle-based stiffness at the initial pose");
+  auto* cmd_stf = app.add_subcommand("stiffness",
+                                     "Linearised 6x6 joint stiffness and damping, centre of "
+                                     "stiffness, muscle-based stiffness at the initial pose");
   cmd_stf->add_option("case", stf.case_path, "Case file (YAML)")->required();
   cmd_stf->add_option("--body1", stf.body1, "Reference body (held)")->required();
   cmd_stf->add_option("--body2", stf.body2, "Moving body")->required();
-  cmd_stf->add_option("--point", stf.point, "Point O in body1's frame, \"x y z unit\" (default: body2's origin)");
+  cmd_stf->add_option("--point", stf.point,
+                      "Point O in body1's frame, \"x y z unit\" (default: body2's origin)");
   cmd_stf->add_flag("--world", stf.world_frame, "Express in world axes (default: body1's axes)");
   cmd_stf->add_option("-o,--out", stf.out_file, "Write the results as JSON");
 

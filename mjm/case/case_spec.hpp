@@ -58,10 +58,10 @@ struct WrapSpec {
   BodyRef body;
   Mark mark;
   WrapObstacle::Kind kind = WrapObstacle::Kind::kSphere;
-  Vec3 center = Vec3::Zero();  // [m], body frame
-  Vec3 axis = Vec3::UnitZ();   // cylinder axis, body frame
-  double radius = 0;           // [m]
-  Vec3 radii = Vec3::Zero();   // ellipsoid semi-axes [m]
+  Vec3 center = Vec3::Zero();           // [m], body frame
+  Vec3 axis = Vec3::UnitZ();            // cylinder axis, body frame
+  double radius = 0;                    // [m]
+  Vec3 radii = Vec3::Zero();            // ellipsoid semi-axes [m]
   Quat orientation = Quat::Identity();  // ellipsoid axes in the body frame
   int segment = 0;
 };

@@ -138,10 +138,12 @@ Model Compile(const CaseSpec& spec) {
     const int a = Lookup(spec, m, t.body1, tp, "body1");
     const int b = Lookup(spec, m, t.body2, tp, "body2");
     if (a == b && t.path.size() <= 2)
-      throw InputError(spec.file, t.body2.mark, tp, "body1 and body2 are both '" + t.body1.name + "'");
+      throw InputError(spec.file, t.body2.mark, tp,
+                       "body1 and body2 are both '" + t.body1.name + "'");
     try {
       if (t.type == "spring_dashpot") {
-        const double L0 = t.rest_length ? *t.rest_length : InitialDistance(m, a, t.point1, b, t.point2);
+        const double L0 =
+            t.rest_length ? *t.rest_length : InitialDistance(m, a, t.point1, b, t.point2);
         m.elements.push_back(std::make_unique<SpringDashpot>(t.name, m, a, t.point1, b, t.point2,
                                                              t.stiffness, t.damping, L0));
       } else if (t.type == "bushing" || t.type == "nonlinear_bushing" || t.type == "joint_limit") {
@@ -151,7 +153,8 @@ Model Compile(const CaseSpec& spec) {
               t.name, m, a, t.frame1.position, t.frame1.orientation, b, f2.position, f2.orientation,
               t.stiffness6, t.damping6));
         } else {
-          BushingFrames frames(m, a, t.frame1.position, t.frame1.orientation, b, f2.position, f2.orientation);
+          BushingFrames frames(m, a, t.frame1.position, t.frame1.orientation, b, f2.position,
+                               f2.orientation);
           if (t.type == "nonlinear_bushing")
             m.elements.push_back(std::make_unique<NonlinearBushing>(t.name, frames, t.axis_laws,
                                                                     t.stiffness6, t.damping6));
@@ -161,8 +164,9 @@ Model Compile(const CaseSpec& spec) {
       } else {  // ligament, muscle: a path
         std::vector<PathPoint> pts;
         for (size_t k = 0; k < t.path.size(); ++k)
-          pts.push_back({Lookup(spec, m, t.path[k].body, tp, "path[" + std::to_string(k) + "].body"),
-                         t.path[k].point});
+          pts.push_back(
+              {Lookup(spec, m, t.path[k].body, tp, "path[" + std::to_string(k) + "].body"),
+               t.path[k].point});
         std::vector<WrapObstacle> wraps;
         for (size_t k = 0; k < t.wraps.size(); ++k) {
           const WrapSpec& w = t.wraps[k];
@@ -179,7 +183,8 @@ Model Compile(const CaseSpec& spec) {
         }
         TissuePath path(m, pts, wraps);
         if (t.type == "muscle") {
-          m.elements.push_back(std::make_unique<HillMuscle>(t.name, m, std::move(path), t.muscle, t.excitation));
+          m.elements.push_back(
+              std::make_unique<HillMuscle>(t.name, m, std::move(path), t.muscle, t.excitation));
         } else {
           const double L_ref = path.InitialLength(m);
           double L0;
@@ -188,12 +193,14 @@ Model Compile(const CaseSpec& spec) {
           } else if (t.reference_strain) {
             L0 = L_ref / (1 + *t.reference_strain);
           } else if (t.reference_force) {
-            L0 = SlackLengthForReferenceForce(*t.law.law, t.law.variable, L_ref, *t.reference_force);
+            L0 =
+                SlackLengthForReferenceForce(*t.law.law, t.law.variable, L_ref, *t.reference_force);
           } else {
             L0 = L_ref;  // taut but unloaded at the initial pose
           }
-          m.elements.push_back(std::make_unique<Ligament>(t.name, std::move(path), t.law.law, t.law.variable,
-                                                          L0, t.damping, t.law.fail_deflection));
+          m.elements.push_back(std::make_unique<Ligament>(t.name, std::move(path), t.law.law,
+                                                          t.law.variable, L0, t.damping,
+                                                          t.law.fail_deflection));
         }
       }
     } catch (const std::invalid_argument& e) {

@@ -519,7 +519,8 @@ void ParsePath(const Reader& r, const YAML::Node& n, TissueSpec& t) {
     if (n["body1"] || n["body2"] || n["point1"] || n["point2"])
       r.Fail(n["path"], p, "give either 'path' or body1/point1/body2/point2, not both");
     const YAML::Node pn = n["path"];
-    if (!pn.IsSequence() || pn.size() < 2) r.Fail(pn, p, "'path' must be a list of at least 2 points");
+    if (!pn.IsSequence() || pn.size() < 2)
+      r.Fail(pn, p, "'path' must be a list of at least 2 points");
     for (size_t k = 0; k < pn.size(); ++k) {
       const std::string key = "path[" + std::to_string(k) + "]";
       r.RequireMap(pn[k], p, "'" + key + "'");
@@ -544,11 +545,12 @@ void ParsePath(const Reader& r, const YAML::Node& n, TissueSpec& t) {
     for (size_t k = 0; k < wn.size(); ++k) {
       const std::string key = "wrap[" + std::to_string(k) + "]";
       r.RequireMap(wn[k], p, "'" + key + "'");
-      r.CheckKeys(wn[k], p, {"type", "body", "center", "axis", "radius", "radii", "orientation", "segment"});
+      r.CheckKeys(wn[k], p,
+                  {"type", "body", "center", "axis", "radius", "radii", "orientation", "segment"});
       WrapSpec w;
       w.mark = MarkOf(wn[k]);
-      const std::string kind =
-          r.Choice(r.Required(wn[k], "type", p), p, key + ".type", {"sphere", "cylinder", "ellipsoid"});
+      const std::string kind = r.Choice(r.Required(wn[k], "type", p), p, key + ".type",
+                                        {"sphere", "cylinder", "ellipsoid"});
       w.kind = kind == "sphere"     ? WrapObstacle::Kind::kSphere
                : kind == "cylinder" ? WrapObstacle::Kind::kCylinder
                                     : WrapObstacle::Kind::kEllipsoid;
@@ -559,15 +561,20 @@ void ParsePath(const Reader& r, const YAML::Node& n, TissueSpec& t) {
         w.axis = r.Vector3(wn[k]["axis"], dim::kNone, p, key + ".axis");
       }
       if (w.kind == WrapObstacle::Kind::kEllipsoid) {
-        if (wn[k]["radius"]) r.Fail(wn[k]["radius"], p, "an ellipsoid takes 'radii' (three semi-axes)");
+        if (wn[k]["radius"])
+          r.Fail(wn[k]["radius"], p, "an ellipsoid takes 'radii' (three semi-axes)");
         w.radii = r.Vector3(r.Required(wn[k], "radii", p), dim::kLength, p, key + ".radii");
-        if (wn[k]["orientation"]) w.orientation = r.Orientation(wn[k]["orientation"], p, key + ".orientation");
+        if (wn[k]["orientation"])
+          w.orientation = r.Orientation(wn[k]["orientation"], p, key + ".orientation");
       } else {
         if (wn[k]["radii"] || wn[k]["orientation"])
           r.Fail(wn[k], p, "'radii' and 'orientation' are for ellipsoids");
         w.radius = r.Positive(r.Required(wn[k], "radius", p), dim::kLength, p, key + ".radius");
       }
-      w.segment = wn[k]["segment"] ? static_cast<int>(r.Quantity(wn[k]["segment"], dim::kNone, p, key + ".segment")) : 0;
+      w.segment =
+          wn[k]["segment"]
+              ? static_cast<int>(r.Quantity(wn[k]["segment"], dim::kNone, p, key + ".segment"))
+              : 0;
       t.wraps.push_back(w);
     }
   }
@@ -603,14 +610,16 @@ LawSpec ParseLaw(const Reader& r, const YAML::Node& n, const std::string& p, con
       r.CheckKeys(n, p, {"type", "stiffness", "variable"});
       read_variable();
       const bool len = !(rotational || strain);
-      const double kk = r.Quantity(r.Required(n, "stiffness", p), CoefficientDim(force, len, 1), p, k + "stiffness");
+      const double kk = r.Quantity(r.Required(n, "stiffness", p), CoefficientDim(force, len, 1), p,
+                                   k + "stiffness");
       ls.law = two_sided ? MakePolynomialLaw({kk}) : MakeLinearTensionLaw(kk);
     } else if (type == "polynomial") {
       r.CheckKeys(n, p, {"type", "coefficients", "variable"});
       read_variable();
       const bool len = !(rotational || strain);
       const YAML::Node cn = r.Required(n, "coefficients", p);
-      if (!cn.IsSequence() || cn.size() == 0) r.Fail(cn, p, "'" + k + "coefficients' must be a list c1, c2, …");
+      if (!cn.IsSequence() || cn.size() == 0)
+        r.Fail(cn, p, "'" + k + "coefficients' must be a list c1, c2, …");
       std::vector<double> c;
       for (size_t i = 0; i < cn.size(); ++i)
         c.push_back(r.Quantity(cn[i], CoefficientDim(force, len, static_cast<int>(i) + 1), p,
@@ -621,7 +630,8 @@ LawSpec ParseLaw(const Reader& r, const YAML::Node& n, const std::string& p, con
       read_variable();
       const Dimension xd = (rotational || strain) ? dim::kNone : dim::kLength;
       const YAML::Node pts = r.Required(n, "points", p);
-      if (!pts.IsSequence() || pts.size() < 2) r.Fail(pts, p, "'" + k + "points' must list at least 2 [x, f] pairs");
+      if (!pts.IsSequence() || pts.size() < 2)
+        r.Fail(pts, p, "'" + k + "points' must list at least 2 [x, f] pairs");
       std::vector<double> xs, fs;
       for (size_t i = 0; i < pts.size(); ++i) {
         if (!pts[i].IsSequence() || pts[i].size() != 2)
@@ -635,14 +645,16 @@ LawSpec ParseLaw(const Reader& r, const YAML::Node& n, const std::string& p, con
       strain = true;
       ls.law = MakeBlankevoortLaw(
           r.Quantity(r.Required(n, "stiffness", p), dim::kForce, p, k + "stiffness"),
-          n["transition_strain"] ? r.Positive(n["transition_strain"], dim::kNone, p, k + "transition_strain")
-                                 : 0.03);
+          n["transition_strain"]
+              ? r.Positive(n["transition_strain"], dim::kNone, p, k + "transition_strain")
+              : 0.03);
     } else {  // mattucci
       r.CheckKeys(n, p, {"type", "ligament", "failure"});
-      const MattucciParams mp = MattucciCervical(
-          r.Choice(r.Required(n, "ligament", p), p, k + "ligament", {"ALL", "PLL", "LF", "CL", "ISL"}));
+      const MattucciParams mp = MattucciCervical(r.Choice(
+          r.Required(n, "ligament", p), p, k + "ligament", {"ALL", "PLL", "LF", "CL", "ISL"}));
       ls.law = MakeMattucciLaw(mp);
-      if (n["failure"] && r.Bool(n["failure"], p, k + "failure")) ls.fail_deflection = mp.d_fail * 1e-3;
+      if (n["failure"] && r.Bool(n["failure"], p, k + "failure"))
+        ls.fail_deflection = mp.d_fail * 1e-3;
     }
   } catch (const std::invalid_argument& e) {
     r.Fail(n, p, "'" + key + "': " + e.what());
@@ -700,20 +712,24 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
     t.path_text = ElementPath("tissues", i, n["name"].as<std::string>());
   const std::string& p = t.path_text;
   t.name = r.String(r.Required(n, "name", p), p, "name");
-  t.type = r.Choice(r.Required(n, "type", p), p, "type",
-                    {"spring_dashpot", "bushing", "ligament", "nonlinear_bushing", "joint_limit", "muscle"});
+  t.type = r.Choice(
+      r.Required(n, "type", p), p, "type",
+      {"spring_dashpot", "bushing", "ligament", "nonlinear_bushing", "joint_limit", "muscle"});
   if (t.type == "spring_dashpot") {
-    r.CheckKeys(n, p, {"name", "type", "body1", "point1", "body2", "point2", "stiffness",
-                       "damping", "rest_length"});
+    r.CheckKeys(n, p,
+                {"name", "type", "body1", "point1", "body2", "point2", "stiffness", "damping",
+                 "rest_length"});
     t.body1 = Ref(r, n, "body1", p);
     t.body2 = Ref(r, n, "body2", p);
     if (n["point1"]) t.point1 = r.Vector3(n["point1"], dim::kLength, p, "point1");
     if (n["point2"]) t.point2 = r.Vector3(n["point2"], dim::kLength, p, "point2");
     t.stiffness = r.Quantity(r.Required(n, "stiffness", p), dim::kStiffness, p, "stiffness");
     if (n["damping"]) t.damping = r.Quantity(n["damping"], dim::kDamping, p, "damping");
-    if (n["rest_length"]) t.rest_length = r.Quantity(n["rest_length"], dim::kLength, p, "rest_length");
+    if (n["rest_length"])
+      t.rest_length = r.Quantity(n["rest_length"], dim::kLength, p, "rest_length");
   } else if (t.type == "bushing") {
-    r.CheckKeys(n, p, {"name", "type", "body1", "frame1", "body2", "frame2", "stiffness", "damping"});
+    r.CheckKeys(n, p,
+                {"name", "type", "body1", "frame1", "body2", "frame2", "stiffness", "damping"});
     ParseBushingFrames(r, n, t);
     t.stiffness6 = r.Matrix6(r.Required(n, "stiffness", p), dim::kStiffness, dim::kForce,
                              dim::kTorque, p, "stiffness");
@@ -721,19 +737,25 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
       t.damping6 = r.Matrix6(n["damping"], dim::kDamping, Dimension{1, 1, -1}, dim::kRotDamping, p,
                              "damping");
   } else if (t.type == "ligament") {
-    r.CheckKeys(n, p, {"name", "type", "path", "body1", "point1", "body2", "point2", "wrap", "law",
-                       "slack_length", "reference_strain", "reference_force", "damping"});
+    r.CheckKeys(n, p,
+                {"name", "type", "path", "body1", "point1", "body2", "point2", "wrap", "law",
+                 "slack_length", "reference_strain", "reference_force", "damping"});
     ParsePath(r, n, t);
     t.law = ParseLaw(r, r.Required(n, "law", p), p, "law", dim::kForce, true, false, false);
-    const int given = (n["slack_length"] ? 1 : 0) + (n["reference_strain"] ? 1 : 0) + (n["reference_force"] ? 1 : 0);
-    if (given > 1)
-      r.Fail(n, p, "give one of slack_length, reference_strain, reference_force");
-    if (n["slack_length"]) t.rest_length = r.Positive(n["slack_length"], dim::kLength, p, "slack_length");
-    if (n["reference_strain"]) t.reference_strain = r.Quantity(n["reference_strain"], dim::kNone, p, "reference_strain");
-    if (n["reference_force"]) t.reference_force = r.Positive(n["reference_force"], dim::kForce, p, "reference_force");
+    const int given = (n["slack_length"] ? 1 : 0) + (n["reference_strain"] ? 1 : 0) +
+                      (n["reference_force"] ? 1 : 0);
+    if (given > 1) r.Fail(n, p, "give one of slack_length, reference_strain, reference_force");
+    if (n["slack_length"])
+      t.rest_length = r.Positive(n["slack_length"], dim::kLength, p, "slack_length");
+    if (n["reference_strain"])
+      t.reference_strain = r.Quantity(n["reference_strain"], dim::kNone, p, "reference_strain");
+    if (n["reference_force"])
+      t.reference_force = r.Positive(n["reference_force"], dim::kForce, p, "reference_force");
     if (n["damping"]) t.damping = r.Quantity(n["damping"], dim::kDamping, p, "damping");
   } else if (t.type == "nonlinear_bushing") {
-    r.CheckKeys(n, p, {"name", "type", "body1", "frame1", "body2", "frame2", "axes", "coupling", "damping"});
+    r.CheckKeys(
+        n, p,
+        {"name", "type", "body1", "frame1", "body2", "frame2", "axes", "coupling", "damping"});
     ParseBushingFrames(r, n, t);
     const YAML::Node an = r.Required(n, "axes", p);
     r.RequireMap(an, p, "'axes'");
@@ -741,15 +763,19 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
     r.CheckKeys(an, p, axes);
     for (int a = 0; a < 6; ++a)
       if (an[axes[a]])
-        t.axis_laws[a] = ParseLaw(r, an[axes[a]], p, "axes." + axes[a], a < 3 ? dim::kForce : dim::kTorque,
-                                  false, true, a >= 3).law;
+        t.axis_laws[a] = ParseLaw(r, an[axes[a]], p, "axes." + axes[a],
+                                  a < 3 ? dim::kForce : dim::kTorque, false, true, a >= 3)
+                             .law;
     if (n["coupling"])
-      t.stiffness6 = r.Matrix6(n["coupling"], dim::kStiffness, dim::kForce, dim::kTorque, p, "coupling");
+      t.stiffness6 =
+          r.Matrix6(n["coupling"], dim::kStiffness, dim::kForce, dim::kTorque, p, "coupling");
     if (n["damping"])
-      t.damping6 = r.Matrix6(n["damping"], dim::kDamping, Dimension{1, 1, -1}, dim::kRotDamping, p, "damping");
+      t.damping6 = r.Matrix6(n["damping"], dim::kDamping, Dimension{1, 1, -1}, dim::kRotDamping, p,
+                             "damping");
   } else if (t.type == "joint_limit") {
-    r.CheckKeys(n, p, {"name", "type", "body1", "frame1", "body2", "frame2", "axis", "lower", "upper",
-                       "k_lower", "rate_lower", "k_upper", "rate_upper", "damping"});
+    r.CheckKeys(n, p,
+                {"name", "type", "body1", "frame1", "body2", "frame2", "axis", "lower", "upper",
+                 "k_lower", "rate_lower", "k_upper", "rate_upper", "damping"});
     ParseBushingFrames(r, n, t);
     if (n["axis"]) t.axis = r.Vector3(n["axis"], dim::kNone, p, "axis");
     JointLimitParams& L = t.limit;
@@ -761,10 +787,18 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
     L.k4 = r.Quantity(r.Required(n, "rate_upper", p), dim::kNone, p, "rate_upper");
     if (n["damping"]) L.damping = r.Quantity(n["damping"], dim::kRotDamping, p, "damping");
   } else {  // muscle
-    r.CheckKeys(n, p, {"name", "type", "path", "body1", "point1", "body2", "point2", "wrap", "parameters",
-                       "max_force", "optimal_length", "tendon_slack", "max_velocity", "pe_area",
-                       "elastic_tendon", "tendon_strain", "tau_act", "tau_deact", "min_activation",
-                       "fiber_damping", "srs_gamma", "initial_activation", "excitation"});
+    r.CheckKeys(n, p, {"name",           "type",
+                       "path",           "body1",
+                       "point1",         "body2",
+                       "point2",         "wrap",
+                       "parameters",     "max_force",
+                       "optimal_length", "tendon_slack",
+                       "max_velocity",   "pe_area",
+                       "elastic_tendon", "tendon_strain",
+                       "tau_act",        "tau_deact",
+                       "min_activation", "fiber_damping",
+                       "srs_gamma",      "initial_activation",
+                       "excitation"});
     ParsePath(r, n, t);
     MuscleParams& m = t.muscle;
     if (n["parameters"]) LoadMuscleRow(r, n["parameters"], p, m);
@@ -773,18 +807,26 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
       r.Required(n, "optimal_length", p);
     }
     if (n["max_force"]) m.max_force = r.Positive(n["max_force"], dim::kForce, p, "max_force");
-    if (n["optimal_length"]) m.optimal_length = r.Positive(n["optimal_length"], dim::kLength, p, "optimal_length");
-    if (n["tendon_slack"]) m.tendon_slack = r.Quantity(n["tendon_slack"], dim::kLength, p, "tendon_slack");
-    if (n["max_velocity"]) m.max_velocity = r.Positive(n["max_velocity"], dim::kNone, p, "max_velocity");
+    if (n["optimal_length"])
+      m.optimal_length = r.Positive(n["optimal_length"], dim::kLength, p, "optimal_length");
+    if (n["tendon_slack"])
+      m.tendon_slack = r.Quantity(n["tendon_slack"], dim::kLength, p, "tendon_slack");
+    if (n["max_velocity"])
+      m.max_velocity = r.Positive(n["max_velocity"], dim::kNone, p, "max_velocity");
     if (n["pe_area"]) m.pe_area = r.Quantity(n["pe_area"], Dimension{0, 2, 0}, p, "pe_area");
     if (n["elastic_tendon"]) m.elastic_tendon = r.Bool(n["elastic_tendon"], p, "elastic_tendon");
-    if (n["tendon_strain"]) m.tendon_strain_at_fmax = r.Positive(n["tendon_strain"], dim::kNone, p, "tendon_strain");
+    if (n["tendon_strain"])
+      m.tendon_strain_at_fmax = r.Positive(n["tendon_strain"], dim::kNone, p, "tendon_strain");
     if (n["tau_act"]) m.tau_act = r.Positive(n["tau_act"], dim::kTime, p, "tau_act");
     if (n["tau_deact"]) m.tau_deact = r.Positive(n["tau_deact"], dim::kTime, p, "tau_deact");
-    if (n["min_activation"]) m.min_activation = r.Quantity(n["min_activation"], dim::kNone, p, "min_activation");
-    if (n["fiber_damping"]) m.fiber_damping = r.Positive(n["fiber_damping"], dim::kNone, p, "fiber_damping");
+    if (n["min_activation"])
+      m.min_activation = r.Quantity(n["min_activation"], dim::kNone, p, "min_activation");
+    if (n["fiber_damping"])
+      m.fiber_damping = r.Positive(n["fiber_damping"], dim::kNone, p, "fiber_damping");
     if (n["srs_gamma"]) m.srs_gamma = r.Positive(n["srs_gamma"], dim::kNone, p, "srs_gamma");
-    if (n["initial_activation"]) m.initial_activation = r.Quantity(n["initial_activation"], dim::kNone, p, "initial_activation");
+    if (n["initial_activation"])
+      m.initial_activation =
+          r.Quantity(n["initial_activation"], dim::kNone, p, "initial_activation");
     if (n["excitation"]) t.excitation = r.Function(n["excitation"], dim::kNone, p, "excitation");
   }
   return t;

@@ -41,8 +41,8 @@ class ForceElement {
   explicit ForceElement(std::string name) : name_(std::move(name)) {}
   virtual ~ForceElement() = default;
   const std::string& name() const { return name_; }
-  int index() const { return index_; }          // position in Model::elements
-  void set_index(int i) { index_ = i; }          // by Model::Finalize
+  int index() const { return index_; }   // position in Model::elements
+  void set_index(int i) { index_ = i; }  // by Model::Finalize
   virtual std::string type() const = 0;
 
   // Names of the per-sample output channels, e.g. "length", "force".

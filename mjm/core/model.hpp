@@ -90,8 +90,8 @@ struct Model {
   int num_free = 0;
   int num_body_states = 0;  // 13 per free body: p(3) q(4) v(3) ω_B(3)
   int num_element_states = 0;
-  std::vector<int> element_state_offset;   // into the element part of the state
-  std::vector<int> element_output_offset;  // into Data::element_out
+  std::vector<int> element_state_offset;     // into the element part of the state
+  std::vector<int> element_output_offset;    // into Data::element_out
   std::vector<int> element_discrete_offset;  // into Data::element_discrete
   int num_element_discrete = 0;
   int num_element_outputs = 0;

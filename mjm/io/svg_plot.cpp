@@ -12,10 +12,14 @@ namespace {
 std::string Esc(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else o += c;
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else
+      o += c;
   }
   return o;
 }
@@ -53,8 +57,10 @@ std::string RenderSvg(const Plot& plot, int W, int H) {
   std::ostringstream s;
   s.precision(6);
   s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
-  s << "<text x='" << W / 2 << "' y='22' text-anchor='middle' font-size='15'>" << Esc(plot.title) << "</text>\n";
+    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' "
+       "fill='white'/>\n";
+  s << "<text x='" << W / 2 << "' y='22' text-anchor='middle' font-size='15'>" << Esc(plot.title)
+    << "</text>\n";
   // grid and ticks
   const double dx = TickStep(x1 - x0), dy = TickStep(y1 - y0);
   for (double v = std::ceil(x0 / dx) * dx; v <= x1 + 1e-12 * dx; v += dx)
@@ -67,7 +73,8 @@ std::string RenderSvg(const Plot& plot, int W, int H) {
       << (std::abs(v) < 1e-12 * dy ? 0.0 : v) << "</text>\n";
   s << "<rect x='" << L << "' y='" << T << "' width='" << W - L - R << "' height='" << H - T - B
     << "' fill='none' stroke='black'/>\n";
-  s << "<text x='" << (L + W - R) / 2 << "' y='" << H - 18 << "' text-anchor='middle'>" << Esc(plot.x_label) << "</text>\n";
+  s << "<text x='" << (L + W - R) / 2 << "' y='" << H - 18 << "' text-anchor='middle'>"
+    << Esc(plot.x_label) << "</text>\n";
   s << "<text transform='translate(20," << (T + H - B) / 2 << ") rotate(-90)' text-anchor='middle'>"
     << Esc(plot.y_label) << "</text>\n";
   for (const auto& b : plot.bands) {
@@ -80,23 +87,27 @@ std::string RenderSvg(const Plot& plot, int W, int H) {
     s << "<polyline fill='none' stroke='" << ser.color << "' stroke-width='1.8'"
       << (ser.dashed ? " stroke-dasharray='6,4'" : "") << " points='";
     for (size_t i = 0; i < ser.x.size() && i < ser.y.size(); ++i)
-      if (std::isfinite(ser.x[i]) && std::isfinite(ser.y[i])) s << X(ser.x[i]) << "," << Y(ser.y[i]) << " ";
+      if (std::isfinite(ser.x[i]) && std::isfinite(ser.y[i]))
+        s << X(ser.x[i]) << "," << Y(ser.y[i]) << " ";
     s << "'/>\n";
     if (ser.markers)
       for (size_t i = 0; i < ser.x.size() && i < ser.y.size(); ++i)
-        s << "<circle cx='" << X(ser.x[i]) << "' cy='" << Y(ser.y[i]) << "' r='3' fill='" << ser.color << "'/>\n";
+        s << "<circle cx='" << X(ser.x[i]) << "' cy='" << Y(ser.y[i]) << "' r='3' fill='"
+          << ser.color << "'/>\n";
   }
   // legend
   int ly = T + 16;
   for (const auto& b : plot.bands) {
     s << "<rect x='" << L + 10 << "' y='" << ly - 9 << "' width='18' height='10' fill='" << b.color
-      << "' fill-opacity='0.5'/><text x='" << L + 34 << "' y='" << ly << "'>" << Esc(b.label) << "</text>\n";
+      << "' fill-opacity='0.5'/><text x='" << L + 34 << "' y='" << ly << "'>" << Esc(b.label)
+      << "</text>\n";
     ly += 16;
   }
   for (const auto& ser : plot.series) {
     s << "<line x1='" << L + 10 << "' y1='" << ly - 4 << "' x2='" << L + 28 << "' y2='" << ly - 4
-      << "' stroke='" << ser.color << "' stroke-width='2'" << (ser.dashed ? " stroke-dasharray='6,4'" : "")
-      << "/><text x='" << L + 34 << "' y='" << ly << "'>" << Esc(ser.label) << "</text>\n";
+      << "' stroke='" << ser.color << "' stroke-width='2'"
+      << (ser.dashed ? " stroke-dasharray='6,4'" : "") << "/><text x='" << L + 34 << "' y='" << ly
+      << "'>" << Esc(ser.label) << "</text>\n";
     ly += 16;
   }
   s << "</svg>\n";

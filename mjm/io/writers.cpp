@@ -157,7 +157,8 @@ nlohmann::json ToJson(const RunResult& r) {
   j["dt_max_taken"] = r.dt_max_taken;
   j["warnings"] = r.warnings;
   j["events"] = nlohmann::json::array();
-  for (const auto& e : r.events) j["events"].push_back({{"t", e.t}, {"element", e.element}, {"what", e.what}});
+  for (const auto& e : r.events)
+    j["events"].push_back({{"t", e.t}, {"element", e.element}, {"what", e.what}});
   j["energy"] = {{"unit", "J"},
                  {"initial", r.energy.initial},
                  {"final", r.energy.final},

@@ -57,7 +57,8 @@ TEST(JointStiffness, PretensionedSpringMatchesMaterialPlusGeometricStiffness) {
   K.topRightCorner<3, 3>() = -kg * Skew(r);
   K.bottomLeftCorner<3, 3>() = Skew(r) * kg + Skew(F);  // moment arm of F changes with δp
   K.bottomRightCorner<3, 3>() = -Skew(r) * kg * Skew(r) - Skew(F) * Skew(r);
-  EXPECT_LT((js.K - K).cwiseAbs().maxCoeff(), 1e-5 * K.cwiseAbs().maxCoeff()) << js.K << "\n\n" << K;
+  EXPECT_LT((js.K - K).cwiseAbs().maxCoeff(), 1e-5 * K.cwiseAbs().maxCoeff()) << js.K << "\n\n"
+                                                                              << K;
   // damping: c u uᵀ at Q
   const Mat3 cg = 3.0 * u * u.transpose();
   EXPECT_LT((js.C.topLeftCorner<3, 3>() - cg).cwiseAbs().maxCoeff(), 1e-6);
@@ -85,8 +86,9 @@ TEST(CentreOfStiffness, SymmetricPairLiesOnTheSymmetryAxis) {
   m.bodies.push_back(FixedBody("ground"));
   m.bodies.push_back(FreeBody("bone", 1.0, Vec3(1e-3, 1e-3, 1e-3), Vec3(0.0, 0.0, 0.0)));
   for (int s : {+1, -1})
-    m.elements.push_back(std::make_unique<SpringDashpot>(s > 0 ? "r" : "l", m, 0, Vec3(s * 0.04, -0.05, 0.01), 1,
-                                                         Vec3(s * 0.02, 0.01, 0.01), 1000, 0.0, 0.05));
+    m.elements.push_back(
+        std::make_unique<SpringDashpot>(s > 0 ? "r" : "l", m, 0, Vec3(s * 0.04, -0.05, 0.01), 1,
+                                        Vec3(s * 0.02, 0.01, 0.01), 1000, 0.0, 0.05));
   m.Finalize();
   Data d(m);
   InitializeState(m, d);
@@ -111,7 +113,8 @@ Model MuscleLever(double activation) {
   p.tendon_slack = 0.15;
   p.initial_activation = activation;
   TissuePath path(m, {{0, Vec3(0.02, 0.25, 0.0)}, {1, Vec3(0.04, 0.015, 0.0)}}, {});
-  m.elements.push_back(std::make_unique<HillMuscle>("biceps", m, std::move(path), p, MakeConstant(activation)));
+  m.elements.push_back(
+      std::make_unique<HillMuscle>("biceps", m, std::move(path), p, MakeConstant(activation)));
   m.Finalize();
   return m;
 }
@@ -131,7 +134,8 @@ TEST(MuscleJointStiffness, MatchesTheAnalyticMomentArmAndCurvature) {
   const Vec3 P(0.02, 0.25, 0.0), r(0.04, 0.015, 0.0), ez = Vec3::UnitZ();
   const Vec3 dv = r - P, d1 = ez.cross(r), d2 = ez.cross(ez.cross(r));
   const double x = dv.norm();
-  const double x1 = dv.dot(d1) / x, x2 = (d1.dot(d1) + dv.dot(d2)) / x - std::pow(dv.dot(d1), 2) / (x * x * x);
+  const double x1 = dv.dot(d1) / x,
+               x2 = (d1.dot(d1) + dv.dot(d2)) / x - std::pow(dv.dot(d1), 2) / (x * x * x);
   EXPECT_NEAR(ms.B(0, 5), x1, 1e-8);
   const double phi = ms.phi[0];
   EXPECT_GT(phi, 10.0);
@@ -145,8 +149,10 @@ TEST(MuscleJointStiffness, MatchesTheAnalyticMomentArmAndCurvature) {
     Data dd(mm);
     InitializeState(mm, dd);
     const int o = mm.bodies[1].state_offset;  // the body's COM is at O = 0
-    dd.x.segment<3>(o) = QuatFromRotationVector(q.tail<3>()) * Vec3(dd.x.segment<3>(o)) + q.head<3>();
-    const Quat qq = QuatFromRotationVector(q.tail<3>()) * Quat(dd.x[o + 3], dd.x[o + 4], dd.x[o + 5], dd.x[o + 6]);
+    dd.x.segment<3>(o) =
+        QuatFromRotationVector(q.tail<3>()) * Vec3(dd.x.segment<3>(o)) + q.head<3>();
+    const Quat qq = QuatFromRotationVector(q.tail<3>()) *
+                    Quat(dd.x[o + 3], dd.x[o + 4], dd.x[o + 5], dd.x[o + 6]);
     dd.x[o + 3] = qq.w(), dd.x[o + 4] = qq.x(), dd.x[o + 5] = qq.y(), dd.x[o + 6] = qq.z();
     Evaluate(mm, dd, 0, dd.x, dd.xdot);
     return dd.element_out[0];
@@ -168,7 +174,9 @@ TEST(MuscleJointStiffness, MatchesTheAnalyticMomentArmAndCurvature) {
     e[c] = h;
     R_fd.col(c) = (torque(e) - torque(-e)) / (2 * h);
   }
-  EXPECT_LT((ms.R - R_fd).cwiseAbs().maxCoeff(), 1e-3 * ms.R.cwiseAbs().maxCoeff()) << ms.R << "\n\n" << R_fd;
+  EXPECT_LT((ms.R - R_fd).cwiseAbs().maxCoeff(), 1e-3 * ms.R.cwiseAbs().maxCoeff())
+      << ms.R << "\n\n"
+      << R_fd;
 }
 
 TEST(Laxity, LinearSpringGivesForceOverStiffness) {
@@ -177,8 +185,8 @@ TEST(Laxity, LinearSpringGivesForceOverStiffness) {
   m.bodies.push_back(FreeBody("bone", 0.5, Vec3(1e-3, 1e-3, 1e-3), Vec3(0.1, 0, 0)));
   Mat6 k = Mat6::Zero(), c = Mat6::Zero();
   k.diagonal() << 4000, 4000, 4000, 20, 20, 20;
-  m.elements.push_back(std::make_unique<LinearBushing>("b", m, 0, Vec3(0.1, 0, 0), Quat::Identity(), 1,
-                                                       Vec3::Zero(), Quat::Identity(), k, c));
+  m.elements.push_back(std::make_unique<LinearBushing>("b", m, 0, Vec3(0.1, 0, 0), Quat::Identity(),
+                                                       1, Vec3::Zero(), Quat::Identity(), k, c));
   m.Finalize();
   LaxitySpec s;
   s.body = 1;
@@ -201,8 +209,9 @@ struct Curve {
 };
 
 std::map<std::string, Curve> Nightingale(const std::string& segment) {
-  const CsvText t = ReadCsvText(std::string(MJM_SOURCE_DIR) + "/cases/reference/cervical/nightingale2007_moment_rotation.csv",
-                                "nightingale2007_moment_rotation.csv");
+  const CsvText t = ReadCsvText(
+      std::string(MJM_SOURCE_DIR) + "/cases/reference/cervical/nightingale2007_moment_rotation.csv",
+      "nightingale2007_moment_rotation.csv");
   std::map<std::string, Curve> out;  // key "flex/average" …
   for (const auto& r : t.rows) {
     if (r[1] != segment) continue;
@@ -244,7 +253,7 @@ TEST(Calibration, C4C5BushingFromNightingaleReproducesTheCurveWithinItsCorridor)
   for (auto& p : pts) th.push_back(p.first), mo.push_back(p.second);
   std::array<ForceLawPtr, 6> laws;
   for (int i = 0; i < 3; ++i) laws[i] = MakePolynomialLaw({2e5});  // 200 N/mm in translation
-  laws[3] = MakePolynomialLaw({20.0});                              // lateral bending, axial rotation
+  laws[3] = MakePolynomialLaw({20.0});  // lateral bending, axial rotation
   laws[5] = MakePolynomialLaw({20.0});
   laws[4] = MakeTabulatedLaw(th, mo, "Nightingale 2007 C4-C5 average");
   Model m;
@@ -254,7 +263,8 @@ TEST(Calibration, C4C5BushingFromNightingaleReproducesTheCurveWithinItsCorridor)
   m.bodies.push_back(c4);
   Mat6 c = Mat6::Zero();
   m.elements.push_back(std::make_unique<NonlinearBushing>(
-      "C4C5", BushingFrames(m, 0, Vec3::Zero(), Quat::Identity(), 1, Vec3::Zero(), Quat::Identity()), laws,
+      "C4C5",
+      BushingFrames(m, 0, Vec3::Zero(), Quat::Identity(), 1, Vec3::Zero(), Quat::Identity()), laws,
       Mat6::Zero(), c));
   m.Finalize();
   LaxitySpec s;
@@ -272,9 +282,12 @@ TEST(Calibration, C4C5BushingFromNightingaleReproducesTheCurveWithinItsCorridor)
     ASSERT_TRUE(r.converged) << r.load;
     const std::string dir = r.load > 0 ? "flex" : "ext";
     const double rot = r.rotation * 180 / kPi;
-    const double avg = Interp(data[dir + "/average"].moment, data[dir + "/average"].rotation_deg, r.load);
-    const double lo = Interp(data[dir + "/lower"].moment, data[dir + "/lower"].rotation_deg, r.load);
-    const double up = Interp(data[dir + "/upper"].moment, data[dir + "/upper"].rotation_deg, r.load);
+    const double avg =
+        Interp(data[dir + "/average"].moment, data[dir + "/average"].rotation_deg, r.load);
+    const double lo =
+        Interp(data[dir + "/lower"].moment, data[dir + "/lower"].rotation_deg, r.load);
+    const double up =
+        Interp(data[dir + "/upper"].moment, data[dir + "/upper"].rotation_deg, r.load);
     EXPECT_NEAR(rot, avg, 0.05) << "M = " << r.load;  // reproduces the curve it was built from
     EXPECT_GE(rot, std::min(lo, up)) << "M = " << r.load;
     EXPECT_LE(rot, std::max(lo, up)) << "M = " << r.load;

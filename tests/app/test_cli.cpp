@@ -68,7 +68,7 @@ TEST(Cli, VersionAndHelp) {
 }
 
 TEST(Cli, RunsTheExamplesAndWritesCompleteOutputs) {
-  for (const char* name : {"spring_pendulum", "bushing_block"}) {
+  for (const char* name : {"spring_pendulum", "bushing_block", "elbow_tissues", "disc_bushing"}) {
     const fs::path out = Scratch(std::string("run_") + name);
     const Result r = Mjm("run -q " + kExamples + name + ".yaml -o " + out.string());
     ASSERT_EQ(r.code, 0) << r.err;
@@ -92,7 +92,7 @@ TEST(Cli, RunsTheExamplesAndWritesCompleteOutputs) {
 }
 
 TEST(Cli, ValidateTheExamples) {
-  for (const char* name : {"spring_pendulum", "bushing_block"}) {
+  for (const char* name : {"spring_pendulum", "bushing_block", "elbow_tissues", "disc_bushing"}) {
     const Result r = Mjm(std::string("validate ") + kExamples + name + ".yaml");
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find(": ok:"), std::string::npos) << r.out;
@@ -158,4 +158,40 @@ TEST(Cli, BadInputIsOneLineAndExitTwo) {
   const Result v = Mjm("validate " + c.string());
   EXPECT_EQ(v.code, 2);
   EXPECT_EQ(v.err, c.string() + ":3:21: bodies[0] 'a': mass must be positive, got 0 kg\n");
+}
+
+TEST(Cli, LaxityWritesCsvAndPlot) {
+  const fs::path out = Scratch("lax");
+  const Result r =
+      Mjm("laxity " + kExamples +
+          "disc_bushing.yaml --body C4 --direction \"0 1 0\" --max \"3.5 N*m\" --steps 7 -o " +
+          out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = Slurp(out / "laxity.csv");
+  EXPECT_EQ(Lines(csv), 1 + 15);  // header + −3.5 … 3.5 N·m in 0.5 steps
+  EXPECT_EQ(csv.rfind("moment_Nm,displacement_mm,rotation_deg", 0), 0u);
+  EXPECT_NE(Slurp(out / "laxity.svg").find("<svg"), std::string::npos);
+  // a force where a moment is asked for is refused with one line
+  const Result bad =
+      Mjm("laxity " + kExamples + "disc_bushing.yaml --body C4 --max \"3 N\" -o " + out.string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+  const Result nobody =
+      Mjm("laxity " + kExamples + "disc_bushing.yaml --body C3 --max \"3 N*m\" -o " + out.string());
+  EXPECT_EQ(nobody.code, 2);
+  EXPECT_EQ(nobody.err, "command line: --body: no body named 'C3'\n");
+}
+
+TEST(Cli, StiffnessWritesTheMatrices) {
+  const fs::path out = Scratch("stiff.json");
+  const Result r = Mjm("stiffness " + kExamples +
+                       "elbow_tissues.yaml --body1 humerus --body2 forearm -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(Slurp(out));
+  EXPECT_EQ(j["stiffness"].size(), 6u);
+  EXPECT_EQ(j["elements"].size(), 4u);
+  EXPECT_TRUE(j.contains("centre_of_stiffness"));
+  EXPECT_EQ(j["muscle_stiffness"]["muscles"][0], "biceps");
+  // the elbow bushing's 200 N/mm dominates the translational diagonal
+  EXPECT_NEAR(j["stiffness"][2][2].get<double>(), 2.0e5, 0.05 * 2.0e5);
 }

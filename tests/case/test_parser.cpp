@@ -211,50 +211,52 @@ TEST(Csv, BadCellsNameFileRowAndColumn) {
 
 namespace {
 const std::string kTissues =
-    "settings: {t_end: 0.1 s, integrator: dopri5, dt: 0.1 ms}\n"                          // 1
-    "bodies:\n"                                                                          // 2
-    "  - {name: femur, type: fixed}\n"                                                   // 3
+    "settings: {t_end: 0.1 s, integrator: dopri5, dt: 0.1 ms}\n"                            // 1
+    "bodies:\n"                                                                             // 2
+    "  - {name: femur, type: fixed}\n"                                                      // 3
     "  - {name: tibia, mass: 1 kg, inertia: [1e-2, 1e-2, 1e-2], position: [0, 0, -0.1]}\n"  // 4
-    "tissues:\n"                                                                         // 5
-    "  - name: ACL\n"                                                                    // 6
-    "    type: ligament\n"                                                               // 7
-    "    path:\n"                                                                        // 8
-    "      - {body: femur, point: \"0 0 -10 mm\"}\n"                                     // 9
-    "      - {body: tibia, point: \"0 5 20 mm\"}\n"                                      // 10
-    "      - {body: tibia, point: \"0 5 10 mm\"}\n"                                      // 11
-    "    wrap:\n"                                                                        // 12
-    "      - {type: ellipsoid, body: femur, center: \"0 0 -20 mm\", radii: \"10 20 5 mm\", segment: 0}\n"  // 13
-    "    law: {type: blankevoort, stiffness: 5000 N, transition_strain: 0.03}\n"        // 14
-    "    reference_force: 20 N\n"                                                        // 15
-    "    damping: 10 N*s/m\n"                                                            // 16
-    "  - name: disc\n"                                                                   // 17
-    "    type: nonlinear_bushing\n"                                                      // 18
-    "    body1: femur\n"                                                                 // 19
-    "    body2: tibia\n"                                                                 // 20
-    "    axes:\n"                                                                        // 21
+    "tissues:\n"                                                                            // 5
+    "  - name: ACL\n"                                                                       // 6
+    "    type: ligament\n"                                                                  // 7
+    "    path:\n"                                                                           // 8
+    "      - {body: femur, point: \"0 0 -10 mm\"}\n"                                        // 9
+    "      - {body: tibia, point: \"0 5 20 mm\"}\n"                                         // 10
+    "      - {body: tibia, point: \"0 5 10 mm\"}\n"                                         // 11
+    "    wrap:\n"                                                                           // 12
+    "      - {type: ellipsoid, body: femur, center: \"0 0 -20 mm\", radii: \"10 20 5 mm\", "
+    "segment: 0}\n"                                                               // 13
+    "    law: {type: blankevoort, stiffness: 5000 N, transition_strain: 0.03}\n"  // 14
+    "    reference_force: 20 N\n"                                                 // 15
+    "    damping: 10 N*s/m\n"                                                     // 16
+    "  - name: disc\n"                                                            // 17
+    "    type: nonlinear_bushing\n"                                               // 18
+    "    body1: femur\n"                                                          // 19
+    "    body2: tibia\n"                                                          // 20
+    "    axes:\n"                                                                 // 21
     "      z: {type: polynomial, coefficients: [\"100 N/mm\", \"0 N/mm^2\", \"1e6 N/mm^3\"]}\n"  // 22
-    "      ry: {type: table, points: [[\"-10 deg\", \"-2 N*m\"], [0, 0], [\"10 deg\", \"2 N*m\"]]}\n"  // 23
-    "  - name: stop\n"                                                                   // 24
-    "    type: joint_limit\n"                                                            // 25
-    "    body1: femur\n"                                                                 // 26
-    "    body2: tibia\n"                                                                 // 27
-    "    axis: [0, 1, 0]\n"                                                              // 28
-    "    lower: -5 deg\n"                                                                // 29
-    "    upper: 120 deg\n"                                                               // 30
-    "    k_lower: 1 N*m\n"                                                               // 31
-    "    rate_lower: 20\n"                                                               // 32
-    "    k_upper: 1 N*m\n"                                                               // 33
-    "    rate_upper: 20\n"                                                               // 34
-    "  - name: quads\n"                                                                  // 35
-    "    type: muscle\n"                                                                 // 36
-    "    body1: femur\n"                                                                 // 37
-    "    point1: \"0 20 100 mm\"\n"                                                      // 38
-    "    body2: tibia\n"                                                                 // 39
-    "    point2: \"0 20 50 mm\"\n"                                                       // 40
-    "    max_force: 1000 N\n"                                                            // 41
-    "    optimal_length: 80 mm\n"                                                        // 42
-    "    tendon_slack: 70 mm\n"                                                          // 43
-    "    excitation: {type: ramp, start: 0, end: 50 ms, to: 0.5}\n";                     // 44
+    "      ry: {type: table, points: [[\"-10 deg\", \"-2 N*m\"], [0, 0], [\"10 deg\", \"2 "
+    "N*m\"]]}\n"                                                      // 23
+    "  - name: stop\n"                                                // 24
+    "    type: joint_limit\n"                                         // 25
+    "    body1: femur\n"                                              // 26
+    "    body2: tibia\n"                                              // 27
+    "    axis: [0, 1, 0]\n"                                           // 28
+    "    lower: -5 deg\n"                                             // 29
+    "    upper: 120 deg\n"                                            // 30
+    "    k_lower: 1 N*m\n"                                            // 31
+    "    rate_lower: 20\n"                                            // 32
+    "    k_upper: 1 N*m\n"                                            // 33
+    "    rate_upper: 20\n"                                            // 34
+    "  - name: quads\n"                                               // 35
+    "    type: muscle\n"                                              // 36
+    "    body1: femur\n"                                              // 37
+    "    point1: \"0 20 100 mm\"\n"                                   // 38
+    "    body2: tibia\n"                                              // 39
+    "    point2: \"0 20 50 mm\"\n"                                    // 40
+    "    max_force: 1000 N\n"                                         // 41
+    "    optimal_length: 80 mm\n"                                     // 42
+    "    tendon_slack: 70 mm\n"                                       // 43
+    "    excitation: {type: ramp, start: 0, end: 50 ms, to: 0.5}\n";  // 44
 }
 
 TEST(CaseParser, EveryTissueTypeCompiles) {
@@ -271,17 +273,22 @@ TEST(CaseParser, EveryTissueTypeCompiles) {
 }
 
 TEST(CaseParser, TissueErrorsNameTheElementAndPlace) {
-  EXPECT_EQ(ErrorOf(Replace(kTissues, "type: blankevoort", "type: blankevort")),
-            "case.yaml:14:17: tissues[0] 'ACL': 'law.type' is 'blankevort'; expected one of: linear "
-            "polynomial table blankevoort mattucci");
-  EXPECT_EQ(ErrorOf(Replace(kTissues, "stiffness: 5000 N,", "stiffness: 5000 N/m,")),
-            "case.yaml:14:41: tissues[0] 'ACL': 'law.stiffness' expects a force (N), but '5000 N/m' "
-            "is a stiffness (N/m)");
-  EXPECT_EQ(ErrorOf(Replace(kTissues, "    reference_force: 20 N\n", "    reference_force: 20 N\n    slack_length: 30 mm\n")),
-            "case.yaml:6:5: tissues[0] 'ACL': give one of slack_length, reference_strain, reference_force");
+  EXPECT_EQ(
+      ErrorOf(Replace(kTissues, "type: blankevoort", "type: blankevort")),
+      "case.yaml:14:17: tissues[0] 'ACL': 'law.type' is 'blankevort'; expected one of: linear "
+      "polynomial table blankevoort mattucci");
+  EXPECT_EQ(
+      ErrorOf(Replace(kTissues, "stiffness: 5000 N,", "stiffness: 5000 N/m,")),
+      "case.yaml:14:41: tissues[0] 'ACL': 'law.stiffness' expects a force (N), but '5000 N/m' "
+      "is a stiffness (N/m)");
+  EXPECT_EQ(ErrorOf(Replace(kTissues, "    reference_force: 20 N\n",
+                            "    reference_force: 20 N\n    slack_length: 30 mm\n")),
+            "case.yaml:6:5: tissues[0] 'ACL': give one of slack_length, reference_strain, "
+            "reference_force");
   EXPECT_EQ(ErrorOf(Replace(kTissues, "radii: \"10 20 5 mm\"", "radius: 10 mm")),
             "case.yaml:13:70: tissues[0] 'ACL': an ellipsoid takes 'radii' (three semi-axes)");
-  EXPECT_EQ(ErrorOf(Replace(kTissues, "body: tibia, point: \"0 5 20 mm\"", "body: tibiaa, point: \"0 5 20 mm\"")),
+  EXPECT_EQ(ErrorOf(Replace(kTissues, "body: tibia, point: \"0 5 20 mm\"",
+                            "body: tibiaa, point: \"0 5 20 mm\"")),
             "case.yaml:10:16: tissues[0] 'ACL': 'path[1].body' names body 'tibiaa', which does not "
             "exist (bodies: femur tibia)");
   EXPECT_EQ(ErrorOf(Replace(kTissues, "\"1e6 N/mm^3\"", "\"1e6 N/mm^2\"")),
@@ -291,15 +298,18 @@ TEST(CaseParser, TissueErrorsNameTheElementAndPlace) {
             "case.yaml:24:5: tissues[2] 'stop': theta_hi must exceed theta_lo");
   EXPECT_EQ(ErrorOf(Replace(kTissues, "max_force: 1000 N", "max_force: -1000 N")),
             "case.yaml:41:16: tissues[3] 'quads': 'max_force' must be positive, got '-1000 N'");
-  EXPECT_EQ(ErrorOf(Replace(kTissues, "reference_force: 20 N", "reference_force: 2e9 N")),
-            "case.yaml:6:5: tissues[0] 'ACL': reference force is not reached by the law at any slack "
-            "length");
+  EXPECT_EQ(
+      ErrorOf(Replace(kTissues, "reference_force: 20 N", "reference_force: 2e9 N")),
+      "case.yaml:6:5: tissues[0] 'ACL': reference force is not reached by the law at any slack "
+      "length");
 }
 
 TEST(CaseParser, MuscleParametersFromTableC) {
-  std::string text = Replace(kTissues, "    max_force: 1000 N\n    optimal_length: 80 mm\n    tendon_slack: 70 mm\n",
-                             "    parameters: {file: yamaguchi1990_table_c.csv, muscle: pronator teres}\n");
-  const Model m = Compile(ParseCaseString(text, "case.yaml", std::string(MJM_SOURCE_DIR) + "/cases/data"));
+  std::string text = Replace(
+      kTissues, "    max_force: 1000 N\n    optimal_length: 80 mm\n    tendon_slack: 70 mm\n",
+      "    parameters: {file: yamaguchi1990_table_c.csv, muscle: pronator teres}\n");
+  const Model m =
+      Compile(ParseCaseString(text, "case.yaml", std::string(MJM_SOURCE_DIR) + "/cases/data"));
   const auto& mus = dynamic_cast<const HillMuscle&>(*m.elements[3]);
   // seed 004 Table C, pronator teres: φ0 127.71 N, x0 7.0 cm, x0^T 6.0 cm
   EXPECT_DOUBLE_EQ(mus.params().max_force, 127.71);
@@ -307,5 +317,6 @@ TEST(CaseParser, MuscleParametersFromTableC) {
   EXPECT_DOUBLE_EQ(mus.params().tendon_slack, 0.06);
   EXPECT_EQ(ErrorIn(Replace(text, "muscle: pronator teres", "muscle: pronator tres"),
                     std::string(MJM_SOURCE_DIR) + "/cases/data"),
-            "case.yaml:41:59: tissues[3] 'quads': muscle 'pronator tres' is not in yamaguchi1990_table_c.csv");
+            "case.yaml:41:59: tissues[3] 'quads': muscle 'pronator tres' is not in "
+            "yamaguchi1990_table_c.csv");
 }

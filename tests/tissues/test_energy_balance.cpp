@@ -80,7 +80,8 @@ std::vector<double> CheckBalance(const Model& m) {
     max_dev = std::max(max_dev, std::abs(e.Balance() - e0));
     max_scale = std::max(max_scale, e.kinetic + std::abs(e.potential) + std::abs(e.work_in));
     min_diss_rate = std::min(min_diss_rate, data.xdot[mm.dissipation_state]);
-    for (size_t i = 0; i < peak.size(); ++i) peak[i] = std::max(peak[i], std::abs(data.element_out[i]));
+    for (size_t i = 0; i < peak.size(); ++i)
+      peak[i] = std::max(peak[i], std::abs(data.element_out[i]));
     return std::vector<double>{};
   });
   const RunResult r = Simulate(m, d, rec, {});
@@ -113,16 +114,26 @@ TEST(EnergyBalance, NonlinearBushingJointLimitAndWrappedDampedLigament) {
   laws[5] = MakePolynomialLaw({20.0, 5.0});
   Mat6 c = Mat6::Zero();
   c.diagonal() << 5, 5, 5, 0.02, 0.02, 0.02;
-  m.elements.push_back(std::make_unique<NonlinearBushing>(
-      "disc", BushingFrames(m, 0, Vec3(0, 0, 0.05), Quat::Identity(), 1, Vec3(0, 0, -0.05), Quat::Identity()),
-      laws, Mat6::Zero(), c));
+  m.elements.push_back(
+      std::make_unique<NonlinearBushing>("disc",
+                                         BushingFrames(m, 0, Vec3(0, 0, 0.05), Quat::Identity(), 1,
+                                                       Vec3(0, 0, -0.05), Quat::Identity()),
+                                         laws, Mat6::Zero(), c));
   // joint limit b1–b2 about y, limits close to the start so it engages
   m.elements.push_back(std::make_unique<JointLimit>(
-      "limit", BushingFrames(m, 1, Vec3(0, 0, 0.06), Quat::Identity(), 2, Vec3(-0.02, -0.01, -0.06), Quat::Identity()),
+      "limit",
+      BushingFrames(m, 1, Vec3(0, 0, 0.06), Quat::Identity(), 2, Vec3(-0.02, -0.01, -0.06),
+                    Quat::Identity()),
       Vec3::UnitY(), JointLimitParams{0.5, 30.0, 0.5, 30.0, -0.05, 0.05, 0.01}));
   m.elements.push_back(std::make_unique<LinearBushing>(
-      "hold", m, 1, Vec3(0, 0, 0.06), Quat::Identity(), 2, Vec3(-0.02, -0.01, -0.06), Quat::Identity(),
-      [] { Mat6 k = Mat6::Zero(); k.diagonal() << 5e3, 5e3, 5e3, 0, 0, 0; return k; }(), Mat6::Zero()));
+      "hold", m, 1, Vec3(0, 0, 0.06), Quat::Identity(), 2, Vec3(-0.02, -0.01, -0.06),
+      Quat::Identity(),
+      [] {
+        Mat6 k = Mat6::Zero();
+        k.diagonal() << 5e3, 5e3, 5e3, 0, 0, 0;
+        return k;
+      }(),
+      Mat6::Zero()));
   // a damped Blankevoort ligament from the torso over a cylinder on b1 to b2
   WrapObstacle w;
   w.kind = WrapObstacle::Kind::kCylinder;
@@ -133,13 +144,15 @@ TEST(EnergyBalance, NonlinearBushingJointLimitAndWrappedDampedLigament) {
   w.segment = 0;
   TissuePath path(m, {{0, Vec3(0.03, 0, 0.06)}, {2, Vec3(0.03, 0, 0.0)}}, {w});
   const double L_init = path.InitialLength(m);
-  m.elements.push_back(std::make_unique<Ligament>("lig", std::move(path), MakeBlankevoortLaw(2000, 0.03),
-                                                  LawVariable::kStrain, 0.97 * L_init, 3.0, std::nullopt));
+  m.elements.push_back(
+      std::make_unique<Ligament>("lig", std::move(path), MakeBlankevoortLaw(2000, 0.03),
+                                 LawVariable::kStrain, 0.97 * L_init, 3.0, std::nullopt));
   m.Finalize();
   const std::vector<double> peak = CheckBalance(m);
   // the interesting regimes were visited: the limit torque engaged, the ligament wrapped
   const int limit_torque = m.element_output_offset[1] + 1;
-  const int lig_force = m.element_output_offset[3] + 4, lig_wrapped = m.element_output_offset[3] + 9;
+  const int lig_force = m.element_output_offset[3] + 4,
+            lig_wrapped = m.element_output_offset[3] + 9;
   EXPECT_GT(peak[limit_torque], 0.05);
   EXPECT_GT(peak[lig_force], 0.1);
   EXPECT_EQ(peak[lig_wrapped], 1.0);

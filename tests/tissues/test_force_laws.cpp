@@ -24,7 +24,8 @@ void CheckEnergyAndStiffness(const ForceLaw& law, const std::vector<double>& xs,
     EXPECT_NEAR(law.Energy(x), V, tol * std::max(1.0, std::abs(V))) << law.Describe() << " x=" << x;
     const double h = 1e-7 * std::max(1.0, std::abs(x));
     const double k = (law.Force(x + h) - law.Force(x - h)) / (2 * h);
-    EXPECT_NEAR(law.Stiffness(x), k, 1e-5 * std::max(1.0, std::abs(k))) << law.Describe() << " x=" << x;
+    EXPECT_NEAR(law.Stiffness(x), k, 1e-5 * std::max(1.0, std::abs(k)))
+        << law.Describe() << " x=" << x;
   }
 }
 
@@ -35,10 +36,11 @@ TEST(ForceLaws, BlankevoortHandValuesAndTransition) {
   auto law = MakeBlankevoortLaw(5000, 0.03);
   EXPECT_DOUBLE_EQ(law->Force(-0.01), 0.0);
   EXPECT_DOUBLE_EQ(law->Force(0.0), 0.0);
-  EXPECT_NEAR(law->Force(0.03), 37.5, 1e-12);  // k ε²/(4 ε_l)
+  EXPECT_NEAR(law->Force(0.03), 37.5, 1e-12);   // k ε²/(4 ε_l)
   EXPECT_NEAR(law->Force(0.06), 150.0, 1e-12);  // = k (2ε_l − ε_l): value continuous
   EXPECT_NEAR(law->Force(0.10), 350.0, 1e-12);  // k (ε − ε_l)
-  EXPECT_NEAR(law->Stiffness(0.06 - 1e-12), law->Stiffness(0.06 + 1e-12), 1e-6);  // slope continuous
+  EXPECT_NEAR(law->Stiffness(0.06 - 1e-12), law->Stiffness(0.06 + 1e-12),
+              1e-6);  // slope continuous
   EXPECT_NEAR(law->Stiffness(0.07), 5000.0, 1e-9);
   CheckEnergyAndStiffness(*law, {0.01, 0.03, 0.059, 0.061, 0.15}, 1e-10);
   EXPECT_DOUBLE_EQ(law->Energy(-0.2), 0.0);
@@ -57,12 +59,16 @@ TEST(ForceLaws, MattucciAllHandValuesAndRegions) {
   // points off the region boundaries (the published constants are not C¹ there)
   CheckEnergyAndStiffness(*law, {0.5e-3, 1.7e-3, 2.0e-3, 2.65e-3, 3.9e-3, 5e-3}, 1e-7);
   // energy across the boundaries is still the integral of the force
-  EXPECT_NEAR(law->Energy(3.0e-3), 1e-3 * [&] {
-    double V = 0;
-    const int n = 30000;
-    for (int i = 0; i < n; ++i) V += law->Force((i + 0.5) * 3e-3 / n) * 3.0 / n;  // N·mm
-    return V;
-  }(), 1e-6);
+  EXPECT_NEAR(
+      law->Energy(3.0e-3),
+      1e-3 *
+          [&] {
+            double V = 0;
+            const int n = 30000;
+            for (int i = 0; i < n; ++i) V += law->Force((i + 0.5) * 3e-3 / n) * 3.0 / n;  // N·mm
+            return V;
+          }(),
+      1e-6);
 }
 
 TEST(ForceLaws, MattucciPublishedConstantsAreContinuousToTheirRounding) {

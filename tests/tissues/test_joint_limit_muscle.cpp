@@ -91,7 +91,8 @@ TEST(HillMuscle, ForceVelocityMatchesHillsHyperbola) {
   EXPECT_NEAR(HillMuscle::ForceVelocity(0.5), (1 + 0.5 * 1.8 / 0.16) / (1 + 0.5 / 0.16), 1e-15);
   // slope continuous at 0 (both sides 1 + 1/A_f = 5)
   const double h = 1e-7;
-  EXPECT_NEAR((HillMuscle::ForceVelocity(h) - 1) / h, (1 - HillMuscle::ForceVelocity(-h)) / h, 1e-5);
+  EXPECT_NEAR((HillMuscle::ForceVelocity(h) - 1) / h, (1 - HillMuscle::ForceVelocity(-h)) / h,
+              1e-5);
   // in a run: shortening at half of v_max at optimal length gives F = F_max f_V(−0.5)
   MuscleParams p = Params(false);
   p.pe_area = 0;
@@ -114,7 +115,8 @@ TEST(HillMuscle, ActivationStepResponseTimeConstants) {
   m.settings.atol = 1e-12;
   m.settings.t_end = 0.25;
   Data d(m);
-  Recorder rec([](const Model&, const Data& data) { return std::vector<double>{data.element_out[5]}; });
+  Recorder rec(
+      [](const Model&, const Data& data) { return std::vector<double>{data.element_out[5]}; });
   Simulate(m, d, rec, {});
   for (size_t i = 0; i < rec.t.size(); ++i) {
     const double t = rec.t[i];
@@ -141,7 +143,8 @@ TEST(HillMuscle, ElasticTendonEquilibriumAndShortRangeStiffness) {
   // at rest: F_T(L − l_M) = F_max f_L(l_M) + F_PE(l_M) (fibre velocity 0)
   const double lM = rec.rows.back()[0], T = rec.rows.back()[1];
   EXPECT_NEAR(T, mus.TendonForce(L - lM), 1e-9);
-  EXPECT_NEAR(T, 200 * HillMuscle::ForceLength(lM / p.optimal_length) + mus.ParallelForce(lM), 1e-6 * T);
+  EXPECT_NEAR(T, 200 * HillMuscle::ForceLength(lM / p.optimal_length) + mus.ParallelForce(lM),
+              1e-6 * T);
   // seed 004 eq. 7: K = γ φ / x₀
   EXPECT_NEAR(rec.rows.back()[2], 23.4 * T / p.optimal_length, 1e-9);
 }

@@ -30,7 +30,8 @@ Model LigamentModel(double x0, double v0, ForceLawPtr law, LawVariable var, doub
 
 TEST(Ligament, SlackCarriesNoForceAndNoDamping) {
   // 2 mm short of its slack length and moving fast: nothing at all
-  const Model m = LigamentModel(0.098, 5.0, MakeBlankevoortLaw(3000, 0.03), LawVariable::kStrain, 0.1, 50.0);
+  const Model m =
+      LigamentModel(0.098, 5.0, MakeBlankevoortLaw(3000, 0.03), LawVariable::kStrain, 0.1, 50.0);
   Data d(m);
   InitializeState(m, d);
   EXPECT_EQ(d.element_out[4], 0.0);  // force
@@ -62,8 +63,9 @@ TEST(Ligament, SlackLengthFromAReferenceForce) {
   const double L_ref = 0.1, F_ref = 20.0;
   const double L0 = SlackLengthForReferenceForce(*law, LawVariable::kStrain, L_ref, F_ref);
   EXPECT_NEAR(law->Force((L_ref - L0) / L0), F_ref, 1e-9);
-  EXPECT_THROW(SlackLengthForReferenceForce(*MakeLinearTensionLaw(1.0), LawVariable::kDeflection, 0.1, 1e3),
-               std::invalid_argument);
+  EXPECT_THROW(
+      SlackLengthForReferenceForce(*MakeLinearTensionLaw(1.0), LawVariable::kDeflection, 0.1, 1e3),
+      std::invalid_argument);
 }
 
 TEST(Ligament, FailsPastTheFailureDeflectionAndReportsIt) {

@@ -81,7 +81,7 @@ TEST(TissuePath, LengthAndSlopeContinuousAsContactStarts) {
   const double slope_out = (length(s0 + 2 * h) - length(s0 + h)) / h;
   const double slope_in = (length(s0 - h) - length(s0 - 2 * h)) / h;
   EXPECT_NEAR(slope_out, slope_in, 1e-5);  // no kink: the gradient is continuous
-  EXPECT_GT(length(0.0), 0.2);              // wrapped is longer than straight
+  EXPECT_GT(length(0.0), 0.2);             // wrapped is longer than straight
 }
 
 TEST(TissuePath, WrenchIsMinusTensionTimesLengthGradientAndRateMatches) {
@@ -98,8 +98,8 @@ TEST(TissuePath, WrenchIsMinusTensionTimesLengthGradientAndRateMatches) {
     w.radius = 0.025;  // the straight segment passes 22 mm from the centre: wrapped
     w.axis_B = Vec3(0.2, 0.1, 1).normalized();
     w.segment = 1;
-    TissuePath path(m, {{0, Vec3(-0.06, 0.01, 0)}, {0, Vec3(-0.05, 0.005, 0.01)}, {2, Vec3(0, 0.01, 0)}},
-                    {w});
+    TissuePath path(
+        m, {{0, Vec3(-0.06, 0.01, 0)}, {0, Vec3(-0.05, 0.005, 0.01)}, {2, Vec3(0, 0.01, 0)}}, {w});
     Data d(m);
     InitializeState(m, d);
     const auto pk = path.Evaluate(d);
@@ -134,7 +134,8 @@ TEST(TissuePath, WrenchIsMinusTensionTimesLengthGradientAndRateMatches) {
           } else {
             Vec3 dphi = Vec3::Zero();
             dphi[j - 3] = e;
-            const Quat q = QuatFromRotationVector(dphi) * Quat(x[o + 3], x[o + 4], x[o + 5], x[o + 6]);
+            const Quat q =
+                QuatFromRotationVector(dphi) * Quat(x[o + 3], x[o + 4], x[o + 5], x[o + 6]);
             x[o + 3] = q.w(), x[o + 4] = q.x(), x[o + 5] = q.y(), x[o + 6] = q.z();
           }
           Data d2(m);
@@ -184,7 +185,8 @@ TEST(TissuePath, EllipsoidInASymmetryPlaneMatchesAConstrainedShortestPath) {
   auto arc = [&](double f0, double f1) {
     double s = 0;
     const int n = 4000;
-    for (int i = 0; i < n; ++i) s += (P(f0 + (i + 1) * (f1 - f0) / n) - P(f0 + i * (f1 - f0) / n)).norm();
+    for (int i = 0; i < n; ++i)
+      s += (P(f0 + (i + 1) * (f1 - f0) / n) - P(f0 + i * (f1 - f0) / n)).norm();
     return s;
   };
   auto outside = [&](const Vec3& p, const Vec3& q) {  // the open segment stays outside
