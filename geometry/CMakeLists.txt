@@ -1,1 +1,11 @@
-# geometry module arrives with issue 4 (see README.md)
+# mjm_geometry: bone surfaces — mesh and point-cloud I/O (assimp, CGAL), reconstruction and
+# remeshing (CGAL), topology checks, mass properties, seed 001 scaling. CGAL and assimp types
+# stay inside this folder's .cpp files. Depends on mjm/core's TriMesh type only.
+find_package(CGAL REQUIRED)
+include(CGAL_Eigen3_support)  # jet fitting and Poisson need Eigen (defines CGAL::Eigen3_support)
+find_package(assimp REQUIRED)
+add_library(mjm_geometry mass_properties.cpp mesh_io.cpp surface.cpp synthetic.cpp)
+target_include_directories(mjm_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mjm_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL CGAL::Eigen3_support assimp::assimp)
+# CGAL is heavy to compile: optimise its translation unit even in debug builds
+set_source_files_properties(surface.cpp PROPERTIES COMPILE_OPTIONS "-O2;-Wno-unused-parameter")

@@ -24,7 +24,17 @@ struct StiffnessOptions {
   bool world_frame = false;
 };
 
+struct MeshOptions {
+  std::string action;  // synth | reconstruct | remesh | check | props
+  std::string input, output, unit, method = "auto", edge, grid, density, points_file, noise;
+  double outliers_percent = 2.0, wlop_percent = 0;
+  int max_triangles = 0, points = 30000;
+  unsigned seed = 1;
+  bool no_smooth = false, json = false, quiet = false;
+};
+
 int CmdRun(const RunOptions& opt);
+int CmdMesh(const MeshOptions& opt);
 int CmdLaxity(const LaxityOptions& opt);
 int CmdStiffness(const StiffnessOptions& opt);
 int CmdValidate(const std::string& case_path);

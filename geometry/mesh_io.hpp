@@ -1,0 +1,26 @@
+// Mesh and point-cloud files. Meshes through assimp (STL ascii/binary, OBJ, PLY, OFF, …);
+// point clouds from .xyz/.txt/.csv (x y z [nx ny nz], blank-, comma- or tab-separated, '#'
+// comments, an optional header row) and .ply / .off (vertices, optional normals) through CGAL.
+// Coordinates are multiplied by `unit` [m per file unit] (a digitiser's mm: 1e-3).
+// Errors: std::runtime_error whose what() is one line "file[:line]: what is wrong".
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mjm/core/trimesh.hpp"
+
+namespace mjm::geometry {
+
+TriMesh ReadMesh(const std::string& path, double unit = 1.0);
+// Format from the extension: .stl (binary), .obj, .ply, .off. Coordinates divided by unit.
+void WriteMesh(const TriMesh& mesh, const std::string& path, double unit = 1.0);
+
+struct PointCloud {
+  std::vector<Vec3> points;   // [m]
+  std::vector<Vec3> normals;  // empty or one per point
+  std::string source;
+};
+PointCloud ReadPointCloud(const std::string& path, double unit = 1.0);
+
+}  // namespace mjm::geometry

@@ -1,0 +1,321 @@
+#include "geometry/surface.hpp"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Advancing_front_surface_reconstruction.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
+#include <CGAL/Scale_space_reconstruction_3/Advancing_front_mesher.h>
+#include <CGAL/Scale_space_reconstruction_3/Jet_smoother.h>
+#include <CGAL/Scale_space_surface_reconstruction_3.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
+#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
+#include <CGAL/compute_average_spacing.h>
+#include <CGAL/grid_simplify_point_set.h>
+#include <CGAL/jet_estimate_normals.h>
+#include <CGAL/jet_smooth_point_set.h>
+#include <CGAL/mst_orient_normals.h>
+#include <CGAL/poisson_surface_reconstruction.h>
+#include <CGAL/property_map.h>
+#include <CGAL/remove_outliers.h>
+#include <CGAL/wlop_simplify_and_regularize_point_set.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace mjm::geometry {
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+using Vector = K::Vector_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+using PN = std::pair<Point, Vector>;
+using PointMap = CGAL::First_of_pair_property_map<PN>;
+using NormalMap = CGAL::Second_of_pair_property_map<PN>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+namespace SMS = CGAL::Surface_mesh_simplification;
+using Seq = CGAL::Sequential_tag;
+
+Point P(const Vec3& v) { return Point(v.x(), v.y(), v.z()); }
+Vec3 V(const Point& p) { return Vec3(p.x(), p.y(), p.z()); }
+
+Mesh ToCgal(const TriMesh& m) {
+  std::vector<Point> pts;
+  pts.reserve(m.vertices.size());
+  for (const Vec3& v : m.vertices) pts.push_back(P(v));
+  std::vector<std::vector<std::size_t>> polys;
+  polys.reserve(m.faces.size());
+  for (const auto& f : m.faces) polys.push_back({std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
+  PMP::repair_polygon_soup(pts, polys);
+  PMP::orient_polygon_soup(pts, polys);  // duplicates vertices where needed to be manifold
+  Mesh out;
+  PMP::polygon_soup_to_polygon_mesh(pts, polys, out);
+  return out;
+}
+
+TriMesh FromCgal(const Mesh& mesh, const std::string& source) {
+  TriMesh m;
+  m.source = source;
+  std::vector<int> index(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), -1);
+  for (auto v : mesh.vertices()) {
+    index[v.idx()] = static_cast<int>(m.vertices.size());
+    m.vertices.push_back(V(mesh.point(v)));
+  }
+  for (auto f : mesh.faces()) {
+    std::array<int, 3> t{};
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      if (k < 3) t[k] = index[v.idx()];
+      ++k;
+    }
+    if (k == 3) m.faces.push_back(t);
+  }
+  return m;
+}
+
+double BboxDiagonal(const Mesh& mesh) {
+  const CGAL::Bbox_3 b = PMP::bbox(mesh);
+  return std::sqrt((b.xmax() - b.xmin()) * (b.xmax() - b.xmin()) + (b.ymax() - b.ymin()) * (b.ymax() - b.ymin()) +
+                   (b.zmax() - b.zmin()) * (b.zmax() - b.zmin()));
+}
+
+// Largest component, holes filled, outward; returns whether the result is closed.
+bool Repair(Mesh& mesh, bool fill_holes, ReconstructReport* rep) {
+  const std::size_t removed = PMP::keep_largest_connected_components(mesh, 1);
+  mesh.collect_garbage();
+  if (rep) rep->components_removed += static_cast<int>(removed);
+  if (fill_holes) {
+    std::vector<Mesh::Halfedge_index> borders;
+    for (auto h : mesh.halfedges())
+      if (mesh.is_border(h)) borders.push_back(h);
+    std::vector<char> done(mesh.number_of_halfedges(), 0);
+    for (auto h : borders) {
+      if (done[h.idx()] || !mesh.is_border(h)) continue;
+      for (auto hh : CGAL::halfedges_around_face(h, mesh)) done[hh.idx()] = 1;
+      std::vector<Mesh::Face_index> nf;
+      std::vector<Mesh::Vertex_index> nv;
+      auto ok = PMP::triangulate_refine_and_fair_hole(mesh, h, std::back_inserter(nf), std::back_inserter(nv));
+      if (!std::get<0>(ok)) PMP::triangulate_hole(mesh, h, std::back_inserter(nf));
+      if (rep) ++rep->holes_filled;
+    }
+  }
+  const bool closed = CGAL::is_closed(mesh);
+  if (closed && !PMP::is_outward_oriented(mesh)) {
+    PMP::reverse_face_orientations(mesh);
+    if (rep) rep->flipped = true;
+  }
+  return closed;
+}
+
+void RemeshAndDecimate(Mesh& mesh, double edge, int iterations, int max_triangles) {
+  if (edge <= 0) edge = 0.02 * BboxDiagonal(mesh);
+  if (iterations > 0) PMP::isotropic_remeshing(faces(mesh), edge, mesh, CGAL::parameters::number_of_iterations(iterations));
+  mesh.collect_garbage();
+  if (max_triangles > 0 && static_cast<int>(mesh.number_of_faces()) > max_triangles) {
+    // a closed triangle mesh has 3/2 edges per face
+    SMS::Count_stop_predicate<Mesh> stop(static_cast<std::size_t>(1.5 * max_triangles));
+    SMS::edge_collapse(mesh, stop);
+    mesh.collect_garbage();
+  }
+}
+
+Mesh SoupToMesh(const std::vector<Point>& pts, std::vector<std::vector<std::size_t>> polys) {
+  std::vector<Point> p = pts;
+  PMP::repair_polygon_soup(p, polys);
+  PMP::orient_polygon_soup(p, polys);
+  Mesh mesh;
+  PMP::polygon_soup_to_polygon_mesh(p, polys, mesh);
+  return mesh;
+}
+
+Mesh AdvancingFront(const std::vector<PN>& pts) {
+  std::vector<Point> p;
+  p.reserve(pts.size());
+  for (const auto& pn : pts) p.push_back(pn.first);
+  std::vector<std::array<std::size_t, 3>> facets;
+  CGAL::advancing_front_surface_reconstruction(p.begin(), p.end(), std::back_inserter(facets));
+  std::vector<std::vector<std::size_t>> polys;
+  for (const auto& f : facets) polys.push_back({f[0], f[1], f[2]});
+  return SoupToMesh(p, std::move(polys));
+}
+
+Mesh ScaleSpace(const std::vector<PN>& pts) {
+  std::vector<Point> p;
+  for (const auto& pn : pts) p.push_back(pn.first);
+  CGAL::Scale_space_surface_reconstruction_3<K> rec(p.begin(), p.end());
+  rec.increase_scale(4, CGAL::Scale_space_reconstruction_3::Jet_smoother<K>());
+  rec.reconstruct_surface(CGAL::Scale_space_reconstruction_3::Advancing_front_mesher<K>());
+  std::vector<std::vector<std::size_t>> polys;
+  for (auto it = rec.facets_begin(); it != rec.facets_end(); ++it) polys.push_back({(*it)[0], (*it)[1], (*it)[2]});
+  // facets index the input points; keep them (the smoothed copy was used only for meshing)
+  return SoupToMesh(p, std::move(polys));
+}
+
+Mesh Poisson(std::vector<PN>& pts, bool have_normals, int k) {
+  if (!have_normals) {
+    CGAL::jet_estimate_normals<Seq>(pts, k, CGAL::parameters::point_map(PointMap()).normal_map(NormalMap()));
+    auto unoriented = CGAL::mst_orient_normals(pts, k, CGAL::parameters::point_map(PointMap()).normal_map(NormalMap()));
+    pts.erase(unoriented, pts.end());
+  }
+  const double spacing = CGAL::compute_average_spacing<Seq>(pts, 6, CGAL::parameters::point_map(PointMap()));
+  Mesh mesh;
+  if (!CGAL::poisson_surface_reconstruction_delaunay(pts.begin(), pts.end(), PointMap(), NormalMap(), mesh, spacing))
+    throw std::runtime_error("Poisson reconstruction failed (normals may be inconsistent)");
+  return mesh;
+}
+
+}  // namespace
+
+ReconstructionMethod ParseMethod(const std::string& n) {
+  if (n == "auto") return ReconstructionMethod::kAuto;
+  if (n == "advancing_front") return ReconstructionMethod::kAdvancingFront;
+  if (n == "scale_space") return ReconstructionMethod::kScaleSpace;
+  if (n == "poisson") return ReconstructionMethod::kPoisson;
+  throw std::invalid_argument("unknown reconstruction method '" + n +
+                              "' (auto, advancing_front, scale_space, poisson)");
+}
+
+const char* MethodName(ReconstructionMethod m) {
+  switch (m) {
+    case ReconstructionMethod::kAuto: return "auto";
+    case ReconstructionMethod::kAdvancingFront: return "advancing_front";
+    case ReconstructionMethod::kScaleSpace: return "scale_space";
+    case ReconstructionMethod::kPoisson: return "poisson";
+  }
+  return "?";
+}
+
+TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& o, ReconstructReport* rep_out) {
+  ReconstructReport rep;
+  rep.input_points = static_cast<int>(cloud.points.size());
+  const int k = std::max(6, o.neighbours);
+  if (static_cast<int>(cloud.points.size()) < std::max(4 * k, 50))
+    throw std::runtime_error(cloud.source + ": " + std::to_string(cloud.points.size()) +
+                             " points are too few to reconstruct a surface (need at least " +
+                             std::to_string(std::max(4 * k, 50)) + ")");
+  auto stage = [&](const char* s) {
+    if (o.progress) o.progress(s);
+  };
+  std::vector<PN> pts;
+  pts.reserve(cloud.points.size());
+  const bool have_normals = cloud.normals.size() == cloud.points.size();
+  for (size_t i = 0; i < cloud.points.size(); ++i)
+    pts.push_back({P(cloud.points[i]), have_normals ? Vector(cloud.normals[i].x(), cloud.normals[i].y(), cloud.normals[i].z())
+                                                    : Vector(0, 0, 0)});
+  if (o.outlier_percent > 0) {
+    stage("removing outliers");
+    auto first = CGAL::remove_outliers<Seq>(
+        pts, k, CGAL::parameters::point_map(PointMap()).threshold_percent(o.outlier_percent).threshold_distance(0.0));
+    pts.erase(first, pts.end());
+  }
+  if (o.grid_cell > 0) {
+    stage("grid simplification");
+    pts.erase(CGAL::grid_simplify_point_set(pts, o.grid_cell, CGAL::parameters::point_map(PointMap())), pts.end());
+  }
+  bool normals_valid = have_normals;
+  if (o.wlop_percent > 0) {
+    stage("WLOP simplification");
+    std::vector<Point> in, out;
+    for (const auto& pn : pts) in.push_back(pn.first);
+    CGAL::wlop_simplify_and_regularize_point_set<Seq>(in, std::back_inserter(out),
+                                                      CGAL::parameters::select_percentage(o.wlop_percent));
+    pts.clear();
+    for (const auto& p : out) pts.push_back({p, Vector(0, 0, 0)});
+    normals_valid = false;
+  }
+  if (o.smooth) {
+    stage("jet smoothing");
+    CGAL::jet_smooth_point_set<Seq>(pts, k, CGAL::parameters::point_map(PointMap()));
+  }
+  rep.used_points = static_cast<int>(pts.size());
+  Mesh mesh;
+  ReconstructionMethod method = o.method == ReconstructionMethod::kAuto ? ReconstructionMethod::kAdvancingFront : o.method;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    stage(MethodName(method));
+    switch (method) {
+      case ReconstructionMethod::kScaleSpace:
+        mesh = ScaleSpace(pts);
+        break;
+      case ReconstructionMethod::kPoisson: {
+        std::vector<PN> copy = pts;
+        mesh = Poisson(copy, normals_valid, k);
+        break;
+      }
+      default:
+        mesh = AdvancingFront(pts);
+    }
+    stage("repairing");
+    if (mesh.number_of_faces() > 0 && Repair(mesh, true, &rep)) break;
+    if (o.method != ReconstructionMethod::kAuto || method == ReconstructionMethod::kPoisson)
+      throw std::runtime_error(cloud.source + ": " + MethodName(method) +
+                               " reconstruction did not give a closed surface; try --method poisson");
+    method = ReconstructionMethod::kPoisson;  // auto: fall back to Poisson
+  }
+  rep.method = MethodName(method);
+  stage("remeshing");
+  RemeshAndDecimate(mesh, o.edge_length, o.remesh_iterations, o.max_triangles);
+  Repair(mesh, true, nullptr);
+  if (rep_out) *rep_out = rep;
+  return FromCgal(mesh, cloud.source);
+}
+
+TriMesh Remesh(const TriMesh& m, const RemeshOptions& o, ReconstructReport* rep) {
+  Mesh mesh = ToCgal(m);
+  Repair(mesh, o.fill_holes, rep);
+  RemeshAndDecimate(mesh, o.edge_length, o.iterations, o.max_triangles);
+  Repair(mesh, o.fill_holes, nullptr);
+  return FromCgal(mesh, m.source);
+}
+
+QualityReport CheckQuality(const TriMesh& m, const std::vector<Vec3>* points) {
+  QualityReport q;
+  q.topology = CheckTopology(m);
+  double mn, mean;
+  FaceAngles(m, mn, mean);
+  q.min_angle_deg = mn * 180 / 3.14159265358979323846;
+  q.mean_angle_deg = mean * 180 / 3.14159265358979323846;
+  double el = 0;
+  for (const auto& f : m.faces)
+    for (int k = 0; k < 3; ++k) el += (m.vertices[f[(k + 1) % 3]] - m.vertices[f[k]]).norm();
+  q.mean_edge = m.faces.empty() ? 0 : el / (3.0 * m.faces.size());
+  if (!m.vertices.empty()) {
+    q.bbox_min = q.bbox_max = m.vertices[0];
+    for (const Vec3& v : m.vertices) q.bbox_min = q.bbox_min.cwiseMin(v), q.bbox_max = q.bbox_max.cwiseMax(v);
+  }
+  if (m.faces.empty()) return q;
+  Mesh mesh = ToCgal(m);
+  std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
+  PMP::self_intersections(faces(mesh), mesh, std::back_inserter(pairs));
+  q.self_intersection_checked = true;
+  q.self_intersections = static_cast<int>(pairs.size());
+  if (points && !points->empty()) {
+    using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
+    using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+    Tree tree(faces(mesh).first, faces(mesh).second, mesh);
+    tree.accelerate_distance_queries();
+    std::vector<double> d;
+    d.reserve(points->size());
+    for (const Vec3& p : *points) d.push_back(std::sqrt(tree.squared_distance(P(p))));
+    std::sort(d.begin(), d.end());
+    double s = 0;
+    for (double x : d) s += x;
+    q.to_points.count = static_cast<int>(d.size());
+    q.to_points.mean = s / d.size();
+    q.to_points.p95 = d[static_cast<size_t>(0.95 * (d.size() - 1))];
+    q.to_points.max = d.back();
+  }
+  return q;
+}
+
+}  // namespace mjm::geometry

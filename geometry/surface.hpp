@@ -1,0 +1,85 @@
+// Point cloud → closed, 2-manifold, outward-oriented, remeshed surface (CGAL), and mesh
+// quality reports. CGAL types stay inside geometry/surface.cpp.
+//
+// Pipeline (each stage optional where it says so):
+//   1. outlier removal: drop the given percentage of points with the largest mean distance to
+//      their k nearest neighbours (CGAL remove_outliers)
+//   2. simplification: grid clustering (cell size) or WLOP (Huang et al. 2009, percentage)
+//   3. smoothing: jet fitting (CGAL jet_smooth_point_set), which removes digitiser noise
+//   4. reconstruction:
+//        advancing_front — interpolating, needs no normals, keeps detail (Cohen-Steiner &
+//          Da 2004); the default for dense digitised bones (tens of thousands of points)
+//        scale_space — advancing front on a scale-space–smoothed copy (Digne et al. 2011),
+//          for very noisy clouds
+//        poisson — approximating and watertight by construction, needs oriented normals
+//          (estimated by jet fitting + minimum-spanning-tree orientation when absent); for
+//          clouds with gaps (Kazhdan et al. 2006)
+//        auto — advancing front; Poisson if that does not give a closed surface after hole
+//          filling
+//   5. repair: keep the largest component, fill holes (triangulate, refine and fair),
+//      orient outward
+//   6. isotropic remeshing to a target edge length; optional decimation to a triangle budget
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "geometry/mass_properties.hpp"
+#include "geometry/mesh_io.hpp"
+
+namespace mjm::geometry {
+
+enum class ReconstructionMethod { kAuto, kAdvancingFront, kScaleSpace, kPoisson };
+ReconstructionMethod ParseMethod(const std::string& name);  // throws std::invalid_argument
+const char* MethodName(ReconstructionMethod m);
+
+struct ReconstructOptions {
+  ReconstructionMethod method = ReconstructionMethod::kAuto;
+  int neighbours = 24;            // k of the k-nearest-neighbour steps
+  double outlier_percent = 2.0;   // share of points removed as outliers [%]; 0: none
+  double grid_cell = 0;           // grid simplification cell [m]; 0: none
+  double wlop_percent = 0;        // WLOP keeps this share of the points [%]; 0: none
+  bool smooth = true;             // jet smoothing
+  double edge_length = 0;         // remeshing target [m]; 0: 2 % of the bounding-box diagonal
+  int remesh_iterations = 3;
+  int max_triangles = 0;          // decimation budget; 0: none
+  std::function<void(const std::string& stage)> progress;
+};
+
+struct ReconstructReport {
+  std::string method;             // the method that produced the surface
+  int input_points = 0, used_points = 0;
+  int holes_filled = 0, components_removed = 0;
+  bool flipped = false;           // faces were reversed to point outward
+};
+
+TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& options,
+                    ReconstructReport* report = nullptr);
+
+struct RemeshOptions {
+  double edge_length = 0;  // [m]; 0: 2 % of the bounding-box diagonal
+  int iterations = 3;
+  bool fill_holes = true;
+  int max_triangles = 0;
+};
+// Repairs (orientation, components, holes) and remeshes an existing mesh.
+TriMesh Remesh(const TriMesh& mesh, const RemeshOptions& options, ReconstructReport* report = nullptr);
+
+struct DistanceStats {
+  double mean = 0, p95 = 0, max = 0;  // [m]
+  int count = 0;
+};
+
+struct QualityReport {
+  Topology topology;
+  bool self_intersection_checked = false;
+  int self_intersections = 0;      // intersecting face pairs
+  double min_angle_deg = 0, mean_angle_deg = 0;
+  double mean_edge = 0;            // [m]
+  Vec3 bbox_min = Vec3::Zero(), bbox_max = Vec3::Zero();
+  DistanceStats to_points;         // from the given points to the surface
+};
+// points: optional (distance statistics).
+QualityReport CheckQuality(const TriMesh& mesh, const std::vector<Vec3>* points = nullptr);
+
+}  // namespace mjm::geometry

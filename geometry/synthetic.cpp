@@ -1,0 +1,145 @@
+#include "geometry/synthetic.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace mjm::geometry {
+
+namespace {
+
+// smooth union of two implicit values, blending radius k [m]
+double SmoothMin(double a, double b, double k) {
+  const double h = std::clamp(0.5 + 0.5 * (b - a) / k, 0.0, 1.0);
+  return b + (a - b) * h - k * h * (1 - h);
+}
+
+// tapered capsule from a (radius ra) to b (radius rb): distance to the axis minus the local radius
+double Tapered(const Vec3& p, const Vec3& a, const Vec3& b, double ra, double rb) {
+  const Vec3 ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (p - (a + t * ab)).norm() - (ra + t * (rb - ra));
+}
+
+double Ellipsoid(const Vec3& p, const Vec3& c, const Vec3& r) {
+  return ((p - c).cwiseQuotient(r).norm() - 1) * r.minCoeff();
+}
+
+}  // namespace
+
+Implicit SphereShape(double r) {
+  return [r](const Vec3& p) { return p.norm() - r; };
+}
+Implicit EllipsoidShape(const Vec3& r) {
+  return [r](const Vec3& p) { return Ellipsoid(p, Vec3::Zero(), r); };
+}
+Implicit CapsuleShape(double r, double L) {
+  return [r, L](const Vec3& p) { return Tapered(p, Vec3(0, 0, -L / 2), Vec3(0, 0, L / 2), r, r); };
+}
+
+Implicit BoneShape(const std::string& name) {
+  if (name == "ulna") {
+    // z from the distal head (0) to the olecranon (0.269 m); shaft 14 → 9 mm diameter
+    return [](const Vec3& p) {
+      double f = Tapered(p, Vec3(0, 0, 0.02), Vec3(0, 0, 0.24), 0.0045, 0.007);
+      f = SmoothMin(f, Ellipsoid(p, Vec3(0, 0.004, 0.250), Vec3(0.012, 0.016, 0.022)), 0.006);  // olecranon
+      f = SmoothMin(f, Ellipsoid(p, Vec3(0.0, 0.0, 0.012), Vec3(0.008, 0.008, 0.010)), 0.004);  // ulnar head
+      return f;
+    };
+  }
+  if (name == "radius") {
+    // z from the distal end (0) to the radial head (0.25 m); shaft 9 → 12 mm diameter
+    return [](const Vec3& p) {
+      double f = Tapered(p, Vec3(0, 0, 0.03), Vec3(0, 0, 0.235), 0.006, 0.0045);
+      f = SmoothMin(f, Ellipsoid(p, Vec3(0, 0, 0.243), Vec3(0.011, 0.011, 0.006)), 0.004);       // radial head
+      f = SmoothMin(f, Ellipsoid(p, Vec3(0.004, 0, 0.014), Vec3(0.017, 0.011, 0.014)), 0.006);   // distal radius
+      return f;
+    };
+  }
+  throw std::invalid_argument("unknown bone shape '" + name + "' (ulna, radius)");
+}
+
+PointCloud SampleSurface(const Implicit& f, const Vec3& lo, const Vec3& hi, int n, const NoiseSpec& noise,
+                         const std::string& label) {
+  std::mt19937 rng(noise.seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::normal_distribution<double> N(0.0, 1.0);
+  PointCloud pc;
+  pc.source = label;
+  const double h = 1e-7 * (hi - lo).norm();
+  auto grad = [&](const Vec3& p) {
+    Vec3 g;
+    for (int i = 0; i < 3; ++i) {
+      Vec3 e = Vec3::Zero();
+      e[i] = h;
+      g[i] = (f(p + e) - f(p - e)) / (2 * h);
+    }
+    return g;
+  };
+  long tries = 0;
+  while (static_cast<int>(pc.points.size()) < n && tries < 200L * n) {
+    ++tries;
+    Vec3 p = lo + Vec3(U(rng), U(rng), U(rng)).cwiseProduct(hi - lo);
+    bool ok = false;
+    for (int it = 0; it < 60; ++it) {  // Newton projection onto f = 0
+      const double v = f(p);
+      const Vec3 g = grad(p);
+      if (g.squaredNorm() < 1e-20) break;
+      p -= v * g / g.squaredNorm();
+      if (std::abs(v) < 1e-12 * (hi - lo).norm()) {
+        ok = true;
+        break;
+      }
+    }
+    // keep a point only with probability ∝ local density of its basin (uniform-ish sampling
+    // is not needed for reconstruction; keep every converged point inside the box)
+    if (!ok || (p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
+    pc.points.push_back(p);
+  }
+  for (Vec3& p : pc.points) p += noise.sigma * Vec3(N(rng), N(rng), N(rng));
+  const int n_out = static_cast<int>(noise.outlier_fraction * n);
+  const Vec3 c = 0.5 * (lo + hi), half = 0.6 * (hi - lo);
+  for (int i = 0; i < n_out; ++i)
+    pc.points.push_back(c + Vec3(2 * U(rng) - 1, 2 * U(rng) - 1, 2 * U(rng) - 1).cwiseProduct(half));
+  return pc;
+}
+
+PointCloud SyntheticCloud(const std::string& spec, int n, const NoiseSpec& noise) {
+  const auto colon = spec.find(':');
+  const std::string name = spec.substr(0, colon);
+  std::vector<double> a;
+  if (colon != std::string::npos) {
+    std::string rest = spec.substr(colon + 1);
+    for (char& c : rest)
+      if (c == ',') c = ' ';
+    std::istringstream in(rest);
+    for (double v; in >> v;) a.push_back(v);
+  }
+  auto need = [&](size_t k) {
+    if (a.size() != k) throw std::invalid_argument("shape '" + spec + "' needs " + std::to_string(k) + " numbers");
+  };
+  if (name == "sphere") {
+    need(1);
+    const Vec3 r = Vec3::Constant(1.2 * a[0]);
+    return SampleSurface(SphereShape(a[0]), -r, r, n, noise, spec);
+  }
+  if (name == "ellipsoid") {
+    need(3);
+    const Vec3 r = 1.2 * Vec3(a[0], a[1], a[2]);
+    return SampleSurface(EllipsoidShape(Vec3(a[0], a[1], a[2])), -r, r, n, noise, spec);
+  }
+  if (name == "capsule") {
+    need(2);
+    const Vec3 r(1.2 * a[0], 1.2 * a[0], 0.6 * a[1] + 1.2 * a[0]);
+    return SampleSurface(CapsuleShape(a[0], a[1]), -r, r, n, noise, spec);
+  }
+  if (name == "ulna" || name == "radius") {
+    need(0);
+    return SampleSurface(BoneShape(name), Vec3(-0.03, -0.03, -0.01), Vec3(0.03, 0.03, 0.285), n, noise, spec);
+  }
+  throw std::invalid_argument("unknown synthetic shape '" + spec + "' (sphere:R, ellipsoid:a,b,c, capsule:r,L, ulna, radius)");
+}
+
+}  // namespace mjm::geometry

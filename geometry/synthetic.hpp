@@ -1,0 +1,38 @@
+// Synthetic bone-like surfaces for tests and examples, as point clouds sampled on the zero set
+// of an implicit function (a smooth union of primitives), deterministic for a given seed.
+//   sphere, ellipsoid, capsule: analytic surfaces (known volume and inertia)
+//   ulna, radius: tapered shafts with end bulges (olecranon / ulnar head; radial head /
+//     distal radius), lengths and diameters of an adult forearm (ulna 269 mm as in seed 000)
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "geometry/mesh_io.hpp"
+
+namespace mjm::geometry {
+
+struct NoiseSpec {
+  double sigma = 0;           // Gaussian noise on every coordinate [m]
+  double outlier_fraction = 0;  // extra points uniform in the enlarged bounding box
+  unsigned seed = 1;
+};
+
+// Implicit solid: f(p) < 0 inside, f = 0 on the surface (not necessarily a distance).
+using Implicit = std::function<double(const Vec3&)>;
+
+Implicit SphereShape(double r);
+Implicit EllipsoidShape(const Vec3& radii);
+Implicit CapsuleShape(double r, double length);  // axis z, from −length/2 to +length/2
+Implicit BoneShape(const std::string& name);     // "ulna" or "radius"
+
+// n points on the zero set of f inside the box [lo, hi], by projecting random points onto it.
+PointCloud SampleSurface(const Implicit& f, const Vec3& lo, const Vec3& hi, int n, const NoiseSpec& noise,
+                         const std::string& label);
+
+// Convenience: a named shape ("sphere:R", "ellipsoid:a,b,c", "capsule:r,L", "ulna", "radius",
+// lengths in m) sampled with n points.
+PointCloud SyntheticCloud(const std::string& spec, int n, const NoiseSpec& noise);
+
+}  // namespace mjm::geometry
