@@ -87,6 +87,20 @@ TriMesh ReadMesh(const std::string& path, double unit) {
 
 void WriteMesh(const TriMesh& m, const std::string& path, double unit) {
   const std::string ext = Ext(path);
+  if (ext == ".off") {  // assimp 5.2 reads OFF but has no exporter: plain text, written here
+    std::ostringstream s;
+    s.precision(10);
+    s << "OFF\n" << m.vertices.size() << " " << m.faces.size() << " 0\n";
+    for (const Vec3& v : m.vertices) s << v.x() / unit << " " << v.y() / unit << " " << v.z() / unit << "\n";
+    for (const auto& f : m.faces) s << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
+    const std::string tmp = path + ".partial";
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << s.str();
+    out.close();
+    if (!out) Fail(path, "cannot write");
+    std::filesystem::rename(tmp, path);
+    return;
+  }
   std::string format;
   if (ext == ".stl") format = "stlb";
   else if (ext == ".obj") format = "obj";
