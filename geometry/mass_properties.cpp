@@ -23,9 +23,12 @@ Topology CheckTopology(const TriMesh& m) {
   };
   for (const auto& f : m.faces) {
     for (int v : f)
-      if (v < 0 || v >= t.vertices) throw std::invalid_argument("face refers to a vertex that does not exist");
+      if (v < 0 || v >= t.vertices)
+        throw std::invalid_argument("face refers to a vertex that does not exist");
     if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2] ||
-        (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]).squaredNorm() == 0)
+        (m.vertices[f[1]] - m.vertices[f[0]])
+                .cross(m.vertices[f[2]] - m.vertices[f[0]])
+                .squaredNorm() == 0)
       ++t.degenerate_faces;
     for (int k = 0; k < 3; ++k) {
       const int a = f[k], b = f[(k + 1) % 3];
@@ -37,9 +40,12 @@ Topology CheckTopology(const TriMesh& m) {
   }
   t.edges = static_cast<int>(edges.size());
   for (const auto& [k, e] : edges) {
-    if (e.first == 1) ++t.boundary_edges;
-    else if (e.first > 2) ++t.nonmanifold_edges;
-    else if (e.second != 0) ++t.inconsistent_edges;
+    if (e.first == 1)
+      ++t.boundary_edges;
+    else if (e.first > 2)
+      ++t.nonmanifold_edges;
+    else if (e.second != 0)
+      ++t.inconsistent_edges;
   }
   std::vector<char> used(m.vertices.size(), 0);
   for (const auto& f : m.faces)
@@ -50,19 +56,22 @@ Topology CheckTopology(const TriMesh& m) {
 }
 
 MassProperties ComputeMassProperties(const TriMesh& m, double density) {
-  if (!(density > 0) || !std::isfinite(density)) throw std::invalid_argument("density must be positive");
+  if (!(density > 0) || !std::isfinite(density))
+    throw std::invalid_argument("density must be positive");
   if (m.faces.empty()) throw std::invalid_argument("the mesh has no faces");
   const Topology t = CheckTopology(m);
   if (t.boundary_edges > 0)
-    throw std::invalid_argument("the mesh is open (" + std::to_string(t.boundary_edges) +
-                                " boundary edges): mass properties need a closed surface; fill the holes "
-                                "(mjm mesh remesh) or reconstruct it from points (mjm mesh reconstruct)");
+    throw std::invalid_argument(
+        "the mesh is open (" + std::to_string(t.boundary_edges) +
+        " boundary edges): mass properties need a closed surface; fill the holes "
+        "(mjm mesh remesh) or reconstruct it from points (mjm mesh reconstruct)");
   if (t.nonmanifold_edges > 0)
     throw std::invalid_argument("the mesh is not manifold (" + std::to_string(t.nonmanifold_edges) +
                                 " edges shared by 3 or more faces): repair it (mjm mesh remesh)");
   if (t.inconsistent_edges > 0)
-    throw std::invalid_argument("the mesh is inconsistently oriented (" + std::to_string(t.inconsistent_edges) +
-                                " edges traversed the same way by both faces): reorient it (mjm mesh remesh)");
+    throw std::invalid_argument(
+        "the mesh is inconsistently oriented (" + std::to_string(t.inconsistent_edges) +
+        " edges traversed the same way by both faces): reorient it (mjm mesh remesh)");
   // A centre for numerical conditioning: the vertex centroid.
   Vec3 o = Vec3::Zero();
   for (const Vec3& v : m.vertices) o += v;

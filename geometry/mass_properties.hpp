@@ -14,10 +14,10 @@ namespace mjm::geometry {
 
 struct Topology {
   int vertices = 0, faces = 0, edges = 0;
-  int boundary_edges = 0;       // edges with one face: holes
-  int nonmanifold_edges = 0;    // edges with three or more faces
-  int inconsistent_edges = 0;   // edges whose two faces traverse them in the same direction
-  int degenerate_faces = 0;     // repeated vertex or zero area
+  int boundary_edges = 0;      // edges with one face: holes
+  int nonmanifold_edges = 0;   // edges with three or more faces
+  int inconsistent_edges = 0;  // edges whose two faces traverse them in the same direction
+  int degenerate_faces = 0;    // repeated vertex or zero area
   int components = 0;
   bool closed() const { return boundary_edges == 0 && nonmanifold_edges == 0; }
   bool oriented() const { return inconsistent_edges == 0; }
@@ -25,13 +25,13 @@ struct Topology {
 Topology CheckTopology(const TriMesh& mesh);
 
 struct MassProperties {
-  double volume = 0;               // [m³]
-  double mass = 0;                 // [kg]
-  Vec3 com = Vec3::Zero();         // [m], mesh frame
-  Mat3 inertia = Mat3::Zero();     // about the COM, mesh axes [kg m²]
-  Vec3 principal = Vec3::Zero();   // principal moments, ascending [kg m²]
-  Mat3 axes = Mat3::Identity();    // columns: principal axes in mesh axes (right-handed)
-  bool reoriented = false;         // faces were inward and have been read reversed
+  double volume = 0;              // [m³]
+  double mass = 0;                // [kg]
+  Vec3 com = Vec3::Zero();        // [m], mesh frame
+  Mat3 inertia = Mat3::Zero();    // about the COM, mesh axes [kg m²]
+  Vec3 principal = Vec3::Zero();  // principal moments, ascending [kg m²]
+  Mat3 axes = Mat3::Identity();   // columns: principal axes in mesh axes (right-handed)
+  bool reoriented = false;        // faces were inward and have been read reversed
 };
 
 // Throws std::invalid_argument, saying how to fix it, for an open, non-manifold or

@@ -1,9 +1,9 @@
 #include "geometry/mesh_io.hpp"
 
-#include <assimp/Exporter.hpp>
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -44,7 +44,8 @@ TriMesh ReadMesh(const std::string& path, double unit) {
   Assimp::Importer importer;
   // points and lines are not surfaces: drop them; merge duplicate vertices (STL stores them
   // per face) so that the topology can be checked
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode)
@@ -57,17 +58,20 @@ TriMesh ReadMesh(const std::string& path, double unit) {
     for (unsigned v = 0; v < am->mNumVertices; ++v) {
       const aiVector3D& p = am->mVertices[v];
       const Vec3 q(p.x * unit, p.y * unit, p.z * unit);
-      if (!q.allFinite()) Fail(path, "vertex " + std::to_string(v + 1) + " has a NaN or infinite coordinate");
+      if (!q.allFinite())
+        Fail(path, "vertex " + std::to_string(v + 1) + " has a NaN or infinite coordinate");
       m.vertices.push_back(q);
     }
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& af = am->mFaces[f];
       if (af.mNumIndices != 3) continue;
-      m.faces.push_back({base + static_cast<int>(af.mIndices[0]), base + static_cast<int>(af.mIndices[1]),
+      m.faces.push_back({base + static_cast<int>(af.mIndices[0]),
+                         base + static_cast<int>(af.mIndices[1]),
                          base + static_cast<int>(af.mIndices[2])});
     }
   }
-  if (m.faces.empty()) Fail(path, "the file holds no triangles (a point cloud? use mjm mesh reconstruct)");
+  if (m.faces.empty())
+    Fail(path, "the file holds no triangles (a point cloud? use mjm mesh reconstruct)");
   // Weld vertices at identical positions: STL stores every triangle's corners separately and
   // assimp keeps corners with different normals apart, but the topology needs them shared.
   std::map<std::array<double, 3>, int> index;
@@ -91,7 +95,8 @@ void WriteMesh(const TriMesh& m, const std::string& path, double unit) {
     std::ostringstream s;
     s.precision(10);
     s << "OFF\n" << m.vertices.size() << " " << m.faces.size() << " 0\n";
-    for (const Vec3& v : m.vertices) s << v.x() / unit << " " << v.y() / unit << " " << v.z() / unit << "\n";
+    for (const Vec3& v : m.vertices)
+      s << v.x() / unit << " " << v.y() / unit << " " << v.z() / unit << "\n";
     for (const auto& f : m.faces) s << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
     const std::string tmp = path + ".partial";
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -102,16 +107,21 @@ void WriteMesh(const TriMesh& m, const std::string& path, double unit) {
     return;
   }
   std::string format;
-  if (ext == ".stl") format = "stlb";
-  else if (ext == ".obj") format = "obj";
-  else if (ext == ".ply") format = "plyb";
-  else if (ext == ".off") format = "off";
-  else Fail(path, "unknown mesh format '" + ext + "' (use .stl, .obj, .ply or .off)");
+  if (ext == ".stl")
+    format = "stlb";
+  else if (ext == ".obj")
+    format = "obj";
+  else if (ext == ".ply")
+    format = "plyb";
+  else if (ext == ".off")
+    format = "off";
+  else
+    Fail(path, "unknown mesh format '" + ext + "' (use .stl, .obj, .ply or .off)");
   aiScene scene;
   scene.mRootNode = new aiNode();
-  scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+  scene.mMaterials = new aiMaterial* [1] { new aiMaterial() };
   scene.mNumMaterials = 1;
-  scene.mMeshes = new aiMesh*[1]{new aiMesh()};
+  scene.mMeshes = new aiMesh* [1] { new aiMesh() };
   scene.mNumMeshes = 1;
   scene.mRootNode->mMeshes = new unsigned[1]{0};
   scene.mRootNode->mNumMeshes = 1;
@@ -130,8 +140,9 @@ void WriteMesh(const TriMesh& m, const std::string& path, double unit) {
   for (size_t i = 0; i < m.faces.size(); ++i) {
     aiFace& f = am->mFaces[i];
     f.mNumIndices = 3;
-    f.mIndices = new unsigned[3]{static_cast<unsigned>(m.faces[i][0]), static_cast<unsigned>(m.faces[i][1]),
-                                 static_cast<unsigned>(m.faces[i][2])};
+    f.mIndices =
+        new unsigned[3]{static_cast<unsigned>(m.faces[i][0]), static_cast<unsigned>(m.faces[i][1]),
+                        static_cast<unsigned>(m.faces[i][2])};
   }
   Assimp::Exporter exporter;
   const std::string tmp = path + ".partial";
@@ -178,10 +189,13 @@ PointCloud ReadXyz(const std::string& path, double unit) {
       Fail(path, "not a number in '" + line + "'", lineno);
     }
     header_allowed = false;
-    if (v.size() != 3 && v.size() != 6) Fail(path, "expected 3 (x y z) or 6 (x y z nx ny nz) numbers", lineno);
+    if (v.size() != 3 && v.size() != 6)
+      Fail(path, "expected 3 (x y z) or 6 (x y z nx ny nz) numbers", lineno);
     if (columns < 0) columns = static_cast<int>(v.size());
     if (static_cast<int>(v.size()) != columns)
-      Fail(path, "has " + std::to_string(v.size()) + " numbers, earlier rows " + std::to_string(columns), lineno);
+      Fail(path,
+           "has " + std::to_string(v.size()) + " numbers, earlier rows " + std::to_string(columns),
+           lineno);
     for (double x : v)
       if (!std::isfinite(x)) Fail(path, "NaN or infinite coordinate", lineno);
     pc.points.push_back(Vec3(v[0], v[1], v[2]) * unit);
@@ -213,10 +227,14 @@ PointCloud ReadPointCloud(const std::string& path, double unit) {
     for (unsigned mi = 0; mi < scene->mNumMeshes; ++mi) {
       const aiMesh* am = scene->mMeshes[mi];
       for (unsigned v = 0; v < am->mNumVertices; ++v) {
-        const Vec3 q(am->mVertices[v].x * unit, am->mVertices[v].y * unit, am->mVertices[v].z * unit);
-        if (!q.allFinite()) Fail(path, "point " + std::to_string(v + 1) + " has a NaN or infinite coordinate");
+        const Vec3 q(am->mVertices[v].x * unit, am->mVertices[v].y * unit,
+                     am->mVertices[v].z * unit);
+        if (!q.allFinite())
+          Fail(path, "point " + std::to_string(v + 1) + " has a NaN or infinite coordinate");
         pc.points.push_back(q);
-        if (am->HasNormals()) pc.normals.push_back(Vec3(am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z).normalized());
+        if (am->HasNormals())
+          pc.normals.push_back(
+              Vec3(am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z).normalized());
       }
     }
     if (pc.normals.size() != pc.points.size()) pc.normals.clear();

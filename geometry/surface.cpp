@@ -47,8 +47,12 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 namespace SMS = CGAL::Surface_mesh_simplification;
 using Seq = CGAL::Sequential_tag;
 
-Point P(const Vec3& v) { return Point(v.x(), v.y(), v.z()); }
-Vec3 V(const Point& p) { return Vec3(p.x(), p.y(), p.z()); }
+Point P(const Vec3& v) {
+  return Point(v.x(), v.y(), v.z());
+}
+Vec3 V(const Point& p) {
+  return Vec3(p.x(), p.y(), p.z());
+}
 
 Mesh ToCgal(const TriMesh& m) {
   std::vector<Point> pts;
@@ -56,7 +60,8 @@ Mesh ToCgal(const TriMesh& m) {
   for (const Vec3& v : m.vertices) pts.push_back(P(v));
   std::vector<std::vector<std::size_t>> polys;
   polys.reserve(m.faces.size());
-  for (const auto& f : m.faces) polys.push_back({std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
+  for (const auto& f : m.faces)
+    polys.push_back({std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
   PMP::repair_polygon_soup(pts, polys);
   PMP::orient_polygon_soup(pts, polys);  // duplicates vertices where needed to be manifold
   Mesh out;
@@ -86,7 +91,8 @@ TriMesh FromCgal(const Mesh& mesh, const std::string& source) {
 
 double BboxDiagonal(const Mesh& mesh) {
   const CGAL::Bbox_3 b = PMP::bbox(mesh);
-  return std::sqrt((b.xmax() - b.xmin()) * (b.xmax() - b.xmin()) + (b.ymax() - b.ymin()) * (b.ymax() - b.ymin()) +
+  return std::sqrt((b.xmax() - b.xmin()) * (b.xmax() - b.xmin()) +
+                   (b.ymax() - b.ymin()) * (b.ymax() - b.ymin()) +
                    (b.zmax() - b.zmin()) * (b.zmax() - b.zmin()));
 }
 
@@ -105,7 +111,8 @@ bool Repair(Mesh& mesh, bool fill_holes, ReconstructReport* rep) {
       for (auto hh : CGAL::halfedges_around_face(h, mesh)) done[hh.idx()] = 1;
       std::vector<Mesh::Face_index> nf;
       std::vector<Mesh::Vertex_index> nv;
-      auto ok = PMP::triangulate_refine_and_fair_hole(mesh, h, std::back_inserter(nf), std::back_inserter(nv));
+      auto ok = PMP::triangulate_refine_and_fair_hole(mesh, h, std::back_inserter(nf),
+                                                      std::back_inserter(nv));
       if (!std::get<0>(ok)) PMP::triangulate_hole(mesh, h, std::back_inserter(nf));
       if (rep) ++rep->holes_filled;
     }
@@ -120,7 +127,9 @@ bool Repair(Mesh& mesh, bool fill_holes, ReconstructReport* rep) {
 
 void RemeshAndDecimate(Mesh& mesh, double edge, int iterations, int max_triangles) {
   if (edge <= 0) edge = 0.02 * BboxDiagonal(mesh);
-  if (iterations > 0) PMP::isotropic_remeshing(faces(mesh), edge, mesh, CGAL::parameters::number_of_iterations(iterations));
+  if (iterations > 0)
+    PMP::isotropic_remeshing(faces(mesh), edge, mesh,
+                             CGAL::parameters::number_of_iterations(iterations));
   mesh.collect_garbage();
   if (max_triangles > 0 && static_cast<int>(mesh.number_of_faces()) > max_triangles) {
     // a closed triangle mesh has 3/2 edges per face
@@ -157,20 +166,25 @@ Mesh ScaleSpace(const std::vector<PN>& pts) {
   rec.increase_scale(4, CGAL::Scale_space_reconstruction_3::Jet_smoother<K>());
   rec.reconstruct_surface(CGAL::Scale_space_reconstruction_3::Advancing_front_mesher<K>());
   std::vector<std::vector<std::size_t>> polys;
-  for (auto it = rec.facets_begin(); it != rec.facets_end(); ++it) polys.push_back({(*it)[0], (*it)[1], (*it)[2]});
+  for (auto it = rec.facets_begin(); it != rec.facets_end(); ++it)
+    polys.push_back({(*it)[0], (*it)[1], (*it)[2]});
   // facets index the input points; keep them (the smoothed copy was used only for meshing)
   return SoupToMesh(p, std::move(polys));
 }
 
 Mesh Poisson(std::vector<PN>& pts, bool have_normals, int k) {
   if (!have_normals) {
-    CGAL::jet_estimate_normals<Seq>(pts, k, CGAL::parameters::point_map(PointMap()).normal_map(NormalMap()));
-    auto unoriented = CGAL::mst_orient_normals(pts, k, CGAL::parameters::point_map(PointMap()).normal_map(NormalMap()));
+    CGAL::jet_estimate_normals<Seq>(
+        pts, k, CGAL::parameters::point_map(PointMap()).normal_map(NormalMap()));
+    auto unoriented = CGAL::mst_orient_normals(
+        pts, k, CGAL::parameters::point_map(PointMap()).normal_map(NormalMap()));
     pts.erase(unoriented, pts.end());
   }
-  const double spacing = CGAL::compute_average_spacing<Seq>(pts, 6, CGAL::parameters::point_map(PointMap()));
+  const double spacing =
+      CGAL::compute_average_spacing<Seq>(pts, 6, CGAL::parameters::point_map(PointMap()));
   Mesh mesh;
-  if (!CGAL::poisson_surface_reconstruction_delaunay(pts.begin(), pts.end(), PointMap(), NormalMap(), mesh, spacing))
+  if (!CGAL::poisson_surface_reconstruction_delaunay(pts.begin(), pts.end(), PointMap(),
+                                                     NormalMap(), mesh, spacing))
     throw std::runtime_error("Poisson reconstruction failed (normals may be inconsistent)");
   return mesh;
 }
@@ -188,15 +202,20 @@ ReconstructionMethod ParseMethod(const std::string& n) {
 
 const char* MethodName(ReconstructionMethod m) {
   switch (m) {
-    case ReconstructionMethod::kAuto: return "auto";
-    case ReconstructionMethod::kAdvancingFront: return "advancing_front";
-    case ReconstructionMethod::kScaleSpace: return "scale_space";
-    case ReconstructionMethod::kPoisson: return "poisson";
+    case ReconstructionMethod::kAuto:
+      return "auto";
+    case ReconstructionMethod::kAdvancingFront:
+      return "advancing_front";
+    case ReconstructionMethod::kScaleSpace:
+      return "scale_space";
+    case ReconstructionMethod::kPoisson:
+      return "poisson";
   }
   return "?";
 }
 
-TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& o, ReconstructReport* rep_out) {
+TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& o,
+                    ReconstructReport* rep_out) {
   ReconstructReport rep;
   rep.input_points = static_cast<int>(cloud.points.size());
   const int k = std::max(6, o.neighbours);
@@ -211,25 +230,31 @@ TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& o, Recons
   pts.reserve(cloud.points.size());
   const bool have_normals = cloud.normals.size() == cloud.points.size();
   for (size_t i = 0; i < cloud.points.size(); ++i)
-    pts.push_back({P(cloud.points[i]), have_normals ? Vector(cloud.normals[i].x(), cloud.normals[i].y(), cloud.normals[i].z())
-                                                    : Vector(0, 0, 0)});
+    pts.push_back({P(cloud.points[i]),
+                   have_normals
+                       ? Vector(cloud.normals[i].x(), cloud.normals[i].y(), cloud.normals[i].z())
+                       : Vector(0, 0, 0)});
   if (o.outlier_percent > 0) {
     stage("removing outliers");
-    auto first = CGAL::remove_outliers<Seq>(
-        pts, k, CGAL::parameters::point_map(PointMap()).threshold_percent(o.outlier_percent).threshold_distance(0.0));
+    auto first = CGAL::remove_outliers<Seq>(pts, k,
+                                            CGAL::parameters::point_map(PointMap())
+                                                .threshold_percent(o.outlier_percent)
+                                                .threshold_distance(0.0));
     pts.erase(first, pts.end());
   }
   if (o.grid_cell > 0) {
     stage("grid simplification");
-    pts.erase(CGAL::grid_simplify_point_set(pts, o.grid_cell, CGAL::parameters::point_map(PointMap())), pts.end());
+    pts.erase(
+        CGAL::grid_simplify_point_set(pts, o.grid_cell, CGAL::parameters::point_map(PointMap())),
+        pts.end());
   }
   bool normals_valid = have_normals;
   if (o.wlop_percent > 0) {
     stage("WLOP simplification");
     std::vector<Point> in, out;
     for (const auto& pn : pts) in.push_back(pn.first);
-    CGAL::wlop_simplify_and_regularize_point_set<Seq>(in, std::back_inserter(out),
-                                                      CGAL::parameters::select_percentage(o.wlop_percent));
+    CGAL::wlop_simplify_and_regularize_point_set<Seq>(
+        in, std::back_inserter(out), CGAL::parameters::select_percentage(o.wlop_percent));
     pts.clear();
     for (const auto& p : out) pts.push_back({p, Vector(0, 0, 0)});
     normals_valid = false;
@@ -240,7 +265,8 @@ TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& o, Recons
   }
   rep.used_points = static_cast<int>(pts.size());
   Mesh mesh;
-  ReconstructionMethod method = o.method == ReconstructionMethod::kAuto ? ReconstructionMethod::kAdvancingFront : o.method;
+  ReconstructionMethod method =
+      o.method == ReconstructionMethod::kAuto ? ReconstructionMethod::kAdvancingFront : o.method;
   for (int attempt = 0; attempt < 2; ++attempt) {
     stage(MethodName(method));
     switch (method) {
@@ -258,8 +284,9 @@ TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& o, Recons
     stage("repairing");
     if (mesh.number_of_faces() > 0 && Repair(mesh, true, &rep)) break;
     if (o.method != ReconstructionMethod::kAuto || method == ReconstructionMethod::kPoisson)
-      throw std::runtime_error(cloud.source + ": " + MethodName(method) +
-                               " reconstruction did not give a closed surface; try --method poisson");
+      throw std::runtime_error(
+          cloud.source + ": " + MethodName(method) +
+          " reconstruction did not give a closed surface; try --method poisson");
     method = ReconstructionMethod::kPoisson;  // auto: fall back to Poisson
   }
   rep.method = MethodName(method);
@@ -291,7 +318,8 @@ QualityReport CheckQuality(const TriMesh& m, const std::vector<Vec3>* points) {
   q.mean_edge = m.faces.empty() ? 0 : el / (3.0 * m.faces.size());
   if (!m.vertices.empty()) {
     q.bbox_min = q.bbox_max = m.vertices[0];
-    for (const Vec3& v : m.vertices) q.bbox_min = q.bbox_min.cwiseMin(v), q.bbox_max = q.bbox_max.cwiseMax(v);
+    for (const Vec3& v : m.vertices)
+      q.bbox_min = q.bbox_min.cwiseMin(v), q.bbox_max = q.bbox_max.cwiseMax(v);
   }
   if (m.faces.empty()) return q;
   Mesh mesh = ToCgal(m);

@@ -35,22 +35,22 @@ const char* MethodName(ReconstructionMethod m);
 
 struct ReconstructOptions {
   ReconstructionMethod method = ReconstructionMethod::kAuto;
-  int neighbours = 24;            // k of the k-nearest-neighbour steps
-  double outlier_percent = 2.0;   // share of points removed as outliers [%]; 0: none
-  double grid_cell = 0;           // grid simplification cell [m]; 0: none
-  double wlop_percent = 0;        // WLOP keeps this share of the points [%]; 0: none
-  bool smooth = true;             // jet smoothing
-  double edge_length = 0;         // remeshing target [m]; 0: 2 % of the bounding-box diagonal
+  int neighbours = 24;           // k of the k-nearest-neighbour steps
+  double outlier_percent = 2.0;  // share of points removed as outliers [%]; 0: none
+  double grid_cell = 0;          // grid simplification cell [m]; 0: none
+  double wlop_percent = 0;       // WLOP keeps this share of the points [%]; 0: none
+  bool smooth = true;            // jet smoothing
+  double edge_length = 0;        // remeshing target [m]; 0: 2 % of the bounding-box diagonal
   int remesh_iterations = 3;
-  int max_triangles = 0;          // decimation budget; 0: none
+  int max_triangles = 0;  // decimation budget; 0: none
   std::function<void(const std::string& stage)> progress;
 };
 
 struct ReconstructReport {
-  std::string method;             // the method that produced the surface
+  std::string method;  // the method that produced the surface
   int input_points = 0, used_points = 0;
   int holes_filled = 0, components_removed = 0;
-  bool flipped = false;           // faces were reversed to point outward
+  bool flipped = false;  // faces were reversed to point outward
 };
 
 TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& options,
@@ -63,7 +63,8 @@ struct RemeshOptions {
   int max_triangles = 0;
 };
 // Repairs (orientation, components, holes) and remeshes an existing mesh.
-TriMesh Remesh(const TriMesh& mesh, const RemeshOptions& options, ReconstructReport* report = nullptr);
+TriMesh Remesh(const TriMesh& mesh, const RemeshOptions& options,
+               ReconstructReport* report = nullptr);
 
 struct DistanceStats {
   double mean = 0, p95 = 0, max = 0;  // [m]
@@ -73,11 +74,11 @@ struct DistanceStats {
 struct QualityReport {
   Topology topology;
   bool self_intersection_checked = false;
-  int self_intersections = 0;      // intersecting face pairs
+  int self_intersections = 0;  // intersecting face pairs
   double min_angle_deg = 0, mean_angle_deg = 0;
-  double mean_edge = 0;            // [m]
+  double mean_edge = 0;  // [m]
   Vec3 bbox_min = Vec3::Zero(), bbox_max = Vec3::Zero();
-  DistanceStats to_points;         // from the given points to the surface
+  DistanceStats to_points;  // from the given points to the surface
 };
 // points: optional (distance statistics).
 QualityReport CheckQuality(const TriMesh& mesh, const std::vector<Vec3>* points = nullptr);

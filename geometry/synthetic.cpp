@@ -44,8 +44,10 @@ Implicit BoneShape(const std::string& name) {
     // z from the distal head (0) to the olecranon (0.269 m); shaft 14 → 9 mm diameter
     return [](const Vec3& p) {
       double f = Tapered(p, Vec3(0, 0, 0.02), Vec3(0, 0, 0.24), 0.0045, 0.007);
-      f = SmoothMin(f, Ellipsoid(p, Vec3(0, 0.004, 0.250), Vec3(0.012, 0.016, 0.022)), 0.006);  // olecranon
-      f = SmoothMin(f, Ellipsoid(p, Vec3(0.0, 0.0, 0.012), Vec3(0.008, 0.008, 0.010)), 0.004);  // ulnar head
+      f = SmoothMin(f, Ellipsoid(p, Vec3(0, 0.004, 0.250), Vec3(0.012, 0.016, 0.022)),
+                    0.006);  // olecranon
+      f = SmoothMin(f, Ellipsoid(p, Vec3(0.0, 0.0, 0.012), Vec3(0.008, 0.008, 0.010)),
+                    0.004);  // ulnar head
       return f;
     };
   }
@@ -53,16 +55,18 @@ Implicit BoneShape(const std::string& name) {
     // z from the distal end (0) to the radial head (0.25 m); shaft 9 → 12 mm diameter
     return [](const Vec3& p) {
       double f = Tapered(p, Vec3(0, 0, 0.03), Vec3(0, 0, 0.235), 0.006, 0.0045);
-      f = SmoothMin(f, Ellipsoid(p, Vec3(0, 0, 0.243), Vec3(0.011, 0.011, 0.006)), 0.004);       // radial head
-      f = SmoothMin(f, Ellipsoid(p, Vec3(0.004, 0, 0.014), Vec3(0.017, 0.011, 0.014)), 0.006);   // distal radius
+      f = SmoothMin(f, Ellipsoid(p, Vec3(0, 0, 0.243), Vec3(0.011, 0.011, 0.006)),
+                    0.004);  // radial head
+      f = SmoothMin(f, Ellipsoid(p, Vec3(0.004, 0, 0.014), Vec3(0.017, 0.011, 0.014)),
+                    0.006);  // distal radius
       return f;
     };
   }
   throw std::invalid_argument("unknown bone shape '" + name + "' (ulna, radius)");
 }
 
-PointCloud SampleSurface(const Implicit& f, const Vec3& lo, const Vec3& hi, int n, const NoiseSpec& noise,
-                         const std::string& label) {
+PointCloud SampleSurface(const Implicit& f, const Vec3& lo, const Vec3& hi, int n,
+                         const NoiseSpec& noise, const std::string& label) {
   std::mt19937 rng(noise.seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   std::normal_distribution<double> N(0.0, 1.0);
@@ -102,7 +106,8 @@ PointCloud SampleSurface(const Implicit& f, const Vec3& lo, const Vec3& hi, int 
   const int n_out = static_cast<int>(noise.outlier_fraction * n);
   const Vec3 c = 0.5 * (lo + hi), half = 0.6 * (hi - lo);
   for (int i = 0; i < n_out; ++i)
-    pc.points.push_back(c + Vec3(2 * U(rng) - 1, 2 * U(rng) - 1, 2 * U(rng) - 1).cwiseProduct(half));
+    pc.points.push_back(c +
+                        Vec3(2 * U(rng) - 1, 2 * U(rng) - 1, 2 * U(rng) - 1).cwiseProduct(half));
   return pc;
 }
 
@@ -118,7 +123,8 @@ PointCloud SyntheticCloud(const std::string& spec, int n, const NoiseSpec& noise
     for (double v; in >> v;) a.push_back(v);
   }
   auto need = [&](size_t k) {
-    if (a.size() != k) throw std::invalid_argument("shape '" + spec + "' needs " + std::to_string(k) + " numbers");
+    if (a.size() != k)
+      throw std::invalid_argument("shape '" + spec + "' needs " + std::to_string(k) + " numbers");
   };
   if (name == "sphere") {
     need(1);
@@ -137,9 +143,11 @@ PointCloud SyntheticCloud(const std::string& spec, int n, const NoiseSpec& noise
   }
   if (name == "ulna" || name == "radius") {
     need(0);
-    return SampleSurface(BoneShape(name), Vec3(-0.03, -0.03, -0.01), Vec3(0.03, 0.03, 0.285), n, noise, spec);
+    return SampleSurface(BoneShape(name), Vec3(-0.03, -0.03, -0.01), Vec3(0.03, 0.03, 0.285), n,
+                         noise, spec);
   }
-  throw std::invalid_argument("unknown synthetic shape '" + spec + "' (sphere:R, ellipsoid:a,b,c, capsule:r,L, ulna, radius)");
+  throw std::invalid_argument("unknown synthetic shape '" + spec +
+                              "' (sphere:R, ellipsoid:a,b,c, capsule:r,L, ulna, radius)");
 }
 
 }  // namespace mjm::geometry

@@ -14,7 +14,7 @@
 namespace mjm::geometry {
 
 struct NoiseSpec {
-  double sigma = 0;           // Gaussian noise on every coordinate [m]
+  double sigma = 0;             // Gaussian noise on every coordinate [m]
   double outlier_fraction = 0;  // extra points uniform in the enlarged bounding box
   unsigned seed = 1;
 };
@@ -28,8 +28,8 @@ Implicit CapsuleShape(double r, double length);  // axis z, from −length/2 to 
 Implicit BoneShape(const std::string& name);     // "ulna" or "radius"
 
 // n points on the zero set of f inside the box [lo, hi], by projecting random points onto it.
-PointCloud SampleSurface(const Implicit& f, const Vec3& lo, const Vec3& hi, int n, const NoiseSpec& noise,
-                         const std::string& label);
+PointCloud SampleSurface(const Implicit& f, const Vec3& lo, const Vec3& hi, int n,
+                         const NoiseSpec& noise, const std::string& label);
 
 // Convenience: a named shape ("sphere:R", "ellipsoid:a,b,c", "capsule:r,L", "ulna", "radius",
 // lengths in m) sampled with n points.

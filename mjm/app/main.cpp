@@ -61,41 +61,57 @@ int main(int argc, char** argv) {
   cmd_stf->add_option("-o,--out", stf.out_file, "Write the results as JSON");
 
   mjm::MeshOptions mesh;
-  auto* cmd_mesh = app.add_subcommand("mesh", "Bone surfaces: point cloud to closed remeshed mesh, checks, mass properties");
+  auto* cmd_mesh = app.add_subcommand(
+      "mesh", "Bone surfaces: point cloud to closed remeshed mesh, checks, mass properties");
   cmd_mesh->require_subcommand(1);
   auto unit_opt = [&](CLI::App* c) {
-    c->add_option("--unit", mesh.unit, "Length unit of the file's coordinates (default m; digitisers often export mm)");
+    c->add_option("--unit", mesh.unit,
+                  "Length unit of the file's coordinates (default m; digitisers often export mm)");
   };
-  auto* m_rec = cmd_mesh->add_subcommand("reconstruct", "Point cloud (.xyz .txt .csv .ply .off) to a closed, outward, remeshed surface");
+  auto* m_rec = cmd_mesh->add_subcommand(
+      "reconstruct",
+      "Point cloud (.xyz .txt .csv .ply .off) to a closed, outward, remeshed surface");
   m_rec->add_option("points", mesh.input, "Point cloud file")->required();
   m_rec->add_option("-o,--out", mesh.output, "Output mesh (.stl .obj .ply .off)")->required();
-  m_rec->add_option("--method", mesh.method, "auto | advancing_front | scale_space | poisson")->capture_default_str();
-  m_rec->add_option("--edge", mesh.edge, "Target edge length of the remeshing, with unit (default 2 % of the size)");
-  m_rec->add_option("--outliers", mesh.outliers_percent, "Percentage of points removed as outliers")->capture_default_str();
+  m_rec->add_option("--method", mesh.method, "auto | advancing_front | scale_space | poisson")
+      ->capture_default_str();
+  m_rec->add_option("--edge", mesh.edge,
+                    "Target edge length of the remeshing, with unit (default 2 % of the size)");
+  m_rec->add_option("--outliers", mesh.outliers_percent, "Percentage of points removed as outliers")
+      ->capture_default_str();
   m_rec->add_option("--grid", mesh.grid, "Grid simplification cell, with unit");
   m_rec->add_option("--wlop", mesh.wlop_percent, "WLOP simplification: percentage of points kept");
   m_rec->add_flag("--no-smooth", mesh.no_smooth, "Skip jet smoothing");
-  m_rec->add_option("--max-triangles", mesh.max_triangles, "Decimate to at most this many triangles");
+  m_rec->add_option("--max-triangles", mesh.max_triangles,
+                    "Decimate to at most this many triangles");
   m_rec->add_flag("--json", mesh.json, "Also write OUT.json with the quality report");
   m_rec->add_flag("-q,--quiet", mesh.quiet, "No progress");
   unit_opt(m_rec);
-  auto* m_rem = cmd_mesh->add_subcommand("remesh", "Repair (orientation, holes, stray parts) and remesh isotropically");
+  auto* m_rem = cmd_mesh->add_subcommand(
+      "remesh", "Repair (orientation, holes, stray parts) and remesh isotropically");
   m_rem->add_option("mesh", mesh.input, "Mesh file")->required();
   m_rem->add_option("-o,--out", mesh.output, "Output mesh")->required();
   m_rem->add_option("--edge", mesh.edge, "Target edge length, with unit");
-  m_rem->add_option("--max-triangles", mesh.max_triangles, "Decimate to at most this many triangles");
+  m_rem->add_option("--max-triangles", mesh.max_triangles,
+                    "Decimate to at most this many triangles");
   unit_opt(m_rem);
-  auto* m_chk = cmd_mesh->add_subcommand("check", "Quality: closedness, manifoldness, orientation, self-intersections, angles, distance to points");
+  auto* m_chk = cmd_mesh->add_subcommand("check",
+                                         "Quality: closedness, manifoldness, orientation, "
+                                         "self-intersections, angles, distance to points");
   m_chk->add_option("mesh", mesh.input, "Mesh file")->required();
   m_chk->add_option("--points", mesh.points_file, "Point cloud to measure the distance from");
   m_chk->add_flag("--json", mesh.json, "JSON on stdout");
   unit_opt(m_chk);
-  auto* m_prp = cmd_mesh->add_subcommand("props", "Volume, mass, centre of mass, inertia and principal axes of a closed mesh");
+  auto* m_prp = cmd_mesh->add_subcommand(
+      "props", "Volume, mass, centre of mass, inertia and principal axes of a closed mesh");
   m_prp->add_option("mesh", mesh.input, "Mesh file")->required();
-  m_prp->add_option("--density", mesh.density, "Density with unit, e.g. \"1140 kg/m^3\"")->required();
+  m_prp->add_option("--density", mesh.density, "Density with unit, e.g. \"1140 kg/m^3\"")
+      ->required();
   m_prp->add_flag("--json", mesh.json, "JSON on stdout");
   unit_opt(m_prp);
-  auto* m_syn = cmd_mesh->add_subcommand("synth", "Synthetic point cloud: sphere:R, ellipsoid:a,b,c, capsule:r,L, ulna, radius (lengths in m)");
+  auto* m_syn = cmd_mesh->add_subcommand(
+      "synth",
+      "Synthetic point cloud: sphere:R, ellipsoid:a,b,c, capsule:r,L, ulna, radius (lengths in m)");
   m_syn->add_option("shape", mesh.input, "Shape")->required();
   m_syn->add_option("-o,--out", mesh.output, "Output .xyz")->required();
   m_syn->add_option("--points", mesh.points, "Number of surface points")->capture_default_str();

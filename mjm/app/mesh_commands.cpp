@@ -23,7 +23,9 @@ double Quantity(const std::string& opt, const std::string& text, const Dimension
   auto q = ParseQuantity(text, err);
   if (!q) throw InputError("command line", {}, opt, err);
   if (q->has_unit && q->dimension != want)
-    throw InputError("command line", {}, opt, "'" + text + "' has the wrong unit (expected " + DescribeDimension(want) + ")");
+    throw InputError(
+        "command line", {}, opt,
+        "'" + text + "' has the wrong unit (expected " + DescribeDimension(want) + ")");
   return q->value;
 }
 
@@ -31,7 +33,8 @@ double Unit(const std::string& text) {
   std::string err;
   auto u = ParseUnit(text, err);
   if (!u) throw InputError("command line", {}, "--unit", err);
-  if (u->dimension != dim::kLength) throw InputError("command line", {}, "--unit", "'" + text + "' is not a length unit");
+  if (u->dimension != dim::kLength)
+    throw InputError("command line", {}, "--unit", "'" + text + "' is not a length unit");
   return u->value;
 }
 
@@ -55,22 +58,29 @@ nlohmann::json QualityJson(const geometry::QualityReport& q) {
                       {"bbox_min_m", {q.bbox_min.x(), q.bbox_min.y(), q.bbox_min.z()}},
                       {"bbox_max_m", {q.bbox_max.x(), q.bbox_max.y(), q.bbox_max.z()}}};
   if (q.to_points.count > 0)
-    j["distance_from_points_m"] = {{"count", q.to_points.count}, {"mean", q.to_points.mean},
-                                   {"p95", q.to_points.p95}, {"max", q.to_points.max}};
+    j["distance_from_points_m"] = {{"count", q.to_points.count},
+                                   {"mean", q.to_points.mean},
+                                   {"p95", q.to_points.p95},
+                                   {"max", q.to_points.max}};
   return j;
 }
 
 void PrintQuality(const geometry::QualityReport& q) {
   const auto& t = q.topology;
-  std::printf("  %d triangles, %d vertices, %d component(s); %s, %s, %s; %d self-intersecting pairs\n", t.faces,
-              t.vertices, t.components, t.closed() ? "closed" : "OPEN", t.nonmanifold_edges ? "NON-MANIFOLD" : "manifold",
-              t.oriented() ? "consistently oriented" : "INCONSISTENTLY ORIENTED", q.self_intersections);
-  std::printf("  angles: min %.3g deg, mean %.3g deg; mean edge %.4g mm; size %.4g x %.4g x %.4g mm\n", q.min_angle_deg,
-              q.mean_angle_deg, q.mean_edge * 1e3, (q.bbox_max - q.bbox_min).x() * 1e3,
-              (q.bbox_max - q.bbox_min).y() * 1e3, (q.bbox_max - q.bbox_min).z() * 1e3);
+  std::printf(
+      "  %d triangles, %d vertices, %d component(s); %s, %s, %s; %d self-intersecting pairs\n",
+      t.faces, t.vertices, t.components, t.closed() ? "closed" : "OPEN",
+      t.nonmanifold_edges ? "NON-MANIFOLD" : "manifold",
+      t.oriented() ? "consistently oriented" : "INCONSISTENTLY ORIENTED", q.self_intersections);
+  std::printf(
+      "  angles: min %.3g deg, mean %.3g deg; mean edge %.4g mm; size %.4g x %.4g x %.4g mm\n",
+      q.min_angle_deg, q.mean_angle_deg, q.mean_edge * 1e3, (q.bbox_max - q.bbox_min).x() * 1e3,
+      (q.bbox_max - q.bbox_min).y() * 1e3, (q.bbox_max - q.bbox_min).z() * 1e3);
   if (q.to_points.count > 0)
-    std::printf("  distance from %d input points to the surface: mean %.4g mm, 95th percentile %.4g mm, max %.4g mm\n",
-                q.to_points.count, q.to_points.mean * 1e3, q.to_points.p95 * 1e3, q.to_points.max * 1e3);
+    std::printf(
+        "  distance from %d input points to the surface: mean %.4g mm, 95th percentile %.4g mm, "
+        "max %.4g mm\n",
+        q.to_points.count, q.to_points.mean * 1e3, q.to_points.p95 * 1e3, q.to_points.max * 1e3);
 }
 
 template <class F>
@@ -105,8 +115,9 @@ int CmdMesh(const MeshOptions& o) {
       noise.seed = o.seed;
       const geometry::PointCloud pc = geometry::SyntheticCloud(o.input, o.points, noise);
       std::string text = "# synthetic " + o.input + ", " + std::to_string(pc.points.size()) +
-                         " points, noise sigma " + std::to_string(noise.sigma) + " m, seed " + std::to_string(o.seed) +
-                         "; x y z in " + (o.unit.empty() ? "m" : o.unit) + "\n";
+                         " points, noise sigma " + std::to_string(noise.sigma) + " m, seed " +
+                         std::to_string(o.seed) + "; x y z in " + (o.unit.empty() ? "m" : o.unit) +
+                         "\n";
       char buf[96];
       for (const Vec3& p : pc.points) {
         const Vec3 q = p / unit;
@@ -133,10 +144,13 @@ int CmdMesh(const MeshOptions& o) {
       if (show) std::fprintf(stderr, "\n");
       geometry::WriteMesh(m, o.output, unit);
       const geometry::QualityReport q = geometry::CheckQuality(m, &pc.points);
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("%s: %s reconstruction of %d points (%d used), %d holes filled, %d stray components removed, %.2f s\n",
-                  o.output.c_str(), rep.method.c_str(), rep.input_points, rep.used_points, rep.holes_filled,
-                  rep.components_removed, wall);
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf(
+          "%s: %s reconstruction of %d points (%d used), %d holes filled, %d stray components "
+          "removed, %.2f s\n",
+          o.output.c_str(), rep.method.c_str(), rep.input_points, rep.used_points, rep.holes_filled,
+          rep.components_removed, wall);
       PrintQuality(q);
       if (o.json) {
         nlohmann::json j = QualityJson(q);
@@ -172,7 +186,8 @@ int CmdMesh(const MeshOptions& o) {
       return kExitOk;
     }
     if (o.action == "props") {
-      if (o.density.empty()) throw InputError("command line", {}, "--density", "required (e.g. \"1140 kg/m^3\")");
+      if (o.density.empty())
+        throw InputError("command line", {}, "--density", "required (e.g. \"1140 kg/m^3\")");
       const double rho = Quantity("--density", o.density, dim::kDensity);
       geometry::MassProperties p;
       try {
@@ -181,26 +196,33 @@ int CmdMesh(const MeshOptions& o) {
         throw InputError(o.input, {}, "", e.what());
       }
       if (o.json) {
-        nlohmann::json j = {{"volume_m3", p.volume},
-                            {"mass_kg", p.mass},
-                            {"com_m", {p.com.x(), p.com.y(), p.com.z()}},
-                            {"inertia_about_com_kg_m2",
-                             {{p.inertia(0, 0), p.inertia(0, 1), p.inertia(0, 2)},
-                              {p.inertia(1, 0), p.inertia(1, 1), p.inertia(1, 2)},
-                              {p.inertia(2, 0), p.inertia(2, 1), p.inertia(2, 2)}}},
-                            {"principal_moments_kg_m2", {p.principal.x(), p.principal.y(), p.principal.z()}},
-                            {"principal_axes_columns", {{p.axes(0, 0), p.axes(0, 1), p.axes(0, 2)},
-                                                        {p.axes(1, 0), p.axes(1, 1), p.axes(1, 2)},
-                                                        {p.axes(2, 0), p.axes(2, 1), p.axes(2, 2)}}},
-                            {"faces_reversed", p.reoriented}};
+        nlohmann::json j = {
+            {"volume_m3", p.volume},
+            {"mass_kg", p.mass},
+            {"com_m", {p.com.x(), p.com.y(), p.com.z()}},
+            {"inertia_about_com_kg_m2",
+             {{p.inertia(0, 0), p.inertia(0, 1), p.inertia(0, 2)},
+              {p.inertia(1, 0), p.inertia(1, 1), p.inertia(1, 2)},
+              {p.inertia(2, 0), p.inertia(2, 1), p.inertia(2, 2)}}},
+            {"principal_moments_kg_m2", {p.principal.x(), p.principal.y(), p.principal.z()}},
+            {"principal_axes_columns",
+             {{p.axes(0, 0), p.axes(0, 1), p.axes(0, 2)},
+              {p.axes(1, 0), p.axes(1, 1), p.axes(1, 2)},
+              {p.axes(2, 0), p.axes(2, 1), p.axes(2, 2)}}},
+            {"faces_reversed", p.reoriented}};
         std::printf("%s\n", j.dump(2).c_str());
       } else {
-        std::printf("%s: density %.6g kg/m^3%s\n", o.input.c_str(), rho, p.reoriented ? " (faces were inward: read reversed)" : "");
+        std::printf("%s: density %.6g kg/m^3%s\n", o.input.c_str(), rho,
+                    p.reoriented ? " (faces were inward: read reversed)" : "");
         std::printf("  volume %.6g cm^3, mass %.6g kg\n", p.volume * 1e6, p.mass);
-        std::printf("  centre of mass %.6g %.6g %.6g mm\n", p.com.x() * 1e3, p.com.y() * 1e3, p.com.z() * 1e3);
+        std::printf("  centre of mass %.6g %.6g %.6g mm\n", p.com.x() * 1e3, p.com.y() * 1e3,
+                    p.com.z() * 1e3);
         std::printf("  inertia about the COM [kg m^2]:\n");
-        for (int i = 0; i < 3; ++i) std::printf("    %14.6g %14.6g %14.6g\n", p.inertia(i, 0), p.inertia(i, 1), p.inertia(i, 2));
-        std::printf("  principal moments %.6g %.6g %.6g kg m^2\n", p.principal.x(), p.principal.y(), p.principal.z());
+        for (int i = 0; i < 3; ++i)
+          std::printf("    %14.6g %14.6g %14.6g\n", p.inertia(i, 0), p.inertia(i, 1),
+                      p.inertia(i, 2));
+        std::printf("  principal moments %.6g %.6g %.6g kg m^2\n", p.principal.x(), p.principal.y(),
+                    p.principal.z());
       }
       return kExitOk;
     }

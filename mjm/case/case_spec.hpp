@@ -21,6 +21,16 @@ struct MotionSpec {
   TimeFunctionPtr f;
 };
 
+struct GeometrySpec {
+  std::string file;               // as written in the case
+  std::string path;               // resolved against the case file's folder
+  bool points = false;            // a point cloud to reconstruct (else a mesh)
+  double unit = 1.0;              // [m per file unit]
+  std::optional<double> density;  // [kg/m³]: mass properties from the geometry
+  double edge = 0;                // remeshing edge for point clouds [m]; 0: default
+  Mark mark;
+};
+
 struct BodySpec {
   std::string name, path;  // path: "bodies[2] 'head'"
   Mark mark;
@@ -37,6 +47,7 @@ struct BodySpec {
   std::array<MotionSpec, 6> motion;      // x y z rx ry rz
   bool has_motion = false;
   Mark motion_mark;
+  std::optional<GeometrySpec> geometry;
 };
 
 struct BodyRef {

@@ -6,6 +6,8 @@
 #include <map>
 #include <sstream>
 
+#include "geometry/mass_properties.hpp"
+#include "geometry/surface.hpp"
 #include "mjm/case/case_spec.hpp"
 #include "tissues/joint_limit.hpp"
 #include "tissues/ligament.hpp"
@@ -99,7 +101,34 @@ Model Compile(const CaseSpec& spec) {
     Body b;
     b.name = bs.name;
     b.kind = bs.kind;
-    if (bs.kind == BodyKind::kFree) {
+    std::optional<geometry::MassProperties> from_geometry;
+    if (bs.geometry) {
+      const GeometrySpec& g = *bs.geometry;
+      auto fail = [&](const std::string& what) {
+        throw InputError(spec.file, g.mark, bs.path, "geometry: " + what);
+      };
+      try {
+        TriMesh mesh;
+        if (g.points) {
+          geometry::ReconstructOptions ro;
+          ro.edge_length = g.edge;
+          mesh = geometry::Reconstruct(geometry::ReadPointCloud(g.path, g.unit), ro);
+        } else {
+          mesh = geometry::ReadMesh(g.path, g.unit);
+        }
+        mesh.source = g.file;
+        if (g.density) from_geometry = geometry::ComputeMassProperties(mesh, *g.density);
+        b.mesh = std::make_shared<const TriMesh>(std::move(mesh));
+      } catch (const std::invalid_argument& e) {
+        fail(g.file + ": " + e.what());
+      } catch (const std::runtime_error& e) {
+        fail(e.what());
+      }
+    }
+    if (from_geometry) {
+      b.mass = from_geometry->mass;
+      b.I_Bcm_B = from_geometry->inertia;
+    } else if (bs.kind == BodyKind::kFree) {
       if (!(*bs.mass > 0))
         throw InputError(spec.file, bs.mass_mark, bs.path,
                          "mass must be positive, got " + Num(*bs.mass) + " kg");
@@ -119,7 +148,7 @@ Model Compile(const CaseSpec& spec) {
                        "a prescribed body needs 'motion' (or use type: fixed)");
     b.I_Bcm_B_inv = b.I_Bcm_B.inverse();
     b.I_min = MinPrincipalMoment(b.I_Bcm_B);
-    b.p_BoBcm_B = bs.com;
+    b.p_BoBcm_B = from_geometry ? from_geometry->com : bs.com;
     b.p_WBo0 = bs.position;
     b.q_WB0 = bs.orientation;
     b.v_WBo0 = bs.velocity;

@@ -452,14 +452,44 @@ BodySpec ParseBody(const Reader& r, const YAML::Node& n, size_t i) {
   const std::string& p = b.path;
   r.CheckKeys(n, p,
               {"name", "type", "mass", "com", "inertia", "position", "orientation", "velocity",
-               "angular_velocity", "motion"});
+               "angular_velocity", "motion", "geometry"});
   b.name = r.String(r.Required(n, "name", p), p, "name");
   const std::string type =
       n["type"] ? r.Choice(n["type"], p, "type", {"free", "fixed", "prescribed"}) : "free";
   b.kind = type == "free"    ? BodyKind::kFree
            : type == "fixed" ? BodyKind::kFixed
                              : BodyKind::kPrescribed;
-  if (b.kind == BodyKind::kFree) r.Required(n, "mass", p), r.Required(n, "inertia", p);
+  if (const YAML::Node g = n["geometry"]) {
+    r.RequireMap(g, p, "'geometry'");
+    r.CheckKeys(g, p, {"mesh", "points", "unit", "density", "edge"});
+    GeometrySpec gs;
+    gs.mark = MarkOf(g);
+    if (g["mesh"] && g["points"]) r.Fail(g, p, "'geometry' takes either 'mesh' or 'points'");
+    if (!g["mesh"] && !g["points"]) r.Fail(g, p, "'geometry' needs 'mesh' or 'points'");
+    gs.points = static_cast<bool>(g["points"]);
+    gs.file = r.String(g[gs.points ? "points" : "mesh"], p,
+                       gs.points ? "geometry.points" : "geometry.mesh");
+    gs.path = (std::filesystem::path(r.base_dir_) / gs.file).string();
+    if (g["unit"]) {
+      std::string err;
+      auto u = ParseUnit(r.String(g["unit"], p, "geometry.unit"), err);
+      if (!u) r.Fail(g["unit"], p, "'geometry.unit': " + err);
+      if (u->dimension != dim::kLength)
+        r.Fail(g["unit"], p, "'geometry.unit' must be a length unit (m, mm, …)");
+      gs.unit = u->value;
+    }
+    if (g["density"]) gs.density = r.Positive(g["density"], dim::kDensity, p, "geometry.density");
+    if (g["edge"]) gs.edge = r.Positive(g["edge"], dim::kLength, p, "geometry.edge");
+    if (gs.density && (n["mass"] || n["inertia"] || n["com"]))
+      r.Fail(g, p,
+             "mass, com and inertia come from the geometry when 'density' is given; remove them or "
+             "the density");
+    b.geometry = gs;
+  }
+  if (b.kind == BodyKind::kFree && !(b.geometry && b.geometry->density)) {
+    r.Required(n, "mass", p);
+    r.Required(n, "inertia", p);
+  }
   if (n["mass"]) {
     b.mass = r.Quantity(n["mass"], dim::kMass, p, "mass");
     b.mass_mark = MarkOf(n["mass"]);

@@ -11,6 +11,7 @@
 #include "mjm/core/force_element.hpp"
 #include "mjm/core/spatial.hpp"
 #include "mjm/core/time_function.hpp"
+#include "mjm/core/trimesh.hpp"
 
 namespace mjm {
 
@@ -43,7 +44,8 @@ struct Body {
   // Prescribed bodies: x, y, z of Bo in world, then Cardan angles (x-y'-z'') of R_WB about
   // the initial orientation: R_WB(t) = R_WB0 · Rx(a) Ry(b) Rz(c).
   std::array<PrescribedAxis, 6> motion;
-  int state_offset = -1;  // start of the 13 states of a free body, −1 otherwise
+  int state_offset = -1;                // start of the 13 states of a free body, −1 otherwise
+  std::shared_ptr<const TriMesh> mesh;  // optional surface, body frame [m]
 };
 
 // External load on a body: force at a point, or a pure torque; magnitude f(t) along a fixed

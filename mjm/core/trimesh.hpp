@@ -11,9 +11,9 @@
 namespace mjm {
 
 struct TriMesh {
-  std::vector<Vec3> vertices;               // [m]
-  std::vector<std::array<int, 3>> faces;    // indices into vertices
-  std::string source;                       // file it came from, for messages
+  std::vector<Vec3> vertices;             // [m]
+  std::vector<std::array<int, 3>> faces;  // indices into vertices
+  std::string source;                     // file it came from, for messages
 };
 
 }  // namespace mjm

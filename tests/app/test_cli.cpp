@@ -68,7 +68,8 @@ TEST(Cli, VersionAndHelp) {
 }
 
 TEST(Cli, RunsTheExamplesAndWritesCompleteOutputs) {
-  for (const char* name : {"spring_pendulum", "bushing_block", "elbow_tissues", "disc_bushing"}) {
+  for (const char* name :
+       {"spring_pendulum", "bushing_block", "elbow_tissues", "disc_bushing", "bone_from_mesh"}) {
     const fs::path out = Scratch(std::string("run_") + name);
     const Result r = Mjm("run -q " + kExamples + name + ".yaml -o " + out.string());
     ASSERT_EQ(r.code, 0) << r.err;
@@ -92,7 +93,8 @@ TEST(Cli, RunsTheExamplesAndWritesCompleteOutputs) {
 }
 
 TEST(Cli, ValidateTheExamples) {
-  for (const char* name : {"spring_pendulum", "bushing_block", "elbow_tissues", "disc_bushing"}) {
+  for (const char* name :
+       {"spring_pendulum", "bushing_block", "elbow_tissues", "disc_bushing", "bone_from_mesh"}) {
     const Result r = Mjm(std::string("validate ") + kExamples + name + ".yaml");
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find(": ok:"), std::string::npos) << r.out;
@@ -194,4 +196,38 @@ TEST(Cli, StiffnessWritesTheMatrices) {
   EXPECT_EQ(j["muscle_stiffness"]["muscles"][0], "biceps");
   // the elbow bushing's 200 N/mm dominates the translational diagonal
   EXPECT_NEAR(j["stiffness"][2][2].get<double>(), 2.0e5, 0.05 * 2.0e5);
+}
+
+TEST(Cli, MeshSynthReconstructCheckProps) {
+  const fs::path cloud = Scratch("sphere.xyz"), mesh = Scratch("sphere.stl");
+  ASSERT_EQ(Mjm("mesh synth sphere:0.02 --points 6000 --noise 0.02mm --outliers 1 -o " +
+                cloud.string() + " --unit mm")
+                .code,
+            0);
+  const Result r =
+      Mjm("mesh reconstruct " + cloud.string() + " --unit mm -q --json -o " + mesh.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto q = nlohmann::json::parse(Slurp(mesh.string() + ".json"));
+  EXPECT_TRUE(q["closed"].get<bool>());
+  EXPECT_TRUE(q["manifold"].get<bool>());
+  EXPECT_EQ(q["self_intersecting_pairs"], 0);
+  const Result p = Mjm("mesh props " + mesh.string() + " --unit mm --density \"1 g/mm^3\" --json");
+  // "g" is standard gravity, not gram: the density is refused with the reason
+  EXPECT_EQ(p.code, 2);
+  const Result p2 =
+      Mjm("mesh props " + mesh.string() + " --unit mm --density \"1000 kg/m^3\" --json");
+  ASSERT_EQ(p2.code, 0) << p2.err;
+  const auto j = nlohmann::json::parse(p2.out);
+  const double V = 4.0 / 3 * 3.14159265358979 * 0.02 * 0.02 * 0.02;
+  EXPECT_NEAR(j["volume_m3"].get<double>(), V, 0.01 * V);
+  const Result c = Mjm("mesh check " + mesh.string() + " --unit mm --points " + cloud.string());
+  EXPECT_EQ(c.code, 0);
+  EXPECT_NE(c.out.find("closed, manifold, consistently oriented"), std::string::npos) << c.out;
+  // an open mesh: props refuses it with the fix
+  const fs::path open = Scratch("open.off");
+  std::ofstream(open) << "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n";
+  const Result o = Mjm("mesh props " + open.string() + " --density \"1000 kg/m^3\"");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("the mesh is open"), std::string::npos) << o.err;
+  EXPECT_EQ(Lines(o.err), 1);
 }

@@ -320,3 +320,37 @@ TEST(CaseParser, MuscleParametersFromTableC) {
             "case.yaml:41:59: tissues[3] 'quads': muscle 'pronator tres' is not in "
             "yamaguchi1990_table_c.csv");
 }
+
+namespace {
+const std::string kMeshBody =
+    "settings: {t_end: 0.1 s, integrator: rk4, dt: 0.1 ms}\n"  // 1
+    "bodies:\n"                                                // 2
+    "  - name: ulna\n"                                         // 3
+    "    geometry:\n"                                          // 4
+    "      mesh: geometry/ulna.stl\n"                          // 5
+    "      unit: mm\n"                                         // 6
+    "      density: 1850 kg/m^3\n";                            // 7
+}
+
+TEST(CaseParser, BodyMassPropertiesFromItsMesh) {
+  const Model m =
+      Compile(ParseCaseString(kMeshBody, "case.yaml", std::string(MJM_SOURCE_DIR) + "/cases"));
+  const Body& b = m.bodies[0];
+  ASSERT_TRUE(b.mesh);
+  EXPECT_GT(b.mesh->faces.size(), 1000u);
+  // the shipped synthetic ulna: 42.37 cm³ (mjm mesh props), so about 78.4 g at 1850 kg/m³
+  EXPECT_NEAR(b.mass, 1850 * 42.368e-6, 1e-4);
+  EXPECT_NEAR(b.p_BoBcm_B.z(), 0.179, 0.002);  // the heavy olecranon end pulls the COM proximal
+  EXPECT_GT(b.I_Bcm_B(0, 0), 50 * b.I_Bcm_B(2, 2));  // a long thin bone
+  EXPECT_EQ(ErrorIn(kMeshBody + "    mass: 1 kg\n", std::string(MJM_SOURCE_DIR) + "/cases"),
+            "case.yaml:5:7: bodies[0] 'ulna': mass, com and inertia come from the geometry when "
+            "'density' is "
+            "given; remove them or the density");
+  EXPECT_EQ(
+      ErrorIn(Replace(kMeshBody, "ulna.stl", "ulnar.stl"), std::string(MJM_SOURCE_DIR) + "/cases"),
+      "case.yaml:5:7: bodies[0] 'ulna': geometry: " + std::string(MJM_SOURCE_DIR) +
+          "/cases/geometry/ulnar.stl: no such file");
+  EXPECT_EQ(
+      ErrorIn(Replace(kMeshBody, "unit: mm", "unit: kg"), std::string(MJM_SOURCE_DIR) + "/cases"),
+      "case.yaml:6:13: bodies[0] 'ulna': 'geometry.unit' must be a length unit (m, mm, …)");
+}

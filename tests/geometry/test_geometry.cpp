@@ -19,12 +19,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-
-
 TriMesh Box(const Vec3& s) {
   TriMesh m;
   for (int i = 0; i < 8; ++i)
-    m.vertices.push_back(Vec3((i & 1 ? 0.5 : -0.5) * s.x(), (i & 2 ? 0.5 : -0.5) * s.y(), (i & 4 ? 0.5 : -0.5) * s.z()));
+    m.vertices.push_back(Vec3((i & 1 ? 0.5 : -0.5) * s.x(), (i & 2 ? 0.5 : -0.5) * s.y(),
+                              (i & 4 ? 0.5 : -0.5) * s.z()));
   // outward faces (counter-clockwise seen from outside)
   m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
              {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
@@ -35,7 +34,8 @@ TriMesh Box(const Vec3& s) {
 TriMesh Prism(int n, double R, double h) {
   TriMesh m;
   for (int k = 0; k < n; ++k)
-    for (double z : {-h / 2, h / 2}) m.vertices.push_back(Vec3(R * std::cos(2 * kPi * k / n), R * std::sin(2 * kPi * k / n), z));
+    for (double z : {-h / 2, h / 2})
+      m.vertices.push_back(Vec3(R * std::cos(2 * kPi * k / n), R * std::sin(2 * kPi * k / n), z));
   const int cb = static_cast<int>(m.vertices.size());
   m.vertices.push_back(Vec3(0, 0, -h / 2));
   m.vertices.push_back(Vec3(0, 0, h / 2));
@@ -53,12 +53,22 @@ TriMesh Prism(int n, double R, double h) {
 TriMesh Icosphere(int levels, double R) {
   const double t = (1 + std::sqrt(5.0)) / 2;
   TriMesh m;
-  for (auto v : std::vector<Vec3>{{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                  {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}})
+  for (auto v : std::vector<Vec3>{{-1, t, 0},
+                                  {1, t, 0},
+                                  {-1, -t, 0},
+                                  {1, -t, 0},
+                                  {0, -1, t},
+                                  {0, 1, t},
+                                  {0, -1, -t},
+                                  {0, 1, -t},
+                                  {t, 0, -1},
+                                  {t, 0, 1},
+                                  {-t, 0, -1},
+                                  {-t, 0, 1}})
     m.vertices.push_back(v.normalized());
-  m.faces = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-             {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-             {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  m.faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+             {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+             {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<int, int>, int> mid;
     auto midpoint = [&](int a, int b) {
@@ -98,8 +108,10 @@ TEST(MassProperties, BoxIsExact) {
   EXPECT_NEAR(p.volume, s.prod(), 1e-15);
   EXPECT_NEAR(p.mass, m, 1e-12);
   EXPECT_LT((p.com - Vec3(0.3, -0.1, 0.2)).norm(), 1e-14);
-  const Mat3 I_body = (m / 12 * Vec3(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
-                                     s.x() * s.x() + s.y() * s.y())).asDiagonal();
+  const Mat3 I_body = (m / 12 *
+                       Vec3(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
+                            s.x() * s.x() + s.y() * s.y()))
+                          .asDiagonal();
   EXPECT_LT((p.inertia - R * I_body * R.transpose()).norm(), 1e-14);
 }
 
@@ -116,7 +128,8 @@ TEST(MassProperties, PrismAndIcosphereConvergeToCylinderAndSphere) {
     const double m = rho * kPi * R * R * h;
     if (n == 512) {
       EXPECT_NEAR(p.inertia(2, 2), m * R * R / 2, 1e-4 * m * R * R / 2);
-      EXPECT_NEAR(p.inertia(0, 0), m * (3 * R * R + h * h) / 12, 1e-4 * m * (3 * R * R + h * h) / 12);
+      EXPECT_NEAR(p.inertia(0, 0), m * (3 * R * R + h * h) / 12,
+                  1e-4 * m * (3 * R * R + h * h) / 12);
     }
   }
   prev = 1e9;
@@ -137,7 +150,8 @@ TEST(MassProperties, Seed001ScalingMatchesTheScaledMesh) {
   // an irregular, rotated body so that products of inertia are non-zero
   TriMesh m = Icosphere(3, 1.0);
   for (Vec3& v : m.vertices) v = Vec3(0.03 * v.x(), 0.012 * v.y(), 0.13 * v.z());
-  m = Transformed(m, Eigen::AngleAxisd(0.5, Vec3(1, 1, 0).normalized()).toRotationMatrix(), Vec3(0.01, 0.02, 0.05));
+  m = Transformed(m, Eigen::AngleAxisd(0.5, Vec3(1, 1, 0).normalized()).toRotationMatrix(),
+                  Vec3(0.01, 0.02, 0.05));
   const MassProperties p = ComputeMassProperties(m, 1100);
   ASSERT_GT(std::abs(p.inertia(0, 1)), 1e-3 * p.inertia.norm());
   const Vec3 e(1.1, 0.9, 1.25);  // a second subject: wider, thinner, longer
@@ -145,7 +159,9 @@ TEST(MassProperties, Seed001ScalingMatchesTheScaledMesh) {
   const MassProperties scaled = ScaleMassProperties(p, e);
   EXPECT_NEAR(scaled.mass, direct.mass, 1e-12 * direct.mass);
   EXPECT_LT((scaled.com - direct.com).norm(), 1e-12);
-  EXPECT_LT((scaled.inertia - direct.inertia).norm(), 1e-10 * direct.inertia.norm()) << scaled.inertia << "\n" << direct.inertia;
+  EXPECT_LT((scaled.inertia - direct.inertia).norm(), 1e-10 * direct.inertia.norm())
+      << scaled.inertia << "\n"
+      << direct.inertia;
 }
 
 TEST(MassProperties, OpenInconsistentAndInwardMeshes) {
@@ -156,7 +172,8 @@ TEST(MassProperties, OpenInconsistentAndInwardMeshes) {
     FAIL() << "open mesh accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()),
-              "the mesh is open (3 boundary edges): mass properties need a closed surface; fill the holes "
+              "the mesh is open (3 boundary edges): mass properties need a closed surface; fill "
+              "the holes "
               "(mjm mesh remesh) or reconstruct it from points (mjm mesh reconstruct)");
   }
   TriMesh bad = Box(Vec3(1, 1, 1));
@@ -212,15 +229,18 @@ TEST_P(Reconstruction, NoisyCloudWithOutliersGivesTheShape) {
 INSTANTIATE_TEST_SUITE_P(
     Shapes, Reconstruction,
     ::testing::Values(ShapeCase{"sphere:0.02", 4.0 / 3 * kPi * 8e-6, Vec3(0.02, 0.02, 0.02)},
-                      ShapeCase{"ellipsoid:0.03,0.02,0.015", 4.0 / 3 * kPi * 0.03 * 0.02 * 0.015, Vec3(0.03, 0.02, 0.015)},
-                      ShapeCase{"capsule:0.01,0.06", kPi * 1e-4 * 0.06 + 4.0 / 3 * kPi * 1e-6, Vec3(0.01, 0.01, 0.04)}),
+                      ShapeCase{"ellipsoid:0.03,0.02,0.015", 4.0 / 3 * kPi * 0.03 * 0.02 * 0.015,
+                                Vec3(0.03, 0.02, 0.015)},
+                      ShapeCase{"capsule:0.01,0.06", kPi * 1e-4 * 0.06 + 4.0 / 3 * kPi * 1e-6,
+                                Vec3(0.01, 0.01, 0.04)}),
     [](const auto& info) { return info.param.spec.substr(0, info.param.spec.find(':')); });
 
 TEST(Reconstruction, EllipsoidInertiaWithinOnePercent) {
   NoiseSpec noise;
   noise.sigma = 5e-5;
   noise.outlier_fraction = 0.01;
-  const TriMesh m = Reconstruct(SyntheticCloud("ellipsoid:0.03,0.02,0.015", 12000, noise), ReconstructOptions{});
+  const TriMesh m =
+      Reconstruct(SyntheticCloud("ellipsoid:0.03,0.02,0.015", 12000, noise), ReconstructOptions{});
   const MassProperties p = ComputeMassProperties(m, 1000);
   const double a = 0.03, b = 0.02, c = 0.015, mass = 1000 * 4.0 / 3 * kPi * a * b * c;
   const Vec3 I(mass / 5 * (b * b + c * c), mass / 5 * (a * a + c * c), mass / 5 * (a * a + b * b));
@@ -234,7 +254,8 @@ TEST(Reconstruction, BoneLikeShaftWithCondylesAndEveryMethod) {
   noise.outlier_fraction = 0.01;
   const PointCloud cloud = SyntheticCloud("ulna", 20000, noise);
   const PointCloud truth = SyntheticCloud("ulna", 3000, NoiseSpec{0, 0, 5});
-  for (auto method : {ReconstructionMethod::kAdvancingFront, ReconstructionMethod::kScaleSpace, ReconstructionMethod::kPoisson}) {
+  for (auto method : {ReconstructionMethod::kAdvancingFront, ReconstructionMethod::kScaleSpace,
+                      ReconstructionMethod::kPoisson}) {
     ReconstructOptions o;
     o.method = method;
     o.edge_length = 1.5e-3;
@@ -258,7 +279,8 @@ TEST(MeshIo, RoundTripsInEveryFormat) {
     const TriMesh r = ReadMesh(path, 1e-3);
     EXPECT_EQ(r.faces.size(), m.faces.size()) << ext;
     EXPECT_EQ(r.vertices.size(), m.vertices.size()) << ext;
-    EXPECT_NEAR(ComputeMassProperties(r, 1).volume, V, 1e-6 * V) << ext;  // float precision in the files
+    EXPECT_NEAR(ComputeMassProperties(r, 1).volume, V, 1e-6 * V)
+        << ext;  // float precision in the files
   }
 }
 
@@ -282,13 +304,16 @@ TEST(MeshIo, BadInputSaysWhatIsWrong) {
   const std::string nan = write("nan.xyz", "x y z\n1 2 3\n4 nan 6\n");
   EXPECT_EQ(err([&] { ReadPointCloud(nan); }), nan + ":3: NaN or infinite coordinate");
   const std::string two = write("two.xyz", "1 2 3\n4 5\n");
-  EXPECT_EQ(err([&] { ReadPointCloud(two); }), two + ":2: expected 3 (x y z) or 6 (x y z nx ny nz) numbers");
+  EXPECT_EQ(err([&] { ReadPointCloud(two); }),
+            two + ":2: expected 3 (x y z) or 6 (x y z nx ny nz) numbers");
   const std::string few = write("few.xyz", "1 2 3\n4 5 6\n7 8 9\n");
   EXPECT_EQ(err([&] { Reconstruct(ReadPointCloud(few), ReconstructOptions{}); }),
             few + ": 3 points are too few to reconstruct a surface (need at least 96)");
   const std::string garbage = write("garbage.stl", "this is not a mesh at all\n");
-  EXPECT_NE(err([&] { ReadMesh(garbage); }).find(garbage + ": not a readable mesh"), std::string::npos);
-  EXPECT_EQ(err([&] { ReadPointCloud((dir / "cloud.las").string()); }), (dir / "cloud.las").string() + ": no such file");
+  EXPECT_NE(err([&] { ReadMesh(garbage); }).find(garbage + ": not a readable mesh"),
+            std::string::npos);
+  EXPECT_EQ(err([&] { ReadPointCloud((dir / "cloud.las").string()); }),
+            (dir / "cloud.las").string() + ": no such file");
   const std::string las = write("cloud.las", "x");
   EXPECT_EQ(err([&] { ReadPointCloud(las); }),
             las + ": unknown point-cloud format '.las' (use .xyz, .txt, .csv, .ply or .off)");
