@@ -318,3 +318,27 @@ TEST(MeshIo, BadInputSaysWhatIsWrong) {
   EXPECT_EQ(err([&] { ReadPointCloud(las); }),
             las + ": unknown point-cloud format '.las' (use .xyz, .txt, .csv, .ply or .off)");
 }
+
+TEST(Reconstruction, SimplificationAndDecimationKeepAClosedSurface) {
+  NoiseSpec noise;
+  noise.sigma = 2e-5;
+  const PointCloud cloud = SyntheticCloud("ellipsoid:0.03,0.02,0.015", 15000, noise);
+  const double V = 4.0 / 3 * kPi * 0.03 * 0.02 * 0.015;
+  ReconstructOptions grid;
+  grid.grid_cell = 1e-3;  // 1 mm cells
+  grid.max_triangles = 1500;
+  ReconstructReport rep;
+  const TriMesh a = Reconstruct(cloud, grid, &rep);
+  EXPECT_LT(rep.used_points, 15000);
+  EXPECT_LE(static_cast<int>(a.faces.size()), 1500);
+  EXPECT_TRUE(CheckTopology(a).closed());
+  EXPECT_NEAR(ComputeMassProperties(a, 1).volume, V, 0.02 * V);  // 1500 triangles: 2 %
+  ReconstructOptions wlop;
+  wlop.wlop_percent = 20;
+  const TriMesh b = Reconstruct(SyntheticCloud("ellipsoid:0.03,0.02,0.015", 6000, noise), wlop, &rep);
+  EXPECT_NEAR(rep.used_points, 0.2 * 0.98 * 6000, 2);  // 20 % of what outlier removal kept
+  EXPECT_TRUE(CheckTopology(b).closed());
+  // 1 200 points, then jet smoothing on them: the surface shrinks on the curved ends by ~3 %
+  // (measured 2.9 %), hence a looser bound than for the dense clouds
+  EXPECT_NEAR(ComputeMassProperties(b, 1).volume, V, 0.04 * V);
+}
