@@ -206,11 +206,18 @@ void TissuePath::ApplyTension(Data& data, double T, WrenchCategory c) const {
 }
 
 double TissuePath::InitialLength(const Model& model) const {
+  std::vector<Vec3> p;
+  std::vector<Quat> q;
+  for (const Body& b : model.bodies) p.push_back(b.p_WBo0), q.push_back(b.q_WB0);
+  return LengthAtPose(model, p, q);
+}
+
+double TissuePath::LengthAtPose(const Model& model, const std::vector<Vec3>& p_WBo,
+                                const std::vector<Quat>& q_WB) const {
   std::vector<BodyKinematics> kin(model.bodies.size());
   for (size_t i = 0; i < model.bodies.size(); ++i) {
-    const Body& b = model.bodies[i];
-    kin[i].R_WB = b.q_WB0.toRotationMatrix();
-    kin[i].p_WBcm = b.p_WBo0 + kin[i].R_WB * b.p_BoBcm_B;
+    kin[i].R_WB = q_WB[i].normalized().toRotationMatrix();
+    kin[i].p_WBcm = p_WBo[i] + kin[i].R_WB * model.bodies[i].p_BoBcm_B;
   }
   double L = 0;
   Leg legs[2];

@@ -51,6 +51,8 @@ class TissuePath {
   void ApplyTension(Data& data, double T, WrenchCategory c) const;
   // Length at the model's initial pose.
   double InitialLength(const Model& model) const;
+  // Length with every body's frame at the given pose (origin position [m], orientation).
+  double LengthAtPose(const Model& model, const std::vector<Vec3>& p_WBo, const std::vector<Quat>& q_WB) const;
   // Bodies the path touches (for stiffness links): first and last points.
   int first_body() const { return pts_.front().body; }
   int last_body() const { return pts_.back().body; }

@@ -101,6 +101,8 @@ struct TissueSpec {
   std::vector<WrapSpec> wraps;
   LawSpec law;
   std::optional<double> reference_strain, reference_force;  // slack-length calibration
+  std::string reference_pose;  // name in CaseSpec::poses; empty: the initial pose
+  Mark reference_pose_mark;
   // nonlinear_bushing
   std::array<ForceLawPtr, 6> axis_laws;
   // joint_limit
@@ -122,6 +124,13 @@ struct LoadSpec {
   TimeFunctionPtr magnitude;  // [N] or [N m]
 };
 
+// A named pose: body frames placed for calibration (bodies not listed keep their initial pose).
+struct PoseSpec {
+  std::string name;
+  Mark mark;
+  std::vector<std::pair<BodyRef, FrameSpec>> bodies;
+};
+
 struct CaseSpec {
   std::string file;  // as given by the user
   std::string name, description;
@@ -132,6 +141,7 @@ struct CaseSpec {
   std::vector<BodySpec> bodies;
   std::vector<TissueSpec> tissues;
   std::vector<LoadSpec> loads;
+  std::vector<PoseSpec> poses;
 };
 
 // Reads a case file. Throws InputError with file:line:col on any problem.

@@ -215,7 +215,28 @@ Model Compile(const CaseSpec& spec) {
           m.elements.push_back(
               std::make_unique<HillMuscle>(t.name, m, std::move(path), t.muscle, t.excitation));
         } else {
-          const double L_ref = path.InitialLength(m);
+          double L_ref = path.InitialLength(m);
+          if (!t.reference_pose.empty()) {
+            const PoseSpec* pose = nullptr;
+            for (const PoseSpec& ps : spec.poses)
+              if (ps.name == t.reference_pose) pose = &ps;
+            if (!pose) {
+              std::string known;
+              for (const PoseSpec& ps : spec.poses) known += " " + ps.name;
+              throw InputError(spec.file, t.reference_pose_mark, tp,
+                               "'reference_pose' names pose '" + t.reference_pose +
+                                   "', which is not in 'poses' (poses:" + (known.empty() ? " none" : known) + ")");
+            }
+            std::vector<Vec3> p_WBo;
+            std::vector<Quat> q_WB;
+            for (const Body& body : m.bodies) p_WBo.push_back(body.p_WBo0), q_WB.push_back(body.q_WB0);
+            for (const auto& [ref, frame] : pose->bodies) {
+              const int bi = Lookup(spec, m, ref, "poses." + pose->name, "body");
+              p_WBo[bi] = frame.position;
+              q_WB[bi] = frame.orientation;
+            }
+            L_ref = path.LengthAtPose(m, p_WBo, q_WB);
+          }
           double L0;
           if (t.rest_length) {
             L0 = *t.rest_length;

@@ -769,7 +769,7 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
   } else if (t.type == "ligament") {
     r.CheckKeys(n, p,
                 {"name", "type", "path", "body1", "point1", "body2", "point2", "wrap", "law",
-                 "slack_length", "reference_strain", "reference_force", "damping"});
+                 "slack_length", "reference_strain", "reference_force", "reference_pose", "damping"});
     ParsePath(r, n, t);
     t.law = ParseLaw(r, r.Required(n, "law", p), p, "law", dim::kForce, true, false, false);
     const int given = (n["slack_length"] ? 1 : 0) + (n["reference_strain"] ? 1 : 0) +
@@ -782,6 +782,10 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
     if (n["reference_force"])
       t.reference_force = r.Positive(n["reference_force"], dim::kForce, p, "reference_force");
     if (n["damping"]) t.damping = r.Quantity(n["damping"], dim::kDamping, p, "damping");
+    if (n["reference_pose"]) {
+      t.reference_pose = r.String(n["reference_pose"], p, "reference_pose");
+      t.reference_pose_mark = MarkOf(n["reference_pose"]);
+    }
   } else if (t.type == "nonlinear_bushing") {
     r.CheckKeys(
         n, p,
@@ -905,7 +909,7 @@ CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::s
   r.RequireMap(root, "", "the case file");
   r.CheckKeys(root, "",
               {"mjm", "name", "description", "gravity", "settings", "output", "bodies", "tissues",
-               "loads"});
+               "loads", "poses"});
   if (root["mjm"]) {
     const double v = r.Quantity(root["mjm"], dim::kNone, "", "mjm");
     if (v != 1) r.Fail(root["mjm"], "", "unsupported case format version (this mjm reads 1)");
@@ -918,6 +922,20 @@ CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::s
   spec.bodies = ParseList<BodySpec>(r, r.Required(root, "bodies", ""), "bodies", ParseBody);
   spec.tissues = ParseList<TissueSpec>(r, root["tissues"], "tissues", ParseTissue);
   spec.loads = ParseList<LoadSpec>(r, root["loads"], "loads", ParseLoad);
+  if (const YAML::Node pn = root["poses"]) {
+    r.RequireMap(pn, "poses", "'poses'");
+    for (const auto& kv : pn) {
+      PoseSpec ps;
+      ps.name = kv.first.as<std::string>();
+      ps.mark = MarkOf(kv.first);
+      const std::string path = "poses." + ps.name;
+      r.RequireMap(kv.second, path, "a pose (body: {position, orientation})");
+      for (const auto& bkv : kv.second)
+        ps.bodies.push_back({{bkv.first.as<std::string>(), MarkOf(bkv.first)},
+                             r.Frame(bkv.second, path, bkv.first.as<std::string>())});
+      spec.poses.push_back(ps);
+    }
+  }
   return spec;
 }
 
