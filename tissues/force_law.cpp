@@ -5,16 +5,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "mjm/core/format.hpp"
+
 namespace mjm {
 
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
 
 class LinearTension final : public ForceLaw {
  public:
@@ -24,7 +19,7 @@ class LinearTension final : public ForceLaw {
   double Force(double x) const override { return x > 0 ? k_ * x : 0.0; }
   double Stiffness(double x) const override { return x > 0 ? k_ : 0.0; }
   double Energy(double x) const override { return x > 0 ? 0.5 * k_ * x * x : 0.0; }
-  std::string Describe() const override { return "linear(k=" + Num(k_) + ")"; }
+  std::string Describe() const override { return "linear(k=" + FormatNumber(k_) + ")"; }
 
  private:
   double k_;
@@ -54,7 +49,7 @@ class Blankevoort final : public ForceLaw {
     return 2 * k_ * el_ * el_ / 3 + k_ * (0.5 * (e * e - 4 * el_ * el_) - el_ * (e - 2 * el_));
   }
   std::string Describe() const override {
-    return "blankevoort(k=" + Num(k_) + ", eps_l=" + Num(el_) + ")";
+    return "blankevoort(k=" + FormatNumber(k_) + ", eps_l=" + FormatNumber(el_) + ")";
   }
 
  private:
@@ -85,7 +80,7 @@ class Polynomial final : public ForceLaw {
   }
   std::string Describe() const override {
     std::string s = "polynomial(";
-    for (size_t i = 0; i < c_.size(); ++i) s += (i ? ", " : "") + Num(c_[i]);
+    for (size_t i = 0; i < c_.size(); ++i) s += (i ? ", " : "") + FormatNumber(c_[i]);
     return s + ")";
   }
 

@@ -52,7 +52,8 @@ class TissuePath {
   // Length at the model's initial pose.
   double InitialLength(const Model& model) const;
   // Length with every body's frame at the given pose (origin position [m], orientation).
-  double LengthAtPose(const Model& model, const std::vector<Vec3>& p_WBo, const std::vector<Quat>& q_WB) const;
+  double LengthAtPose(const Model& model, const std::vector<Vec3>& p_WBo,
+                      const std::vector<Quat>& q_WB) const;
   // Bodies the path touches (for stiffness links): first and last points.
   int first_body() const { return pts_.front().body; }
   int last_body() const { return pts_.back().body; }

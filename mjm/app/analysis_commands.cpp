@@ -7,6 +7,7 @@
 
 #include "mjm/analysis/joint_analysis.hpp"
 #include "mjm/analysis/laxity.hpp"
+#include "mjm/app/cli_util.hpp"
 #include "mjm/app/commands.hpp"
 #include "mjm/case/case_spec.hpp"
 #include "mjm/case/units.hpp"
@@ -19,34 +20,6 @@ namespace fs = std::filesystem;
 namespace mjm {
 
 namespace {
-
-// "--max" style option with a unit; dimension must match.
-double OptionQuantity(const std::string& opt, const std::string& text, const Dimension& want) {
-  std::string err;
-  auto q = ParseQuantity(text, err);
-  if (!q) throw InputError("command line", {}, opt, err);
-  if (q->has_unit && q->dimension != want)
-    throw InputError("command line", {}, opt,
-                     "'" + text + "' has the wrong unit (" + DescribeDimension(q->dimension) +
-                         ", expected " + DescribeDimension(want) + ")");
-  return q->value;
-}
-
-// "x y z [unit]" or "x,y,z"
-Vec3 OptionVector(const std::string& opt, std::string text, const Dimension& want) {
-  for (char& c : text)
-    if (c == ',') c = ' ';
-  std::istringstream in(text);
-  std::vector<std::string> tok;
-  for (std::string t; in >> t;) tok.push_back(t);
-  std::string unit;
-  if (tok.size() == 4) unit = tok.back(), tok.pop_back();
-  if (tok.size() != 3)
-    throw InputError("command line", {}, opt, "expected three numbers and an optional unit");
-  Vec3 v;
-  for (int i = 0; i < 3; ++i) v[i] = OptionQuantity(opt, tok[i] + " " + unit, want);
-  return v;
-}
 
 int BodyIndex(const Model& m, const std::string& opt, const std::string& name) {
   const int b = m.FindBody(name);
@@ -67,7 +40,7 @@ nlohmann::json MatJson(const Eigen::MatrixXd& M) {
 }  // namespace
 
 int CmdLaxity(const LaxityOptions& o) {
-  try {
+  return cli::Guard(o.case_path, [&]() -> int {
     const CaseSpec spec = ParseCaseFile(o.case_path);
     const Model model = Compile(spec);
     LaxitySpec s;
@@ -76,15 +49,15 @@ int CmdLaxity(const LaxityOptions& o) {
       throw InputError("command line", {}, "--body", "body '" + o.body + "' is not free");
     s.reference = o.reference.empty() ? -1 : BodyIndex(model, "--reference", o.reference);
     s.moment = !o.force;
-    s.direction = OptionVector("--direction", o.direction, dim::kNone);
+    s.direction = cli::Vector("--direction", o.direction, dim::kNone);
     if (s.direction.norm() < 1e-12)
       throw InputError("command line", {}, "--direction", "must not be zero");
-    s.max_load = OptionQuantity("--max", o.max, s.moment ? dim::kTorque : dim::kForce);
+    s.max_load = cli::Quantity("--max", o.max, s.moment ? dim::kTorque : dim::kForce);
     if (!(s.max_load > 0)) throw InputError("command line", {}, "--max", "must be positive");
     s.steps = o.steps;
     if (s.steps < 1) throw InputError("command line", {}, "--steps", "must be >= 1");
     s.both_directions = !o.one_sided;
-    if (!o.point.empty()) s.p_BoP_B = OptionVector("--point", o.point, dim::kLength);
+    if (!o.point.empty()) s.p_BoP_B = cli::Vector("--point", o.point, dim::kLength);
     RelaxOptions ro;
     const std::vector<LaxityRow> rows = RunLaxity(model, s, ro);
     fs::create_directories(o.out_dir);
@@ -125,17 +98,11 @@ int CmdLaxity(const LaxityOptions& o) {
                   r.converged ? "" : "  (not converged)");
     std::printf("  outputs: %s/{laxity.csv, laxity.svg}\n", o.out_dir.c_str());
     return unconverged ? kExitRunFailed : kExitOk;
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "%s: %s\n", o.case_path.c_str(), e.what());
-    return kExitBadInput;
-  }
+  });
 }
 
 int CmdStiffness(const StiffnessOptions& o) {
-  try {
+  return cli::Guard(o.case_path, [&]() -> int {
     const CaseSpec spec = ParseCaseFile(o.case_path);
     const Model model = Compile(spec);
     JointFrame j;
@@ -151,7 +118,7 @@ int CmdStiffness(const StiffnessOptions& o) {
     const Vec3 p_WAo = OriginPosition(A, ka);
     j.p_WO = o.point.empty()
                  ? OriginPosition(model.bodies[j.body_b], d.kin[j.body_b])
-                 : Vec3(p_WAo + ka.R_WB * OptionVector("--point", o.point, dim::kLength));
+                 : Vec3(p_WAo + ka.R_WB * cli::Vector("--point", o.point, dim::kLength));
     j.R_WF = o.world_frame ? Mat3::Identity() : ka.R_WB;
     const JointStiffness js = LinearizeJoint(model, d, j);
     const CentreOfStiffness cs = FindCentreOfStiffness(js.K, j);
@@ -203,13 +170,7 @@ int CmdStiffness(const StiffnessOptions& o) {
       std::printf("  muscle-based R = B^T K_M B + Gamma from %zu muscles (see JSON)\n",
                   ms.muscles.size());
     return kExitOk;
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "%s: %s\n", o.case_path.c_str(), e.what());
-    return kExitBadInput;
-  }
+  });
 }
 
 }  // namespace mjm

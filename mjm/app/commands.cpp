@@ -19,6 +19,8 @@
 
 namespace fs = std::filesystem;
 
+#include "mjm/core/format.hpp"
+
 namespace mjm {
 
 namespace {
@@ -26,13 +28,6 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void OnSignal(int) {
   g_stop.store(true);
-}
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
 }
 
 bool FixedStep(const Settings& s) {
@@ -45,11 +40,12 @@ StabilityEstimate CheckStability(const CaseSpec& spec, const Model& model,
   const Settings& s = model.settings;
   const StabilityEstimate est = EstimateCriticalStep(model, s.integrator);
   if (!FixedStep(s) || !(s.dt > est.dt_critical)) return est;
-  const std::string msg = "dt = " + Num(s.dt) + " s exceeds the critical step " +
-                          Num(est.dt_critical) + " s of " + IntegratorName(s.integrator) +
-                          " (body '" + est.body + "', element '" + est.element +
-                          "', omega = " + Num(est.omega_max) + " rad/s, zeta = " + Num(est.zeta) +
-                          "): use dt <= " + Num(est.dt_critical) + " s or integrator dopri5";
+  const std::string msg =
+      "dt = " + FormatNumber(s.dt, 4) + " s exceeds the critical step " +
+      FormatNumber(est.dt_critical, 4) + " s of " + IntegratorName(s.integrator) + " (body '" +
+      est.body + "', element '" + est.element + "', omega = " + FormatNumber(est.omega_max, 4) +
+      " rad/s, zeta = " + FormatNumber(est.zeta, 4) +
+      "): use dt <= " + FormatNumber(est.dt_critical, 4) + " s or integrator dopri5";
   if (s.stability == StabilityPolicy::kRefuse)
     throw InputError(spec.file, spec.settings_mark, "settings",
                      msg + " (or set stability: warn to run anyway)");
@@ -77,8 +73,8 @@ int CmdValidate(const std::string& case_path) {
         "%s: ok: %zu bodies, %zu tissues, %zu loads, %d states; critical step %s s "
         "(%s), dt %s s\n",
         case_path.c_str(), model.bodies.size(), model.elements.size(), model.loads.size(),
-        model.num_states, Num(est.dt_critical).c_str(), IntegratorName(model.settings.integrator),
-        Num(model.settings.dt).c_str());
+        model.num_states, FormatNumber(est.dt_critical, 4).c_str(),
+        IntegratorName(model.settings.integrator), FormatNumber(model.settings.dt, 4).c_str());
     for (const auto& e : model.elements)
       if (const auto* lig = dynamic_cast<const Ligament*>(e.get()))
         std::printf(

@@ -9,6 +9,7 @@
 #include "geometry/mass_properties.hpp"
 #include "geometry/surface.hpp"
 #include "geometry/synthetic.hpp"
+#include "mjm/app/cli_util.hpp"
 #include "mjm/app/commands.hpp"
 #include "mjm/case/units.hpp"
 #include "mjm/core/input_error.hpp"
@@ -17,17 +18,6 @@
 namespace mjm {
 
 namespace {
-
-double Quantity(const std::string& opt, const std::string& text, const Dimension& want) {
-  std::string err;
-  auto q = ParseQuantity(text, err);
-  if (!q) throw InputError("command line", {}, opt, err);
-  if (q->has_unit && q->dimension != want)
-    throw InputError(
-        "command line", {}, opt,
-        "'" + text + "' has the wrong unit (expected " + DescribeDimension(want) + ")");
-  return q->value;
-}
 
 double Unit(const std::string& text) {
   std::string err;
@@ -83,22 +73,10 @@ void PrintQuality(const geometry::QualityReport& q) {
         q.to_points.count, q.to_points.mean * 1e3, q.to_points.p95 * 1e3, q.to_points.max * 1e3);
 }
 
-template <class F>
-int Guard(F&& f) {
-  try {
-    return f();
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-  }
-  return kExitBadInput;
-}
-
 }  // namespace
 
 int CmdMesh(const MeshOptions& o) {
-  return Guard([&]() -> int {
+  return cli::Guard("", [&]() -> int {
     const double unit = o.unit.empty() ? 1.0 : Unit(o.unit);
     const bool show = !o.quiet && isatty(STDERR_FILENO);
     const auto t0 = std::chrono::steady_clock::now();
@@ -110,7 +88,7 @@ int CmdMesh(const MeshOptions& o) {
     };
     if (o.action == "synth") {
       geometry::NoiseSpec noise;
-      noise.sigma = o.noise.empty() ? 0.0 : Quantity("--noise", o.noise, dim::kLength);
+      noise.sigma = o.noise.empty() ? 0.0 : cli::Quantity("--noise", o.noise, dim::kLength);
       noise.outlier_fraction = o.outliers_percent / 100.0;
       noise.seed = o.seed;
       const geometry::PointCloud pc = geometry::SyntheticCloud(o.input, o.points, noise);
@@ -133,10 +111,10 @@ int CmdMesh(const MeshOptions& o) {
       geometry::ReconstructOptions ro;
       ro.method = geometry::ParseMethod(o.method);
       ro.outlier_percent = o.outliers_percent;
-      if (!o.grid.empty()) ro.grid_cell = Quantity("--grid", o.grid, dim::kLength);
+      if (!o.grid.empty()) ro.grid_cell = cli::Quantity("--grid", o.grid, dim::kLength);
       ro.wlop_percent = o.wlop_percent;
       ro.smooth = !o.no_smooth;
-      if (!o.edge.empty()) ro.edge_length = Quantity("--edge", o.edge, dim::kLength);
+      if (!o.edge.empty()) ro.edge_length = cli::Quantity("--edge", o.edge, dim::kLength);
       ro.max_triangles = o.max_triangles;
       ro.progress = progress;
       geometry::ReconstructReport rep;
@@ -165,7 +143,7 @@ int CmdMesh(const MeshOptions& o) {
     const TriMesh m = geometry::ReadMesh(o.input, unit);
     if (o.action == "remesh") {
       geometry::RemeshOptions ro;
-      if (!o.edge.empty()) ro.edge_length = Quantity("--edge", o.edge, dim::kLength);
+      if (!o.edge.empty()) ro.edge_length = cli::Quantity("--edge", o.edge, dim::kLength);
       ro.max_triangles = o.max_triangles;
       const TriMesh r = geometry::Remesh(m, ro);
       geometry::WriteMesh(r, o.output, unit);
@@ -188,7 +166,7 @@ int CmdMesh(const MeshOptions& o) {
     if (o.action == "props") {
       if (o.density.empty())
         throw InputError("command line", {}, "--density", "required (e.g. \"1140 kg/m^3\")");
-      const double rho = Quantity("--density", o.density, dim::kDensity);
+      const double rho = cli::Quantity("--density", o.density, dim::kDensity);
       geometry::MassProperties p;
       try {
         p = geometry::ComputeMassProperties(m, rho);

@@ -16,16 +16,11 @@
 #include "tissues/nonlinear_bushing.hpp"
 #include "tissues/spring_dashpot.hpp"
 
+#include "mjm/core/format.hpp"
+
 namespace mjm {
 
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
 
 void CheckInertia(const CaseSpec& spec, const BodySpec& b, const Mat3& I) {
   auto fail = [&](const std::string& m) { throw InputError(spec.file, b.inertia_mark, b.path, m); };
@@ -34,11 +29,12 @@ void CheckInertia(const CaseSpec& spec, const BodySpec& b, const Mat3& I) {
   Eigen::SelfAdjointEigenSolver<Mat3> es(I, Eigen::EigenvaluesOnly);
   const Vec3 p = es.eigenvalues();
   if (!(p(0) > 0))
-    fail("inertia tensor is not positive definite (principal moments " + Num(p(0)) + ", " +
-         Num(p(1)) + ", " + Num(p(2)) + " kg*m^2)");
+    fail("inertia tensor is not positive definite (principal moments " + FormatNumber(p(0)) + ", " +
+         FormatNumber(p(1)) + ", " + FormatNumber(p(2)) + " kg*m^2)");
   // Triangle inequality of principal moments: I3 ≤ I1 + I2 (equality: a flat lamina).
   if (p(2) > (p(0) + p(1)) * (1 + 1e-9))
-    fail("principal moments " + Num(p(0)) + ", " + Num(p(1)) + ", " + Num(p(2)) +
+    fail("principal moments " + FormatNumber(p(0)) + ", " + FormatNumber(p(1)) + ", " +
+         FormatNumber(p(2)) +
          " kg*m^2 violate the triangle inequality (largest > sum of the other two): no rigid "
          "body has this inertia");
 }
@@ -87,8 +83,8 @@ Model Compile(const CaseSpec& spec) {
     m.settings.output_dt = fixed_step ? std::max(1.0, std::round(target / s.dt)) * s.dt : target;
   } else if (fixed_step && s.output_dt < s.dt * (1 - 1e-9)) {
     throw InputError(spec.file, spec.output_dt_mark, "output",
-                     "dt = " + Num(s.output_dt) +
-                         " s is shorter than the fixed step settings.dt = " + Num(s.dt) +
+                     "dt = " + FormatNumber(s.output_dt) +
+                         " s is shorter than the fixed step settings.dt = " + FormatNumber(s.dt) +
                          " s: sample at dt or longer, or reduce settings.dt");
   }
 
@@ -131,14 +127,14 @@ Model Compile(const CaseSpec& spec) {
     } else if (bs.kind == BodyKind::kFree) {
       if (!(*bs.mass > 0))
         throw InputError(spec.file, bs.mass_mark, bs.path,
-                         "mass must be positive, got " + Num(*bs.mass) + " kg");
+                         "mass must be positive, got " + FormatNumber(*bs.mass) + " kg");
       CheckInertia(spec, bs, *bs.inertia);
       b.mass = *bs.mass;
       b.I_Bcm_B = *bs.inertia;
     } else {
       if (bs.mass && !(*bs.mass > 0))
         throw InputError(spec.file, bs.mass_mark, bs.path,
-                         "mass must be positive, got " + Num(*bs.mass) + " kg");
+                         "mass must be positive, got " + FormatNumber(*bs.mass) + " kg");
       if (bs.inertia) CheckInertia(spec, bs, *bs.inertia);
       b.mass = bs.mass.value_or(1.0);
       b.I_Bcm_B = bs.inertia.value_or(Mat3::Identity());
@@ -225,11 +221,13 @@ Model Compile(const CaseSpec& spec) {
               for (const PoseSpec& ps : spec.poses) known += " " + ps.name;
               throw InputError(spec.file, t.reference_pose_mark, tp,
                                "'reference_pose' names pose '" + t.reference_pose +
-                                   "', which is not in 'poses' (poses:" + (known.empty() ? " none" : known) + ")");
+                                   "', which is not in 'poses' (poses:" +
+                                   (known.empty() ? " none" : known) + ")");
             }
             std::vector<Vec3> p_WBo;
             std::vector<Quat> q_WB;
-            for (const Body& body : m.bodies) p_WBo.push_back(body.p_WBo0), q_WB.push_back(body.q_WB0);
+            for (const Body& body : m.bodies)
+              p_WBo.push_back(body.p_WBo0), q_WB.push_back(body.q_WB0);
             for (const auto& [ref, frame] : pose->bodies) {
               const int bi = Lookup(spec, m, ref, "poses." + pose->name, "body");
               p_WBo[bi] = frame.position;

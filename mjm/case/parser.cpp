@@ -442,13 +442,19 @@ BodyRef Ref(const Reader& r, const YAML::Node& map, const std::string& key,
   return {r.String(n, path, key), MarkOf(n)};
 }
 
+// Mark and path text ("tissues[3] 'ALL_C4C5'") of the i-th element of a list section.
+void StartElement(const Reader& r, const YAML::Node& n, const char* section, size_t i,
+                  const char* what, Mark& mark, std::string& path) {
+  mark = MarkOf(n);
+  path = ElementPath(section, i, "");
+  r.RequireMap(n, path, what);
+  if (n["name"] && n["name"].IsScalar())
+    path = ElementPath(section, i, n["name"].as<std::string>());
+}
+
 BodySpec ParseBody(const Reader& r, const YAML::Node& n, size_t i) {
   BodySpec b;
-  b.mark = MarkOf(n);
-  b.path = ElementPath("bodies", i, "");
-  r.RequireMap(n, b.path, "a body");
-  if (n["name"] && n["name"].IsScalar())
-    b.path = ElementPath("bodies", i, n["name"].as<std::string>());
+  StartElement(r, n, "bodies", i, "a body", b.mark, b.path);
   const std::string& p = b.path;
   r.CheckKeys(n, p,
               {"name", "type", "mass", "com", "inertia", "position", "orientation", "velocity",
@@ -735,11 +741,7 @@ void LoadMuscleRow(const Reader& r, const YAML::Node& n, const std::string& p, M
 
 TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
   TissueSpec t;
-  t.mark = MarkOf(n);
-  t.path_text = ElementPath("tissues", i, "");
-  r.RequireMap(n, t.path_text, "a tissue element");
-  if (n["name"] && n["name"].IsScalar())
-    t.path_text = ElementPath("tissues", i, n["name"].as<std::string>());
+  StartElement(r, n, "tissues", i, "a tissue element", t.mark, t.path_text);
   const std::string& p = t.path_text;
   t.name = r.String(r.Required(n, "name", p), p, "name");
   t.type = r.Choice(
@@ -767,9 +769,10 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
       t.damping6 = r.Matrix6(n["damping"], dim::kDamping, Dimension{1, 1, -1}, dim::kRotDamping, p,
                              "damping");
   } else if (t.type == "ligament") {
-    r.CheckKeys(n, p,
-                {"name", "type", "path", "body1", "point1", "body2", "point2", "wrap", "law",
-                 "slack_length", "reference_strain", "reference_force", "reference_pose", "damping"});
+    r.CheckKeys(
+        n, p,
+        {"name", "type", "path", "body1", "point1", "body2", "point2", "wrap", "law",
+         "slack_length", "reference_strain", "reference_force", "reference_pose", "damping"});
     ParsePath(r, n, t);
     t.law = ParseLaw(r, r.Required(n, "law", p), p, "law", dim::kForce, true, false, false);
     const int given = (n["slack_length"] ? 1 : 0) + (n["reference_strain"] ? 1 : 0) +
@@ -868,11 +871,7 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
 
 LoadSpec ParseLoad(const Reader& r, const YAML::Node& n, size_t i) {
   LoadSpec l;
-  l.mark = MarkOf(n);
-  l.path = ElementPath("loads", i, "");
-  r.RequireMap(n, l.path, "a load");
-  if (n["name"] && n["name"].IsScalar())
-    l.path = ElementPath("loads", i, n["name"].as<std::string>());
+  StartElement(r, n, "loads", i, "a load", l.mark, l.path);
   const std::string& p = l.path;
   r.CheckKeys(n, p, {"name", "type", "body", "point", "direction", "frame", "magnitude"});
   l.name = r.String(r.Required(n, "name", p), p, "name");

@@ -7,6 +7,8 @@
 #include "mjm/core/dynamics.hpp"
 #include "mjm/core/integrator.hpp"
 
+#include "mjm/core/format.hpp"
+
 namespace mjm {
 
 EnergyState CurrentEnergy(const Model& model, const Data& data) {
@@ -29,13 +31,6 @@ std::string DescribeStateIndex(const Model& model, int i) {
       if (model.element_state_offset[e] <= j) return "element '" + model.elements[e]->name() + "'";
   }
   return "the energy accounts";
-}
-
-std::string Fmt(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
 }
 
 }  // namespace
@@ -80,7 +75,8 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
         if (taken > 0 && taken >= remaining && h_before > remaining)
           h_adaptive = std::max(h_adaptive, h_before);
         if (taken < 0) {
-          fail("adaptive step fell below dt_min = " + Fmt(s.dt_min) + " s at t = " + Fmt(data.t) +
+          fail("adaptive step fell below dt_min = " + FormatNumber(s.dt_min) +
+               " s at t = " + FormatNumber(data.t) +
                " s; the model is too stiff or singular here (check element " +
                "stiffness, contact, or lower settings.dt_min)");
           break;
@@ -125,14 +121,15 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
     if (!data.x.allFinite()) {
       int i = 0;
       while (i < data.x.size() && std::isfinite(data.x[i])) ++i;
-      fail("state became NaN/Inf at t = " + Fmt(data.t) + " s in " + DescribeStateIndex(model, i) +
+      fail("state became NaN/Inf at t = " + FormatNumber(data.t) + " s in " +
+           DescribeStateIndex(model, i) +
            "; likely the time step is too large for the stiffest element or an element reached " +
            "zero length: reduce settings.dt, the stiffness, or add damping");
       break;
     }
     if (control.stop && control.stop->load(std::memory_order_relaxed)) {
       res.status = "interrupted";
-      res.message = "interrupted at t = " + Fmt(data.t) + " s";
+      res.message = "interrupted at t = " + FormatNumber(data.t) + " s";
       break;
     }
     // sample: evaluate at the state reached so outputs are consistent with it
@@ -154,9 +151,9 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
         const double ke = 0.5 * B.mass * k.v_WBcm.squaredNorm() + 0.5 * wB.dot(B.I_Bcm_B * wB);
         if (ke > ke_max) ke_max = ke, fastest = B.name;
       }
-      fail("energy grew by " + Fmt(drift) + " J (" + Fmt(100 * drift / res.energy.scale) +
-           " % of the run's energy scale) by t = " + Fmt(data.t) +
-           " s, most kinetic energy in body '" + fastest +
+      fail("energy grew by " + FormatNumber(drift) + " J (" +
+           FormatNumber(100 * drift / res.energy.scale) + " % of the run's energy scale) by t = " +
+           FormatNumber(data.t) + " s, most kinetic energy in body '" + fastest +
            "': the integration is unstable; reduce settings.dt or the stiffest " +
            "element's stiffness, or use dopri5");
       break;
@@ -165,9 +162,10 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
       if (model.bodies[b].kind != BodyKind::kFree) continue;
       const double v = data.kin[b].v_WBcm.norm(), w = data.kin[b].w_WB.norm();
       if (v > s.max_speed || w > s.max_angular_speed) {
-        fail("body '" + model.bodies[b].name + "' reached " + Fmt(v) + " m/s, " + Fmt(w) +
-             " rad/s at t = " + Fmt(data.t) + " s, beyond settings.max_speed = " +
-             Fmt(s.max_speed) + " m/s / max_angular_speed = " + Fmt(s.max_angular_speed) +
+        fail("body '" + model.bodies[b].name + "' reached " + FormatNumber(v) + " m/s, " +
+             FormatNumber(w) + " rad/s at t = " + FormatNumber(data.t) +
+             " s, beyond settings.max_speed = " + FormatNumber(s.max_speed) +
+             " m/s / max_angular_speed = " + FormatNumber(s.max_angular_speed) +
              " rad/s: the run diverged (reduce settings.dt, check stiffness and loads)");
         break;
       }
@@ -190,8 +188,8 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
   if (!std::isfinite(res.dt_min_taken)) res.dt_min_taken = 0;
   res.events = data.events;
   if (res.status == "completed") {
-    res.message =
-        "reached t_end = " + Fmt(s.t_end) + " s in " + std::to_string(res.steps) + " steps";
+    res.message = "reached t_end = " + FormatNumber(s.t_end) + " s in " +
+                  std::to_string(res.steps) + " steps";
     if (control.progress) control.progress(1.0);
   }
   return res;

@@ -357,7 +357,8 @@ TEST(CaseParser, BodyMassPropertiesFromItsMesh) {
 
 TEST(CaseParser, SlackLengthAtANamedReferencePose) {
   // the ligament is unloaded (strain 0) with the tibia 10 mm further down than at the start
-  std::string text = Replace(kTissues, "    reference_force: 20 N\n", "    reference_strain: 0\n    reference_pose: extended\n");
+  std::string text = Replace(kTissues, "    reference_force: 20 N\n",
+                             "    reference_strain: 0\n    reference_pose: extended\n");
   text += "poses:\n  extended:\n    tibia: {position: [0, 0, -0.11]}\n";
   const Model m = Compile(ParseCaseString(text, "case.yaml", "."));
   const auto& lig = dynamic_cast<const Ligament&>(*m.elements[0]);
@@ -367,7 +368,8 @@ TEST(CaseParser, SlackLengthAtANamedReferencePose) {
   p[1] = Vec3(0, 0, -0.11);
   EXPECT_NEAR(lig.slack_length(), lig.path().LengthAtPose(m, p, q), 1e-15);
   EXPECT_GT(lig.slack_length(), lig.path().InitialLength(m));  // slack at the start
-  EXPECT_EQ(ErrorOf(Replace(text, "reference_pose: extended", "reference_pose: flexed")),
-            "case.yaml:16:21: tissues[0] 'ACL': 'reference_pose' names pose 'flexed', which is not in "
-            "'poses' (poses: extended)");
+  EXPECT_EQ(
+      ErrorOf(Replace(text, "reference_pose: extended", "reference_pose: flexed")),
+      "case.yaml:16:21: tissues[0] 'ACL': 'reference_pose' names pose 'flexed', which is not in "
+      "'poses' (poses: extended)");
 }

@@ -335,7 +335,8 @@ TEST(Reconstruction, SimplificationAndDecimationKeepAClosedSurface) {
   EXPECT_NEAR(ComputeMassProperties(a, 1).volume, V, 0.02 * V);  // 1500 triangles: 2 %
   ReconstructOptions wlop;
   wlop.wlop_percent = 20;
-  const TriMesh b = Reconstruct(SyntheticCloud("ellipsoid:0.03,0.02,0.015", 6000, noise), wlop, &rep);
+  const TriMesh b =
+      Reconstruct(SyntheticCloud("ellipsoid:0.03,0.02,0.015", 6000, noise), wlop, &rep);
   EXPECT_NEAR(rep.used_points, 0.2 * 0.98 * 6000, 2);  // 20 % of what outlier removal kept
   EXPECT_TRUE(CheckTopology(b).closed());
   // 1 200 points, then jet smoothing on them: the surface shrinks on the curved ends by ~3 %

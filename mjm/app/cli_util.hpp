@@ -1,0 +1,60 @@
+// Helpers shared by the subcommands: command-line quantities with units, and the one-line
+// error convention (exit 2).
+#pragma once
+
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "mjm/app/commands.hpp"
+#include "mjm/case/units.hpp"
+#include "mjm/core/input_error.hpp"
+#include "mjm/core/spatial.hpp"
+
+namespace mjm::cli {
+
+// "3.5 N*m" for option opt; a bare number is SI; a unit of another dimension is an error.
+inline double Quantity(const std::string& opt, const std::string& text, const Dimension& want) {
+  std::string err;
+  auto q = ParseQuantity(text, err);
+  if (!q) throw InputError("command line", {}, opt, err);
+  if (q->has_unit && q->dimension != want)
+    throw InputError("command line", {}, opt,
+                     "'" + text + "' has the wrong unit (" + DescribeDimension(q->dimension) +
+                         ", expected " + DescribeDimension(want) + ")");
+  return q->value;
+}
+
+// "x y z [unit]" or "x,y,z".
+inline Vec3 Vector(const std::string& opt, std::string text, const Dimension& want) {
+  for (char& c : text)
+    if (c == ',') c = ' ';
+  std::istringstream in(text);
+  std::vector<std::string> tok;
+  for (std::string t; in >> t;) tok.push_back(t);
+  std::string unit;
+  if (tok.size() == 4) unit = tok.back(), tok.pop_back();
+  if (tok.size() != 3)
+    throw InputError("command line", {}, opt, "expected three numbers and an optional unit");
+  Vec3 v;
+  for (int i = 0; i < 3; ++i) v[i] = Quantity(opt, tok[i] + " " + unit, want);
+  return v;
+}
+
+// Runs a subcommand body; an input error becomes one line on stderr and exit code 2. Errors
+// that do not name their file themselves get `context` (the case file) in front.
+template <class F>
+int Guard(const std::string& context, F&& f) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s%s\n", context.empty() ? "" : (context + ": ").c_str(), e.what());
+  }
+  return kExitBadInput;
+}
+
+}  // namespace mjm::cli
