@@ -39,7 +39,7 @@ add_subdirectory(mjm/app)
 
 # Umbrella target (Pinocchio style).
 add_library(mjm_all INTERFACE)
-target_link_libraries(mjm_all INTERFACE mjm_core mjm_tissues mjm_io mjm_analysis mjm_case mjm_app)
+target_link_libraries(mjm_all INTERFACE mjm_core mjm_tissues mjm_io mjm_analysis mjm_geometry mjm_contact mjm_case mjm_app)
 
 if(MJM_BUILD_TESTS)
   enable_testing()

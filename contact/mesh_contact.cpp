@@ -1,0 +1,258 @@
+#include "contact/mesh_contact.hpp"
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/narrowphase/collision.h>
+
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace mjm::contact {
+
+struct MeshContact::Fcl {
+  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> a, b;
+  static std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> Build(const TriMesh& m) {
+    auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+    std::vector<fcl::Vector3d> pts(m.vertices.begin(), m.vertices.end());
+    std::vector<fcl::Triangle> tris;
+    tris.reserve(m.faces.size());
+    for (const auto& f : m.faces) tris.emplace_back(f[0], f[1], f[2]);
+    bvh->beginModel();
+    bvh->addSubModel(pts, tris);
+    bvh->endModel();
+    return bvh;
+  }
+};
+
+double ContactLaw::Elastic(double d) const {
+  if (d <= 0) return 0.0;
+  const double K = youngs_modulus * (1 - poisson) / ((1 + poisson) * (1 - 2 * poisson));
+  switch (kind) {
+    case Kind::kPenalty:
+      return stiffness * d;
+    case Kind::kElasticFoundation:
+      return K * d / thickness;
+    case Kind::kElasticFoundationNonlinear:
+      return -K * std::log(1 - std::min(d / thickness, 0.99));
+    case Kind::kHuntCrossley:
+      return stiffness * d * std::sqrt(d);
+  }
+  return 0.0;
+}
+
+double ContactLaw::Energy(double d) const {
+  if (d <= 0) return 0.0;
+  const double K = youngs_modulus * (1 - poisson) / ((1 + poisson) * (1 - 2 * poisson));
+  switch (kind) {
+    case Kind::kPenalty:
+      return 0.5 * stiffness * d * d;
+    case Kind::kElasticFoundation:
+      return 0.5 * K * d * d / thickness;
+    case Kind::kElasticFoundationNonlinear: {
+      const double x = std::min(d / thickness, 0.99);
+      return K * thickness * ((1 - x) * std::log(1 - x) + x);
+    }
+    case Kind::kHuntCrossley:
+      return 0.4 * stiffness * d * d * std::sqrt(d);
+  }
+  return 0.0;
+}
+
+void ContactLaw::Check() const {
+  auto nonneg = [](double v, const char* what) {
+    if (!(v >= 0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string(what) + " must be finite and >= 0");
+  };
+  nonneg(dissipation, "dissipation");
+  nonneg(friction, "friction");
+  if (!(slip_velocity > 0)) throw std::invalid_argument("slip_velocity must be positive");
+  if (kind == Kind::kPenalty || kind == Kind::kHuntCrossley) {
+    if (!(stiffness > 0)) throw std::invalid_argument("stiffness must be positive");
+  } else {
+    if (!(youngs_modulus > 0)) throw std::invalid_argument("youngs_modulus must be positive");
+    if (!(poisson >= 0 && poisson < 0.5))
+      throw std::invalid_argument("poisson must be in [0, 0.5)");
+    if (!(thickness > 0)) throw std::invalid_argument("thickness must be positive");
+  }
+}
+
+MeshContact::MeshContact(std::string name, const Model& model, int body_a, int body_b,
+                         const ContactLaw& law)
+    : ForceElement(std::move(name)),
+      a_(body_a),
+      b_(body_b),
+      law_(law),
+      fcl_(std::make_unique<Fcl>()) {
+  law_.Check();
+  if (body_a == body_b) throw std::invalid_argument("a contact pair needs two different bodies");
+  mesh_a_ = model.bodies.at(body_a).mesh;
+  mesh_b_ = model.bodies.at(body_b).mesh;
+  if (!mesh_a_ || !mesh_b_)
+    throw std::invalid_argument(
+        "both bodies of a contact pair need a mesh (body geometry: {mesh: …})");
+  query_a_ = std::make_unique<MeshQuery>(*mesh_a_);
+  query_b_ = std::make_unique<MeshQuery>(*mesh_b_);
+  fcl_->a = Fcl::Build(*mesh_a_);
+  fcl_->b = Fcl::Build(*mesh_b_);
+  stamp_a_.assign(mesh_a_->vertices.size(), 0);
+  stamp_b_.assign(mesh_b_->vertices.size(), 0);
+  stack_.reserve(std::max(mesh_a_->vertices.size(), mesh_b_->vertices.size()));
+  samples_a_.reserve(mesh_a_->vertices.size());
+  samples_b_.reserve(mesh_b_->vertices.size());
+}
+
+MeshContact::~MeshContact() = default;
+
+void MeshContact::Collect(const Model& m, const Data& d, int body, int other, const MeshQuery& own,
+                          const MeshQuery& theirs, const std::vector<int>& seeds,
+                          std::vector<Sample>& out) const {
+  out.clear();
+  const BodyKinematics& ko = d.kin[body];
+  const BodyKinematics& kt = d.kin[other];
+  const Vec3 p_WOo = OriginPosition(m.bodies[body], ko),
+             p_WTo = OriginPosition(m.bodies[other], kt);
+  std::vector<int>& stamp = body == a_ ? stamp_a_ : stamp_b_;
+  const TriMesh& mesh = own.mesh();
+  stack_.clear();
+  for (int v : seeds)
+    if (stamp[v] != epoch_) stamp[v] = epoch_, stack_.push_back(v);
+  while (!stack_.empty()) {
+    const int v = stack_.back();
+    stack_.pop_back();
+    const Vec3 p_W = p_WOo + ko.R_WB * mesh.vertices[v];
+    const MeshQuery::Closest c = theirs.Query(kt.R_WB.transpose() * (p_W - p_WTo));
+    const double delta = -c.signed_distance;
+    if (delta <= 0) continue;  // outside: the region ends here
+    for (int nb : own.vertex_neighbours()[v])
+      if (stamp[nb] != epoch_) stamp[nb] = epoch_, stack_.push_back(nb);
+    const Vec3 n_W = kt.R_WB * c.normal;
+    const Vec3 v_rel = ko.PointVelocityW(ko.R_WB.transpose() * (p_W - ko.p_WBcm)) -
+                       kt.PointVelocityW(kt.R_WB.transpose() * (p_W - kt.p_WBcm));
+    const double rate = -v_rel.dot(n_W);
+    out.push_back({p_W, n_W, v_rel + rate * n_W, delta, rate, own.vertex_area()[v]});
+  }
+}
+
+ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*,
+                                 double* out) const {
+  ++epoch_;
+  const BodyKinematics& ka = d.kin[a_];
+  const BodyKinematics& kb = d.kin[b_];
+  fcl::Transform3d Xa = fcl::Transform3d::Identity(), Xb = fcl::Transform3d::Identity();
+  Xa.linear() = ka.R_WB;
+  Xa.translation() = OriginPosition(m.bodies[a_], ka);
+  Xb.linear() = kb.R_WB;
+  Xb.translation() = OriginPosition(m.bodies[b_], kb);
+  fcl::CollisionObjectd oa(fcl_->a, Xa), ob(fcl_->b, Xb);
+  fcl::CollisionRequestd req(1 << 20,
+                             false);  // all intersecting triangle pairs, no FCL contact geometry
+  fcl::CollisionResultd res;
+  fcl::collide(&oa, &ob, req, res);
+  seeds_a_.clear();
+  seeds_b_.clear();
+  for (size_t i = 0; i < res.numContacts(); ++i) {
+    const fcl::Contactd& c = res.getContact(i);
+    for (int v : mesh_a_->faces[c.b1]) seeds_a_.push_back(v);
+    for (int v : mesh_b_->faces[c.b2]) seeds_b_.push_back(v);
+  }
+  if (res.numContacts() == 0) {  // no crossing surfaces: one inside the other, or apart
+    if (query_b_->Inside(kb.R_WB.transpose() * (Xa * mesh_a_->vertices[0] - Xb.translation())))
+      seeds_a_.push_back(0);
+    if (query_a_->Inside(ka.R_WB.transpose() * (Xb * mesh_b_->vertices[0] - Xa.translation())))
+      seeds_b_.push_back(0);
+  }
+  Collect(m, d, a_, b_, *query_a_, *query_b_, seeds_a_, samples_a_);
+  Collect(m, d, b_, a_, *query_b_, *query_a_, seeds_b_, samples_b_);
+  const bool both = !samples_a_.empty() && !samples_b_.empty();
+  const double wa = both ? 0.5 : 1.0, wb = both ? 0.5 : 1.0;
+
+  Vec3 F = Vec3::Zero(), M = Vec3::Zero(), cop = Vec3::Zero();
+  double fsum = 0, area = 0, p_max = 0, pen = 0, V = 0, diss = 0, p_area = 0;
+  auto friction = [&](double fn, const Vec3& vt) -> Vec3 {
+    if (law_.friction <= 0) return Vec3::Zero();
+    return -law_.friction * fn * vt /
+           std::sqrt(vt.squaredNorm() + law_.slip_velocity * law_.slip_velocity);
+  };
+  // f: force on the body whose vertex the element is; s = +1 for a's vertices, −1 for b's
+  auto apply = [&](int own, int other, const Vec3& p, const Vec3& f, double s) {
+    d.AddForce(own, kContact, f, p);
+    d.AddForce(other, kContact, -f, p);
+    F += s * f;
+    M += s * (p - ka.p_WBcm).cross(f);
+  };
+  if (law_.kind == ContactLaw::Kind::kHuntCrossley) {
+    // pair-level law on the deepest element (of either surface)
+    const Sample* deepest = nullptr;
+    bool on_a = true;
+    for (const Sample& e : samples_a_)
+      if (!deepest || e.delta > deepest->delta) deepest = &e, on_a = true;
+    for (const Sample& e : samples_b_)
+      if (!deepest || e.delta > deepest->delta) deepest = &e, on_a = false;
+    for (const Sample& e : samples_a_) area += wa * e.area;
+    for (const Sample& e : samples_b_) area += wb * e.area;
+    if (deepest) {
+      const double fe = law_.Elastic(deepest->delta);
+      const double fn = std::max(0.0, fe * (1 + 1.5 * law_.dissipation * deepest->rate));
+      const Vec3 ft = friction(fn, deepest->v_t);
+      apply(on_a ? a_ : b_, on_a ? b_ : a_, deepest->p_W, fn * deepest->n_W + ft,
+            on_a ? 1.0 : -1.0);
+      V = law_.Energy(deepest->delta);
+      diss = (fn - fe) * deepest->rate - ft.dot(deepest->v_t);
+      cop = deepest->p_W * fn;
+      fsum = p_area = fn;
+      pen = deepest->delta;
+      p_max = area > 0 ? fn / area : 0;
+    }
+  } else {
+    for (int side = 0; side < 2; ++side) {
+      const std::vector<Sample>& S = side == 0 ? samples_a_ : samples_b_;
+      const double w = side == 0 ? wa : wb;
+      const int own = side == 0 ? a_ : b_, other = side == 0 ? b_ : a_;
+      for (const Sample& e : S) {
+        const double pe = law_.Elastic(e.delta);
+        const double p = std::max(0.0, pe * (1 + law_.dissipation * e.rate));
+        const double fn = w * p * e.area;
+        const Vec3 ft = friction(fn, e.v_t);
+        apply(own, other, e.p_W, fn * e.n_W + ft, side == 0 ? 1.0 : -1.0);
+        cop += fn * e.p_W;
+        fsum += fn;
+        area += w * e.area;
+        p_area += w * p * e.area;
+        p_max = std::max(p_max, p);
+        pen = std::max(pen, e.delta);
+        V += w * e.area * law_.Energy(e.delta);
+        diss += (p - pe) * w * e.area * e.rate - ft.dot(e.v_t);
+      }
+    }
+  }
+  if (fsum > 0) cop /= fsum;
+  double* o = out;
+  for (double v : {F.x(), F.y(), F.z(), F.norm(), M.x(), M.y(), M.z(), cop.x(), cop.y(), cop.z(),
+                   area, p_max, area > 0 ? p_area / area : 0.0, pen,
+                   static_cast<double>(samples_a_.size() + samples_b_.size())})
+    *o++ = v;
+  return {V, diss, 0.0};
+}
+
+void MeshContact::StiffnessLinks(const Model&, std::vector<StiffnessLink>& links) const {
+  // Stiffness of a patch of 1 % of the smaller surface at a penetration of 1 % of its size.
+  const double area =
+      0.01 *
+      std::min(
+          std::accumulate(query_a_->vertex_area().begin(), query_a_->vertex_area().end(), 0.0),
+          std::accumulate(query_b_->vertex_area().begin(), query_b_->vertex_area().end(), 0.0));
+  const double size = std::sqrt(area / 0.01);
+  const double d = 0.01 * size, h = 1e-6 * size;
+  double k = 0;
+  if (law_.kind == ContactLaw::Kind::kHuntCrossley)
+    k = (law_.Elastic(d + h) - law_.Elastic(d - h)) / (2 * h);
+  else
+    k = area * (law_.Elastic(d + h) - law_.Elastic(d - h)) / (2 * h);
+  StiffnessLink l;
+  l.body_a = a_;
+  l.body_b = b_;
+  l.k = k;
+  links.push_back(l);
+}
+
+}  // namespace mjm::contact

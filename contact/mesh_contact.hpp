@@ -1,0 +1,83 @@
+// Articular contact between the surface meshes of two bodies, as a force element.
+//   Candidates: FCL (OBBRSS BVHs built once) finds the intersecting triangle pairs; contact
+//   elements are the vertices of each surface lying inside the other, grown from those
+//   triangles over the vertex adjacency (so deep and fully enclosed contacts are found too:
+//   with no intersecting triangles, one vertex is tested for enclosure). FCL's own mesh–mesh
+//   penetration depth is not used: each element's penetration δ is its signed distance to the
+//   other surface (mesh_query.hpp). Both directions are evaluated and averaged with weight ½,
+//   so the result does not depend on which body is named first; when only one surface
+//   resolves the patch (the other is too coarse to have vertices inside), that one counts fully.
+//   Per element (vertex area a, normal n of the other surface), pressure laws:
+//     penalty:                 p = k δ (1 + α δ̇)
+//     elastic foundation:      p = K δ / h (1 + α δ̇),            K = (1−ν)E / ((1+ν)(1−2ν))
+//     elastic foundation, nl.: p = −K ln(1 − δ/h) (1 + α δ̇)      (Blankevoort 1991; Bei & Fregly
+//     2004)
+//   and the pair-level Hunt–Crossley law on the deepest element:
+//     F = K_H δ^{3/2} (1 + 3/2 α δ̇), restitution e ≈ 1 − α v₀ for small α v₀ (Hunt & Crossley 1975)
+//   with regularised Coulomb friction f_t = −μ f_n v_t / √(|v_t|² + v_s²) at every element.
+// Note: FCL allocates while it collides, so a step with mesh contact is not allocation-free.
+#pragma once
+
+#include <memory>
+
+#include "contact/mesh_query.hpp"
+#include "mjm/core/model.hpp"
+
+namespace mjm::contact {
+
+struct ContactLaw {
+  enum class Kind { kPenalty, kElasticFoundation, kElasticFoundationNonlinear, kHuntCrossley };
+  Kind kind = Kind::kElasticFoundation;
+  double stiffness = 0;         // penalty: k [Pa/m]; Hunt–Crossley: K_H [N/m^1.5]
+  double youngs_modulus = 0;    // elastic foundation: E [Pa]
+  double poisson = 0.45;        // ν
+  double thickness = 0;         // combined layer thickness h [m]
+  double dissipation = 0;       // α [s/m]
+  double friction = 0;          // μ
+  double slip_velocity = 1e-3;  // v_s [m/s]
+  // Pressure [Pa] (or force for Hunt–Crossley) and its energy density for penetration δ [m].
+  double Elastic(double delta) const;
+  double Energy(double delta) const;
+  void Check() const;  // throws std::invalid_argument
+};
+
+class MeshContact final : public ForceElement {
+ public:
+  MeshContact(std::string name, const Model& model, int body_a, int body_b, const ContactLaw& law);
+  ~MeshContact() override;
+
+  std::string type() const override { return "contact"; }
+  std::vector<std::string> OutputNames() const override {
+    return {"fx",    "fy",    "fz",   "f",     "mx",     "my",          "mz",      "cop_x",
+            "cop_y", "cop_z", "area", "p_max", "p_mean", "penetration", "elements"};
+  }
+  ElementEnergy Apply(const Model& model, Data& data, const double* x, double* xdot,
+                      double* out) const override;
+  void StiffnessLinks(const Model& model, std::vector<StiffnessLink>& links) const override;
+
+  int body_a() const { return a_; }
+  int body_b() const { return b_; }
+
+ private:
+  struct Fcl;            // FCL objects, kept out of the header
+  struct Sample {        // one contact element
+    Vec3 p_W, n_W, v_t;  // point, normal out of the other surface, tangential slip velocity
+    double delta, rate, area;
+  };
+  // Elements of `body`'s vertices inside `other`, grown from the seeds.
+  void Collect(const Model& m, const Data& d, int body, int other, const MeshQuery& own,
+               const MeshQuery& theirs, const std::vector<int>& seeds,
+               std::vector<Sample>& out) const;
+
+  int a_, b_;
+  ContactLaw law_;
+  std::shared_ptr<const TriMesh> mesh_a_, mesh_b_;
+  std::unique_ptr<MeshQuery> query_a_, query_b_;
+  std::unique_ptr<Fcl> fcl_;
+  // scratch, sized once (a contact element is evaluated by one thread at a time)
+  mutable std::vector<int> stamp_a_, stamp_b_, stack_, seeds_a_, seeds_b_;
+  mutable std::vector<Sample> samples_a_, samples_b_;
+  mutable int epoch_ = 0;
+};
+
+}  // namespace mjm::contact

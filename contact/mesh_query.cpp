@@ -1,0 +1,173 @@
+#include "contact/mesh_query.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <stdexcept>
+
+namespace mjm::contact {
+
+namespace {
+
+// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5); region:
+// 0 face, 1..3 vertex a, b, c, 4..6 edge ab, bc, ca.
+Vec3 ClosestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& region) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return region = 1, a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return region = 2, b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return region = 4, a + (d1 / (d1 - d3)) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return region = 3, c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return region = 6, a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return region = 5, b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double den = 1 / (va + vb + vc);
+  region = 0;
+  return a + ab * (vb * den) + ac * (vc * den);
+}
+
+double BoxDistance2(const Vec3& p, const Vec3& lo, const Vec3& hi) {
+  return (lo - p).cwiseMax(Vec3::Zero()).cwiseMax(p - hi).squaredNorm();
+}
+
+}  // namespace
+
+MeshQuery::MeshQuery(const TriMesh& mesh) : mesh_(mesh) {
+  const size_t nf = mesh.faces.size(), nv = mesh.vertices.size();
+  if (nf == 0) throw std::invalid_argument("contact mesh without faces");
+  face_normal_.resize(nf);
+  vertex_normal_.assign(nv, Vec3::Zero());
+  vertex_area_.assign(nv, 0.0);
+  neighbours_.assign(nv, {});
+  std::map<std::pair<int, int>, Vec3> edge_sum;
+  for (size_t f = 0; f < nf; ++f) {
+    const auto& t = mesh.faces[f];
+    const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    const double area = 0.5 * n.norm();
+    face_normal_[f] = area > 0 ? Vec3(n / (2 * area)) : Vec3::UnitZ();
+    for (int k = 0; k < 3; ++k) {
+      const int v = t[k], v1 = t[(k + 1) % 3], v2 = t[(k + 2) % 3];
+      const Vec3 e1 = mesh.vertices[v1] - mesh.vertices[v],
+                 e2 = mesh.vertices[v2] - mesh.vertices[v];
+      const double angle = std::atan2(e1.cross(e2).norm(), e1.dot(e2));
+      vertex_normal_[v] += angle * face_normal_[f];  // angle-weighted
+      vertex_area_[v] += area / 3;
+      neighbours_[v].push_back(v1);
+      edge_sum[std::minmax(v, v1)] += face_normal_[f];
+    }
+  }
+  for (auto& n : vertex_normal_) n.normalize();
+  for (auto& nb : neighbours_) {
+    std::sort(nb.begin(), nb.end());
+    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+  }
+  edge_normal_.resize(nf);
+  for (size_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k)
+      edge_normal_[f][k] =
+          edge_sum[std::minmax(mesh.faces[f][k], mesh.faces[f][(k + 1) % 3])].normalized();
+  order_.resize(nf);
+  std::iota(order_.begin(), order_.end(), 0);
+  nodes_.reserve(2 * nf);
+  Build(0, static_cast<int>(nf));
+}
+
+int MeshQuery::Build(int begin, int end) {
+  Node node;
+  node.lo = Vec3::Constant(1e300);
+  node.hi = Vec3::Constant(-1e300);
+  for (int i = begin; i < end; ++i)
+    for (int v : mesh_.faces[order_[i]])
+      node.lo = node.lo.cwiseMin(mesh_.vertices[v]), node.hi = node.hi.cwiseMax(mesh_.vertices[v]);
+  const int id = static_cast<int>(nodes_.size());
+  nodes_.push_back(node);
+  if (end - begin <= 4) {
+    nodes_[id].begin = begin;
+    nodes_[id].end = end;
+    return id;
+  }
+  int axis;
+  (node.hi - node.lo).maxCoeff(&axis);
+  const int mid = (begin + end) / 2;
+  auto centre = [&](int f) {
+    const auto& t = mesh_.faces[f];
+    return mesh_.vertices[t[0]][axis] + mesh_.vertices[t[1]][axis] + mesh_.vertices[t[2]][axis];
+  };
+  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                   [&](int a, int b) { return centre(a) < centre(b); });
+  const int l = Build(begin, mid);
+  const int r = Build(mid, end);
+  nodes_[id].left = l;
+  nodes_[id].right = r;
+  return id;
+}
+
+void MeshQuery::Search(int id, const Vec3& p, double& best2, Closest& out, int& feature) const {
+  const Node& n = nodes_[id];
+  if (BoxDistance2(p, n.lo, n.hi) >= best2) return;
+  if (n.left < 0) {
+    for (int i = n.begin; i < n.end; ++i) {
+      const int f = order_[i];
+      const auto& t = mesh_.faces[f];
+      int region;
+      const Vec3 c = ClosestOnTriangle(p, mesh_.vertices[t[0]], mesh_.vertices[t[1]],
+                                       mesh_.vertices[t[2]], region);
+      const double d2 = (p - c).squaredNorm();
+      if (d2 < best2) {
+        best2 = d2;
+        out.point = c;
+        out.face = f;
+        feature = region;
+      }
+    }
+    return;
+  }
+  const double dl = BoxDistance2(p, nodes_[n.left].lo, nodes_[n.left].hi);
+  const double dr = BoxDistance2(p, nodes_[n.right].lo, nodes_[n.right].hi);
+  if (dl < dr) {
+    Search(n.left, p, best2, out, feature);
+    Search(n.right, p, best2, out, feature);
+  } else {
+    Search(n.right, p, best2, out, feature);
+    Search(n.left, p, best2, out, feature);
+  }
+}
+
+MeshQuery::Closest MeshQuery::Query(const Vec3& p, double max_distance) const {
+  Closest out;
+  double best2 = max_distance < 1e150 ? max_distance * max_distance : 1e300;
+  int feature = 0;
+  Search(0, p, best2, out, feature);
+  if (out.face < 0) {
+    out.signed_distance = max_distance;
+    return out;
+  }
+  const auto& t = mesh_.faces[out.face];
+  switch (feature) {
+    case 0:
+      out.normal = face_normal_[out.face];
+      break;
+    case 1:
+    case 2:
+    case 3:
+      out.normal = vertex_normal_[t[feature - 1]];
+      break;
+    default:
+      out.normal = edge_normal_[out.face][feature - 4];
+      break;
+  }
+  const double d = std::sqrt(best2);
+  out.signed_distance = (p - out.point).dot(out.normal) < 0 ? -d : d;
+  return out;
+}
+
+}  // namespace mjm::contact

@@ -1,0 +1,52 @@
+// Proximity queries on a closed triangle mesh in its own frame: closest point and signed
+// distance (negative inside), with the sign from angle-weighted pseudonormals (Bærentzen &
+// Aanæs 2005), which is exact at faces, edges and vertices of a closed, outward mesh. An AABB
+// tree (median splits) answers each query in O(log n). Also the per-vertex area (a third of
+// the adjacent faces' areas) and vertex adjacency that contact elements need.
+#pragma once
+
+#include <vector>
+
+#include "mjm/core/trimesh.hpp"
+
+namespace mjm::contact {
+
+class MeshQuery {
+ public:
+  explicit MeshQuery(const TriMesh& mesh);  // the mesh must outlive the query
+
+  struct Closest {
+    Vec3 point = Vec3::Zero();   // on the surface
+    Vec3 normal = Vec3::Zero();  // outward pseudonormal of the closest feature (unit)
+    double signed_distance = 0;  // < 0 inside [m]
+    int face = -1;
+  };
+  // Closest surface point to p (mesh frame); max_distance prunes the search (+∞: none).
+  Closest Query(const Vec3& p, double max_distance = 1e300) const;
+  bool Inside(const Vec3& p) const { return Query(p).signed_distance < 0; }
+
+  const TriMesh& mesh() const { return mesh_; }
+  const std::vector<double>& vertex_area() const { return vertex_area_; }    // [m²]
+  const std::vector<Vec3>& vertex_normal() const { return vertex_normal_; }  // unit, outward
+  const std::vector<std::vector<int>>& vertex_neighbours() const { return neighbours_; }
+
+ private:
+  struct Node {
+    Vec3 lo, hi;
+    int left = -1, right = -1;  // children, or −1 for a leaf
+    int begin = 0, end = 0;     // leaf: faces order_[begin, end)
+  };
+  int Build(int begin, int end);
+  void Search(int node, const Vec3& p, double& best2, Closest& out, int& feature) const;
+
+  const TriMesh& mesh_;
+  std::vector<int> order_;
+  std::vector<Node> nodes_;
+  std::vector<Vec3> face_normal_;
+  std::vector<std::array<Vec3, 3>> edge_normal_;  // pseudonormal of edge (k, k+1) of each face
+  std::vector<Vec3> vertex_normal_;
+  std::vector<double> vertex_area_;
+  std::vector<std::vector<int>> neighbours_;
+};
+
+}  // namespace mjm::contact

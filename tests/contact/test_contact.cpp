@@ -1,0 +1,204 @@
+// Mesh contact (work in progress toward issue 5): signed distances against analytic shapes;
+// a sphere pressed into a flat layer against the closed-form elastic-foundation force
+// (k × overlap volume) and Hertz (K δ^{3/2}); the result independent of the order of the pair.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "contact/mesh_contact.hpp"
+#include "contact/mesh_query.hpp"
+#include "mjm/core/dynamics.hpp"
+
+using namespace mjm;
+using namespace mjm::contact;
+
+namespace {
+
+TriMesh Icosphere(int levels, double R) {
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  TriMesh m;
+  for (auto v : std::vector<Vec3>{{-1, t, 0},
+                                  {1, t, 0},
+                                  {-1, -t, 0},
+                                  {1, -t, 0},
+                                  {0, -1, t},
+                                  {0, 1, t},
+                                  {0, -1, -t},
+                                  {0, 1, -t},
+                                  {t, 0, -1},
+                                  {t, 0, 1},
+                                  {-t, 0, -1},
+                                  {-t, 0, 1}})
+    m.vertices.push_back(v.normalized());
+  m.faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+             {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+             {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      auto key = std::minmax(a, b);
+      if (auto it = mid.find(key); it != mid.end()) return it->second;
+      m.vertices.push_back((m.vertices[a] + m.vertices[b]).normalized());
+      return mid[key] = static_cast<int>(m.vertices.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> f2;
+    for (auto f : m.faces) {
+      const int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
+      f2.push_back({f[0], a, c});
+      f2.push_back({f[1], b, a});
+      f2.push_back({f[2], c, b});
+      f2.push_back({a, b, c});
+    }
+    m.faces = f2;
+  }
+  for (Vec3& v : m.vertices) v *= R;
+  return m;
+}
+
+// Closed slab: an n×n grid of spacing s on top (z = 0) and bottom (z = −t), sides joined.
+TriMesh Slab(int n, double s, double thick) {
+  TriMesh m;
+  const double o = -0.5 * (n - 1) * s;
+  for (double z : {0.0, -thick})
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) m.vertices.push_back(Vec3(o + i * s, o + j * s, z));
+  auto id = [&](int layer, int i, int j) { return layer * n * n + j * n + i; };
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      m.faces.push_back({id(0, i, j), id(0, i + 1, j), id(0, i + 1, j + 1)});
+      m.faces.push_back({id(0, i, j), id(0, i + 1, j + 1), id(0, i, j + 1)});
+      m.faces.push_back({id(1, i, j), id(1, i + 1, j + 1), id(1, i + 1, j)});
+      m.faces.push_back({id(1, i, j), id(1, i, j + 1), id(1, i + 1, j + 1)});
+    }
+  // boundary loop, counter-clockwise seen from +z
+  std::vector<std::pair<int, int>> loop;
+  for (int i = 0; i + 1 < n; ++i) loop.push_back({i, 0});
+  for (int j = 0; j + 1 < n; ++j) loop.push_back({n - 1, j});
+  for (int i = n - 1; i > 0; --i) loop.push_back({i, n - 1});
+  for (int j = n - 1; j > 0; --j) loop.push_back({0, j});
+  for (size_t k = 0; k < loop.size(); ++k) {
+    const auto [i0, j0] = loop[k];
+    const auto [i1, j1] = loop[(k + 1) % loop.size()];
+    m.faces.push_back({id(0, i1, j1), id(0, i0, j0), id(1, i0, j0)});
+    m.faces.push_back({id(0, i1, j1), id(1, i0, j0), id(1, i1, j1)});
+  }
+  return m;
+}
+
+Body MeshBody(const std::string& name, BodyKind kind, std::shared_ptr<const TriMesh> mesh,
+              const Vec3& p) {
+  Body b;
+  b.name = name;
+  b.kind = kind;
+  b.mass = 0.1;
+  b.I_Bcm_B = Mat3::Identity() * 1e-5;
+  b.I_Bcm_B_inv = b.I_Bcm_B.inverse();
+  b.I_min = 1e-5;
+  b.p_WBo0 = p;
+  b.mesh = std::move(mesh);
+  return b;
+}
+
+// Vertical force on the sphere pressed δ into the slab.
+double SphereOnSlab(int level, double spacing, double delta, const ContactLaw& law,
+                    bool swapped = false, double* other = nullptr) {
+  const double R = 0.02;
+  auto sphere = std::make_shared<const TriMesh>(Icosphere(level, R));
+  const int n = static_cast<int>(std::round(0.03 / spacing)) * 2 + 1;  // grid through the origin
+  auto slab = std::make_shared<const TriMesh>(Slab(n, spacing, 0.01));
+  Model m;
+  Body s = MeshBody("sphere", BodyKind::kFree, sphere, Vec3(0, 0, R - delta));
+  Body p = MeshBody("slab", BodyKind::kFixed, slab, Vec3::Zero());
+  if (swapped) {
+    m.bodies.push_back(p);
+    m.bodies.push_back(s);
+  } else {
+    m.bodies.push_back(s);
+    m.bodies.push_back(p);
+  }
+  m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
+  m.Finalize();
+  Data d(m);
+  InitializeState(m, d);
+  const int sphere_index = swapped ? 1 : 0;
+  if (other) *other = d.element_out[13];  // max penetration
+  return d.wrench[sphere_index].f_W[kContact].z();
+}
+
+}  // namespace
+
+TEST(MeshQuery, SignedDistanceToASphereAndASlab) {
+  const double R = 0.02;
+  const TriMesh sphere = Icosphere(4, R);
+  const MeshQuery q(sphere);
+  for (const Vec3& p :
+       {Vec3(0.03, 0.001, -0.002), Vec3(0.001, -0.005, 0.003), Vec3(-0.012, 0.0, 0.0155)}) {
+    // the polyhedron lies inside the sphere by at most the sagitta (edge²/8R)
+    EXPECT_NEAR(q.Query(p).signed_distance, p.norm() - R, 3e-5) << p.transpose();
+  }
+  const TriMesh slab = Slab(11, 0.002, 0.01);
+  const MeshQuery qs(slab);
+  EXPECT_NEAR(qs.Query(Vec3(0.001, 0.002, -0.0003)).signed_distance, -0.0003, 1e-15);
+  EXPECT_NEAR(qs.Query(Vec3(0.001, 0.002, 0.004)).signed_distance, 0.004, 1e-15);
+  EXPECT_NEAR(qs.Query(Vec3(0.02, 0.0, 0.0)).signed_distance, 0.01, 1e-15);  // beyond the side
+  EXPECT_LT(qs.Query(Vec3(0.0099, 0.0099, -0.0001)).signed_distance, 0);  // near an inside corner
+}
+
+TEST(MeshContact, SphereOnElasticFoundationMatchesTheOverlapVolume) {
+  ContactLaw law;
+  law.kind = ContactLaw::Kind::kElasticFoundation;
+  law.youngs_modulus = 10e6;
+  law.poisson = 0.45;
+  law.thickness = 2e-3;
+  const double K =
+      law.youngs_modulus * (1 - law.poisson) / ((1 + law.poisson) * (1 - 2 * law.poisson));
+  const double R = 0.02;
+  double prev = 1;
+  for (int level : {4, 5}) {
+    const double spacing = level == 4 ? 1e-3 : 0.5e-3;
+    for (double delta : {0.3e-3, 0.6e-3}) {
+      // linear elastic foundation on a flat layer: F = (K/h) ∫ δ dA = (K/h) V_cap
+      const double exact = K / law.thickness * kPi * delta * delta * (R - delta / 3);
+      const double F = SphereOnSlab(level, spacing, delta, law);
+      const double err = std::abs(F - exact) / exact;
+      if (level == 5) {
+        EXPECT_LT(err, 0.03) << "delta " << delta << " F " << F << " exact " << exact;
+      }
+      if (delta == 0.6e-3) {
+        EXPECT_LT(err, prev + 1e-12) << "refinement must not make it worse";
+        prev = err;
+      }
+    }
+  }
+}
+
+TEST(MeshContact, HertzSphereOnPlaneWithinTwoPercent) {
+  ContactLaw law;
+  law.kind = ContactLaw::Kind::kHuntCrossley;
+  const double R = 0.02, Estar = 5e6;
+  law.stiffness = 4.0 / 3 * Estar * std::sqrt(R);  // Hertz: F = (4/3) E* √R δ^{3/2}
+  for (double delta : {0.2e-3, 0.5e-3, 1e-3}) {
+    double pen;
+    const double F = SphereOnSlab(5, 0.5e-3, delta, law, false, &pen);
+    const double exact = law.stiffness * std::pow(delta, 1.5);
+    EXPECT_NEAR(F, exact, 0.02 * exact) << delta;
+    EXPECT_NEAR(pen, delta,
+                0.01 * delta);  // the slab vertex under the centre sees the full approach
+  }
+}
+
+TEST(MeshContact, SwappingTheBodiesGivesTheSameForce) {
+  ContactLaw law;
+  law.kind = ContactLaw::Kind::kElasticFoundationNonlinear;
+  law.youngs_modulus = 10e6;
+  law.thickness = 2e-3;
+  const double f1 = SphereOnSlab(4, 1e-3, 0.5e-3, law, false);
+  const double f2 = SphereOnSlab(4, 1e-3, 0.5e-3, law, true);
+  // The law is symmetric, but FCL reports a slightly different set of crossing triangles when
+  // the pair is swapped (round-off in the transformed tests), which changes a rim element or
+  // two (94 vs 95 here): 0.3 %. Open item for issue 5: seed the region growth independently
+  // of the order.
+  EXPECT_NEAR(f1, f2, 0.01 * std::abs(f1));
+  EXPECT_GT(f1, 0);
+}
