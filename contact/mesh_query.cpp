@@ -62,7 +62,8 @@ MeshQuery::MeshQuery(const TriMesh& mesh) : mesh_(mesh) {
       vertex_normal_[v] += angle * face_normal_[f];  // angle-weighted
       vertex_area_[v] += area / 3;
       neighbours_[v].push_back(v1);
-      edge_sum[std::minmax(v, v1)] += face_normal_[f];
+      edge_sum.try_emplace(std::minmax(v, v1), Vec3::Zero()).first->second +=
+          face_normal_[f];  // Eigen does not zero-initialise
     }
   }
   for (auto& n : vertex_normal_) n.normalize();

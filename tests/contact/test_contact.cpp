@@ -195,10 +195,6 @@ TEST(MeshContact, SwappingTheBodiesGivesTheSameForce) {
   law.thickness = 2e-3;
   const double f1 = SphereOnSlab(4, 1e-3, 0.5e-3, law, false);
   const double f2 = SphereOnSlab(4, 1e-3, 0.5e-3, law, true);
-  // The law is symmetric, but FCL reports a slightly different set of crossing triangles when
-  // the pair is swapped (round-off in the transformed tests), which changes a rim element or
-  // two (94 vs 95 here): 0.3 %. Open item for issue 5: seed the region growth independently
-  // of the order.
-  EXPECT_NEAR(f1, f2, 0.01 * std::abs(f1));
+  EXPECT_NEAR(f1, f2, 1e-9 * std::abs(f1));  // both directions, each weighted ½
   EXPECT_GT(f1, 0);
 }
