@@ -14,3 +14,10 @@ for bone in ulna radius; do
   seed=$((seed + 1))
 done
 rm -rf "$tmp"
+# Two spheres for the contact example (radius 20 mm at 1.2 mm edges, 40 mm at 2.4 mm edges).
+tmp=$(mktemp -d)
+"$mjm" mesh synth sphere:0.02 -o "$tmp/r20.xyz" --points 20000 --noise 0.01mm
+"$mjm" mesh reconstruct "$tmp/r20.xyz" -q --edge 1.2mm -o cases/geometry/ball_r20.stl
+"$mjm" mesh synth sphere:0.04 -o "$tmp/r40.xyz" --points 40000 --noise 0.01mm
+"$mjm" mesh reconstruct "$tmp/r40.xyz" -q --edge 2.4mm -o cases/geometry/ball_r40.stl
+rm -rf "$tmp"

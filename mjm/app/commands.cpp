@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -103,7 +104,7 @@ int CmdRun(const RunOptions& opt) {
   }
 
   // Output folder: never mix two runs' files.
-  const char* run_files[] = {"summary.json", "bodies.csv", "tissues.csv"};
+  const char* run_files[] = {"summary.json", "bodies.csv", "tissues.csv", "contacts.csv"};
   std::error_code ec;
   if (fs::exists(opt.out_dir, ec) && !fs::is_directory(opt.out_dir, ec)) {
     std::fprintf(stderr, "%s: exists and is not a folder\n", opt.out_dir.c_str());
@@ -187,6 +188,11 @@ int CmdRun(const RunOptions& opt) {
       peaks[name] = {{"min", st.min}, {"t_min", st.t_min}, {"max", st.max}, {"t_max", st.t_max}};
   j["channels"] = peaks;
   j["outputs"] = {"bodies.csv", "tissues.csv"};
+  for (const auto& e : model.elements)
+    if (e->type() == "contact") {
+      j["outputs"].push_back("contacts.csv");
+      break;
+    }
   try {
     WriteFileAtomic((fs::path(opt.out_dir) / "summary.json").string(), j.dump(2) + "\n");
   } catch (const std::exception& e) {
@@ -211,7 +217,10 @@ int CmdRun(const RunOptions& opt) {
                   it->second.max);
   }
   for (const auto& w : res.warnings) std::printf("  warning: %s\n", w.c_str());
-  std::printf("  outputs: %s/{summary.json, bodies.csv, tissues.csv}\n", opt.out_dir.c_str());
+  const bool has_contacts = std::any_of(model.elements.begin(), model.elements.end(),
+                                        [](const auto& e) { return e->type() == "contact"; });
+  std::printf("  outputs: %s/{summary.json, bodies.csv, tissues.csv%s}\n", opt.out_dir.c_str(),
+              has_contacts ? ", contacts.csv" : "");
   if (res.status == "failed") {
     std::fprintf(stderr, "%s: run failed: %s\n", opt.case_path.c_str(), res.message.c_str());
     return kExitRunFailed;

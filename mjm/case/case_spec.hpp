@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "contact/mesh_contact.hpp"
 #include "mjm/core/input_error.hpp"
 #include "mjm/core/model.hpp"
 #include "tissues/force_law.hpp"
@@ -124,6 +125,13 @@ struct LoadSpec {
   TimeFunctionPtr magnitude;  // [N] or [N m]
 };
 
+struct ContactSpec {
+  std::string name, path;
+  Mark mark;
+  BodyRef body1, body2;
+  contact::ContactLaw law;
+};
+
 // A named pose: body frames placed for calibration (bodies not listed keep their initial pose).
 struct PoseSpec {
   std::string name;
@@ -142,6 +150,7 @@ struct CaseSpec {
   std::vector<TissueSpec> tissues;
   std::vector<LoadSpec> loads;
   std::vector<PoseSpec> poses;
+  std::vector<ContactSpec> contacts;
 };
 
 // Reads a case file. Throws InputError with file:line:col on any problem.

@@ -256,6 +256,27 @@ Model Compile(const CaseSpec& spec) {
     }
   }
 
+  for (const ContactSpec& c : spec.contacts) {
+    if (auto it = names.find(c.name); it != names.end())
+      throw InputError(
+          spec.file, c.mark, c.path,
+          "duplicate element name '" + c.name + "' (first used by " + it->second + ")");
+    names[c.name] = c.path;
+    const int a = Lookup(spec, m, c.body1, c.path, "body1");
+    const int b = Lookup(spec, m, c.body2, c.path, "body2");
+    for (const BodyRef* ref : {&c.body1, &c.body2})
+      if (!m.bodies[m.FindBody(ref->name)].mesh)
+        throw InputError(
+            spec.file, ref->mark, c.path,
+            "body '" + ref->name +
+                "' has no mesh: a contact pair needs 'geometry: {mesh: …}' on both bodies");
+    try {
+      m.elements.push_back(std::make_unique<contact::MeshContact>(c.name, m, a, b, c.law));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(spec.file, c.mark, c.path, e.what());
+    }
+  }
+
   names.clear();
   for (const LoadSpec& l : spec.loads) {
     if (auto it = names.find(l.name); it != names.end())

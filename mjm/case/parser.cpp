@@ -891,6 +891,51 @@ LoadSpec ParseLoad(const Reader& r, const YAML::Node& n, size_t i) {
   return l;
 }
 
+ContactSpec ParseContact(const Reader& r, const YAML::Node& n, size_t i) {
+  ContactSpec c;
+  StartElement(r, n, "contacts", i, "a contact pair", c.mark, c.path);
+  const std::string& p = c.path;
+  r.CheckKeys(n, p,
+              {"name", "body1", "body2", "law", "stiffness", "youngs_modulus", "poisson",
+               "thickness", "radius", "dissipation", "friction", "slip_velocity"});
+  c.name = r.String(r.Required(n, "name", p), p, "name");
+  c.body1 = Ref(r, n, "body1", p);
+  c.body2 = Ref(r, n, "body2", p);
+  using K = contact::ContactLaw::Kind;
+  const std::string law =
+      r.Choice(r.Required(n, "law", p), p, "law",
+               {"penalty", "elastic_foundation", "elastic_foundation_nonlinear", "hunt_crossley"});
+  contact::ContactLaw& L = c.law;
+  L.kind = law == "penalty"              ? K::kPenalty
+           : law == "elastic_foundation" ? K::kElasticFoundation
+           : law == "hunt_crossley"      ? K::kHuntCrossley
+                                         : K::kElasticFoundationNonlinear;
+  if (L.kind == K::kPenalty)
+    L.stiffness =
+        r.Positive(r.Required(n, "stiffness", p), Dimension{1, -2, -2}, p, "stiffness");  // Pa/m
+  if (L.kind ==
+      K::kHuntCrossley) {  // Hertz: K_H = (4/3) E* √R from the effective modulus and radius
+    const double E =
+        r.Positive(r.Required(n, "youngs_modulus", p), Dimension{1, -1, -2}, p, "youngs_modulus");
+    const double R = r.Positive(r.Required(n, "radius", p), dim::kLength, p, "radius");
+    L.stiffness = 4.0 / 3.0 * E * std::sqrt(R);
+  }
+  if (L.kind != K::kHuntCrossley && n["radius"])
+    r.Fail(n["radius"], p, "'radius' is for the hunt_crossley law");
+  if (L.kind == K::kElasticFoundation || L.kind == K::kElasticFoundationNonlinear) {
+    L.youngs_modulus =
+        r.Positive(r.Required(n, "youngs_modulus", p), Dimension{1, -1, -2}, p, "youngs_modulus");
+    L.thickness = r.Positive(r.Required(n, "thickness", p), dim::kLength, p, "thickness");
+    if (n["poisson"]) L.poisson = r.Quantity(n["poisson"], dim::kNone, p, "poisson");
+  }
+  if (n["dissipation"])
+    L.dissipation = r.Quantity(n["dissipation"], Dimension{0, -1, 1}, p, "dissipation");
+  if (n["friction"]) L.friction = r.Quantity(n["friction"], dim::kNone, p, "friction");
+  if (n["slip_velocity"])
+    L.slip_velocity = r.Positive(n["slip_velocity"], dim::kVelocity, p, "slip_velocity");
+  return c;
+}
+
 template <class T, class F>
 std::vector<T> ParseList(const Reader& r, const YAML::Node& n, const std::string& section, F f) {
   std::vector<T> out;
@@ -908,7 +953,7 @@ CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::s
   r.RequireMap(root, "", "the case file");
   r.CheckKeys(root, "",
               {"mjm", "name", "description", "gravity", "settings", "output", "bodies", "tissues",
-               "loads", "poses"});
+               "loads", "poses", "contacts"});
   if (root["mjm"]) {
     const double v = r.Quantity(root["mjm"], dim::kNone, "", "mjm");
     if (v != 1) r.Fail(root["mjm"], "", "unsupported case format version (this mjm reads 1)");
@@ -921,6 +966,7 @@ CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::s
   spec.bodies = ParseList<BodySpec>(r, r.Required(root, "bodies", ""), "bodies", ParseBody);
   spec.tissues = ParseList<TissueSpec>(r, root["tissues"], "tissues", ParseTissue);
   spec.loads = ParseList<LoadSpec>(r, root["loads"], "loads", ParseLoad);
+  spec.contacts = ParseList<ContactSpec>(r, root["contacts"], "contacts", ParseContact);
   if (const YAML::Node pn = root["poses"]) {
     r.RequireMap(pn, "poses", "'poses'");
     for (const auto& kv : pn) {

@@ -30,10 +30,11 @@ std::vector<std::string> BodyColumns(const Model& model) {
   return c;
 }
 
-std::vector<std::string> TissueColumns(const Model& model) {
+std::vector<std::string> TissueColumns(const Model& model, bool contacts) {
   std::vector<std::string> c = {"t"};
   for (const auto& e : model.elements)
-    for (const auto& n : e->OutputNames()) c.push_back(e->name() + "." + n);
+    if ((e->type() == "contact") == contacts)
+      for (const auto& n : e->OutputNames()) c.push_back(e->name() + "." + n);
   return c;
 }
 
@@ -64,11 +65,13 @@ CsvRunWriter::CsvRunWriter(const Model& model, const std::string& out_dir) : out
     std::fputc('\n', f.f);
   };
   open(bodies_, "bodies.csv", BodyColumns(model));
-  open(tissues_, "tissues.csv", TissueColumns(model));
+  open(tissues_, "tissues.csv", TissueColumns(model, false));
+  if (TissueColumns(model, true).size() > 1)
+    open(contacts_, "contacts.csv", TissueColumns(model, true));
 }
 
 CsvRunWriter::~CsvRunWriter() {
-  for (File* f : {&bodies_, &tissues_})
+  for (File* f : {&bodies_, &tissues_, &contacts_})
     if (f->f) std::fclose(f->f);
 }
 
@@ -106,25 +109,34 @@ void CsvRunWriter::Sample(const Model& model, const Data& data) {
     }
   }
   Row(bodies_, row_);
-  row_.clear();
-  row_.push_back(data.t);
-  for (double v : data.element_out) row_.push_back(v);
-  Row(tissues_, row_);
+  for (File* f : {&tissues_, &contacts_}) {
+    if (!f->f) continue;
+    const bool contacts = f == &contacts_;
+    row_.clear();
+    row_.push_back(data.t);
+    for (size_t e = 0; e < model.elements.size(); ++e) {
+      if ((model.elements[e]->type() == "contact") != contacts) continue;
+      const int o = model.element_output_offset[e];
+      const int n = static_cast<int>(model.elements[e]->OutputNames().size());
+      for (int k = 0; k < n; ++k) row_.push_back(data.element_out[o + k]);
+    }
+    Row(*f, row_);
+  }
   if (++rows_ % 64 == 0) {
-    std::fflush(bodies_.f);
-    std::fflush(tissues_.f);
+    for (File* f : {&bodies_, &tissues_, &contacts_})
+      if (f->f) std::fflush(f->f);
   }
 }
 
 std::map<std::string, ColumnStats> CsvRunWriter::Stats() const {
   std::map<std::string, ColumnStats> m;
-  for (const File* f : {&bodies_, &tissues_})
+  for (const File* f : {&bodies_, &tissues_, &contacts_})
     for (size_t i = 1; i < f->columns.size(); ++i) m[f->columns[i]] = f->stats[i];
   return m;
 }
 
 void CsvRunWriter::Finish() {
-  for (File* f : {&bodies_, &tissues_}) {
+  for (File* f : {&bodies_, &tissues_, &contacts_}) {
     if (!f->f) continue;
     const bool ok = std::fflush(f->f) == 0;
     std::fclose(f->f);

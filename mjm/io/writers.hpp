@@ -16,8 +16,9 @@ namespace mjm {
 
 // Column names: "t", then "<body>.<quantity>" for every body.
 std::vector<std::string> BodyColumns(const Model& model);
-// "t", then "<element>.<channel>".
-std::vector<std::string> TissueColumns(const Model& model);
+// "t", then "<element>.<channel>" of the tissue elements (contacts = false) or of the contact
+// pairs (contacts = true, written to contacts.csv).
+std::vector<std::string> TissueColumns(const Model& model, bool contacts = false);
 
 // Running extremes of a column, for summaries.
 struct ColumnStats {
@@ -46,7 +47,7 @@ class CsvRunWriter final : public SampleSink {
   };
   void Row(File& file, const std::vector<double>& values);
   std::string out_dir_;
-  File bodies_, tissues_;
+  File bodies_, tissues_, contacts_;
   std::vector<double> row_;
   long rows_ = 0;
 };

@@ -373,3 +373,33 @@ TEST(CaseParser, SlackLengthAtANamedReferencePose) {
       "case.yaml:16:21: tissues[0] 'ACL': 'reference_pose' names pose 'flexed', which is not in "
       "'poses' (poses: extended)");
 }
+
+TEST(CaseParser, ContactPairsNeedMeshesAndALaw) {
+  const std::string base =
+      "settings: {t_end: 0.1 s, integrator: dopri5, dt: 0.1 ms}\n"                // 1
+      "bodies:\n"                                                                 // 2
+      "  - {name: base, type: fixed, geometry: {mesh: geometry/ball_r40.stl}}\n"  // 3
+      "  - {name: ball, geometry: {mesh: geometry/ball_r20.stl, density: 1000 kg/m^3}, position: "
+      "[0, 0, 0.0595]}\n"                                   // 4
+      "  - {name: bare, mass: 1 kg, inertia: [1, 1, 1]}\n"  // 5
+      "contacts:\n"                                         // 6
+      "  - {name: c, body1: ball, body2: base, law: elastic_foundation, youngs_modulus: 5 MPa, "
+      "thickness: 2 mm}\n";  // 7
+  const std::string dir = std::string(MJM_SOURCE_DIR) + "/cases";
+  const Model m = Compile(ParseCaseString(base, "case.yaml", dir));
+  ASSERT_EQ(m.elements.size(), 1u);
+  EXPECT_EQ(m.elements[0]->type(), "contact");
+  Data d(m);
+  InitializeState(m, d);
+  EXPECT_GT(d.element_out[3], 0.0);  // 0.5 mm overlap at the start: a contact force
+  EXPECT_EQ(ErrorIn(Replace(base, "body2: base", "body2: bare"), dir),
+            "case.yaml:7:35: contacts[0] 'c': body 'bare' has no mesh: a contact pair needs "
+            "'geometry: {mesh: …}' on "
+            "both bodies");
+  EXPECT_EQ(ErrorIn(Replace(base, ", thickness: 2 mm", ""), dir),
+            "case.yaml:7:5: contacts[0] 'c': missing required key 'thickness'");
+  EXPECT_EQ(ErrorIn(Replace(base, "youngs_modulus: 5 MPa", "youngs_modulus: 5 mm"), dir),
+            "case.yaml:7:82: contacts[0] 'c': 'youngs_modulus' expects a quantity in kg*m^-1*s^-2, "
+            "but '5 mm' "
+            "is a length (m, mm)");
+}
