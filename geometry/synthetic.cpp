@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -109,6 +110,48 @@ PointCloud SampleSurface(const Implicit& f, const Vec3& lo, const Vec3& hi, int 
     pc.points.push_back(c +
                         Vec3(2 * U(rng) - 1, 2 * U(rng) - 1, 2 * U(rng) - 1).cwiseProduct(half));
   return pc;
+}
+
+TriMesh Icosphere(int levels, double R) {
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  TriMesh m;
+  for (auto v : std::vector<Vec3>{{-1, t, 0},
+                                  {1, t, 0},
+                                  {-1, -t, 0},
+                                  {1, -t, 0},
+                                  {0, -1, t},
+                                  {0, 1, t},
+                                  {0, -1, -t},
+                                  {0, 1, -t},
+                                  {t, 0, -1},
+                                  {t, 0, 1},
+                                  {-t, 0, -1},
+                                  {-t, 0, 1}})
+    m.vertices.push_back(v.normalized());
+  m.faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+             {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+             {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      m.vertices.push_back((m.vertices[a] + m.vertices[b]).normalized());
+      return mid[key] = static_cast<int>(m.vertices.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> f2;
+    for (auto f : m.faces) {
+      const int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
+      f2.push_back({f[0], a, c});
+      f2.push_back({f[1], b, a});
+      f2.push_back({f[2], c, b});
+      f2.push_back({a, b, c});
+    }
+    m.faces = f2;
+  }
+  for (Vec3& v : m.vertices) v *= R;
+  return m;
 }
 
 PointCloud SyntheticCloud(const std::string& spec, int n, const NoiseSpec& noise) {

@@ -31,6 +31,10 @@ Implicit BoneShape(const std::string& name);     // "ulna" or "radius"
 PointCloud SampleSurface(const Implicit& f, const Vec3& lo, const Vec3& hi, int n,
                          const NoiseSpec& noise, const std::string& label);
 
+// Icosahedral sphere mesh of radius R [m] after `levels` midpoint subdivisions (20·4^levels
+// faces), closed and outward.
+TriMesh Icosphere(int levels, double R);
+
 // Convenience: a named shape ("sphere:R", "ellipsoid:a,b,c", "capsule:r,L", "ulna", "radius",
 // lengths in m) sampled with n points.
 PointCloud SyntheticCloud(const std::string& spec, int n, const NoiseSpec& noise);

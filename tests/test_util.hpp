@@ -53,6 +53,14 @@ class Recorder final : public SampleSink {
   Probe probe_;
 };
 
+// ∫ₐᵇ f by composite Simpson with n (even) panels: an oracle independent of analytic integrals.
+inline double Simpson(const std::function<double(double)>& f, double a, double b, int n = 2000) {
+  const double h = (b - a) / n;
+  double s = f(a) + f(b);
+  for (int i = 1; i < n; ++i) s += (i % 2 ? 4 : 2) * f(a + i * h);
+  return s * h / 3;
+}
+
 // Times where the sampled signal crosses zero upwards, linearly interpolated.
 inline std::vector<double> UpwardZeroCrossings(const std::vector<double>& t,
                                                const std::vector<double>& y) {

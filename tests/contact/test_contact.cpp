@@ -8,53 +8,14 @@
 
 #include "contact/mesh_contact.hpp"
 #include "contact/mesh_query.hpp"
+#include "geometry/synthetic.hpp"
 #include "mjm/core/dynamics.hpp"
 
 using namespace mjm;
 using namespace mjm::contact;
+using mjm::geometry::Icosphere;
 
 namespace {
-
-TriMesh Icosphere(int levels, double R) {
-  const double t = (1 + std::sqrt(5.0)) / 2;
-  TriMesh m;
-  for (auto v : std::vector<Vec3>{{-1, t, 0},
-                                  {1, t, 0},
-                                  {-1, -t, 0},
-                                  {1, -t, 0},
-                                  {0, -1, t},
-                                  {0, 1, t},
-                                  {0, -1, -t},
-                                  {0, 1, -t},
-                                  {t, 0, -1},
-                                  {t, 0, 1},
-                                  {-t, 0, -1},
-                                  {-t, 0, 1}})
-    m.vertices.push_back(v.normalized());
-  m.faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-             {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-             {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      auto key = std::minmax(a, b);
-      if (auto it = mid.find(key); it != mid.end()) return it->second;
-      m.vertices.push_back((m.vertices[a] + m.vertices[b]).normalized());
-      return mid[key] = static_cast<int>(m.vertices.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> f2;
-    for (auto f : m.faces) {
-      const int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
-      f2.push_back({f[0], a, c});
-      f2.push_back({f[1], b, a});
-      f2.push_back({f[2], c, b});
-      f2.push_back({a, b, c});
-    }
-    m.faces = f2;
-  }
-  for (Vec3& v : m.vertices) v *= R;
-  return m;
-}
 
 // Closed slab: an n×n grid of spacing s on top (z = 0) and bottom (z = −t), sides joined.
 TriMesh Slab(int n, double s, double thick) {

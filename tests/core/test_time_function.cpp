@@ -1,6 +1,8 @@
 // Time functions against closed forms, finite differences and Simpson quadrature.
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include <cmath>
 #include <functional>
 
@@ -10,14 +12,6 @@
 using namespace mjm;
 
 namespace {
-
-// ∫₀ᵗ f by composite Simpson with n panels (independent of the analytic antiderivatives).
-double Simpson(const std::function<double(double)>& f, double a, double b, int n = 2000) {
-  const double h = (b - a) / n;
-  double s = f(a) + f(b);
-  for (int i = 1; i < n; ++i) s += (i % 2 ? 4 : 2) * f(a + i * h);
-  return s * h / 3;
-}
 
 // Checks D1, D2 by central differences and Int1, Int2 by quadrature at the given times.
 void CheckConsistency(const TimeFunction& f, const std::vector<double>& times, double tol) {
@@ -29,9 +23,9 @@ void CheckConsistency(const TimeFunction& f, const std::vector<double>& times, d
         << f.Describe() << " t=" << t;
     EXPECT_NEAR(d2, (f.D1(t + h) - f.D1(t - h)) / (2 * h), tol * std::max(1.0, std::abs(d2)))
         << f.Describe() << " t=" << t;
-    EXPECT_NEAR(f.Int1(t), Simpson([&](double s) { return f.Value(s); }, 0, t), tol)
+    EXPECT_NEAR(f.Int1(t), mjm::test::Simpson([&](double s) { return f.Value(s); }, 0, t), tol)
         << f.Describe() << " t=" << t;
-    EXPECT_NEAR(f.Int2(t), Simpson([&](double s) { return f.Int1(s); }, 0, t), tol)
+    EXPECT_NEAR(f.Int2(t), mjm::test::Simpson([&](double s) { return f.Int1(s); }, 0, t), tol)
         << f.Describe() << " t=" << t;
   }
 }

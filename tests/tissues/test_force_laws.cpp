@@ -2,6 +2,8 @@
 // and stiffness (central differences), and continuity at the region transitions.
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include <cmath>
 #include <functional>
 
@@ -11,16 +13,9 @@ using namespace mjm;
 
 namespace {
 
-double Simpson(const std::function<double(double)>& f, double a, double b, int n = 4000) {
-  const double h = (b - a) / n;
-  double s = f(a) + f(b);
-  for (int i = 1; i < n; ++i) s += (i % 2 ? 4 : 2) * f(a + i * h);
-  return s * h / 3;
-}
-
 void CheckEnergyAndStiffness(const ForceLaw& law, const std::vector<double>& xs, double tol) {
   for (double x : xs) {
-    const double V = Simpson([&](double s) { return law.Force(s); }, 0, x);
+    const double V = mjm::test::Simpson([&](double s) { return law.Force(s); }, 0, x, 4000);
     EXPECT_NEAR(law.Energy(x), V, tol * std::max(1.0, std::abs(V))) << law.Describe() << " x=" << x;
     const double h = 1e-7 * std::max(1.0, std::abs(x));
     const double k = (law.Force(x + h) - law.Force(x - h)) / (2 * h);
