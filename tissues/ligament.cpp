@@ -72,7 +72,7 @@ void Ligament::PostStep(const Model&, Data& data, double* discrete,
   }
 }
 
-void Ligament::StiffnessLinks(const Model& model, std::vector<StiffnessLink>& links) const {
+void Ligament::StiffnessLinks(const Model&, std::vector<StiffnessLink>& links) const {
   // Largest slope of the law over the working range up to twice the failure or 50 % strain.
   double kmax = 0;
   const double xmax = var_ == LawVariable::kStrain ? 0.5 : (fail_ ? 1.5 * *fail_ : 0.5 * L0_);
@@ -85,7 +85,6 @@ void Ligament::StiffnessLinks(const Model& model, std::vector<StiffnessLink>& li
   l.r_b = path_.last_offset();
   l.k = k;
   l.c = c_;
-  (void)model;
   links.push_back(l);
 }
 

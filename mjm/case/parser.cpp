@@ -640,7 +640,6 @@ LawSpec ParseLaw(const Reader& r, const YAML::Node& n, const std::string& p, con
     if (!allow_strain) r.Fail(n["variable"], p, "'" + k + "variable' only applies to ligaments");
     strain = r.Choice(n["variable"], p, k + "variable", {"strain", "deflection"}) == "strain";
   };
-  const Dimension x_dim = (rotational || strain) ? dim::kNone : dim::kLength;
   try {
     if (type == "linear") {
       r.CheckKeys(n, p, {"type", "stiffness", "variable"});
@@ -695,7 +694,6 @@ LawSpec ParseLaw(const Reader& r, const YAML::Node& n, const std::string& p, con
   } catch (const std::invalid_argument& e) {
     r.Fail(n, p, "'" + key + "': " + e.what());
   }
-  (void)x_dim;
   ls.variable = strain ? LawVariable::kStrain : LawVariable::kDeflection;
   return ls;
 }
