@@ -10,6 +10,8 @@
 #include "contact/mesh_query.hpp"
 #include "geometry/synthetic.hpp"
 #include "mjm/core/dynamics.hpp"
+#include "mjm/core/simulator.hpp"
+#include "test_util.hpp"
 
 using namespace mjm;
 using namespace mjm::contact;
@@ -158,4 +160,46 @@ TEST(MeshContact, SwappingTheBodiesGivesTheSameForce) {
   const double f2 = SphereOnSlab(4, 1e-3, 0.5e-3, law, true);
   EXPECT_NEAR(f1, f2, 1e-9 * std::abs(f1));  // both directions, each weighted ½
   EXPECT_GT(f1, 0);
+}
+
+TEST(MeshContact, RestingBallCarriesItsWeightWithoutChatter) {
+  ContactLaw law;
+  law.kind = ContactLaw::Kind::kElasticFoundation;
+  law.youngs_modulus = 2e6;
+  law.thickness = 2e-3;
+  // α = 100 s/m damps the ball's bounce on the layer within the first 0.4 s (with α = 5 s/m it
+  // still rings by ±6 % at 0.6 s); at rest the damping adds nothing to the static force
+  law.dissipation = 100.0;  // [s/m]
+  const double R = 0.02;
+  auto sphere = std::make_shared<const TriMesh>(Icosphere(3, R));
+  auto slab = std::make_shared<const TriMesh>(Slab(31, 2e-3, 0.01));
+  Model m;
+  Body ball = MeshBody("ball", BodyKind::kFree, sphere, Vec3(0, 0, R + 0.2e-3));
+  ball.mass = 0.3;
+  ball.I_Bcm_B = Mat3::Identity() * 0.4 * 0.3 * R * R;
+  ball.I_Bcm_B_inv = ball.I_Bcm_B.inverse();
+  ball.I_min = 0.4 * 0.3 * R * R;
+  m.bodies.push_back(ball);
+  m.bodies.push_back(MeshBody("slab", BodyKind::kFixed, slab, Vec3::Zero()));
+  m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
+  m.gravity = Vec3(0, 0, -kStandardGravity);
+  m.settings.integrator = IntegratorKind::kDormandPrince;
+  m.settings.rtol = 1e-7;
+  m.settings.atol = 1e-10;
+  m.settings.dt_max = 1e-3;
+  m.settings.t_end = 0.6;
+  m.settings.output_dt = 5e-3;
+  m.Finalize();
+  Data d(m);
+  mjm::test::Recorder rec(
+      [](const Model&, const Data& data) { return std::vector<double>{data.element_out[2]}; });
+  const RunResult r = Simulate(m, d, rec, {});
+  ASSERT_EQ(r.status, "completed") << r.message;
+  const double W = 0.3 * kStandardGravity;
+  double fmin = 1e9, fmax = -1e9;
+  for (size_t i = 0; i < rec.t.size(); ++i)
+    if (rec.t[i] > 0.4)
+      fmin = std::min(fmin, rec.rows[i][0]), fmax = std::max(fmax, rec.rows[i][0]);
+  EXPECT_NEAR(0.5 * (fmin + fmax), W, 0.005 * W);  // carries its weight
+  EXPECT_LT(fmax - fmin, 0.005 * W);               // and has settled: no chatter
 }
