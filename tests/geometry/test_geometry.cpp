@@ -300,3 +300,24 @@ TEST(Reconstruction, SimplificationAndDecimationKeepAClosedSurface) {
   // (measured 2.9 %), hence a looser bound than for the dense clouds
   EXPECT_NEAR(ComputeMassProperties(b, 1).volume, V, 0.04 * V);
 }
+
+TEST(MeshIo, PointCloudsFromPlyAndCsvWithUnits) {
+  const fs::path dir = fs::temp_directory_path() / ("mjm_geom_pc_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string ply = (dir / "c.ply").string();
+  std::ofstream(ply) << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float "
+                        "y\nproperty float z\n"
+                        "property float nx\nproperty float ny\nproperty float nz\nend_header\n"
+                        "10 0 0 1 0 0\n0 20 0 0 1 0\n0 0 30 0 0 1\n";
+  const PointCloud a = ReadPointCloud(ply, 1e-3);  // mm
+  ASSERT_EQ(a.points.size(), 3u);
+  EXPECT_NEAR((a.points[2] - Vec3(0, 0, 0.03)).norm(), 0, 1e-9);
+  ASSERT_EQ(a.normals.size(), 3u);
+  EXPECT_NEAR(a.normals[1].y(), 1.0, 1e-6);
+  const std::string csv = (dir / "c.csv").string();
+  std::ofstream(csv) << "x,y,z\n# a comment\n1,2,3\n4,5,6\n";
+  const PointCloud b = ReadPointCloud(csv, 1e-3);
+  ASSERT_EQ(b.points.size(), 2u);
+  EXPECT_NEAR(b.points[1].z(), 0.006, 1e-15);
+  EXPECT_TRUE(b.normals.empty());
+}
