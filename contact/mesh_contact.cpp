@@ -99,6 +99,10 @@ MeshContact::MeshContact(std::string name, const Model& model, int body_a, int b
   stack_.reserve(std::max(mesh_a_->vertices.size(), mesh_b_->vertices.size()));
   samples_a_.reserve(mesh_a_->vertices.size());
   samples_b_.reserve(mesh_b_->vertices.size());
+  pressure_a_.assign(mesh_a_->vertices.size(), 0.0);
+  depth_a_.assign(mesh_a_->vertices.size(), 0.0);
+  pressure_b_.assign(mesh_b_->vertices.size(), 0.0);
+  depth_b_.assign(mesh_b_->vertices.size(), 0.0);
 }
 
 MeshContact::~MeshContact() = default;
@@ -129,7 +133,7 @@ void MeshContact::Collect(const Model& m, const Data& d, int body, int other, co
     const Vec3 v_rel = ko.PointVelocityW(ko.R_WB.transpose() * (p_W - ko.p_WBcm)) -
                        kt.PointVelocityW(kt.R_WB.transpose() * (p_W - kt.p_WBcm));
     const double rate = -v_rel.dot(n_W);
-    out.push_back({p_W, n_W, v_rel + rate * n_W, delta, rate, own.vertex_area()[v]});
+    out.push_back({p_W, n_W, v_rel + rate * n_W, delta, rate, own.vertex_area()[v], v});
   }
 }
 
@@ -148,6 +152,9 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
                              false);  // all intersecting triangle pairs, no FCL contact geometry
   fcl::CollisionResultd res;
   fcl::collide(&oa, &ob, req, res);
+  // clear the output fields of the previous evaluation's elements
+  for (const Sample& e : samples_a_) pressure_a_[e.vertex] = depth_a_[e.vertex] = 0;
+  for (const Sample& e : samples_b_) pressure_b_[e.vertex] = depth_b_[e.vertex] = 0;
   seeds_a_.clear();
   seeds_b_.clear();
   for (size_t i = 0; i < res.numContacts(); ++i) {
@@ -188,8 +195,8 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
       if (!deepest || e.delta > deepest->delta) deepest = &e, on_a = true;
     for (const Sample& e : samples_b_)
       if (!deepest || e.delta > deepest->delta) deepest = &e, on_a = false;
-    for (const Sample& e : samples_a_) area += wa * e.area;
-    for (const Sample& e : samples_b_) area += wb * e.area;
+    for (const Sample& e : samples_a_) area += wa * e.area, depth_a_[e.vertex] = e.delta;
+    for (const Sample& e : samples_b_) area += wb * e.area, depth_b_[e.vertex] = e.delta;
     if (deepest) {
       const double fe = law_.Elastic(deepest->delta);
       const double fn = std::max(0.0, fe * (1 + 1.5 * law_.dissipation * deepest->rate));
@@ -211,6 +218,8 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
       for (const Sample& e : S) {
         const double pe = law_.Elastic(e.delta);
         const double p = std::max(0.0, pe * (1 + law_.dissipation * e.rate));
+        (side == 0 ? pressure_a_ : pressure_b_)[e.vertex] = p;
+        (side == 0 ? depth_a_ : depth_b_)[e.vertex] = e.delta;
         const double fn = w * p * e.area;
         const Vec3 ft = friction(fn, e.v_t);
         apply(own, other, e.p_W, fn * e.n_W + ft, side == 0 ? 1.0 : -1.0);

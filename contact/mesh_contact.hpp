@@ -57,12 +57,21 @@ class MeshContact final : public ForceElement {
 
   int body_a() const { return a_; }
   int body_b() const { return b_; }
+  // Per-vertex pressure [Pa] and penetration [m] of the last evaluation, on body a's (side 0)
+  // or body b's (side 1) mesh; zero outside the contact. For output (VTK).
+  const std::vector<double>& VertexPressure(int side) const {
+    return side == 0 ? pressure_a_ : pressure_b_;
+  }
+  const std::vector<double>& VertexPenetration(int side) const {
+    return side == 0 ? depth_a_ : depth_b_;
+  }
 
  private:
   struct Fcl;            // FCL objects, kept out of the header
   struct Sample {        // one contact element
     Vec3 p_W, n_W, v_t;  // point, normal out of the other surface, tangential slip velocity
     double delta, rate, area;
+    int vertex;  // index in its own mesh
   };
   // Elements of `body`'s vertices inside `other`, grown from the seeds.
   void Collect(const Model& m, const Data& d, int body, int other, const MeshQuery& own,
@@ -77,6 +86,7 @@ class MeshContact final : public ForceElement {
   // scratch, sized once (a contact element is evaluated by one thread at a time)
   mutable std::vector<int> stamp_a_, stamp_b_, stack_, seeds_a_, seeds_b_;
   mutable std::vector<Sample> samples_a_, samples_b_;
+  mutable std::vector<double> pressure_a_, pressure_b_, depth_a_, depth_b_;
   mutable int epoch_ = 0;
 };
 

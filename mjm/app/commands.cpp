@@ -9,8 +9,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
+#include "contact/vtk_output.hpp"
 #include "mjm/case/case_spec.hpp"
 #include "mjm/core/integrator.hpp"
 #include "mjm/core/simulator.hpp"
@@ -104,7 +106,7 @@ int CmdRun(const RunOptions& opt) {
   }
 
   // Output folder: never mix two runs' files.
-  const char* run_files[] = {"summary.json", "bodies.csv", "tissues.csv", "contacts.csv"};
+  const char* run_files[] = {"summary.json", "bodies.csv", "tissues.csv", "contacts.csv", "vtk"};
   std::error_code ec;
   if (fs::exists(opt.out_dir, ec) && !fs::is_directory(opt.out_dir, ec)) {
     std::fprintf(stderr, "%s: exists and is not a folder\n", opt.out_dir.c_str());
@@ -119,7 +121,7 @@ int CmdRun(const RunOptions& opt) {
                    opt.out_dir.c_str(), f);
       return kExitBadInput;
     }
-    fs::remove(p, ec);
+    fs::remove_all(p, ec);
   }
   fs::create_directories(opt.out_dir, ec);
   if (ec) {
@@ -151,8 +153,22 @@ int CmdRun(const RunOptions& opt) {
   try {
     Data data(model);
     CsvRunWriter writer(model, opt.out_dir);
-    res = Simulate(model, data, writer, control);
+    std::unique_ptr<contact::VtkSeriesWriter> vtk;
+    if (opt.vtk) vtk = std::make_unique<contact::VtkSeriesWriter>(model, opt.out_dir);
+    // both writers see every sample
+    struct Both final : SampleSink {
+      SampleSink* a;
+      SampleSink* b;
+      void Sample(const Model& m, const Data& d) override {
+        a->Sample(m, d);
+        if (b) b->Sample(m, d);
+      }
+    } both;
+    both.a = &writer;
+    both.b = vtk.get();
+    res = Simulate(model, data, both, control);
     writer.Finish();
+    if (vtk) vtk->Finish();
     stats = writer.Stats();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", opt.out_dir.c_str(), e.what());
@@ -188,6 +204,7 @@ int CmdRun(const RunOptions& opt) {
       peaks[name] = {{"min", st.min}, {"t_min", st.t_min}, {"max", st.max}, {"t_max", st.t_max}};
   j["channels"] = peaks;
   j["outputs"] = {"bodies.csv", "tissues.csv"};
+  if (opt.vtk) j["outputs"].push_back("vtk/series.pvd");
   for (const auto& e : model.elements)
     if (e->type() == "contact") {
       j["outputs"].push_back("contacts.csv");
@@ -219,8 +236,8 @@ int CmdRun(const RunOptions& opt) {
   for (const auto& w : res.warnings) std::printf("  warning: %s\n", w.c_str());
   const bool has_contacts = std::any_of(model.elements.begin(), model.elements.end(),
                                         [](const auto& e) { return e->type() == "contact"; });
-  std::printf("  outputs: %s/{summary.json, bodies.csv, tissues.csv%s}\n", opt.out_dir.c_str(),
-              has_contacts ? ", contacts.csv" : "");
+  std::printf("  outputs: %s/{summary.json, bodies.csv, tissues.csv%s%s}\n", opt.out_dir.c_str(),
+              has_contacts ? ", contacts.csv" : "", opt.vtk ? ", vtk/series.pvd" : "");
   if (res.status == "failed") {
     std::fprintf(stderr, "%s: run failed: %s\n", opt.case_path.c_str(), res.message.c_str());
     return kExitRunFailed;

@@ -10,7 +10,7 @@ inline constexpr int kExitOk = 0, kExitBadInput = 2, kExitRunFailed = 3, kExitIn
 
 struct RunOptions {
   std::string case_path, out_dir;
-  bool quiet = false, overwrite = false;
+  bool quiet = false, overwrite = false, vtk = false;
 };
 
 struct LaxityOptions {

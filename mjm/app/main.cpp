@@ -18,6 +18,9 @@ int main(int argc, char** argv) {
   cmd_run->add_option("case", run.case_path, "Case file (YAML)")->required();
   cmd_run->add_option("-o,--out", run.out_dir, "Output folder")->required();
   cmd_run->add_flag("-q,--quiet", run.quiet, "No progress bar");
+  cmd_run->add_flag("--vtk", run.vtk,
+                    "Also write OUT/vtk/*.vtp (meshes with contact pressure) and "
+                    "OUT/vtk/series.pvd for ParaView");
   cmd_run->add_flag("--overwrite", run.overwrite,
                     "Replace the outputs of an earlier run in the folder");
 

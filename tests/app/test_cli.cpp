@@ -231,3 +231,30 @@ TEST(Cli, MeshSynthReconstructCheckProps) {
   EXPECT_NE(o.err.find("the mesh is open"), std::string::npos) << o.err;
   EXPECT_EQ(Lines(o.err), 1);
 }
+
+TEST(Cli, VtkSeriesOfMeshesWithContactPressure) {
+  const fs::path out = Scratch("vtk_run");
+  const Result r = Mjm("run -q --vtk " + kExamples + "ball_contact.yaml -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(Slurp(out / "summary.json"));
+  const int samples = j["samples"].get<int>();
+  const std::string pvd = Slurp(out / "vtk" / "series.pvd");
+  int datasets = 0;
+  for (size_t p = pvd.find("<DataSet"); p != std::string::npos; p = pvd.find("<DataSet", p + 1))
+    ++datasets;
+  EXPECT_EQ(datasets, 2 * samples);  // two meshes per sample
+  // somewhere during the impact the ball's surface carries pressure
+  double pmax = 0;
+  for (int k = 0; k < samples; ++k) {
+    char name[64];
+    std::snprintf(name, sizeof name, "ball_%06d.vtp", k);
+    const std::string vtp = Slurp(out / "vtk" / name);
+    const size_t a = vtp.find("Name=\"pressure\" format=\"ascii\">\n");
+    ASSERT_NE(a, std::string::npos);
+    std::istringstream in(vtp.substr(a + 33, vtp.find("</DataArray>", a) - a - 33));
+    for (double v; in >> v;) pmax = std::max(pmax, v);
+  }
+  EXPECT_GT(pmax, 1e4);  // [Pa]
+  // an occupied folder (with its vtk/) is refused, --overwrite replaces it cleanly
+  EXPECT_EQ(Mjm("run -q --vtk " + kExamples + "ball_contact.yaml -o " + out.string()).code, 2);
+}
