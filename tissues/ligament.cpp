@@ -45,8 +45,7 @@ ElementEnergy Ligament::Apply(const Model& model, Data& data, const double*, dou
   }
   const double f_d = T - f_el;  // same sign as L̇ (the clamp only removes push)
   // elastic part and damping part in their own wrench categories
-  path_.ApplyTension(data, f_el, kTissue);
-  path_.ApplyTension(data, f_d, kDamping);
+  path_.ApplyTensions(data, f_el, kTissue, f_d, kDamping);
   out[0] = L;
   out[1] = L0_;
   out[2] = (L - L0_) / L0_;

@@ -188,7 +188,12 @@ TissuePath::Kinematics TissuePath::Evaluate(const Data& data) const {
 }
 
 void TissuePath::ApplyTension(Data& data, double T, WrenchCategory c) const {
-  if (T == 0) return;
+  ApplyTensions(data, T, c, 0.0, c);
+}
+
+void TissuePath::ApplyTensions(Data& data, double T1, WrenchCategory c1, double T2,
+                               WrenchCategory c2) const {
+  if (T1 == 0 && T2 == 0) return;
   Leg legs[2];
   for (size_t i = 0; i + 1 < pts_.size(); ++i) {
     double arc;
@@ -198,9 +203,12 @@ void TissuePath::ApplyTension(Data& data, double T, WrenchCategory c) const {
       const Vec3 d = g.p2 - g.p1;
       const double l = d.norm();
       if (l < 1e-15) continue;
-      const Vec3 f = (T / l) * d;
-      data.AddForce(g.b1, c, f, g.p1);
-      data.AddForce(g.b2, c, -f, g.p2);
+      const Vec3 u = d / l;
+      for (auto [T, c] : {std::pair{T1, c1}, std::pair{T2, c2}}) {
+        if (T == 0) continue;
+        data.AddForce(g.b1, c, T * u, g.p1);
+        data.AddForce(g.b2, c, -T * u, g.p2);
+      }
     }
   }
 }

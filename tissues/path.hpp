@@ -49,6 +49,8 @@ class TissuePath {
   Kinematics Evaluate(const Data& data) const;
   // Applies tension T [N] (positive pulls the ends together) in category c.
   void ApplyTension(Data& data, double T, WrenchCategory c) const;
+  // Two tensions in two categories (e.g. elastic and damping) in one pass over the geometry.
+  void ApplyTensions(Data& data, double T1, WrenchCategory c1, double T2, WrenchCategory c2) const;
   // Length at the model's initial pose.
   double InitialLength(const Model& model) const;
   // Length with every body's frame at the given pose (origin position [m], orientation).
