@@ -365,11 +365,10 @@ class Reader {
                 : Interpolation::kLinear;
       const CsvTable table = ReadCsv(fp.string(), rel);  // throws InputError with file:row
       auto column = [&](const std::string& name, const char* field) -> const std::vector<double>& {
-        for (size_t c = 0; c < table.names.size(); ++c)
-          if (table.names[c] == name) return table.columns[c];
-        std::string msg = "'" + k + field + "': " + rel + " has no column '" + name + "' (columns:";
-        for (const auto& cn : table.names) msg += " " + cn;
-        Fail(n[field], path, msg + ")");
+        if (const std::vector<double>* col = table.Find(name)) return *col;
+        Fail(n[field], path,
+             "'" + k + field + "': " + rel + " has no column '" + name +
+                 "' (columns: " + table.NameList() + ")");
       };
       const std::vector<double>& tc =
           time_col.empty() ? table.columns.at(0) : column(time_col, "time_column");

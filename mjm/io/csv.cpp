@@ -26,13 +26,16 @@ std::vector<std::string> Split(const std::string& line) {
 }
 }  // namespace
 
-const std::vector<double>& CsvTable::Column(const std::string& name,
-                                            const std::string& file_label) const {
+const std::vector<double>* CsvTable::Find(const std::string& name) const {
   for (size_t i = 0; i < names.size(); ++i)
-    if (names[i] == name) return columns[i];
-  std::string msg = "no column '" + name + "' (columns:";
-  for (const auto& n : names) msg += " " + n;
-  throw InputError(file_label, {}, "", msg + ")");
+    if (names[i] == name) return &columns[i];
+  return nullptr;
+}
+
+std::string CsvTable::NameList() const {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : " ") + n;
+  return s;
 }
 
 CsvTable ParseCsv(const std::string& text, const std::string& label) {

@@ -11,8 +11,10 @@ struct CsvTable {
   std::string label;  // file name used in messages
   std::vector<std::string> names;
   std::vector<std::vector<double>> columns;
-  // Column by name; throws InputError "file: no column 'x' (columns: …)".
-  const std::vector<double>& Column(const std::string& name, const std::string& label) const;
+  // Column by name, or nullptr (callers report the missing column where it was named).
+  const std::vector<double>* Find(const std::string& name) const;
+  // "a b c": the column names, for messages.
+  std::string NameList() const;
 };
 
 // A CSV table kept as text (for tables with name columns, e.g. muscle parameters).
