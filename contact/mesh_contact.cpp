@@ -3,9 +3,11 @@
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/narrowphase/collision.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <tuple>
 
 namespace mjm::contact {
 
@@ -24,33 +26,33 @@ struct MeshContact::Fcl {
   }
 };
 
-double ContactLaw::Elastic(double d) const {
+double ContactLaw::Elastic(double d, double h) const {
   if (d <= 0) return 0.0;
   const double K = youngs_modulus * (1 - poisson) / ((1 + poisson) * (1 - 2 * poisson));
   switch (kind) {
     case Kind::kPenalty:
       return stiffness * d;
     case Kind::kElasticFoundation:
-      return K * d / thickness;
+      return K * d / h;
     case Kind::kElasticFoundationNonlinear:
-      return -K * std::log(1 - std::min(d / thickness, 0.99));
+      return -K * std::log(1 - std::min(d / h, 0.99));
     case Kind::kHuntCrossley:
       return stiffness * d * std::sqrt(d);
   }
   return 0.0;
 }
 
-double ContactLaw::Energy(double d) const {
+double ContactLaw::Energy(double d, double h) const {
   if (d <= 0) return 0.0;
   const double K = youngs_modulus * (1 - poisson) / ((1 + poisson) * (1 - 2 * poisson));
   switch (kind) {
     case Kind::kPenalty:
       return 0.5 * stiffness * d * d;
     case Kind::kElasticFoundation:
-      return 0.5 * K * d * d / thickness;
+      return 0.5 * K * d * d / h;
     case Kind::kElasticFoundationNonlinear: {
-      const double x = std::min(d / thickness, 0.99);
-      return K * thickness * ((1 - x) * std::log(1 - x) + x);
+      const double x = std::min(d / h, 0.99);
+      return K * h * ((1 - x) * std::log(1 - x) + x);
     }
     case Kind::kHuntCrossley:
       return 0.4 * stiffness * d * d * std::sqrt(d);
@@ -72,7 +74,21 @@ void ContactLaw::Check() const {
     if (!(youngs_modulus > 0)) throw std::invalid_argument("youngs_modulus must be positive");
     if (!(poisson >= 0 && poisson < 0.5))
       throw std::invalid_argument("poisson must be in [0, 0.5)");
-    if (!(thickness > 0)) throw std::invalid_argument("thickness must be positive");
+    double h_min = thickness;
+    for (const Layer* l : {&layer_a, &layer_b}) {
+      double lo = l->thickness;
+      if (!l->per_vertex.empty())
+        lo = *std::min_element(l->per_vertex.begin(), l->per_vertex.end());
+      for (double v : l->per_vertex)
+        if (!(v >= 0) || !std::isfinite(v))
+          throw std::invalid_argument("a per-vertex layer thickness is negative or not finite");
+      if (!(l->thickness >= 0)) throw std::invalid_argument("a layer thickness is negative");
+      h_min += lo;
+    }
+    if (!(thickness >= 0)) throw std::invalid_argument("thickness must be >= 0");
+    if (!(h_min > 0))
+      throw std::invalid_argument(
+          "the layer thickness (thickness + both surfaces' layers) must be positive everywhere");
   }
 }
 
@@ -90,6 +106,13 @@ MeshContact::MeshContact(std::string name, const Model& model, int body_a, int b
   if (!mesh_a_ || !mesh_b_)
     throw std::invalid_argument(
         "both bodies of a contact pair need a mesh (body geometry: {mesh: …})");
+  for (const auto& [l, mesh, which] : {std::tuple{&law_.layer_a, mesh_a_.get(), "body1"},
+                                       std::tuple{&law_.layer_b, mesh_b_.get(), "body2"}})
+    if (!l->per_vertex.empty() && l->per_vertex.size() != mesh->vertices.size())
+      throw std::invalid_argument(std::string("the per-vertex layer thickness of ") + which +
+                                  " has " + std::to_string(l->per_vertex.size()) +
+                                  " values for a mesh of " + std::to_string(mesh->vertices.size()) +
+                                  " vertices");
   query_a_ = std::make_unique<MeshQuery>(*mesh_a_);
   query_b_ = std::make_unique<MeshQuery>(*mesh_b_);
   fcl_->a = Fcl::Build(*mesh_a_);
@@ -106,6 +129,24 @@ MeshContact::MeshContact(std::string name, const Model& model, int body_a, int b
 }
 
 MeshContact::~MeshContact() = default;
+
+double MeshContact::LayerAt(const ContactLaw::Layer& l, int vertex) {
+  return l.per_vertex.empty() ? l.thickness : l.per_vertex[vertex];
+}
+
+// Linear interpolation of the vertex values over the face: barycentric weights of p's
+// projection onto the face's plane (p is the closest point, so it lies on the face).
+double MeshContact::LayerAt(const ContactLaw::Layer& l, const TriMesh& mesh, int face,
+                            const Vec3& p) {
+  if (l.per_vertex.empty() || face < 0) return l.thickness;
+  const auto& f = mesh.faces[face];
+  const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
+  const Vec3 n = (b - a).cross(c - a);
+  const double n2 = n.squaredNorm();
+  if (!(n2 > 0)) return l.per_vertex[f[0]];
+  const double wb = (p - a).cross(c - a).dot(n) / n2, wc = (b - a).cross(p - a).dot(n) / n2;
+  return (1 - wb - wc) * l.per_vertex[f[0]] + wb * l.per_vertex[f[1]] + wc * l.per_vertex[f[2]];
+}
 
 void MeshContact::Collect(const Model& m, const Data& d, int body, int other, const MeshQuery& own,
                           const MeshQuery& theirs, const std::vector<int>& seeds,
@@ -133,7 +174,10 @@ void MeshContact::Collect(const Model& m, const Data& d, int body, int other, co
     const Vec3 v_rel = ko.PointVelocityW(ko.R_WB.transpose() * (p_W - ko.p_WBcm)) -
                        kt.PointVelocityW(kt.R_WB.transpose() * (p_W - kt.p_WBcm));
     const double rate = -v_rel.dot(n_W);
-    out.push_back({p_W, n_W, v_rel + rate * n_W, delta, rate, own.vertex_area()[v], v});
+    const ContactLaw::Layer& lo = body == a_ ? law_.layer_a : law_.layer_b;
+    const ContactLaw::Layer& lt = body == a_ ? law_.layer_b : law_.layer_a;
+    const double h = law_.thickness + LayerAt(lo, v) + LayerAt(lt, theirs.mesh(), c.face, c.point);
+    out.push_back({p_W, n_W, v_rel + rate * n_W, delta, rate, own.vertex_area()[v], h, v});
   }
 }
 
@@ -180,12 +224,13 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
     return -law_.friction * fn * vt /
            std::sqrt(vt.squaredNorm() + law_.slip_velocity * law_.slip_velocity);
   };
+  const Vec3 p_WM = Xa * law_.p_AoM_A;  // the moment point
   // f: force on the body whose vertex the element is; s = +1 for a's vertices, −1 for b's
   auto apply = [&](int own, int other, const Vec3& p, const Vec3& f, double s) {
     d.AddForce(own, kContact, f, p);
     d.AddForce(other, kContact, -f, p);
     F += s * f;
-    M += s * (p - ka.p_WBcm).cross(f);
+    M += s * (p - p_WM).cross(f);
   };
   if (law_.kind == ContactLaw::Kind::kHuntCrossley) {
     // pair-level law on the deepest element (of either surface)
@@ -198,12 +243,12 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
     for (const Sample& e : samples_a_) area += wa * e.area, depth_a_[e.vertex] = e.delta;
     for (const Sample& e : samples_b_) area += wb * e.area, depth_b_[e.vertex] = e.delta;
     if (deepest) {
-      const double fe = law_.Elastic(deepest->delta);
+      const double fe = law_.Elastic(deepest->delta, deepest->h);
       const double fn = std::max(0.0, fe * (1 + 1.5 * law_.dissipation * deepest->rate));
       const Vec3 ft = friction(fn, deepest->v_t);
       apply(on_a ? a_ : b_, on_a ? b_ : a_, deepest->p_W, fn * deepest->n_W + ft,
             on_a ? 1.0 : -1.0);
-      V = law_.Energy(deepest->delta);
+      V = law_.Energy(deepest->delta, deepest->h);
       diss = (fn - fe) * deepest->rate - ft.dot(deepest->v_t);
       cop = deepest->p_W * fn;
       fsum = p_area = fn;
@@ -216,7 +261,7 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
       const double w = side == 0 ? wa : wb;
       const int own = side == 0 ? a_ : b_, other = side == 0 ? b_ : a_;
       for (const Sample& e : S) {
-        const double pe = law_.Elastic(e.delta);
+        const double pe = law_.Elastic(e.delta, e.h);
         const double p = std::max(0.0, pe * (1 + law_.dissipation * e.rate));
         (side == 0 ? pressure_a_ : pressure_b_)[e.vertex] = p;
         (side == 0 ? depth_a_ : depth_b_)[e.vertex] = e.delta;
@@ -229,7 +274,7 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
         p_area += w * p * e.area;
         p_max = std::max(p_max, p);
         pen = std::max(pen, e.delta);
-        V += w * e.area * law_.Energy(e.delta);
+        V += w * e.area * law_.Energy(e.delta, e.h);
         diss += (p - pe) * w * e.area * e.rate - ft.dot(e.v_t);
       }
     }
@@ -252,11 +297,14 @@ void MeshContact::StiffnessLinks(const Model&, std::vector<StiffnessLink>& links
           std::accumulate(query_b_->vertex_area().begin(), query_b_->vertex_area().end(), 0.0));
   const double size = std::sqrt(area / 0.01);
   const double d = 0.01 * size, h = 1e-6 * size;
-  double k = 0;
-  if (law_.kind == ContactLaw::Kind::kHuntCrossley)
-    k = (law_.Elastic(d + h) - law_.Elastic(d - h)) / (2 * h);
-  else
-    k = area * (law_.Elastic(d + h) - law_.Elastic(d - h)) / (2 * h);
+  // the thinnest layer is the stiffest
+  double layer = law_.thickness;
+  for (const ContactLaw::Layer* l : {&law_.layer_a, &law_.layer_b})
+    layer += l->per_vertex.empty() ? l->thickness
+                                   : *std::min_element(l->per_vertex.begin(), l->per_vertex.end());
+  const double dd = law_.UsesThickness() ? std::min(d, 0.5 * layer) : d;
+  double k = (law_.Elastic(dd + h, layer) - law_.Elastic(dd - h, layer)) / (2 * h);
+  if (law_.kind != ContactLaw::Kind::kHuntCrossley) k *= area;
   StiffnessLink l;
   l.body_a = a_;
   l.body_b = b_;

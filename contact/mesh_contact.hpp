@@ -31,13 +31,27 @@ struct ContactLaw {
   double stiffness = 0;         // penalty: k [Pa/m]; Hunt–Crossley: K_H [N/m^1.5]
   double youngs_modulus = 0;    // elastic foundation: E [Pa]
   double poisson = 0.45;        // ν
-  double thickness = 0;         // combined layer thickness h [m]
+  double thickness = 0;         // combined layer thickness [m], added to the surfaces' layers
   double dissipation = 0;       // α [s/m]
   double friction = 0;          // μ
   double slip_velocity = 1e-3;  // v_s [m/s]
-  // Pressure [Pa] (or force for Hunt–Crossley) and its energy density for penetration δ [m].
-  double Elastic(double delta) const;
-  double Energy(double delta) const;
+  // Cartilage layer of one surface: uniform [m], or one value per mesh vertex [m] (then the
+  // uniform value is unused). An element's h = thickness + h_a + h_b, the layer of its own
+  // vertex plus the other surface's layer interpolated at the closest point.
+  struct Layer {
+    double thickness = 0;            // [m]
+    std::vector<double> per_vertex;  // [m], empty or one per vertex
+    bool empty() const { return thickness == 0 && per_vertex.empty(); }
+  };
+  Layer layer_a, layer_b;       // of body a's and body b's surface
+  Vec3 p_AoM_A = Vec3::Zero();  // point the moment is taken about, fixed in body a [m]
+  // Pressure [Pa] (or force [N] for Hunt–Crossley) and its energy density [J/m²] (or energy
+  // [J]) for penetration δ [m] of a layer of thickness h [m].
+  double Elastic(double delta, double h) const;
+  double Energy(double delta, double h) const;
+  bool UsesThickness() const {
+    return kind == Kind::kElasticFoundation || kind == Kind::kElasticFoundationNonlinear;
+  }
   void Check() const;  // throws std::invalid_argument
 };
 
@@ -70,13 +84,16 @@ class MeshContact final : public ForceElement {
   struct Fcl;            // FCL objects, kept out of the header
   struct Sample {        // one contact element
     Vec3 p_W, n_W, v_t;  // point, normal out of the other surface, tangential slip velocity
-    double delta, rate, area;
-    int vertex;  // index in its own mesh
+    double delta, rate, area, h;  // penetration [m], its rate [m/s], area [m²], layer [m]
+    int vertex;                   // index in its own mesh
   };
   // Elements of `body`'s vertices inside `other`, grown from the seeds.
   void Collect(const Model& m, const Data& d, int body, int other, const MeshQuery& own,
                const MeshQuery& theirs, const std::vector<int>& seeds,
                std::vector<Sample>& out) const;
+  // Layer thickness [m] of a surface at a vertex, or at a point of a face (mesh frame).
+  static double LayerAt(const ContactLaw::Layer& l, int vertex);
+  static double LayerAt(const ContactLaw::Layer& l, const TriMesh& mesh, int face, const Vec3& p);
 
   int a_, b_;
   ContactLaw law_;

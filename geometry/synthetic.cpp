@@ -154,9 +154,58 @@ TriMesh Icosphere(int levels, double R) {
   return m;
 }
 
-PointCloud SyntheticCloud(const std::string& spec, int n, const NoiseSpec& noise) {
+TriMesh HemisphericalCup(double r_inner, double r_outer, int rings) {
+  if (!(r_inner > 0 && r_outer > r_inner) || rings < 1)
+    throw std::invalid_argument("a cup needs 0 < r_inner < r_outer and at least one ring");
+  TriMesh m;
+  const int seg = 4 * rings;
+  // vertex of surface s (0 inner, 1 outer) on ring k (0 = pole) and segment j
+  auto id = [&](int s, int k, int j) {
+    return k == 0 ? s : 2 + s * rings * seg + (k - 1) * seg + j % seg;
+  };
+  for (double r : {r_inner, r_outer}) m.vertices.push_back(Vec3(0, 0, -r));
+  for (double r : {r_inner, r_outer})
+    for (int k = 1; k <= rings; ++k) {
+      const double th = 0.5 * kPi * k / rings;  // polar angle from the bottom pole
+      for (int j = 0; j < seg; ++j) {
+        const double ph = 2 * kPi * j / seg;
+        m.vertices.push_back(
+            r * Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), -std::cos(th)));
+      }
+    }
+  // each triangle oriented so that its normal points along `out` (outward of the solid)
+  auto add = [&](int a, int b, int c, const Vec3& out) {
+    const Vec3 n = (m.vertices[b] - m.vertices[a]).cross(m.vertices[c] - m.vertices[a]);
+    if (n.dot(out) < 0) std::swap(b, c);
+    m.faces.push_back({a, b, c});
+  };
+  for (int s = 0; s < 2; ++s) {
+    const double sign = s == 0 ? -1.0 : 1.0;  // inner surface faces the centre
+    for (int k = 0; k < rings; ++k)
+      for (int j = 0; j < seg; ++j) {
+        const int a = id(s, k, j), b = id(s, k, j + 1), c = id(s, k + 1, j),
+                  d = id(s, k + 1, j + 1);
+        if (k == 0) {
+          add(a, c, d, sign * (m.vertices[c] + m.vertices[d]));
+        } else {
+          add(a, b, d, sign * (m.vertices[a] + m.vertices[d]));
+          add(a, d, c, sign * (m.vertices[a] + m.vertices[d]));
+        }
+      }
+  }
+  for (int j = 0; j < seg; ++j) {  // flat rim between the two last rings
+    const int a = id(0, rings, j), b = id(0, rings, j + 1), c = id(1, rings, j),
+              d = id(1, rings, j + 1);
+    add(a, b, d, Vec3::UnitZ());
+    add(a, d, c, Vec3::UnitZ());
+  }
+  return m;
+}
+
+namespace {
+// "name:a,b,c" → name and the numbers
+std::pair<std::string, std::vector<double>> ParseShapeSpec(const std::string& spec) {
   const auto colon = spec.find(':');
-  const std::string name = spec.substr(0, colon);
   std::vector<double> a;
   if (colon != std::string::npos) {
     std::string rest = spec.substr(colon + 1);
@@ -165,6 +214,29 @@ PointCloud SyntheticCloud(const std::string& spec, int n, const NoiseSpec& noise
     std::istringstream in(rest);
     for (double v; in >> v;) a.push_back(v);
   }
+  return {spec.substr(0, colon), a};
+}
+}  // namespace
+
+TriMesh SyntheticMesh(const std::string& spec, double edge) {
+  const auto [name, a] = ParseShapeSpec(spec);
+  if (!(edge > 0)) throw std::invalid_argument("the edge length must be positive");
+  if (name == "sphere" && a.size() == 1) {
+    // icosphere edges are ≈ 1.05 R / 2^levels
+    int levels = 0;
+    while (1.05 * a[0] / (1 << levels) > edge && levels < 9) ++levels;
+    return Icosphere(levels, a[0]);
+  }
+  if (name == "cup" && a.size() == 2) {
+    const int rings = std::max(1, static_cast<int>(std::ceil(0.5 * kPi * a[0] / edge)));
+    return HemisphericalCup(a[0], a[1], rings);
+  }
+  throw std::invalid_argument("no exact mesh for shape '" + spec +
+                              "' (sphere:R, cup:r_inner,r_outer)");
+}
+
+PointCloud SyntheticCloud(const std::string& spec, int n, const NoiseSpec& noise) {
+  const auto [name, a] = ParseShapeSpec(spec);
   auto need = [&](size_t k) {
     if (a.size() != k)
       throw std::invalid_argument("shape '" + spec + "' needs " + std::to_string(k) + " numbers");

@@ -35,6 +35,15 @@ PointCloud SampleSurface(const Implicit& f, const Vec3& lo, const Vec3& hi, int 
 // faces), closed and outward.
 TriMesh Icosphere(int levels, double R);
 
+// Hemispherical cup (an acetabulum-like socket): the solid shell between radii r_inner and
+// r_outer [m] below z = 0, centred at the origin and open towards +z, closed by a flat rim;
+// `rings` latitude rings from the pole to the rim, 4·rings segments around. Closed, outward.
+TriMesh HemisphericalCup(double r_inner, double r_outer, int rings);
+
+// Exact tessellation of a named shape with edges of about `edge` [m]: "sphere:R" (icosphere)
+// or "cup:r_inner,r_outer" (HemisphericalCup), lengths in m.
+TriMesh SyntheticMesh(const std::string& spec, double edge);
+
 // Convenience: a named shape ("sphere:R", "ellipsoid:a,b,c", "capsule:r,L", "ulna", "radius",
 // lengths in m) sampled with n points.
 PointCloud SyntheticCloud(const std::string& spec, int n, const NoiseSpec& noise);

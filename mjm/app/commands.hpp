@@ -31,6 +31,7 @@ struct MeshOptions {
   int max_triangles = 0, points = 30000;
   unsigned seed = 1;
   bool no_smooth = false, json = false, quiet = false;
+  bool exact_mesh = false;  // synth: write the tessellated shape, not a point cloud
 };
 
 int CmdRun(const RunOptions& opt);

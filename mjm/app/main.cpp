@@ -114,13 +114,17 @@ int main(int argc, char** argv) {
   unit_opt(m_prp);
   auto* m_syn = cmd_mesh->add_subcommand(
       "synth",
-      "Synthetic point cloud: sphere:R, ellipsoid:a,b,c, capsule:r,L, ulna, radius (lengths in m)");
+      "Synthetic point cloud: sphere:R, ellipsoid:a,b,c, capsule:r,L, ulna, radius (lengths in "
+      "m); with --mesh the exact tessellation of sphere:R or cup:r_inner,r_outer");
   m_syn->add_option("shape", mesh.input, "Shape")->required();
   m_syn->add_option("-o,--out", mesh.output, "Output .xyz")->required();
   m_syn->add_option("--points", mesh.points, "Number of surface points")->capture_default_str();
   m_syn->add_option("--noise", mesh.noise, "Gaussian noise sigma, with unit");
   m_syn->add_option("--outliers", mesh.outliers_percent, "Outliers as a percentage of the points");
   m_syn->add_option("--seed", mesh.seed, "Random seed")->capture_default_str();
+  m_syn->add_flag("--mesh", mesh.exact_mesh,
+                  "Write the tessellated shape (.stl/.obj/.ply/.off) instead of a point cloud");
+  m_syn->add_option("--edge", mesh.edge, "With --mesh: edge length, with unit (default 1 mm)");
   unit_opt(m_syn);
 
   try {

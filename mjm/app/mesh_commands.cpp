@@ -86,6 +86,14 @@ int CmdMesh(const MeshOptions& o) {
       std::fprintf(stderr, "\r  [%6.1f s] %-30s", s, stage.c_str());
       std::fflush(stderr);
     };
+    if (o.action == "synth" && o.exact_mesh) {
+      const double edge = o.edge.empty() ? 1e-3 : cli::Quantity("--edge", o.edge, dim::kLength);
+      const TriMesh m = geometry::SyntheticMesh(o.input, edge);
+      geometry::WriteMesh(m, o.output, unit);
+      std::printf("%s: %zu vertices, %zu triangles\n", o.output.c_str(), m.vertices.size(),
+                  m.faces.size());
+      return kExitOk;
+    }
     if (o.action == "synth") {
       geometry::NoiseSpec noise;
       noise.sigma = o.noise.empty() ? 0.0 : cli::Quantity("--noise", o.noise, dim::kLength);

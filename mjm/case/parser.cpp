@@ -888,13 +888,54 @@ LoadSpec ParseLoad(const Reader& r, const YAML::Node& n, size_t i) {
   return l;
 }
 
+// A surface's cartilage layer: "1.5 mm", or {file: t.csv, column: thickness, unit: mm} with one
+// row per mesh vertex (checked against the mesh when the case is compiled).
+contact::ContactLaw::Layer ParseLayer(const Reader& r, const YAML::Node& n, const std::string& p,
+                                      const std::string& key) {
+  contact::ContactLaw::Layer l;
+  if (!n.IsMap()) {
+    l.thickness = r.Quantity(n, dim::kLength, p, key);
+    if (!(l.thickness >= 0)) r.Fail(n, p, "'" + key + "' must be >= 0");
+    return l;
+  }
+  r.CheckKeys(n, p, {"file", "column", "unit"});
+  const std::string rel = r.String(r.Required(n, "file", p), p, key + ".file");
+  double unit = 1.0;
+  if (n["unit"]) {
+    std::string err;
+    auto u = ParseUnit(r.String(n["unit"], p, key + ".unit"), err);
+    if (!u) r.Fail(n["unit"], p, key + ".unit: " + err);
+    if (u->dimension != dim::kLength) r.Fail(n["unit"], p, "'" + key + ".unit' must be a length");
+    unit = u->value;
+  }
+  const CsvTable table = ReadCsv((std::filesystem::path(r.base_dir_) / rel).string(), rel);
+  const std::vector<double>* col = &table.columns.at(0);
+  if (n["column"]) {
+    const std::string name = r.String(n["column"], p, key + ".column");
+    col = table.Find(name);
+    if (!col)
+      r.Fail(n["column"], p,
+             "'" + key + ".column': " + rel + " has no column '" + name +
+                 "' (columns: " + table.NameList() + ")");
+  }
+  for (size_t i = 0; i < col->size(); ++i) {
+    if (!((*col)[i] >= 0))
+      r.Fail(
+          n["file"], p,
+          "'" + key + "': " + rel + " row " + std::to_string(i + 1) + " is a negative thickness");
+    l.per_vertex.push_back((*col)[i] * unit);
+  }
+  return l;
+}
+
 ContactSpec ParseContact(const Reader& r, const YAML::Node& n, size_t i) {
   ContactSpec c;
   StartElement(r, n, "contacts", i, "a contact pair", c.mark, c.path);
   const std::string& p = c.path;
   r.CheckKeys(n, p,
               {"name", "body1", "body2", "law", "stiffness", "youngs_modulus", "poisson",
-               "thickness", "radius", "dissipation", "friction", "slip_velocity"});
+               "thickness", "thickness1", "thickness2", "radius", "dissipation", "friction",
+               "slip_velocity", "moment_point"});
   c.name = r.String(r.Required(n, "name", p), p, "name");
   c.body1 = Ref(r, n, "body1", p);
   c.body2 = Ref(r, n, "body2", p);
@@ -919,10 +960,19 @@ ContactSpec ParseContact(const Reader& r, const YAML::Node& n, size_t i) {
   }
   if (L.kind != K::kHuntCrossley && n["radius"])
     r.Fail(n["radius"], p, "'radius' is for the hunt_crossley law");
+  for (const char* k : {"thickness", "thickness1", "thickness2"})
+    if (!L.UsesThickness() && n[k])
+      r.Fail(n[k], p, std::string("'") + k + "' is for the elastic-foundation laws");
+  if (n["moment_point"]) L.p_AoM_A = r.Vector3(n["moment_point"], dim::kLength, p, "moment_point");
   if (L.kind == K::kElasticFoundation || L.kind == K::kElasticFoundationNonlinear) {
     L.youngs_modulus =
         r.Positive(r.Required(n, "youngs_modulus", p), Dimension{1, -1, -2}, p, "youngs_modulus");
-    L.thickness = r.Positive(r.Required(n, "thickness", p), dim::kLength, p, "thickness");
+    if (n["thickness1"]) L.layer_a = ParseLayer(r, n["thickness1"], p, "thickness1");
+    if (n["thickness2"]) L.layer_b = ParseLayer(r, n["thickness2"], p, "thickness2");
+    if (L.layer_a.empty() && L.layer_b.empty())
+      L.thickness = r.Positive(r.Required(n, "thickness", p), dim::kLength, p, "thickness");
+    else if (n["thickness"])
+      L.thickness = r.Quantity(n["thickness"], dim::kLength, p, "thickness");
     if (n["poisson"]) L.poisson = r.Quantity(n["poisson"], dim::kNone, p, "poisson");
   }
   if (n["dissipation"])

@@ -1,6 +1,9 @@
-// Mesh contact (work in progress toward issue 5): signed distances against analytic shapes;
-// a sphere pressed into a flat layer against the closed-form elastic-foundation force
-// (k × overlap volume) and Hertz (K δ^{3/2}); the result independent of the order of the pair.
+// Mesh contact against analytic answers: signed distances to analytic shapes; a sphere pressed
+// into a flat layer (elastic foundation: (K/h) × overlap volume; Hertz: K δ^{3/2}) and into a
+// concentric cup (closed-form elastic-foundation integral); uniform, per-surface and per-vertex
+// layers; resting contact; impacts (energy conserved without damping, Hunt–Crossley restitution
+// against its exact relation); a block on an incline (sticks below atan μ, slides above with
+// a = g(sin θ − μ cos θ)); the result independent of the order of the pair.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +18,7 @@
 
 using namespace mjm;
 using namespace mjm::contact;
+using mjm::geometry::HemisphericalCup;
 using mjm::geometry::Icosphere;
 
 namespace {
@@ -202,4 +206,252 @@ TEST(MeshContact, RestingBallCarriesItsWeightWithoutChatter) {
       fmin = std::min(fmin, rec.rows[i][0]), fmax = std::max(fmax, rec.rows[i][0]);
   EXPECT_NEAR(0.5 * (fmin + fmax), W, 0.005 * W);  // carries its weight
   EXPECT_LT(fmax - fmin, 0.005 * W);               // and has settled: no chatter
+}
+
+TEST(MeshContact, PerSurfaceLayersAddUpToTheCombinedThickness) {
+  ContactLaw law;
+  law.kind = ContactLaw::Kind::kElasticFoundationNonlinear;
+  law.youngs_modulus = 10e6;
+  law.thickness = 2e-3;
+  const double combined = SphereOnSlab(4, 1e-3, 0.5e-3, law);
+  law.thickness = 0;
+  law.layer_a.thickness = 0.5e-3;  // the sphere's cartilage
+  law.layer_b.thickness = 1.5e-3;  // the slab's
+  EXPECT_NEAR(SphereOnSlab(4, 1e-3, 0.5e-3, law), combined, 1e-12 * combined);
+  law.layer_b.per_vertex.assign(2 * 61 * 61, 1.5e-3);  // the same, given per vertex
+  EXPECT_NEAR(SphereOnSlab(4, 1e-3, 0.5e-3, law), combined, 1e-12 * combined);
+  law.layer_b.per_vertex.assign(7, 1.5e-3);
+  EXPECT_THROW(SphereOnSlab(4, 1e-3, 0.5e-3, law), std::invalid_argument);  // wrong count
+}
+
+TEST(MeshContact, PerVertexLayerThicknessMatchesTheFoundationIntegral) {
+  // the slab's cartilage thins along x: h(x) = h0 exp(−x / 10 mm); a sphere pressed
+  // δ0 = 0.6 mm into it. Reference: F = ∫ K δ(x, y) / h(x) dA over the footprint, δ the depth
+  // of the sphere below the plane, by 2-D Simpson quadrature (a second method).
+  const double R = 0.02, d0 = 0.6e-3, h0 = 2e-3, L = 0.01;
+  ContactLaw law;
+  law.kind = ContactLaw::Kind::kElasticFoundation;
+  law.youngs_modulus = 10e6;
+  law.poisson = 0.45;
+  const double K =
+      law.youngs_modulus * (1 - law.poisson) / ((1 + law.poisson) * (1 - 2 * law.poisson));
+  const TriMesh slab = Slab(121, 0.5e-3, 0.01);
+  for (const Vec3& v : slab.vertices) law.layer_b.per_vertex.push_back(h0 * std::exp(-v.x() / L));
+  auto sphere = std::make_shared<const TriMesh>(Icosphere(5, R));
+  Model m;
+  m.bodies.push_back(MeshBody("sphere", BodyKind::kFree, sphere, Vec3(0, 0, R - d0)));
+  m.bodies.push_back(
+      MeshBody("slab", BodyKind::kFixed, std::make_shared<const TriMesh>(slab), Vec3::Zero()));
+  m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
+  m.Finalize();
+  Data d(m);
+  InitializeState(m, d);
+  const double a = std::sqrt(2 * R * d0 - d0 * d0);  // footprint radius
+  const int n = 400;
+  double F = 0, Fx = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double x = -a + 2 * a * i / n;
+    const double b = std::sqrt(std::max(0.0, a * a - x * x));
+    auto depth = [&](double y) {
+      return std::max(0.0, std::sqrt(std::max(0.0, R * R - x * x - y * y)) - (R - d0));
+    };
+    const double line = mjm::test::Simpson(depth, -b, b, 200);  // ∫ δ dy
+    const double w = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+    const double p = K / (h0 * std::exp(-x / L)) * line;
+    F += w * p;
+    Fx += w * p * x;
+  }
+  F *= 2 * a / n / 3;
+  Fx *= 2 * a / n / 3;
+  const double Fz = d.wrench[0].f_W[kContact].z();
+  EXPECT_NEAR(Fz, F, 0.03 * F);  // the uniform layer's tolerance at this resolution
+  // the centre of pressure moves towards the thinner, stiffer side by the integral's amount
+  EXPECT_NEAR(d.element_out[7], Fx / F, 0.05 * Fx / F);
+  EXPECT_GT(Fx / F, 0.3e-3);  // and the shift (≈ 0.4 mm) is large enough to tell
+}
+
+TEST(MeshContact, SphereInAConcentricCupMatchesTheClosedFormFoundation) {
+  // A ball of radius R in a socket of radius R + c, displaced by d along −z (d > c). To first
+  // order in d/R the layer's penetration at angle ψ from the displacement is δ = d cos ψ − c,
+  // so F = (K/h) 2π R² ∫ (d u − c) u du over u = cos ψ ∈ [c/d, 1]
+  //      = (K/h) 2π R² [d/3 (1 − (c/d)³) − c/2 (1 − (c/d)²)]   (Blankevoort et al. 1991).
+  const double R = 0.02, c = 0.05e-3, d = 0.3e-3;
+  ContactLaw law;
+  law.kind = ContactLaw::Kind::kElasticFoundation;
+  law.youngs_modulus = 10e6;
+  law.poisson = 0.45;
+  law.thickness = 2e-3;
+  const double K =
+      law.youngs_modulus * (1 - law.poisson) / ((1 + law.poisson) * (1 - 2 * law.poisson));
+  const double r = c / d;
+  const double exact =
+      K / law.thickness * 2 * kPi * R * R * (d / 3 * (1 - r * r * r) - c / 2 * (1 - r * r));
+  double prev = 1;
+  for (int level : {4, 5}) {
+    auto ball = std::make_shared<const TriMesh>(Icosphere(level, R));
+    const int rings = level == 4 ? 24 : 48;  // edges about as long as the ball's
+    auto cup = std::make_shared<const TriMesh>(HemisphericalCup(R + c, R + 0.006, rings));
+    Model m;
+    m.bodies.push_back(MeshBody("ball", BodyKind::kFree, ball, Vec3(0, 0, -d)));
+    m.bodies.push_back(MeshBody("cup", BodyKind::kFixed, cup, Vec3::Zero()));
+    m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
+    m.Finalize();
+    Data data(m);
+    InitializeState(m, data);
+    const Vec3 f = data.wrench[0].f_W[kContact];
+    const double err = std::abs(f.z() - exact) / exact;
+    // the polyhedra lie inside their spheres by the sagitta (edge²/8R ≈ 3 µm at level 5), which
+    // narrows the clearance c = 50 µm: a few per cent, shrinking with the square of the edge
+    if (level == 5) {
+      EXPECT_LT(err, 0.04) << "F " << f.z() << " exact " << exact;
+    }
+    EXPECT_LT(err, prev) << "refinement must make it better";
+    prev = err;
+    EXPECT_LT(std::hypot(f.x(), f.y()), 0.01 * f.z());  // concentric: no side force
+  }
+}
+
+namespace {
+
+// A ball of mass m [kg] starting just above a slab with downward speed v0 [m/s], no gravity;
+// its vertical speed once it has left the layer again.
+double ReboundSpeed(const ContactLaw& law, double v0, double* energy_drift = nullptr) {
+  const double R = 0.02, mass = 0.3;
+  auto sphere = std::make_shared<const TriMesh>(Icosphere(4, R));
+  auto slab = std::make_shared<const TriMesh>(Slab(41, 1e-3, 0.01));
+  Model m;
+  Body ball = MeshBody("ball", BodyKind::kFree, sphere, Vec3(0, 0, R + 0.05e-3));
+  ball.mass = mass;
+  ball.I_Bcm_B = Mat3::Identity() * 0.4 * mass * R * R;
+  ball.I_Bcm_B_inv = ball.I_Bcm_B.inverse();
+  ball.I_min = 0.4 * mass * R * R;
+  ball.v_WBo0 = Vec3(0, 0, -v0);
+  m.bodies.push_back(ball);
+  m.bodies.push_back(MeshBody("slab", BodyKind::kFixed, slab, Vec3::Zero()));
+  m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
+  m.settings.integrator = IntegratorKind::kDormandPrince;
+  m.settings.rtol = 1e-9;
+  m.settings.atol = 1e-12;
+  m.settings.dt_max = 1e-4;
+  m.settings.t_end = 0.03;
+  m.settings.output_dt = 1e-3;
+  m.Finalize();
+  Data d(m);
+  mjm::test::Recorder rec([](const Model&, const Data&) { return std::vector<double>{}; });
+  const RunResult r = Simulate(m, d, rec, {});
+  EXPECT_EQ(r.status, "completed") << r.message;
+  EXPECT_LT(d.kin[0].p_WBcm.z(), R + 0.015) << "the test must end with the ball near the slab";
+  EXPECT_EQ(d.element_out[14], 0) << "and out of contact";
+  if (energy_drift) *energy_drift = r.energy.max_drift / (0.5 * mass * v0 * v0);
+  return d.kin[0].v_WBcm.z();
+}
+
+}  // namespace
+
+TEST(MeshContact, FrictionlessElasticImpactConservesEnergy) {
+  for (auto kind : {ContactLaw::Kind::kHuntCrossley, ContactLaw::Kind::kElasticFoundation}) {
+    ContactLaw law;
+    law.kind = kind;
+    law.stiffness = 4.0 / 3 * 5e6 * std::sqrt(0.02);
+    law.youngs_modulus = 5e6;
+    law.thickness = 3e-3;
+    double drift = 0;
+    const double v1 = ReboundSpeed(law, 0.5, &drift);
+    EXPECT_NEAR(v1, 0.5, 0.005 * 0.5);  // e = 1 within 0.5 %
+    EXPECT_LT(drift, 1e-3);             // E + D − W constant through the impact
+  }
+}
+
+TEST(MeshContact, HuntCrossleyRestitutionFollowsTheLaw) {
+  // F = K δ^{3/2} (1 + 3/2 α δ̇). With D = 3/2 α, m δ̈ = −K δ^{3/2} (1 + D δ̇) has the first
+  // integral m ∫ v dv / (1 + D v) = −K ∫ δ^{3/2} dδ, which vanishes over the whole impact, so
+  // the restitution e solves  x − ln(1 + x) = −e x − ln(1 − e x),  x = D v0, whatever K and m
+  // (exact; e ≈ 1 − α v0 to first order, Hunt & Crossley 1975).
+  auto restitution = [](double x) {
+    auto g = [&](double e) { return (x - std::log1p(x)) - (-e * x - std::log1p(-e * x)); };
+    double lo = 0, hi = std::min(1.0, 0.999999 / x);  // g(0) > 0, g decreasing in e
+    for (int i = 0; i < 200; ++i) ((g(0.5 * (lo + hi)) > 0) ? lo : hi) = 0.5 * (lo + hi);
+    return 0.5 * (lo + hi);
+  };
+  const double v0 = 0.5;
+  for (double alpha : {0.2, 0.6}) {  // [s/m]
+    ContactLaw law;
+    law.kind = ContactLaw::Kind::kHuntCrossley;
+    law.stiffness = 4.0 / 3 * 5e6 * std::sqrt(0.02);
+    law.dissipation = alpha;
+    const double e = ReboundSpeed(law, v0) / v0;
+    const double e_law = restitution(1.5 * alpha * v0);
+    EXPECT_NEAR(e, e_law, 0.005) << "alpha " << alpha;
+    EXPECT_NEAR(e, 1 - alpha * v0, std::pow(alpha * v0, 2)) << "first-order estimate";
+  }
+}
+
+namespace {
+
+// A 8 × 8 × 4 mm block of 20 g on a fixed 60 mm plate, gravity tilted by θ about y (the same
+// as a plate inclined by θ). Returns the block's downhill speed [m/s] at t1 and t2.
+std::pair<double, double> BlockOnIncline(double theta, double mu, double alpha, double t1,
+                                         double t2) {
+  ContactLaw law;
+  law.kind = ContactLaw::Kind::kElasticFoundation;
+  law.youngs_modulus = 2e6;
+  law.thickness = 2e-3;
+  law.dissipation = alpha;  // [s/m]
+  law.friction = mu;
+  law.slip_velocity = 1e-3;
+  Model m;
+  Body block =
+      MeshBody("block", BodyKind::kFree, std::make_shared<const TriMesh>(Slab(5, 2e-3, 4e-3)),
+               Vec3(0, 0, 4e-3));  // bottom face on the plate
+  block.mass = 0.02;
+  block.I_Bcm_B = Mat3::Identity() * block.mass * (64e-6 + 16e-6) / 12;
+  block.I_Bcm_B(2, 2) = block.mass * (128e-6) / 12;
+  block.I_Bcm_B_inv = block.I_Bcm_B.inverse();
+  block.I_min = block.I_Bcm_B.diagonal().minCoeff();
+  block.p_BoBcm_B = Vec3(0, 0, -2e-3);
+  m.bodies.push_back(block);
+  m.bodies.push_back(MeshBody("plate", BodyKind::kFixed,
+                              std::make_shared<const TriMesh>(Slab(61, 2e-3, 0.01)), Vec3::Zero()));
+  m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
+  m.gravity = kStandardGravity * Vec3(std::sin(theta), 0, -std::cos(theta));
+  m.settings.integrator = IntegratorKind::kDormandPrince;
+  m.settings.rtol = 1e-6;
+  m.settings.atol = 1e-9;
+  m.settings.dt_max = 1e-3;
+  m.settings.t_end = t2;
+  m.settings.output_dt = 1e-3;
+  m.Finalize();
+  Data d(m);
+  mjm::test::Recorder rec(
+      [](const Model&, const Data& data) { return std::vector<double>{data.kin[0].v_WBcm.x()}; });
+  const RunResult r = Simulate(m, d, rec, {});
+  EXPECT_EQ(r.status, "completed") << r.message;
+  double v1 = 0;
+  for (size_t i = 0; i < rec.t.size(); ++i)
+    if (std::abs(rec.t[i] - t1) < 1e-9) v1 = rec.rows[i][0];
+  return {v1, d.kin[0].v_WBcm.x()};
+}
+
+}  // namespace
+
+TEST(MeshContact, BlockOnAnInclineSticksBelowAtanMuAndSlidesAbove) {
+  const double mu = 0.5, g = kStandardGravity, vs = 1e-3;
+  {  // θ = 0.8 atan μ: sticks. Regularised Coulomb creeps at the speed where
+     // μ N v / √(v² + v_s²) = m g sin θ, i.e. v = v_s r / √(1 − r²), r = tan θ / μ.
+     // α = 50 s/m settles the layer's normal bounce (a ringing normal force makes the block
+     // walk down the slope: friction is nonlinear in N through the creep law).
+    const double theta = 0.8 * std::atan(mu);
+    const auto [v1, v2] = BlockOnIncline(theta, mu, 50, 0.1, 0.2);
+    const double r = std::tan(theta) / mu, creep = vs * r / std::sqrt(1 - r * r);
+    EXPECT_NEAR(v2, creep, 0.05 * creep);
+    EXPECT_NEAR(v1, v2, 0.02 * creep) << "steady: no acceleration";
+  }
+  {  // θ = 1.2 atan μ: slides with a = g (sin θ − μ cos θ). Light damping, α = 5 s/m: plate
+     // vertices entering the block's leading side face are penetrating at δ̇ = v, and the
+     // damping term pe (1 + α v) there adds a drag of ≈ 2 % of the friction at α = 50 s/m.
+    const double theta = 1.2 * std::atan(mu);
+    const auto [v1, v2] = BlockOnIncline(theta, mu, 5, 0.1, 0.2);
+    const double a = g * (std::sin(theta) - mu * std::cos(theta));
+    EXPECT_NEAR((v2 - v1) / 0.1, a, 0.02 * a);
+  }
 }
