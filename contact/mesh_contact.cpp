@@ -149,7 +149,7 @@ double MeshContact::LayerAt(const ContactLaw::Layer& l, const TriMesh& mesh, int
 }
 
 void MeshContact::Collect(const Model& m, const Data& d, int body, int other, const MeshQuery& own,
-                          const MeshQuery& theirs, const std::vector<int>& seeds,
+                          const MeshQuery& theirs, const std::vector<std::pair<int, int>>& seeds,
                           std::vector<Sample>& out) const {
   out.clear();
   const BodyKinematics& ko = d.kin[body];
@@ -159,17 +159,17 @@ void MeshContact::Collect(const Model& m, const Data& d, int body, int other, co
   std::vector<int>& stamp = body == a_ ? stamp_a_ : stamp_b_;
   const TriMesh& mesh = own.mesh();
   stack_.clear();
-  for (int v : seeds)
-    if (stamp[v] != epoch_) stamp[v] = epoch_, stack_.push_back(v);
+  for (const auto& [v, hint] : seeds)
+    if (stamp[v] != epoch_) stamp[v] = epoch_, stack_.push_back({v, hint});
   while (!stack_.empty()) {
-    const int v = stack_.back();
+    const auto [v, hint] = stack_.back();
     stack_.pop_back();
     const Vec3 p_W = p_WOo + ko.R_WB * mesh.vertices[v];
-    const MeshQuery::Closest c = theirs.Query(kt.R_WB.transpose() * (p_W - p_WTo));
+    const MeshQuery::Closest c = theirs.Query(kt.R_WB.transpose() * (p_W - p_WTo), 1e300, hint);
     const double delta = -c.signed_distance;
     if (delta <= 0) continue;  // outside: the region ends here
     for (int nb : own.vertex_neighbours()[v])
-      if (stamp[nb] != epoch_) stamp[nb] = epoch_, stack_.push_back(nb);
+      if (stamp[nb] != epoch_) stamp[nb] = epoch_, stack_.push_back({nb, c.face});
     const Vec3 n_W = kt.R_WB * c.normal;
     const Vec3 v_rel = ko.PointVelocityW(ko.R_WB.transpose() * (p_W - ko.p_WBcm)) -
                        kt.PointVelocityW(kt.R_WB.transpose() * (p_W - kt.p_WBcm));
@@ -203,14 +203,14 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
   seeds_b_.clear();
   for (size_t i = 0; i < res.numContacts(); ++i) {
     const fcl::Contactd& c = res.getContact(i);
-    for (int v : mesh_a_->faces[c.b1]) seeds_a_.push_back(v);
-    for (int v : mesh_b_->faces[c.b2]) seeds_b_.push_back(v);
+    for (int v : mesh_a_->faces[c.b1]) seeds_a_.push_back({v, c.b2});
+    for (int v : mesh_b_->faces[c.b2]) seeds_b_.push_back({v, c.b1});
   }
   if (res.numContacts() == 0) {  // no crossing surfaces: one inside the other, or apart
     if (query_b_->Inside(kb.R_WB.transpose() * (Xa * mesh_a_->vertices[0] - Xb.translation())))
-      seeds_a_.push_back(0);
+      seeds_a_.push_back({0, -1});
     if (query_a_->Inside(ka.R_WB.transpose() * (Xb * mesh_b_->vertices[0] - Xa.translation())))
-      seeds_b_.push_back(0);
+      seeds_b_.push_back({0, -1});
   }
   Collect(m, d, a_, b_, *query_a_, *query_b_, seeds_a_, samples_a_);
   Collect(m, d, b_, a_, *query_b_, *query_a_, seeds_b_, samples_b_);

@@ -89,7 +89,7 @@ class MeshContact final : public ForceElement {
   };
   // Elements of `body`'s vertices inside `other`, grown from the seeds.
   void Collect(const Model& m, const Data& d, int body, int other, const MeshQuery& own,
-               const MeshQuery& theirs, const std::vector<int>& seeds,
+               const MeshQuery& theirs, const std::vector<std::pair<int, int>>& seeds,
                std::vector<Sample>& out) const;
   // Layer thickness [m] of a surface at a vertex, or at a point of a face (mesh frame).
   static double LayerAt(const ContactLaw::Layer& l, int vertex);
@@ -101,7 +101,9 @@ class MeshContact final : public ForceElement {
   std::unique_ptr<MeshQuery> query_a_, query_b_;
   std::unique_ptr<Fcl> fcl_;
   // scratch, sized once (a contact element is evaluated by one thread at a time)
-  mutable std::vector<int> stamp_a_, stamp_b_, stack_, seeds_a_, seeds_b_;
+  // (vertex, a face of the other mesh near it) pairs to visit
+  mutable std::vector<int> stamp_a_, stamp_b_;
+  mutable std::vector<std::pair<int, int>> stack_, seeds_a_, seeds_b_;
   mutable std::vector<Sample> samples_a_, samples_b_;
   mutable std::vector<double> pressure_a_, pressure_b_, depth_a_, depth_b_;
   mutable int epoch_ = 0;

@@ -143,10 +143,18 @@ void MeshQuery::Search(int id, const Vec3& p, double& best2, Closest& out, int& 
   }
 }
 
-MeshQuery::Closest MeshQuery::Query(const Vec3& p, double max_distance) const {
+MeshQuery::Closest MeshQuery::Query(const Vec3& p, double max_distance, int hint_face) const {
   Closest out;
   double best2 = max_distance < 1e150 ? max_distance * max_distance : 1e300;
   int feature = 0;
+  if (hint_face >= 0) {  // a face near p bounds the search from the start
+    const auto& t = mesh_.faces[hint_face];
+    int region;
+    const Vec3 c = ClosestOnTriangle(p, mesh_.vertices[t[0]], mesh_.vertices[t[1]],
+                                     mesh_.vertices[t[2]], region);
+    const double d2 = (p - c).squaredNorm();
+    if (d2 < best2) best2 = d2, out.point = c, out.face = hint_face, feature = region;
+  }
   Search(0, p, best2, out, feature);
   if (out.face < 0) {
     out.signed_distance = max_distance;

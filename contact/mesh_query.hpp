@@ -21,8 +21,9 @@ class MeshQuery {
     double signed_distance = 0;  // < 0 inside [m]
     int face = -1;
   };
-  // Closest surface point to p (mesh frame); max_distance prunes the search (+∞: none).
-  Closest Query(const Vec3& p, double max_distance = 1e300) const;
+  // Closest surface point to p (mesh frame); max_distance prunes the search (+∞: none); a
+  // hint face near p (e.g. a neighbour's closest face) only speeds the search up.
+  Closest Query(const Vec3& p, double max_distance = 1e300, int hint_face = -1) const;
   bool Inside(const Vec3& p) const { return Query(p).signed_distance < 0; }
 
   const TriMesh& mesh() const { return mesh_; }

@@ -21,3 +21,6 @@ tmp=$(mktemp -d)
 "$mjm" mesh synth sphere:0.04 -o "$tmp/r40.xyz" --points 40000 --noise 0.01mm
 "$mjm" mesh reconstruct "$tmp/r40.xyz" -q --edge 2.4mm -o cases/geometry/ball_r40.stl
 rm -rf "$tmp"
+# An acetabulum-like cup (inner radius 20.5 mm, outer 26 mm, 1.5 mm edges; exact tessellation)
+# for the hip contact regression case.
+"$mjm" mesh synth cup:0.0205,0.026 --mesh --edge 1.5mm -o cases/geometry/cup_r20.stl

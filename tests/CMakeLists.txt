@@ -40,3 +40,14 @@ mjm_test(test_app app/test_cli.cpp)
 target_compile_definitions(test_app PRIVATE MJM_EXE="$<TARGET_FILE:mjm>" MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_app PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_app mjm)
+
+# Golden-file regressions (mjm regress): every case under cases/regression with a
+# <case>.golden folder beside it is run and compared column by column.
+file(GLOB regression_cases CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cases/regression/*.yaml)
+foreach(kase ${regression_cases})
+  get_filename_component(stem ${kase} NAME_WE)
+  get_filename_component(dir ${kase} DIRECTORY)
+  if(EXISTS ${dir}/${stem}.golden)
+    add_test(NAME regress.${stem} COMMAND mjm regress ${kase} --golden ${dir}/${stem}.golden)
+  endif()
+endforeach()

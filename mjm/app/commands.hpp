@@ -6,7 +6,8 @@
 
 namespace mjm {
 
-inline constexpr int kExitOk = 0, kExitBadInput = 2, kExitRunFailed = 3, kExitInterrupted = 130;
+inline constexpr int kExitOk = 0, kExitRegression = 1, kExitBadInput = 2, kExitRunFailed = 3,
+                     kExitInterrupted = 130;
 
 struct RunOptions {
   std::string case_path, out_dir;
@@ -34,7 +35,13 @@ struct MeshOptions {
   bool exact_mesh = false;  // synth: write the tessellated shape, not a point cloud
 };
 
+struct RegressOptions {
+  std::string case_path, golden_dir;
+  bool update = false;
+};
+
 int CmdRun(const RunOptions& opt);
+int CmdRegress(const RegressOptions& opt);
 int CmdMesh(const MeshOptions& opt);
 int CmdLaxity(const LaxityOptions& opt);
 int CmdStiffness(const StiffnessOptions& opt);

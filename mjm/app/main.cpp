@@ -24,6 +24,17 @@ int main(int argc, char** argv) {
   cmd_run->add_flag("--overwrite", run.overwrite,
                     "Replace the outputs of an earlier run in the folder");
 
+  mjm::RegressOptions reg;
+  auto* cmd_reg = app.add_subcommand(
+      "regress",
+      "Run a case and compare its CSV outputs with golden files within per-column tolerances "
+      "(exit 1 on a difference)");
+  cmd_reg->add_option("case", reg.case_path, "Case file (YAML)")->required();
+  cmd_reg->add_option("--golden", reg.golden_dir, "Folder of golden CSVs and tolerances.yaml")
+      ->required();
+  cmd_reg->add_flag("--update", reg.update,
+                    "Write the golden files from this run (and default tolerances if none)");
+
   std::string validate_case;
   auto* cmd_val = app.add_subcommand(
       "validate", "Check a case file (syntax, units, physics, stability) without running it");
@@ -149,5 +160,6 @@ int main(int argc, char** argv) {
     return mjm::CmdMesh(mesh);
   }
   if (*cmd_stf) return mjm::CmdStiffness(stf);
+  if (*cmd_reg) return mjm::CmdRegress(reg);
   return mjm::kExitBadInput;
 }

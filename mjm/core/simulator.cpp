@@ -1,5 +1,6 @@
 #include "mjm/core/simulator.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -40,6 +41,8 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
   RunResult res;
   InitializeState(model, data);
   const EnergyState e0 = CurrentEnergy(model, data);
+  const bool has_free_body = std::any_of(model.bodies.begin(), model.bodies.end(),
+                                         [](const Body& b) { return b.kind == BodyKind::kFree; });
   const double E0 = e0.Balance();
   res.energy.initial = e0.kinetic + e0.potential;
   res.energy.scale = e0.kinetic + std::abs(e0.potential);
@@ -139,7 +142,9 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
     res.energy.scale = std::max(
         res.energy.scale, e.kinetic + std::abs(e.potential) + std::abs(e.work_in) + e.dissipated);
     res.energy.max_drift = std::max(res.energy.max_drift, std::abs(drift));
-    if (drift > s.energy_growth_tolerance * res.energy.scale && drift > 1e-9) {
+    // with no free body nothing can go unstable: the drift is only the quadrature error of
+    // the driven bodies' work, which the step size sets
+    if (has_free_body && drift > s.energy_growth_tolerance * res.energy.scale && drift > 1e-9) {
       // name the body holding the most kinetic energy: where the instability shows
       std::string fastest;
       double ke_max = -1;

@@ -258,3 +258,63 @@ TEST(Cli, VtkSeriesOfMeshesWithContactPressure) {
   // an occupied folder (with its vtk/) is refused, --overwrite replaces it cleanly
   EXPECT_EQ(Mjm("run -q --vtk " + kExamples + "ball_contact.yaml -o " + out.string()).code, 2);
 }
+
+TEST(Cli, RegressPassesOnTheGoldenFilesAndCatchesAChange) {
+  const std::string kase = std::string(MJM_SOURCE_DIR) + "/cases/regression/hip_contact.yaml";
+  const fs::path golden = Scratch("golden");
+  fs::copy(std::string(MJM_SOURCE_DIR) + "/cases/regression/hip_contact.golden", golden);
+  const std::string args = kase + " --golden " + golden.string();
+  Result r = Mjm("regress " + args);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("ok   contacts.csv: 16 columns x 101 rows"), std::string::npos) << r.out;
+
+  // one value of the golden force changed by 1 %: exit 1 naming the column and the time
+  const std::string csv = Slurp(golden / "contacts.csv");
+  std::istringstream in(csv);
+  std::string out, line;
+  for (int i = 0; std::getline(in, line); ++i) {
+    if (i == 51) {  // t = 0.5 s
+      std::vector<std::string> cells;
+      std::stringstream ls(line);
+      for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+      cells[3] = std::to_string(std::stod(cells[3]) * 1.01);  // hip.fz
+      line.clear();
+      for (size_t k = 0; k < cells.size(); ++k) line += (k ? "," : "") + cells[k];
+    }
+    out += line + "\n";
+  }
+  std::ofstream(golden / "contacts.csv") << out;
+  r = Mjm("regress " + args);
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("FAIL contacts.csv: hip.fz differs by"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("at t = 0.5"), std::string::npos) << r.out;
+
+  // a bad tolerance file: one line with file:line:col, exit 2
+  std::ofstream(golden / "tolerances.yaml") << "columns:\n  - {match: \"*\", abs: -1}\n";
+  r = Mjm("regress " + args);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, (golden / "tolerances.yaml").string() + ":2:23: 'abs' must be >= 0\n");
+
+  // --update writes the golden files and default tolerances into a new folder
+  const fs::path fresh = Scratch("golden_new");
+  r = Mjm("regress " + kase + " --golden " + fresh.string() + " --update");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(fresh / "contacts.csv"));
+  EXPECT_TRUE(fs::exists(fresh / "tolerances.yaml"));
+  EXPECT_EQ(Mjm("regress " + kase + " --golden " + fresh.string()).code, 0);
+  EXPECT_EQ(Mjm("regress " + kase + " --golden " + Scratch("none").string()).code, 2);
+}
+
+TEST(Cli, MeshSynthWritesAnExactCup) {
+  const fs::path cup = Scratch("cup.stl");
+  const Result r = Mjm("mesh synth cup:0.0205,0.026 --mesh --edge 1.5mm -o " + cup.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  // the committed cup was made by the same command (scripts/make_synthetic_bones.sh)
+  EXPECT_EQ(Slurp(cup), Slurp(std::string(MJM_SOURCE_DIR) + "/cases/geometry/cup_r20.stl"));
+  const Result p = Mjm("mesh props " + cup.string() + " --density 1000kg/m^3");
+  ASSERT_EQ(p.code, 0);
+  // (2/3) π (26³ − 20.5³) mm³ = 18.767 cm³; the inscribed polyhedron a little less
+  const double V = std::stod(p.out.substr(p.out.find("volume ") + 7));
+  EXPECT_NEAR(V, 18.767, 0.01 * 18.767);
+  EXPECT_LT(V, 18.767);
+}
