@@ -262,6 +262,7 @@ TEST(Cli, VtkSeriesOfMeshesWithContactPressure) {
 TEST(Cli, RegressPassesOnTheGoldenFilesAndCatchesAChange) {
   const std::string kase = std::string(MJM_SOURCE_DIR) + "/cases/regression/hip_contact.yaml";
   const fs::path golden = Scratch("golden");
+  fs::create_directories(golden);
   fs::copy(std::string(MJM_SOURCE_DIR) + "/cases/regression/hip_contact.golden", golden);
   const std::string args = kase + " --golden " + golden.string();
   Result r = Mjm("regress " + args);
