@@ -1,6 +1,10 @@
 // Case-file errors: the exact one-line message, with line and column, for each kind of
 // mistake a user makes; and a valid file compiling to the expected model.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "mjm/case/case_spec.hpp"
 #include "mjm/core/dynamics.hpp"
@@ -402,4 +406,58 @@ TEST(CaseParser, ContactPairsNeedMeshesAndALaw) {
             "case.yaml:7:82: contacts[0] 'c': 'youngs_modulus' expects a quantity in kg*m^-1*s^-2, "
             "but '5 mm' "
             "is a length (m, mm)");
+}
+
+TEST(CaseParser, ContactLayersPerSurfaceAndPerVertex) {
+  const std::string dir = std::string(MJM_SOURCE_DIR) + "/cases";
+  const std::string base =
+      "settings: {t_end: 0.1 s, integrator: dopri5, dt: 0.1 ms}\n"                // 1
+      "bodies:\n"                                                                 // 2
+      "  - {name: base, type: fixed, geometry: {mesh: geometry/ball_r40.stl}}\n"  // 3
+      "  - {name: ball, type: fixed, geometry: {mesh: geometry/ball_r20.stl}, position: "
+      "[0, 0, 0.0595]}\n"  // 4
+      "contacts:\n"        // 5
+      "  - {name: c, body1: ball, body2: base, law: elastic_foundation, youngs_modulus: 5 MPa, "
+      "LAYERS}\n";  // 6
+  auto force = [&](const std::string& layers) {
+    const Model m = Compile(ParseCaseString(Replace(base, "LAYERS", layers), "case.yaml", dir));
+    Data d(m);
+    InitializeState(m, d);
+    return d.element_out[3];
+  };
+  const double combined = force("thickness: 2 mm");
+  EXPECT_GT(combined, 0);
+  EXPECT_NEAR(force("thickness1: 1.2 mm, thickness2: 0.8 mm"), combined, 1e-12 * combined);
+  // a per-vertex file for the ball: one row per vertex of ball_r20.stl, in mm
+  const Model probe =
+      Compile(ParseCaseString(Replace(base, "LAYERS", "thickness: 2 mm"), "case.yaml", dir));
+  const size_t n = probe.bodies[1].mesh->vertices.size();
+  const std::string csv = (std::filesystem::temp_directory_path() /
+                           ("mjm_layer_" + std::to_string(::getpid()) + ".csv"))
+                              .string();
+  auto write = [&](size_t rows, double value) {
+    std::ofstream f(csv);
+    f << "thickness_mm\n";
+    for (size_t i = 0; i < rows; ++i) f << value << "\n";
+  };
+  write(n, 1.2);
+  EXPECT_NEAR(force("thickness1: {file: " + csv + ", unit: mm}, thickness2: 0.8 mm"), combined,
+              1e-12 * combined);
+  write(3, 1.2);
+  EXPECT_EQ(ErrorIn(Replace(base, "LAYERS", "thickness1: {file: " + csv + ", unit: mm}"), dir),
+            "case.yaml:6:5: contacts[0] 'c': the per-vertex layer thickness of body1 has 3 values "
+            "for a mesh of " +
+                std::to_string(n) + " vertices");
+  write(n, -1);
+  EXPECT_NE(ErrorIn(Replace(base, "LAYERS", "thickness1: {file: " + csv + "}"), dir)
+                .find("row 1 is a negative thickness"),
+            std::string::npos);
+  std::filesystem::remove(csv);
+  EXPECT_EQ(ErrorIn(Replace(base, "LAYERS", "thickness1: {file: t.csv, units: mm}"), dir),
+            "case.yaml:6:115: contacts[0] 'c': unknown key 'units' (did you mean 'unit'?)");
+  EXPECT_EQ(ErrorIn(Replace(Replace(base, "LAYERS", "radius: 20 mm, thickness: 2 mm"),
+                            "law: elastic_foundation, youngs_modulus",
+                            "law: hunt_crossley, youngs_modulus"),
+                    dir),
+            "case.yaml:6:110: contacts[0] 'c': 'thickness' is for the elastic-foundation laws");
 }
