@@ -6,3 +6,11 @@ set_target_properties(bench_chain PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BI
 add_executable(bench_reconstruct bench_reconstruct.cpp)
 target_link_libraries(bench_reconstruct PRIVATE mjm_geometry benchmark::benchmark)
 set_target_properties(bench_reconstruct PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The contact benchmark runs Simbody's ElasticFoundationForce beside mjm's contact (peer).
+find_package(Simbody REQUIRED)
+add_executable(bench_contact bench_contact.cpp)
+target_include_directories(bench_contact SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+target_link_libraries(bench_contact PRIVATE mjm_contact mjm_geometry mjm_core benchmark::benchmark ${Simbody_LIBRARIES})
+# Simbody 3.7's headers predate C++20's rewritten comparisons (ambiguous operator==): C++17 here.
+set_target_properties(bench_contact PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+                      CXX_STANDARD 17)

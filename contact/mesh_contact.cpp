@@ -2,6 +2,7 @@
 
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/narrowphase/collision.h>
+#include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
@@ -181,6 +182,55 @@ void MeshContact::Collect(const Model& m, const Data& d, int body, int other, co
   }
 }
 
+double MeshContact::PeakDepth(const Model& m, const Data& d, int body, int other,
+                              const MeshQuery& own, const MeshQuery& theirs,
+                              const Sample& e) const {
+  const BodyKinematics& ko = d.kin[body];
+  const BodyKinematics& kt = d.kin[other];
+  const Vec3 p_WOo = OriginPosition(m.bodies[body], ko),
+             p_WTo = OriginPosition(m.bodies[other], kt);
+  // tangent basis of the contact normal
+  const Vec3 t1 = e.n_W.unitOrthogonal(), t2 = e.n_W.cross(t1);
+  // the two-ring of the vertex (no allocation beyond a small fixed buffer)
+  constexpr int kMax = 64;
+  int ring[kMax], n = 0;
+  ring[n++] = e.vertex;
+  for (int k = 0; k < n && n < kMax; ++k) {
+    if (k > 0 && ring[k] != e.vertex) {
+      bool first_ring = false;
+      for (int nb : own.vertex_neighbours()[e.vertex]) first_ring |= nb == ring[k];
+      if (!first_ring) continue;  // grow from the centre and its one-ring only
+    }
+    for (int nb : own.vertex_neighbours()[ring[k]]) {
+      bool seen = false;
+      for (int j = 0; j < n; ++j) seen |= ring[j] == nb;
+      if (!seen && n < kMax) ring[n++] = nb;
+    }
+  }
+  if (n < 8) return e.delta;
+  Eigen::Matrix<double, kMax, 6> A;
+  Eigen::Matrix<double, kMax, 1> b;
+  double r2max = 0;
+  for (int j = 0; j < n; ++j) {
+    const Vec3 p_W = p_WOo + ko.R_WB * own.mesh().vertices[ring[j]];
+    const double depth = -theirs.Query(kt.R_WB.transpose() * (p_W - p_WTo)).signed_distance;
+    const double u = (p_W - e.p_W).dot(t1), v = (p_W - e.p_W).dot(t2);
+    A.row(j) << 1, u, v, u * u, u * v, v * v;
+    b[j] = depth;
+    r2max = std::max(r2max, u * u + v * v);
+  }
+  const Eigen::Matrix<double, 6, 1> c =
+      A.topRows(n).colPivHouseholderQr().solve(b.head(n));  // δ = c0 + c1 u + … + c5 v²
+  Eigen::Matrix2d H;
+  H << 2 * c[3], c[4], c[4], 2 * c[5];
+  const Eigen::Vector2d g(c[1], c[2]);
+  if (!(H.determinant() > 0 && H(0, 0) < 0)) return e.delta;  // no maximum
+  const Eigen::Vector2d x = -H.inverse() * g;
+  if (!(x.squaredNorm() < r2max)) return e.delta;  // the peak lies beyond the data
+  const double peak = c[0] + 0.5 * g.dot(x);
+  return std::isfinite(peak) ? std::max(peak, e.delta) : e.delta;
+}
+
 ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*,
                                  double* out) const {
   ++epoch_;
@@ -243,16 +293,18 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
     for (const Sample& e : samples_a_) area += wa * e.area, depth_a_[e.vertex] = e.delta;
     for (const Sample& e : samples_b_) area += wb * e.area, depth_b_[e.vertex] = e.delta;
     if (deepest) {
-      const double fe = law_.Elastic(deepest->delta, deepest->h);
+      const double delta = on_a ? PeakDepth(m, d, a_, b_, *query_a_, *query_b_, *deepest)
+                                : PeakDepth(m, d, b_, a_, *query_b_, *query_a_, *deepest);
+      const double fe = law_.Elastic(delta, deepest->h);
       const double fn = std::max(0.0, fe * (1 + 1.5 * law_.dissipation * deepest->rate));
       const Vec3 ft = friction(fn, deepest->v_t);
       apply(on_a ? a_ : b_, on_a ? b_ : a_, deepest->p_W, fn * deepest->n_W + ft,
             on_a ? 1.0 : -1.0);
-      V = law_.Energy(deepest->delta, deepest->h);
+      V = law_.Energy(delta, deepest->h);
       diss = (fn - fe) * deepest->rate - ft.dot(deepest->v_t);
       cop = deepest->p_W * fn;
       fsum = p_area = fn;
-      pen = deepest->delta;
+      pen = delta;
       p_max = area > 0 ? fn / area : 0;
     }
   } else {

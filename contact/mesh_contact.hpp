@@ -12,7 +12,8 @@
 //     elastic foundation:      p = K δ / h (1 + α δ̇),            K = (1−ν)E / ((1+ν)(1−2ν))
 //     elastic foundation, nl.: p = −K ln(1 − δ/h) (1 + α δ̇)      (Blankevoort 1991; Bei & Fregly
 //     2004)
-//   and the pair-level Hunt–Crossley law on the deepest element:
+//   and the pair-level Hunt–Crossley law at the deepest point (δ: the peak of a quadratic fit
+//   to the penetration around the deepest element, see PeakDepth):
 //     F = K_H δ^{3/2} (1 + 3/2 α δ̇), restitution e ≈ 1 − α v₀ for small α v₀ (Hunt & Crossley 1975)
 //   with regularised Coulomb friction f_t = −μ f_n v_t / √(|v_t|² + v_s²) at every element.
 // Note: FCL allocates while it collides, so a step with mesh contact is not allocation-free.
@@ -91,6 +92,12 @@ class MeshContact final : public ForceElement {
   void Collect(const Model& m, const Data& d, int body, int other, const MeshQuery& own,
                const MeshQuery& theirs, const std::vector<std::pair<int, int>>& seeds,
                std::vector<Sample>& out) const;
+  // Peak of the penetration field near the deepest element e (a vertex of `body`): the
+  // maximum of a least-squares quadratic δ(u, v) over its two-ring of vertices (signed
+  // distances, tangent-plane coordinates), so that the approach does not depend on whether a
+  // vertex happens to sit at the deepest point; e.delta when the fit has no interior maximum.
+  double PeakDepth(const Model& m, const Data& d, int body, int other, const MeshQuery& own,
+                   const MeshQuery& theirs, const Sample& e) const;
   // Layer thickness [m] of a surface at a vertex, or at a point of a face (mesh frame).
   static double LayerAt(const ContactLaw::Layer& l, int vertex);
   static double LayerAt(const ContactLaw::Layer& l, const TriMesh& mesh, int face, const Vec3& p);

@@ -202,6 +202,37 @@ TriMesh HemisphericalCup(double r_inner, double r_outer, int rings) {
   return m;
 }
 
+TriMesh GridPlate(int n, double s, double thick) {
+  if (n < 2 || !(s > 0) || !(thick > 0))
+    throw std::invalid_argument("a grid plate needs n >= 2, spacing > 0, thickness > 0");
+  TriMesh m;
+  const double o = -0.5 * (n - 1) * s;
+  for (double z : {0.0, -thick})
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) m.vertices.push_back(Vec3(o + i * s, o + j * s, z));
+  auto id = [&](int layer, int i, int j) { return layer * n * n + j * n + i; };
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      m.faces.push_back({id(0, i, j), id(0, i + 1, j), id(0, i + 1, j + 1)});
+      m.faces.push_back({id(0, i, j), id(0, i + 1, j + 1), id(0, i, j + 1)});
+      m.faces.push_back({id(1, i, j), id(1, i + 1, j + 1), id(1, i + 1, j)});
+      m.faces.push_back({id(1, i, j), id(1, i, j + 1), id(1, i + 1, j + 1)});
+    }
+  // boundary loop, counter-clockwise seen from +z
+  std::vector<std::pair<int, int>> loop;
+  for (int i = 0; i + 1 < n; ++i) loop.push_back({i, 0});
+  for (int j = 0; j + 1 < n; ++j) loop.push_back({n - 1, j});
+  for (int i = n - 1; i > 0; --i) loop.push_back({i, n - 1});
+  for (int j = n - 1; j > 0; --j) loop.push_back({0, j});
+  for (size_t k = 0; k < loop.size(); ++k) {
+    const auto [i0, j0] = loop[k];
+    const auto [i1, j1] = loop[(k + 1) % loop.size()];
+    m.faces.push_back({id(0, i1, j1), id(0, i0, j0), id(1, i0, j0)});
+    m.faces.push_back({id(0, i1, j1), id(1, i0, j0), id(1, i1, j1)});
+  }
+  return m;
+}
+
 namespace {
 // "name:a,b,c" → name and the numbers
 std::pair<std::string, std::vector<double>> ParseShapeSpec(const std::string& spec) {

@@ -40,6 +40,10 @@ TriMesh Icosphere(int levels, double R);
 // `rings` latitude rings from the pole to the rim, 4·rings segments around. Closed, outward.
 TriMesh HemisphericalCup(double r_inner, double r_outer, int rings);
 
+// Closed plate: an n×n vertex grid of spacing s [m] on top (z = 0, centred on the origin) and
+// on the bottom (z = −thick), the sides joined; 4(n−1)² + 8(n−1) triangles, outward.
+TriMesh GridPlate(int n, double s, double thick);
+
 // Exact tessellation of a named shape with edges of about `edge` [m]: "sphere:R" (icosphere)
 // or "cup:r_inner,r_outer" (HemisphericalCup), lengths in m.
 TriMesh SyntheticMesh(const std::string& spec, double edge);

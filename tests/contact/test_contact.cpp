@@ -18,40 +18,11 @@
 
 using namespace mjm;
 using namespace mjm::contact;
+using mjm::geometry::GridPlate;
 using mjm::geometry::HemisphericalCup;
 using mjm::geometry::Icosphere;
 
 namespace {
-
-// Closed slab: an n×n grid of spacing s on top (z = 0) and bottom (z = −t), sides joined.
-TriMesh Slab(int n, double s, double thick) {
-  TriMesh m;
-  const double o = -0.5 * (n - 1) * s;
-  for (double z : {0.0, -thick})
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) m.vertices.push_back(Vec3(o + i * s, o + j * s, z));
-  auto id = [&](int layer, int i, int j) { return layer * n * n + j * n + i; };
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      m.faces.push_back({id(0, i, j), id(0, i + 1, j), id(0, i + 1, j + 1)});
-      m.faces.push_back({id(0, i, j), id(0, i + 1, j + 1), id(0, i, j + 1)});
-      m.faces.push_back({id(1, i, j), id(1, i + 1, j + 1), id(1, i + 1, j)});
-      m.faces.push_back({id(1, i, j), id(1, i, j + 1), id(1, i + 1, j + 1)});
-    }
-  // boundary loop, counter-clockwise seen from +z
-  std::vector<std::pair<int, int>> loop;
-  for (int i = 0; i + 1 < n; ++i) loop.push_back({i, 0});
-  for (int j = 0; j + 1 < n; ++j) loop.push_back({n - 1, j});
-  for (int i = n - 1; i > 0; --i) loop.push_back({i, n - 1});
-  for (int j = n - 1; j > 0; --j) loop.push_back({0, j});
-  for (size_t k = 0; k < loop.size(); ++k) {
-    const auto [i0, j0] = loop[k];
-    const auto [i1, j1] = loop[(k + 1) % loop.size()];
-    m.faces.push_back({id(0, i1, j1), id(0, i0, j0), id(1, i0, j0)});
-    m.faces.push_back({id(0, i1, j1), id(1, i0, j0), id(1, i1, j1)});
-  }
-  return m;
-}
 
 Body MeshBody(const std::string& name, BodyKind kind, std::shared_ptr<const TriMesh> mesh,
               const Vec3& p) {
@@ -68,12 +39,12 @@ Body MeshBody(const std::string& name, BodyKind kind, std::shared_ptr<const TriM
 }
 
 // Vertical force on the sphere pressed δ into the slab.
-double SphereOnSlab(int level, double spacing, double delta, const ContactLaw& law,
-                    bool swapped = false, double* other = nullptr) {
+double SphereOnGridPlate(int level, double spacing, double delta, const ContactLaw& law,
+                         bool swapped = false, double* other = nullptr) {
   const double R = 0.02;
   auto sphere = std::make_shared<const TriMesh>(Icosphere(level, R));
   const int n = static_cast<int>(std::round(0.03 / spacing)) * 2 + 1;  // grid through the origin
-  auto slab = std::make_shared<const TriMesh>(Slab(n, spacing, 0.01));
+  auto slab = std::make_shared<const TriMesh>(GridPlate(n, spacing, 0.01));
   Model m;
   Body s = MeshBody("sphere", BodyKind::kFree, sphere, Vec3(0, 0, R - delta));
   Body p = MeshBody("slab", BodyKind::kFixed, slab, Vec3::Zero());
@@ -104,7 +75,7 @@ TEST(MeshQuery, SignedDistanceToASphereAndASlab) {
     // the polyhedron lies inside the sphere by at most the sagitta (edge²/8R)
     EXPECT_NEAR(q.Query(p).signed_distance, p.norm() - R, 3e-5) << p.transpose();
   }
-  const TriMesh slab = Slab(11, 0.002, 0.01);
+  const TriMesh slab = GridPlate(11, 0.002, 0.01);
   const MeshQuery qs(slab);
   EXPECT_NEAR(qs.Query(Vec3(0.001, 0.002, -0.0003)).signed_distance, -0.0003, 1e-15);
   EXPECT_NEAR(qs.Query(Vec3(0.001, 0.002, 0.004)).signed_distance, 0.004, 1e-15);
@@ -127,7 +98,7 @@ TEST(MeshContact, SphereOnElasticFoundationMatchesTheOverlapVolume) {
     for (double delta : {0.3e-3, 0.6e-3}) {
       // linear elastic foundation on a flat layer: F = (K/h) ∫ δ dA = (K/h) V_cap
       const double exact = K / law.thickness * kPi * delta * delta * (R - delta / 3);
-      const double F = SphereOnSlab(level, spacing, delta, law);
+      const double F = SphereOnGridPlate(level, spacing, delta, law);
       const double err = std::abs(F - exact) / exact;
       if (level == 5) {
         EXPECT_LT(err, 0.03) << "delta " << delta << " F " << F << " exact " << exact;
@@ -140,18 +111,29 @@ TEST(MeshContact, SphereOnElasticFoundationMatchesTheOverlapVolume) {
   }
 }
 
-TEST(MeshContact, HertzSphereOnPlaneWithinTwoPercent) {
+TEST(MeshContact, HertzSphereOnPlaneWithinTwoPercentAndConvergent) {
   ContactLaw law;
   law.kind = ContactLaw::Kind::kHuntCrossley;
   const double R = 0.02, Estar = 5e6;
   law.stiffness = 4.0 / 3 * Estar * std::sqrt(R);  // Hertz: F = (4/3) E* √R δ^{3/2}
-  for (double delta : {0.2e-3, 0.5e-3, 1e-3}) {
-    double pen;
-    const double F = SphereOnSlab(5, 0.5e-3, delta, law, false, &pen);
-    const double exact = law.stiffness * std::pow(delta, 1.5);
-    EXPECT_NEAR(F, exact, 0.02 * exact) << delta;
-    EXPECT_NEAR(pen, delta,
-                0.01 * delta);  // the slab vertex under the centre sees the full approach
+  // stated resolution: icosphere level 5 (0.66 mm edges) on a 0.5 mm grid; the error shrinks
+  // from level 3 (2.6 mm edges) on a 2 mm grid
+  double prev = 1;
+  for (int level : {3, 4, 5}) {
+    const double spacing = 0.5e-3 * (1 << (5 - level));
+    double worst = 0;
+    for (double delta : {0.2e-3, 0.5e-3, 1e-3}) {
+      double pen;
+      const double F = SphereOnGridPlate(level, spacing, delta, law, false, &pen);
+      const double exact = law.stiffness * std::pow(delta, 1.5);
+      worst = std::max(worst, std::abs(F - exact) / exact);
+      if (level == 5) {
+        EXPECT_NEAR(F, exact, 0.02 * exact) << delta;
+        EXPECT_NEAR(pen, delta, 0.01 * delta);  // the approach, from the fitted peak
+      }
+    }
+    EXPECT_LT(worst, prev) << "level " << level << ": refinement must make it better";
+    prev = worst;
   }
 }
 
@@ -160,10 +142,15 @@ TEST(MeshContact, SwappingTheBodiesGivesTheSameForce) {
   law.kind = ContactLaw::Kind::kElasticFoundationNonlinear;
   law.youngs_modulus = 10e6;
   law.thickness = 2e-3;
-  const double f1 = SphereOnSlab(4, 1e-3, 0.5e-3, law, false);
-  const double f2 = SphereOnSlab(4, 1e-3, 0.5e-3, law, true);
+  const double f1 = SphereOnGridPlate(4, 1e-3, 0.5e-3, law, false);
+  const double f2 = SphereOnGridPlate(4, 1e-3, 0.5e-3, law, true);
   EXPECT_NEAR(f1, f2, 1e-9 * std::abs(f1));  // both directions, each weighted ½
   EXPECT_GT(f1, 0);
+  law.kind = ContactLaw::Kind::kHuntCrossley;  // the deepest point of either surface
+  law.stiffness = 4.0 / 3 * 5e6 * std::sqrt(0.02);
+  const double h1 = SphereOnGridPlate(4, 1e-3, 0.5e-3, law, false);
+  EXPECT_NEAR(SphereOnGridPlate(4, 1e-3, 0.5e-3, law, true), h1, 1e-9 * h1);
+  EXPECT_GT(h1, 0);
 }
 
 TEST(MeshContact, RestingBallCarriesItsWeightWithoutChatter) {
@@ -176,7 +163,7 @@ TEST(MeshContact, RestingBallCarriesItsWeightWithoutChatter) {
   law.dissipation = 100.0;  // [s/m]
   const double R = 0.02;
   auto sphere = std::make_shared<const TriMesh>(Icosphere(3, R));
-  auto slab = std::make_shared<const TriMesh>(Slab(31, 2e-3, 0.01));
+  auto slab = std::make_shared<const TriMesh>(GridPlate(31, 2e-3, 0.01));
   Model m;
   Body ball = MeshBody("ball", BodyKind::kFree, sphere, Vec3(0, 0, R + 0.2e-3));
   ball.mass = 0.3;
@@ -213,15 +200,15 @@ TEST(MeshContact, PerSurfaceLayersAddUpToTheCombinedThickness) {
   law.kind = ContactLaw::Kind::kElasticFoundationNonlinear;
   law.youngs_modulus = 10e6;
   law.thickness = 2e-3;
-  const double combined = SphereOnSlab(4, 1e-3, 0.5e-3, law);
+  const double combined = SphereOnGridPlate(4, 1e-3, 0.5e-3, law);
   law.thickness = 0;
   law.layer_a.thickness = 0.5e-3;  // the sphere's cartilage
   law.layer_b.thickness = 1.5e-3;  // the slab's
-  EXPECT_NEAR(SphereOnSlab(4, 1e-3, 0.5e-3, law), combined, 1e-12 * combined);
+  EXPECT_NEAR(SphereOnGridPlate(4, 1e-3, 0.5e-3, law), combined, 1e-12 * combined);
   law.layer_b.per_vertex.assign(2 * 61 * 61, 1.5e-3);  // the same, given per vertex
-  EXPECT_NEAR(SphereOnSlab(4, 1e-3, 0.5e-3, law), combined, 1e-12 * combined);
+  EXPECT_NEAR(SphereOnGridPlate(4, 1e-3, 0.5e-3, law), combined, 1e-12 * combined);
   law.layer_b.per_vertex.assign(7, 1.5e-3);
-  EXPECT_THROW(SphereOnSlab(4, 1e-3, 0.5e-3, law), std::invalid_argument);  // wrong count
+  EXPECT_THROW(SphereOnGridPlate(4, 1e-3, 0.5e-3, law), std::invalid_argument);  // wrong count
 }
 
 TEST(MeshContact, PerVertexLayerThicknessMatchesTheFoundationIntegral) {
@@ -235,7 +222,7 @@ TEST(MeshContact, PerVertexLayerThicknessMatchesTheFoundationIntegral) {
   law.poisson = 0.45;
   const double K =
       law.youngs_modulus * (1 - law.poisson) / ((1 + law.poisson) * (1 - 2 * law.poisson));
-  const TriMesh slab = Slab(121, 0.5e-3, 0.01);
+  const TriMesh slab = GridPlate(121, 0.5e-3, 0.01);
   for (const Vec3& v : slab.vertices) law.layer_b.per_vertex.push_back(h0 * std::exp(-v.x() / L));
   auto sphere = std::make_shared<const TriMesh>(Icosphere(5, R));
   Model m;
@@ -318,7 +305,7 @@ namespace {
 double ReboundSpeed(const ContactLaw& law, double v0, double* energy_drift = nullptr) {
   const double R = 0.02, mass = 0.3;
   auto sphere = std::make_shared<const TriMesh>(Icosphere(4, R));
-  auto slab = std::make_shared<const TriMesh>(Slab(41, 1e-3, 0.01));
+  auto slab = std::make_shared<const TriMesh>(GridPlate(41, 1e-3, 0.01));
   Model m;
   Body ball = MeshBody("ball", BodyKind::kFree, sphere, Vec3(0, 0, R + 0.05e-3));
   ball.mass = mass;
@@ -401,7 +388,7 @@ std::pair<double, double> BlockOnIncline(double theta, double mu, double alpha, 
   law.slip_velocity = 1e-3;
   Model m;
   Body block =
-      MeshBody("block", BodyKind::kFree, std::make_shared<const TriMesh>(Slab(5, 2e-3, 4e-3)),
+      MeshBody("block", BodyKind::kFree, std::make_shared<const TriMesh>(GridPlate(5, 2e-3, 4e-3)),
                Vec3(0, 0, 4e-3));  // bottom face on the plate
   block.mass = 0.02;
   block.I_Bcm_B = Mat3::Identity() * block.mass * (64e-6 + 16e-6) / 12;
@@ -411,7 +398,8 @@ std::pair<double, double> BlockOnIncline(double theta, double mu, double alpha, 
   block.p_BoBcm_B = Vec3(0, 0, -2e-3);
   m.bodies.push_back(block);
   m.bodies.push_back(MeshBody("plate", BodyKind::kFixed,
-                              std::make_shared<const TriMesh>(Slab(61, 2e-3, 0.01)), Vec3::Zero()));
+                              std::make_shared<const TriMesh>(GridPlate(61, 2e-3, 0.01)),
+                              Vec3::Zero()));
   m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
   m.gravity = kStandardGravity * Vec3(std::sin(theta), 0, -std::cos(theta));
   m.settings.integrator = IntegratorKind::kDormandPrince;
@@ -453,5 +441,47 @@ TEST(MeshContact, BlockOnAnInclineSticksBelowAtanMuAndSlidesAbove) {
     const auto [v1, v2] = BlockOnIncline(theta, mu, 5, 0.1, 0.2);
     const double a = g * (std::sin(theta) - mu * std::cos(theta));
     EXPECT_NEAR((v2 - v1) / 0.1, a, 0.02 * a);
+  }
+}
+
+TEST(MeshContact, HertzSphereOnSphereWithinTwoPercentAndConvergent) {
+  // Hertz for two spheres: F = (4/3) E* √R* δ^{3/2}, 1/R* = 1/R1 + 1/R2, δ the approach of the
+  // centres. The meshes are turned so that no vertex lies on the line of centres; the error
+  // (the deepest vertex missing the true deepest point, and the sagitta) shrinks as the
+  // icospheres are refined.
+  const double R1 = 0.02, R2 = 0.04, Estar = 5e6;
+  const double Rs = R1 * R2 / (R1 + R2);
+  ContactLaw law;
+  law.kind = ContactLaw::Kind::kHuntCrossley;
+  law.stiffness = 4.0 / 3 * Estar * std::sqrt(Rs);
+  double prev = 1;
+  for (int level : {3, 4, 5, 6}) {
+    auto a = std::make_shared<const TriMesh>(Icosphere(level, R1));
+    auto b = std::make_shared<const TriMesh>(Icosphere(level, R2));
+    double worst = 0;
+    for (double delta : {0.2e-3, 0.5e-3, 1e-3}) {
+      Model m;
+      Body A = MeshBody("a", BodyKind::kFree, a, Vec3::Zero());
+      A.q_WB0 = Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
+      Body B = MeshBody("b", BodyKind::kFixed, b, Vec3(0, 0, R1 + R2 - delta));
+      B.q_WB0 = Quat(Eigen::AngleAxisd(0.3, Vec3(-2, 1, 1).normalized()));
+      m.bodies.push_back(A);
+      m.bodies.push_back(B);
+      m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
+      m.Finalize();
+      Data d(m);
+      InitializeState(m, d);
+      const double F = -d.wrench[0].f_W[kContact].z();
+      const double exact = law.stiffness * std::pow(delta, 1.5);
+      const double err = std::abs(F - exact) / exact;
+      worst = std::max(worst, err);
+      // stated resolution: level 6, edges 0.33 mm (R1) and 0.66 mm (R2); the polyhedra's
+      // sagittae (≤ 0.7 and 1.4 µm) are then ≤ 1 % of the smallest approach
+      if (level == 6) {
+        EXPECT_LT(err, 0.02) << "delta " << delta << " F " << F << " exact " << exact;
+      }
+    }
+    EXPECT_LT(worst, prev) << "level " << level << ": refinement must make it better";
+    prev = worst;
   }
 }

@@ -1,0 +1,128 @@
+// Mesh contact evaluations per second, and the same meshes through Simbody's
+// ElasticFoundationForce (the engine under OpenSim) as the peer, in one run.
+// Scene: a sphere of R = 20 mm (icosphere) pressed δ = 0.5 mm into a 60 mm plate (grid), both
+// with about the same number of triangles, from 5k to 330k each. One evaluation = contact
+// detection + penetration + forces at a new pose. Both use a linear elastic foundation with
+// k = K/h, K = (1−ν)E/((1+ν)(1−2ν)), E = 10 MPa, ν = 0.45, h = 2 mm; the analytic force on a
+// flat layer is F = (K/h) π δ² (R − δ/3). mjm averages both surfaces' elements (weight ½);
+// Simbody places a spring at every face centroid of both meshes and combines the two meshes'
+// constants (measured here: one mesh at K/h and the other at 0 gives half the force), so both
+// of its meshes get K/h.
+// Counters: tris (per surface), F_rel_err (|F − F_analytic| / F_analytic).
+#include <benchmark/benchmark.h>
+
+#include <Simbody.h>
+
+#include <cmath>
+#include <memory>
+
+#include "contact/mesh_contact.hpp"
+#include "geometry/synthetic.hpp"
+#include "mjm/core/dynamics.hpp"
+
+namespace {
+
+constexpr double kR = 0.02, kDelta = 0.5e-3, kE = 10e6, kNu = 0.45, kH = 2e-3;
+const double kK = kE * (1 - kNu) / ((1 + kNu) * (1 - 2 * kNu));
+const double kAnalytic = kK / kH * M_PI * kDelta * kDelta * (kR - kDelta / 3);
+
+// level 4..7: 5 120 .. 327 680 sphere triangles; a plate grid of about as many
+struct Scene {
+  mjm::TriMesh sphere, plate;
+};
+Scene MakeScene(int level) {
+  Scene s;
+  s.sphere = mjm::geometry::Icosphere(level, kR);
+  const int cells = static_cast<int>(std::round(std::sqrt(s.sphere.faces.size() / 4.0)));
+  s.plate = mjm::geometry::GridPlate(cells + 1, 0.06 / cells, 0.01);
+  return s;
+}
+
+void BM_MjmElasticFoundation(benchmark::State& state) {
+  const Scene scene = MakeScene(static_cast<int>(state.range(0)));
+  mjm::Model m;
+  auto body = [](const char* name, mjm::BodyKind kind, const mjm::TriMesh& mesh,
+                 const mjm::Vec3& p) {
+    mjm::Body b;
+    b.name = name;
+    b.kind = kind;
+    b.mass = 1;
+    b.I_Bcm_B = b.I_Bcm_B_inv = mjm::Mat3::Identity();
+    b.p_WBo0 = p;
+    b.mesh = std::make_shared<const mjm::TriMesh>(mesh);
+    return b;
+  };
+  m.bodies.push_back(
+      body("sphere", mjm::BodyKind::kFree, scene.sphere, mjm::Vec3(0, 0, kR - kDelta)));
+  m.bodies.push_back(body("plate", mjm::BodyKind::kFixed, scene.plate, mjm::Vec3::Zero()));
+  mjm::contact::ContactLaw law;
+  law.kind = mjm::contact::ContactLaw::Kind::kElasticFoundation;
+  law.youngs_modulus = kE;
+  law.poisson = kNu;
+  law.thickness = kH;
+  m.elements.push_back(std::make_unique<mjm::contact::MeshContact>("c", m, 0, 1, law));
+  m.Finalize();
+  mjm::Data d(m);
+  mjm::InitializeState(m, d);
+  const double F = d.element_out[2];
+  const int z = m.bodies[0].state_offset + 2;  // the sphere's z
+  int i = 0;
+  for (auto _ : state) {
+    d.x[z] = kR - kDelta + ((++i & 1) ? 1e-9 : 0.0);  // a new pose every evaluation
+    mjm::Evaluate(m, d, 0.0, d.x, d.xdot);
+    benchmark::DoNotOptimize(d.element_out[2]);
+  }
+  state.counters["tris"] = static_cast<double>(scene.sphere.faces.size());
+  state.counters["F_rel_err"] = std::abs(F - kAnalytic) / kAnalytic;
+  state.SetItemsProcessed(state.iterations());
+}
+
+SimTK::PolygonalMesh ToSimbody(const mjm::TriMesh& mesh) {
+  SimTK::PolygonalMesh pm;
+  for (const mjm::Vec3& v : mesh.vertices) pm.addVertex(SimTK::Vec3(v.x(), v.y(), v.z()));
+  for (const auto& f : mesh.faces) {
+    SimTK::Array_<int> face(3);
+    for (int k = 0; k < 3; ++k) face[k] = f[k];
+    pm.addFace(face);
+  }
+  return pm;
+}
+
+void BM_SimbodyElasticFoundation(benchmark::State& state) {
+  const Scene scene = MakeScene(static_cast<int>(state.range(0)));
+  using namespace SimTK;
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter(system);
+  GeneralForceSubsystem forces(system);
+  GeneralContactSubsystem contacts(system);
+  const ContactSetIndex set = contacts.createContactSet();
+  MobilizedBody::Free sphere(matter.Ground(), Transform(),
+                             Body::Rigid(MassProperties(1, Vec3(0), UnitInertia(1))), Transform());
+  contacts.addBody(set, sphere, ContactGeometry::TriangleMesh(ToSimbody(scene.sphere)),
+                   Transform());
+  contacts.addBody(set, matter.Ground(), ContactGeometry::TriangleMesh(ToSimbody(scene.plate)),
+                   Transform());
+  ElasticFoundationForce ef(forces, contacts, set);
+  for (int k = 0; k < 2; ++k) ef.setBodyParameters(ContactSurfaceIndex(k), kK / kH, 0, 0, 0, 0);
+  State s = system.realizeTopology();
+  sphere.setQToFitTranslation(s, Vec3(0, 0, kR - kDelta));
+  system.realize(s, Stage::Dynamics);
+  const double F =
+      system.getRigidBodyForces(s, Stage::Dynamics)[sphere.getMobilizedBodyIndex()][1][2];
+  int i = 0;
+  for (auto _ : state) {
+    sphere.setQToFitTranslation(s, Vec3(0, 0, kR - kDelta + ((++i & 1) ? 1e-9 : 0.0)));
+    system.realize(s, Stage::Dynamics);
+    benchmark::DoNotOptimize(
+        system.getRigidBodyForces(s, Stage::Dynamics)[sphere.getMobilizedBodyIndex()][1][2]);
+  }
+  state.counters["tris"] = static_cast<double>(scene.sphere.faces.size());
+  state.counters["F_rel_err"] = std::abs(F - kAnalytic) / kAnalytic;
+  state.SetItemsProcessed(state.iterations());
+}
+
+}  // namespace
+
+BENCHMARK(BM_MjmElasticFoundation)->DenseRange(4, 7)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimbodyElasticFoundation)->DenseRange(4, 7)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
