@@ -10,7 +10,8 @@ case "$mode" in run | test) ;; *) echo "usage: $0 [run|test]" >&2; exit 2 ;; esa
 
 packages=(g++ cmake ninja-build pkg-config
   libeigen3-dev libfcl-dev libccd-dev libassimp-dev libcgal-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev)
+  libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libsimbody-dev)  # Simbody: the peer in the contact benchmark only
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

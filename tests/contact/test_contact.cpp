@@ -485,3 +485,47 @@ TEST(MeshContact, HertzSphereOnSphereWithinTwoPercentAndConvergent) {
     prev = worst;
   }
 }
+
+TEST(MeshContact, FullEnclosureIsFoundAndApartIsNothing) {
+  // A 5 mm ball entirely inside a 30 mm ball, centres 10 mm apart: no triangles cross, every
+  // vertex of the small ball is in contact at depth Rb − ρ (ρ: its distance from the big
+  // centre), pushed along the big surface's normal. Reference, by Simpson quadrature over the
+  // small sphere (axisymmetric): F_z = (K/h) ∫ (Rb − ρ) (z/ρ) 2π r² sin θ dθ.
+  const double r = 0.005, Rb = 0.03, e = 0.01;
+  ContactLaw law;
+  law.kind = ContactLaw::Kind::kElasticFoundation;
+  law.youngs_modulus = 1e6;
+  law.thickness = 2e-3;
+  const double K =
+      law.youngs_modulus * (1 - law.poisson) / ((1 + law.poisson) * (1 - 2 * law.poisson));
+  auto run = [&](double offset, double* elements) {
+    Model m;
+    m.bodies.push_back(MeshBody("small", BodyKind::kFree,
+                                std::make_shared<const TriMesh>(Icosphere(4, r)),
+                                Vec3(0, 0, offset)));
+    m.bodies.push_back(MeshBody("big", BodyKind::kFixed,
+                                std::make_shared<const TriMesh>(Icosphere(5, Rb)), Vec3::Zero()));
+    m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
+    m.Finalize();
+    Data d(m);
+    InitializeState(m, d);
+    *elements = d.element_out[14];
+    return d.wrench[0].f_W[kContact];
+  };
+  double n_elements = 0;
+  const Vec3 F = run(e, &n_elements);
+  const double exact = K / law.thickness *
+                       mjm::test::Simpson(
+                           [&](double th) {
+                             const double z = e + r * std::cos(th), x = r * std::sin(th);
+                             const double rho = std::hypot(x, z);
+                             return (Rb - rho) * (z / rho) * 2 * kPi * r * r * std::sin(th);
+                           },
+                           0, kPi, 400);
+  EXPECT_NEAR(F.z(), exact, 0.01 * exact);  // the inscribed polyhedra: ≤ 1 %
+  EXPECT_LT(std::hypot(F.x(), F.y()), 1e-3 * F.z());
+  EXPECT_EQ(n_elements, 2562);  // every vertex of the level-4 icosphere
+  // the small ball outside the big one: nothing
+  EXPECT_EQ(run(0.05, &n_elements).norm(), 0.0);
+  EXPECT_EQ(n_elements, 0);
+}
