@@ -34,12 +34,13 @@ add_subdirectory(geometry)
 add_subdirectory(contact)
 add_subdirectory(mjm/io)
 add_subdirectory(mjm/analysis)
+add_subdirectory(mjm/forearm)
 add_subdirectory(mjm/case)
 add_subdirectory(mjm/app)
 
 # Umbrella target (Pinocchio style).
 add_library(mjm_all INTERFACE)
-target_link_libraries(mjm_all INTERFACE mjm_core mjm_tissues mjm_io mjm_analysis mjm_geometry mjm_contact mjm_case mjm_app)
+target_link_libraries(mjm_all INTERFACE mjm_core mjm_tissues mjm_io mjm_analysis mjm_forearm mjm_geometry mjm_contact mjm_case mjm_app)
 
 if(MJM_BUILD_TESTS)
   enable_testing()

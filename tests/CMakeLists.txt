@@ -51,3 +51,6 @@ foreach(kase ${regression_cases})
     add_test(NAME regress.${stem} COMMAND mjm regress ${kase} --golden ${dir}/${stem}.golden)
   endif()
 endforeach()
+
+mjm_test(test_forearm forearm/test_surrogate.cpp)
+target_link_libraries(test_forearm PRIVATE mjm_forearm)
