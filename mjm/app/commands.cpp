@@ -69,6 +69,12 @@ void PrintProgress(double frac, double t_end) {
 int CmdValidate(const std::string& case_path) {
   try {
     const CaseSpec spec = ParseCaseFile(case_path);
+    if (spec.surrogate.present) {
+      std::printf("%s: ok: surrogate forearm_pr_h_r_s, c_theta/c_s = %.4g mm^2\n",
+                  case_path.c_str(),
+                  spec.surrogate.springs.c_theta / spec.surrogate.springs.c_s * 1e6);
+      return kExitOk;
+    }
     const Model model = Compile(spec);
     std::vector<std::string> warnings;
     const StabilityEstimate est = CheckStability(spec, model, warnings);
@@ -98,15 +104,18 @@ int CmdRun(const RunOptions& opt) {
   StabilityEstimate est;
   try {
     spec = ParseCaseFile(opt.case_path);
-    model = Compile(spec);
-    est = CheckStability(spec, model, warnings);
+    if (!spec.surrogate.present) {
+      model = Compile(spec);
+      est = CheckStability(spec, model, warnings);
+    }
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;
   }
 
   // Output folder: never mix two runs' files.
-  const char* run_files[] = {"summary.json", "bodies.csv", "tissues.csv", "contacts.csv", "vtk"};
+  const char* run_files[] = {"summary.json", "bodies.csv",    "tissues.csv",       "contacts.csv",
+                             "vtk",          "surrogate.csv", "displacements.svg", "angles.svg"};
   std::error_code ec;
   if (fs::exists(opt.out_dir, ec) && !fs::is_directory(opt.out_dir, ec)) {
     std::fprintf(stderr, "%s: exists and is not a folder\n", opt.out_dir.c_str());
@@ -129,6 +138,8 @@ int CmdRun(const RunOptions& opt) {
                  ec.message().c_str());
     return kExitBadInput;
   }
+
+  if (spec.surrogate.present) return RunSurrogate(spec, opt.out_dir);
 
   const bool show_progress = !opt.quiet && isatty(STDERR_FILENO);
   const auto wall0 = std::chrono::steady_clock::now();

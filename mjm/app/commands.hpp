@@ -40,6 +40,10 @@ struct RegressOptions {
   bool update = false;
 };
 
+struct CaseSpec;
+// A surrogate case (closed-form analysis, `surrogate:` in the case file) into out_dir.
+int RunSurrogate(const CaseSpec& spec, const std::string& out_dir);
+
 int CmdRun(const RunOptions& opt);
 int CmdRegress(const RegressOptions& opt);
 int CmdMesh(const MeshOptions& opt);

@@ -10,6 +10,7 @@
 #include "contact/mesh_contact.hpp"
 #include "mjm/core/input_error.hpp"
 #include "mjm/core/model.hpp"
+#include "mjm/forearm/surrogate.hpp"
 #include "tissues/force_law.hpp"
 #include "tissues/joint_limit.hpp"
 #include "tissues/ligament.hpp"
@@ -139,6 +140,23 @@ struct PoseSpec {
   std::vector<std::pair<BodyRef, FrameSpec>> bodies;
 };
 
+// A closed-form surrogate analysis instead of a multibody model (no settings or bodies):
+// seed 000's forearm PR-H-R-S mechanism swept from supination to pronation.
+struct SurrogateSpec {
+  bool present = false;
+  Mark mark;
+  forearm::Geometry geometry;
+  forearm::Springs springs;
+  double l0 = 0, gap0 = 0;  // gap model s̄ = −s + l₀ sin ϑ + s̄₀ [m]
+  double phi_from = -kPi / 2, phi_to = kPi / 2, phi_step = kPi / 36;  // sweep of φ* [rad]
+  double theta_max_ref = 0, gap_max_ref = 0;  // reference maxima to mark (Table 1) [rad], [m]
+  // optional measured sway and gap vs pronation: identification of c_ϑ/c_s (eq. 25)
+  forearm::Measured measured;
+  std::string measured_file;
+  double sigma_theta = 0.5 * kPi / 180, sigma_gap = 0.05e-3;  // [rad], [m]
+  bool fit_gap0 = false;
+};
+
 struct CaseSpec {
   std::string file;  // as given by the user
   std::string name, description;
@@ -151,6 +169,7 @@ struct CaseSpec {
   std::vector<LoadSpec> loads;
   std::vector<PoseSpec> poses;
   std::vector<ContactSpec> contacts;
+  SurrogateSpec surrogate;
 };
 
 // Reads a case file. Throws InputError with file:line:col on any problem.

@@ -992,6 +992,77 @@ std::vector<T> ParseList(const Reader& r, const YAML::Node& n, const std::string
   return out;
 }
 
+void ParseSurrogate(const Reader& r, const YAML::Node& n, CaseSpec& spec) {
+  const std::string p = "surrogate";
+  SurrogateSpec& S = spec.surrogate;
+  S.present = true;
+  S.mark = MarkOf(n);
+  r.RequireMap(n, p, "'surrogate'");
+  r.CheckKeys(n, p,
+              {"model", "r1", "r2", "r3", "r4", "c_s", "c_theta", "c_phi", "l0", "gap0", "sweep",
+               "reference", "measured"});
+  r.Choice(r.Required(n, "model", p), p, "model", {"forearm_pr_h_r_s"});
+  double* lengths[] = {&S.geometry.r1, &S.geometry.r2, &S.geometry.r3, &S.geometry.r4};
+  const char* names[] = {"r1", "r2", "r3", "r4"};
+  for (int i = 0; i < 4; ++i)
+    *lengths[i] = r.Positive(r.Required(n, names[i], p), dim::kLength, p, names[i]);
+  S.springs.c_s = r.Positive(r.Required(n, "c_s", p), Dimension{1, 0, -2}, p, "c_s");
+  S.springs.c_theta = r.Positive(r.Required(n, "c_theta", p), dim::kTorque, p, "c_theta");
+  if (n["c_phi"]) S.springs.c_phi = r.Positive(n["c_phi"], dim::kTorque, p, "c_phi");
+  if (n["l0"]) S.l0 = r.Quantity(n["l0"], dim::kLength, p, "l0");
+  if (n["gap0"]) S.gap0 = r.Quantity(n["gap0"], dim::kLength, p, "gap0");
+  if (const YAML::Node w = n["sweep"]) {
+    r.RequireMap(w, p, "'sweep'");
+    r.CheckKeys(w, p, {"from", "to", "step"});
+    if (w["from"]) S.phi_from = r.Quantity(w["from"], dim::kNone, p, "sweep.from");
+    if (w["to"]) S.phi_to = r.Quantity(w["to"], dim::kNone, p, "sweep.to");
+    if (w["step"]) S.phi_step = r.Positive(w["step"], dim::kNone, p, "sweep.step");
+    if (!(S.phi_to > S.phi_from)) r.Fail(w, p, "'sweep.to' must be larger than 'sweep.from'");
+  }
+  if (const YAML::Node ref = n["reference"]) {
+    r.RequireMap(ref, p, "'reference'");
+    r.CheckKeys(ref, p, {"theta_max", "gap_max"});
+    if (ref["theta_max"])
+      S.theta_max_ref = r.Quantity(ref["theta_max"], dim::kNone, p, "reference.theta_max");
+    if (ref["gap_max"])
+      S.gap_max_ref = r.Quantity(ref["gap_max"], dim::kLength, p, "reference.gap_max");
+  }
+  if (const YAML::Node m = n["measured"]) {
+    r.RequireMap(m, p, "'measured'");
+    r.CheckKeys(m, p,
+                {"file", "phi_column", "theta_column", "gap_column", "angle_unit", "gap_unit",
+                 "sigma_theta", "sigma_gap", "fit_gap0"});
+    const std::string rel = r.String(r.Required(m, "file", p), p, "measured.file");
+    S.measured_file = rel;
+    const CsvTable t = ReadCsv((std::filesystem::path(r.base_dir_) / rel).string(), rel);
+    auto unit = [&](const char* key, const Dimension& d, double def) {
+      if (!m[key]) return def;
+      std::string err;
+      auto u = ParseUnit(r.String(m[key], p, std::string("measured.") + key), err);
+      if (!u) r.Fail(m[key], p, std::string("measured.") + key + ": " + err);
+      if (u->dimension != d)
+        r.Fail(m[key], p, std::string("'measured.") + key + "' must be " + DimensionName(d));
+      return u->value;
+    };
+    const double au = unit("angle_unit", dim::kNone, kPi / 180),
+                 gu = unit("gap_unit", dim::kLength, 1e-3);
+    auto col = [&](const char* key, const char* def) -> const std::vector<double>& {
+      const std::string name = m[key] ? r.String(m[key], p, std::string("measured.") + key) : def;
+      if (const std::vector<double>* c = t.Find(name)) return *c;
+      r.Fail(m[key] ? m[key] : m["file"], p,
+             rel + " has no column '" + name + "' (columns: " + t.NameList() + ")");
+    };
+    for (double v : col("phi_column", "phi")) S.measured.phi.push_back(v * au);
+    for (double v : col("theta_column", "theta")) S.measured.theta.push_back(v * au);
+    for (double v : col("gap_column", "gap")) S.measured.gap.push_back(v * gu);
+    if (m["sigma_theta"])
+      S.sigma_theta = r.Positive(m["sigma_theta"], dim::kNone, p, "measured.sigma_theta");
+    if (m["sigma_gap"])
+      S.sigma_gap = r.Positive(m["sigma_gap"], dim::kLength, p, "measured.sigma_gap");
+    if (m["fit_gap0"]) S.fit_gap0 = r.Bool(m["fit_gap0"], p, "measured.fit_gap0");
+  }
+}
+
 CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
   Reader r(file, base_dir);
   CaseSpec spec;
@@ -1000,7 +1071,7 @@ CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::s
   r.RequireMap(root, "", "the case file");
   r.CheckKeys(root, "",
               {"mjm", "name", "description", "gravity", "settings", "output", "bodies", "tissues",
-               "loads", "poses", "contacts"});
+               "loads", "poses", "contacts", "surrogate"});
   if (root["mjm"]) {
     const double v = r.Quantity(root["mjm"], dim::kNone, "", "mjm");
     if (v != 1) r.Fail(root["mjm"], "", "unsupported case format version (this mjm reads 1)");
@@ -1008,6 +1079,12 @@ CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::s
   spec.name = root["name"] ? r.String(root["name"], "", "name") : "";
   if (root["description"]) spec.description = r.String(root["description"], "", "description");
   if (root["gravity"]) spec.gravity = r.Vector3(root["gravity"], dim::kAcceleration, "", "gravity");
+  if (const YAML::Node sn = root["surrogate"]) {  // a closed-form analysis, no multibody model
+    for (const char* k : {"settings", "output", "bodies", "tissues", "loads", "poses", "contacts"})
+      if (root[k]) r.Fail(root[k], "", std::string("'") + k + "' is not used by a surrogate case");
+    ParseSurrogate(r, sn, spec);
+    return spec;
+  }
   ParseSettings(r, r.Required(root, "settings", ""), spec);
   if (root["output"]) ParseOutput(r, root["output"], spec);
   spec.bodies = ParseList<BodySpec>(r, r.Required(root, "bodies", ""), "bodies", ParseBody);

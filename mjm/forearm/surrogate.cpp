@@ -131,7 +131,7 @@ double WristTilt(const Pose& p) {
 
 double ClassicalWristTilt(const Geometry& g, double phi) {
   const Vec3 S(-g.r4, 0, 0), D(0, -g.r1, 0), C0(-g.r2, -g.r1, 0);
-  const Vec3 axis = (D - S).normalized();
+  const Vec3 axis = (S - D).normalized();  // pronation turns about +y, as Rot[y, φ + π/2]
   const Vec3 C = D + Eigen::AngleAxisd(phi + kPi / 2, axis) * (C0 - D);
   const Vec3 v = C - D;
   return std::asin(v.y() / v.norm());

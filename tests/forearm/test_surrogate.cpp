@@ -100,3 +100,17 @@ TEST(ForearmSurrogate, IdentificationRecoversTheStiffnessRatioFromNoisyData) {
   EXPECT_NEAR(id.gap0, gap0, 3 * sig_g);
   EXPECT_LT(id.rms, 1.5);  // residuals at the noise level
 }
+
+TEST(ForearmSurrogate, FixedUlnaTiltsTheWristByTwiceTheAxisObliquity) {
+  // fixed ulna: the radius turns about the axis through S and the distal ulna, oblique to the
+  // humeral y axis by atan(r4 / r1); after half a turn the wrist line has tilted by twice that
+  const Geometry g;
+  EXPECT_NEAR(ClassicalWristTilt(g, 90 * kDeg), 2 * std::atan(g.r4 / g.r1), 1e-12);
+  EXPECT_NEAR(ClassicalWristTilt(g, -90 * kDeg), 0, 1e-15);
+  // in the surrogate the wrist line turns with the ulna about the ulna's own axis, so at
+  // pronation it tilts by the sway itself: smaller, and to the other side (the ulna's distal
+  // end swings towards the radius to keep |C − S| = r3)
+  const Pose p = Equilibrium(g, Springs{}, 90 * kDeg);
+  EXPECT_NEAR(WristTilt(p), p.theta, 1e-12);
+  EXPECT_LT(std::abs(WristTilt(p)), std::abs(ClassicalWristTilt(g, 90 * kDeg)));
+}
