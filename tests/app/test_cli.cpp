@@ -319,3 +319,30 @@ TEST(Cli, MeshSynthWritesAnExactCup) {
   EXPECT_NEAR(V, 18.767, 0.01 * 18.767);
   EXPECT_LT(V, 18.767);
 }
+
+TEST(Cli, ForearmSurrogateRunsAndIdentifiesItsOwnStiffnessRatio) {
+  const fs::path out = Scratch("forearm_a");
+  const std::string kase = std::string(MJM_SOURCE_DIR) + "/cases/forearm/surrogate_seed000.yaml";
+  Result r = Mjm("run " + kase + " -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(Slurp(out / "summary.json"));
+  EXPECT_LT(j["loop_residual_max_m"].get<double>(), 1e-15);
+  EXPECT_NEAR(std::abs(j["maxima"]["theta_deg"].get<double>()), 7.085, 0.001);  // vs 7.6 (Table 1)
+  EXPECT_NEAR(j["maxima"]["gap_mm"].get<double>(), 0.602, 0.001);  // l0 set for Table 1's 0.6
+  EXPECT_TRUE(fs::exists(out / "angles.svg") && fs::exists(out / "displacements.svg"));
+  // the sweep as "measured" data for a case that starts from 3× the ratio: eq. 25 recovers it
+  std::string text = Slurp(kase);
+  text.replace(text.find("c_theta: 11.75 N*mm"), 19, "c_theta: 35.25 N*mm");
+  text += "  measured: {file: " + (out / "surrogate.csv").string() +
+          ", phi_column: phi_deg, theta_column: theta_deg, gap_column: gap_mm, "
+          "sigma_theta: 0.1 deg, sigma_gap: 0.02 mm}\n";
+  const fs::path kb = WriteCase("forearm_b.yaml", text), outb = Scratch("forearm_b_out");
+  r = Mjm("run " + kb.string() + " -o " + outb.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto jb = nlohmann::json::parse(Slurp(outb / "summary.json"));
+  EXPECT_NEAR(jb["identification"]["ratio_mm2"].get<double>(), 313.333, 0.01 * 313.333);
+  EXPECT_NE(r.out.find("identified c_theta/c_s"), std::string::npos) << r.out;
+  // a typo'd key in the surrogate section: one line with its place
+  text.replace(text.find("c_s: 0.0375"), 3, "cs:");
+  EXPECT_EQ(Mjm("validate " + WriteCase("forearm_c.yaml", text).string()).code, 2);
+}
