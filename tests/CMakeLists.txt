@@ -25,6 +25,7 @@ mjm_test(test_tissues
   tissues/test_force_laws.cpp
   tissues/test_path.cpp
   tissues/test_ligament.cpp
+  tissues/test_penalty_joint.cpp
   tissues/test_joint_limit_muscle.cpp)
 mjm_test(test_geometry geometry/test_geometry.cpp)
 target_link_libraries(test_geometry PRIVATE mjm_geometry)
@@ -53,4 +54,4 @@ foreach(kase ${regression_cases})
 endforeach()
 
 mjm_test(test_forearm forearm/test_surrogate.cpp)
-target_link_libraries(test_forearm PRIVATE mjm_forearm)
+target_link_libraries(test_forearm PRIVATE mjm_forearm mjm_analysis)

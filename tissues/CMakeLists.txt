@@ -9,5 +9,6 @@ add_library(mjm_tissues
   path.cpp
   ligament.cpp
   joint_limit.cpp
-  muscle.cpp)
+  muscle.cpp
+  penalty_joint.cpp)
 target_link_libraries(mjm_tissues PUBLIC mjm_core)

@@ -5,6 +5,9 @@
 
 #include <random>
 
+#include "mjm/analysis/relaxation.hpp"
+#include "mjm/core/dynamics.hpp"
+#include "mjm/forearm/multibody.hpp"
 #include "mjm/forearm/surrogate.hpp"
 
 using namespace mjm;
@@ -113,4 +116,36 @@ TEST(ForearmSurrogate, FixedUlnaTiltsTheWristByTwiceTheAxisObliquity) {
   const Pose p = Equilibrium(g, Springs{}, 90 * kDeg);
   EXPECT_NEAR(WristTilt(p), p.theta, 1e-12);
   EXPECT_LT(std::abs(WristTilt(p)), std::abs(ClassicalWristTilt(g, 90 * kDeg)));
+}
+
+TEST(ForearmMultibody, RelaxationSweepAgreesWithTheClosedForm) {
+  // layer B against layer A: each φ* relaxed (kinetic damping, no assembly) from the previous
+  // equilibrium; the sway and axial displacement at the relaxed φ must match the closed-form
+  // equilibrium at that φ (the control spring only sets where φ ends up)
+  const Geometry g;
+  const Springs k;
+  MultibodyOptions o;
+  Pose start = Solve(g, 0, -90 * kDeg);
+  double worst_theta = 0, worst_s = 0;
+  for (double phi_star = -90 * kDeg; phi_star <= 90 * kDeg + 1e-9; phi_star += 30 * kDeg) {
+    const Model m = BuildMultibody(g, k, o, phi_star, start);
+    Data d(m);
+    InitializeState(m, d);
+    RelaxOptions ro;
+    ro.force_tol = 1e-7;
+    ro.torque_tol = 1e-9;
+    const RelaxResult rr = Relax(m, d, ro);
+    ASSERT_TRUE(rr.converged) << "phi* " << phi_star / kDeg << " steps " << rr.steps;
+    const MultibodyAngles a = Measure(m, d);
+    Springs stiff_control = k;  // φ given
+    const Pose ref = Equilibrium(g, stiff_control, a.phi);
+    worst_theta = std::max(worst_theta, std::abs(a.theta - ref.theta));
+    worst_s = std::max(worst_s, std::abs(a.s - ref.s));
+    std::printf("phi* %6.1f phi %8.3f theta %8.4f (%8.4f) s %8.5f mm (%8.5f) steps %ld\n",
+                phi_star / kDeg, a.phi / kDeg, a.theta / kDeg, ref.theta / kDeg, a.s * 1e3,
+                ref.s * 1e3, rr.steps);
+    start = Solve(g, a.s, a.phi);
+  }
+  EXPECT_LT(worst_theta, 0.1 * kDeg);
+  EXPECT_LT(worst_s, 0.02e-3);
 }
