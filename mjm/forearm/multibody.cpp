@@ -101,6 +101,26 @@ Model BuildMultibody(const Geometry& g, const Springs& k, const MultibodyOptions
   return m;
 }
 
+PronationInertia PronationAxisInertia(const Geometry& g) {
+  const Vec3 S(-g.r4, 0, 0), D(0, -g.r1, 0), n = (S - D).normalized();
+  auto about_axis = [&](const Segment& seg, const Vec3& com_H) {
+    const Mat3 R = AnatomicalToBody() * seg.axes;
+    const Mat3 I = R * seg.moments.asDiagonal() * R.transpose();
+    const Vec3 r = com_H - D;
+    const double d2 = (r - r.dot(n) * n).squaredNorm();
+    return n.dot(I * n) + seg.mass * d2;
+  };
+  const Segment u = UlnarSegment(), r = RadialSegment();
+  // at supination the body axes are the humeral axes: ulna at the elbow, radius at C
+  const Vec3 com_u = AnatomicalToBody() * u.com;
+  const Vec3 com_r = Vec3(-g.r2, -g.r1, 0) + Vec3(0, g.r3, 0) + AnatomicalToBody() * r.com;
+  PronationInertia p;
+  p.ulna = about_axis(u, com_u);
+  p.radius = about_axis(r, com_r);
+  p.merged = p.ulna + p.radius;
+  return p;
+}
+
 // ulna pose ≈ Trans[y, s] Rot[z, ϑ]; wrist link relative to the ulna = Rot[y, φ + π/2] Rot[x, ψ₁]
 MultibodyAngles Measure(const Model& m, const Data& d) {
   const BodyKinematics& ku = d.kin[kUlna];

@@ -36,6 +36,15 @@ struct MultibodyOptions {
   double wrist_mass = 0.02;  // the mechanism's wrist link (between H and R₂) [kg]
 };
 
+// Moments of inertia about the pronation–supination axis (the line from the humero-radial
+// centre S to the distal ulna D at supination) [kg m²], I = nᵀ I_cm n + m d² per segment.
+// Seed 001's point: a single merged forearm segment turning about this axis carries the
+// ulna's inertia too, which the two-segment model leaves on the (non-rotating) ulna.
+struct PronationInertia {
+  double radius, ulna, merged;
+};
+PronationInertia PronationAxisInertia(const Geometry& g);
+
 // Indices of the bodies in the built model.
 enum ForearmBody { kHumerus = 0, kUlna = 1, kWrist = 2, kRadius = 3 };
 

@@ -7,8 +7,11 @@
 
 #include "mjm/analysis/relaxation.hpp"
 #include "mjm/core/dynamics.hpp"
+#include "mjm/core/simulator.hpp"
+#include "mjm/core/time_function.hpp"
 #include "mjm/forearm/multibody.hpp"
 #include "mjm/forearm/surrogate.hpp"
+#include "test_util.hpp"
 
 using namespace mjm;
 using namespace mjm::forearm;
@@ -148,4 +151,96 @@ TEST(ForearmMultibody, RelaxationSweepAgreesWithTheClosedForm) {
   }
   EXPECT_LT(worst_theta, 0.1 * kDeg);
   EXPECT_LT(worst_s, 0.02e-3);
+}
+
+TEST(ForearmMultibody, TorqueStepPronatesTheRadiusNotTheWholeForearm) {
+  // a 0.2 N m pronation torque step on the wrist link from rest at supination, no control
+  // spring: the simulated initial accelerations against the mechanism's own equations of
+  // motion, M(q) q̈ = Q at rest, with M = Σ_b (m_b J_vᵀ J_v + J_ωᵀ I_b J_ω) from the closed-form
+  // poses (Jacobians by central differences, q = (s, φ)); then the pronation inertia this
+  // two-segment model turns against that of one merged forearm segment (seed 001: the
+  // ulna's inertia, 11 times the radius's, would be turned too).
+  const Geometry g;
+  const Springs k;
+  MultibodyOptions o;
+  o.c_phi = 0;
+  // stiff penalties: the joints' own vibration (10⁴–10⁵ rad/s) averages out over the 4 ms in
+  // which the start of the motion is measured (φ turns by 1° in them; windows of 0.5, 1 and
+  // 2 ms read 7, 5 and 1 % high from that vibration)
+  o.k_t = 1e8;
+  o.k_r = 1e5;
+  const double phi0 = -90 * kDeg, T = 0.2;
+  const Pose start = Solve(g, 0, phi0);
+  Model m = BuildMultibody(g, k, o, phi0, start);
+  Load torque;
+  torque.name = "twist";
+  torque.kind = Load::Kind::kTorque;
+  torque.body = kWrist;
+  torque.direction = Vec3::UnitY();  // about the ulna's axis, the axis of φ at supination
+  torque.magnitude = MakeConstant(T);
+  m.loads.push_back(torque);
+  m.settings.integrator = IntegratorKind::kDormandPrince;
+  m.settings.rtol = 1e-10;
+  m.settings.atol = 1e-13;
+  m.settings.dt_max = 1e-6;
+  m.settings.t_end = 4e-3;
+  m.settings.output_dt = 4e-3;
+  m.Finalize();
+  Data d(m);
+  mjm::test::Recorder rec([](const Model& mm, const Data& dd) {
+    const MultibodyAngles a = Measure(mm, dd);
+    return std::vector<double>{a.s, a.phi};
+  });
+  ASSERT_EQ(Simulate(m, d, rec, {}).status, "completed");
+  const double t = rec.t.back();
+  const Eigen::Vector2d qdd_sim(2 * (rec.rows.back()[0] - rec.rows.front()[0]) / (t * t),
+                                2 * (rec.rows.back()[1] - rec.rows.front()[1]) / (t * t));
+  // the closed-form equations of motion at q0
+  struct Kin {
+    Vec3 p[3];
+    Mat3 R[3];
+  };
+  auto kin = [&](double s, double phi) {
+    const Pose p = Solve(g, s, phi);
+    Kin K;
+    const Eigen::Isometry3d* X[3] = {&p.X_HU, &p.X_HW, &p.X_HR};
+    for (int b = 0; b < 3; ++b) {
+      K.R[b] = X[b]->linear();
+      K.p[b] = *X[b] * m.bodies[b + 1].p_BoBcm_B;
+    }
+    return K;
+  };
+  Eigen::Matrix2d M = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d Q = Eigen::Vector2d::Zero();
+  const double h[2] = {1e-7, 1e-6};
+  Vec3 v[3][2], w[3][2];
+  for (int i = 0; i < 2; ++i) {
+    const Kin kp = kin(i == 0 ? h[0] : 0, phi0 + (i == 1 ? h[1] : 0));
+    const Kin km = kin(i == 0 ? -h[0] : 0, phi0 - (i == 1 ? h[1] : 0));
+    for (int b = 0; b < 3; ++b) {
+      v[b][i] = (kp.p[b] - km.p[b]) / (2 * h[i]);
+      const Eigen::AngleAxisd aa(Mat3(kp.R[b] * km.R[b].transpose()));
+      w[b][i] = aa.angle() * aa.axis() / (2 * h[i]);
+    }
+  }
+  const Kin k0 = kin(0, phi0);
+  for (int b = 0; b < 3; ++b) {
+    const Body& B = m.bodies[b + 1];
+    const Mat3 I_W = k0.R[b] * B.I_Bcm_B * k0.R[b].transpose();
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        M(i, j) += B.mass * v[b][i].dot(v[b][j]) + w[b][i].dot(I_W * w[b][j]);
+  }
+  for (int i = 0; i < 2; ++i) Q[i] = T * Vec3::UnitY().dot(w[1][i]);  // torque on the wrist link
+  const Eigen::Vector2d qdd = M.ldlt().solve(Q);
+  EXPECT_NEAR(qdd_sim[1], qdd[1], 0.01 * std::abs(qdd[1]));         // φ̈
+  EXPECT_NEAR(qdd_sim[0], qdd[0], 0.01 * std::abs(qdd[1]) * g.r4);  // s̈, on the φ̈ scale
+  // the pronation inertia turned, against a merged forearm segment about the same axis
+  const PronationInertia I = PronationAxisInertia(g);
+  const double I_two = T / qdd[1];
+  std::printf(
+      "pronation inertia: two segments %.4g, radius about the S-D axis %.4g, ulna %.4g, "
+      "merged %.4g kg m^2 (merged / two = %.1f)\n",
+      I_two, I.radius, I.ulna, I.merged, I.merged / I_two);
+  EXPECT_GT(I.merged / I_two, 10.0);
 }
