@@ -110,6 +110,10 @@ struct TissueSpec {
   // joint_limit
   Vec3 axis = Vec3::UnitZ();
   JointLimitParams limit;
+  // joint (penalty): kind, point1/point2, axis (axis1), axis2, stiffness/damping above
+  std::string joint_kind;
+  Vec3 axis2 = Vec3::UnitZ();
+  double rotational_stiffness = 0, rotational_damping = 0;  // [N·m/rad], [N·m·s/rad]
   // muscle
   MuscleParams muscle;
   TimeFunctionPtr excitation;

@@ -14,6 +14,7 @@
 #include "tissues/linear_bushing.hpp"
 #include "tissues/muscle.hpp"
 #include "tissues/nonlinear_bushing.hpp"
+#include "tissues/penalty_joint.hpp"
 #include "tissues/spring_dashpot.hpp"
 
 #include "mjm/core/format.hpp"
@@ -166,7 +167,15 @@ Model Compile(const CaseSpec& spec) {
       throw InputError(spec.file, t.body2.mark, tp,
                        "body1 and body2 are both '" + t.body1.name + "'");
     try {
-      if (t.type == "spring_dashpot") {
+      if (t.type == "joint") {
+        using K = PenaltyJoint::Kind;
+        const K kind = t.joint_kind == "spherical"  ? K::kSpherical
+                       : t.joint_kind == "revolute" ? K::kRevolute
+                                                    : K::kUniversal;
+        m.elements.push_back(std::make_unique<PenaltyJoint>(
+            t.name, m, kind, a, t.point1, t.axis, b, t.point2, t.axis2, t.stiffness,
+            t.rotational_stiffness, t.damping, t.rotational_damping));
+      } else if (t.type == "spring_dashpot") {
         const double L0 =
             t.rest_length ? *t.rest_length : InitialDistance(m, a, t.point1, b, t.point2);
         m.elements.push_back(std::make_unique<SpringDashpot>(t.name, m, a, t.point1, b, t.point2,

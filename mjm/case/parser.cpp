@@ -741,10 +741,34 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
   StartElement(r, n, "tissues", i, "a tissue element", t.mark, t.path_text);
   const std::string& p = t.path_text;
   t.name = r.String(r.Required(n, "name", p), p, "name");
-  t.type = r.Choice(
-      r.Required(n, "type", p), p, "type",
-      {"spring_dashpot", "bushing", "ligament", "nonlinear_bushing", "joint_limit", "muscle"});
-  if (t.type == "spring_dashpot") {
+  t.type = r.Choice(r.Required(n, "type", p), p, "type",
+                    {"spring_dashpot", "bushing", "ligament", "nonlinear_bushing", "joint_limit",
+                     "muscle", "joint"});
+  if (t.type == "joint") {
+    r.CheckKeys(n, p,
+                {"name", "type", "kind", "body1", "point1", "axis1", "body2", "point2", "axis2",
+                 "stiffness", "rotational_stiffness", "damping", "rotational_damping"});
+    t.joint_kind =
+        r.Choice(r.Required(n, "kind", p), p, "kind", {"spherical", "revolute", "universal"});
+    t.body1 = Ref(r, n, "body1", p);
+    t.body2 = Ref(r, n, "body2", p);
+    if (n["point1"]) t.point1 = r.Vector3(n["point1"], dim::kLength, p, "point1");
+    if (n["point2"]) t.point2 = r.Vector3(n["point2"], dim::kLength, p, "point2");
+    t.stiffness = r.Positive(r.Required(n, "stiffness", p), dim::kStiffness, p, "stiffness");
+    if (n["damping"]) t.damping = r.Quantity(n["damping"], dim::kDamping, p, "damping");
+    if (t.joint_kind != "spherical") {
+      t.axis = r.Vector3(r.Required(n, "axis1", p), dim::kNone, p, "axis1");
+      t.axis2 = r.Vector3(r.Required(n, "axis2", p), dim::kNone, p, "axis2");
+      t.rotational_stiffness = r.Quantity(r.Required(n, "rotational_stiffness", p), dim::kTorque, p,
+                                          "rotational_stiffness");
+      if (n["rotational_damping"])
+        t.rotational_damping =
+            r.Quantity(n["rotational_damping"], dim::kRotDamping, p, "rotational_damping");
+    } else {
+      for (const char* k : {"axis1", "axis2", "rotational_stiffness", "rotational_damping"})
+        if (n[k]) r.Fail(n[k], p, std::string("'") + k + "' is not used by a spherical joint");
+    }
+  } else if (t.type == "spring_dashpot") {
     r.CheckKeys(n, p,
                 {"name", "type", "body1", "point1", "body2", "point2", "stiffness", "damping",
                  "rest_length"});

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "mjm/forearm/multibody.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -345,4 +347,35 @@ TEST(Cli, ForearmSurrogateRunsAndIdentifiesItsOwnStiffnessRatio) {
   // a typo'd key in the surrogate section: one line with its place
   text.replace(text.find("c_s: 0.0375"), 3, "cs:");
   EXPECT_EQ(Mjm("validate " + WriteCase("forearm_c.yaml", text).string()).code, 2);
+}
+
+TEST(Cli, ForearmTwoSegmentsPronateFasterThanOneMergedSegment) {
+  // the two torque-step cases of cases/forearm: after 50 ms the two-segment forearm has turned
+  // about I_merged / I_two times further than the merged one (both start from rest under the
+  // same torque history); I_two: the radius about the S–D axis plus the wrist link about D
+  double angle[2];
+  int i = 0;
+  for (const char* name : {"multibody_torque_step", "merged_torque_step"}) {
+    const fs::path out = Scratch(name);
+    const Result r = Mjm("run " + std::string(MJM_SOURCE_DIR) + "/cases/forearm/" + name +
+                         ".yaml -o " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string csv = Slurp(out / "bodies.csv");
+    const std::string header = csv.substr(0, csv.find('\n'));
+    const std::string col = i == 0 ? "wrist_link.ry" : "forearm.ry";
+    int index = 0;
+    for (size_t p = 0; p < header.find(col); ++p) index += header[p] == ',';
+    const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+    std::stringstream ls(last);
+    std::string cell;
+    for (int k = 0; k <= index; ++k) std::getline(ls, cell, ',');
+    angle[i++] = std::stod(cell);
+  }
+  const mjm::forearm::Geometry g;
+  const auto I = mjm::forearm::PronationAxisInertia(g);
+  const double I_two = I.radius + 0.02 * g.r2 * g.r2 / 3;
+  // 3 %: the merged joint's axis is 5.3° off the torque's direction, and the two-segment ulna
+  // sways a little during the 50 ms
+  EXPECT_NEAR(angle[0] / angle[1], I.merged / I_two, 0.03 * I.merged / I_two);
+  EXPECT_GT(angle[0], 10.0);  // [deg] a real pronation, not noise
 }

@@ -461,3 +461,24 @@ TEST(CaseParser, ContactLayersPerSurfaceAndPerVertex) {
                     dir),
             "case.yaml:6:110: contacts[0] 'c': 'thickness' is for the elastic-foundation laws");
 }
+
+TEST(CaseParser, PenaltyJointsAndTheirErrors) {
+  const std::string base =
+      "settings: {t_end: 0.1 s, integrator: dopri5, dt: 0.1 ms}\n"  // 1
+      "bodies:\n"                                                   // 2
+      "  - {name: a, type: fixed}\n"                                // 3
+      "  - {name: b, mass: 1 kg, inertia: [1e-3, 1e-3, 1e-3]}\n"    // 4
+      "tissues:\n"                                                  // 5
+      "  - {name: j, type: joint, kind: revolute, body1: a, axis1: [0, 0, 1], body2: b, axis2: "
+      "[0, 0, 1], stiffness: 1e5 N/m, rotational_stiffness: 100 N*m/rad}\n";  // 6
+  const Model m = Compile(ParseCaseString(base, "case.yaml", "."));
+  ASSERT_EQ(m.elements.size(), 1u);
+  EXPECT_EQ(m.elements[0]->type(), "joint");
+  EXPECT_EQ(ErrorIn(Replace(base, "kind: revolute", "kind: spherical"), "."),
+            "case.yaml:6:62: tissues[0] 'j': 'axis1' is not used by a spherical joint");
+  EXPECT_EQ(ErrorIn(Replace(base, "kind: revolute", "kind: hinge"), "."),
+            "case.yaml:6:34: tissues[0] 'j': 'kind' is 'hinge'; expected one of: spherical "
+            "revolute universal");
+  EXPECT_EQ(ErrorIn(Replace(base, ", rotational_stiffness: 100 N*m/rad", ""), "."),
+            "case.yaml:6:5: tissues[0] 'j': missing required key 'rotational_stiffness'");
+}
