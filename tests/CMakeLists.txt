@@ -55,3 +55,4 @@ endforeach()
 
 mjm_test(test_forearm forearm/test_surrogate.cpp)
 target_link_libraries(test_forearm PRIVATE mjm_forearm mjm_analysis)
+target_compile_definitions(test_forearm PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

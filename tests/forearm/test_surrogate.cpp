@@ -5,6 +5,8 @@
 
 #include <random>
 
+#include "geometry/mass_properties.hpp"
+#include "geometry/mesh_io.hpp"
 #include "mjm/analysis/relaxation.hpp"
 #include "mjm/core/dynamics.hpp"
 #include "mjm/core/simulator.hpp"
@@ -15,6 +17,7 @@
 
 using namespace mjm;
 using namespace mjm::forearm;
+namespace geometry = mjm::geometry;
 
 namespace {
 const double kDeg = kPi / 180;
@@ -243,4 +246,24 @@ TEST(ForearmMultibody, TorqueStepPronatesTheRadiusNotTheWholeForearm) {
       "merged %.4g kg m^2 (merged / two = %.1f)\n",
       I_two, I.radius, I.ulna, I.merged, I.merged / I_two);
   EXPECT_GT(I.merged / I_two, 10.0);
+}
+
+TEST(ForearmMultibody, SecondSubjectBySeed001ScalingMatchesTheScaledBones) {
+  // seed 001 Appendix A: a second subject 12 % longer and 5 % narrower / 3 % deeper than the
+  // first, scaled along the anatomical axes (the bone meshes' x, y and long axis z). The scaled
+  // mass properties of each synthetic bone (density 1140 kg/m³, seed 001) against the direct
+  // integration of the scaled mesh.
+  const Vec3 e(0.95, 1.03, 1.12);
+  for (const char* bone : {"ulna", "radius"}) {
+    const TriMesh mesh =
+        geometry::ReadMesh(std::string(MJM_SOURCE_DIR) + "/cases/geometry/" + bone + ".stl", 1e-3);
+    const geometry::MassProperties p1 = geometry::ComputeMassProperties(mesh, 1140);
+    const geometry::MassProperties scaled = geometry::ScaleMassProperties(p1, e);
+    const geometry::MassProperties direct =
+        geometry::ComputeMassProperties(geometry::ScaledMesh(mesh, e), 1140);
+    EXPECT_NEAR(scaled.mass, direct.mass, 1e-9 * direct.mass) << bone;
+    EXPECT_LT((scaled.com - direct.com).norm(), 1e-12) << bone;
+    EXPECT_LT((scaled.inertia - direct.inertia).norm(), 1e-9 * direct.inertia.norm()) << bone;
+    EXPECT_NEAR(scaled.mass, p1.mass * e.prod(), 1e-12 * p1.mass);  // m' = m e_x e_y e_z
+  }
 }
