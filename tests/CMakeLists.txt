@@ -31,7 +31,7 @@ mjm_test(test_geometry geometry/test_geometry.cpp)
 target_link_libraries(test_geometry PRIVATE mjm_geometry)
 mjm_test(test_contact contact/test_contact.cpp)
 target_link_libraries(test_contact PRIVATE mjm_contact mjm_geometry)
-mjm_test(test_analysis analysis/test_joint_analysis.cpp)
+mjm_test(test_analysis analysis/test_joint_analysis.cpp analysis/test_compare.cpp)
 target_compile_definitions(test_analysis PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mjm_test(test_case
   case/test_units.cpp

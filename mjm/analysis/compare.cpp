@@ -1,0 +1,75 @@
+#include "mjm/analysis/compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace mjm {
+
+double Interpolate(const Signal& s, double t) {
+  if (s.t.empty()) return 0.0;
+  if (t <= s.t.front()) return s.y.front();
+  if (t >= s.t.back()) return s.y.back();
+  const size_t i = std::upper_bound(s.t.begin(), s.t.end(), t) - s.t.begin();
+  const double w = (t - s.t[i - 1]) / (s.t[i] - s.t[i - 1]);
+  return (1 - w) * s.y[i - 1] + w * s.y[i];
+}
+
+ChannelMetrics CompareChannel(const Signal& sim, const ReferenceSignal& ref, double t_begin,
+                              double t_end) {
+  if (sim.t.empty() || sim.t.front() > t_begin + 1e-12 || sim.t.back() < t_end - 1e-12)
+    throw std::invalid_argument("the simulation does not cover the comparison window");
+  std::vector<size_t> idx;
+  for (size_t i = 0; i < ref.t.size(); ++i)
+    if (ref.t[i] >= t_begin - 1e-12 && ref.t[i] <= t_end + 1e-12) idx.push_back(i);
+  if (idx.empty()) throw std::invalid_argument("no reference samples in the window");
+  ChannelMetrics m;
+  m.samples = static_cast<int>(idx.size());
+  // the reference peak: largest magnitude of the mean fixes the sign
+  size_t ip = idx[0];
+  for (size_t i : idx)
+    if (std::abs(ref.mean[i]) > std::abs(ref.mean[ip])) ip = i;
+  const double sign = ref.mean[ip] >= 0 ? 1.0 : -1.0, scale = std::abs(ref.mean[ip]);
+  m.peak_ref = ref.mean[ip];
+  m.peak_ref_t = ref.t[ip];
+  m.peak_ref_sd = ref.sd.empty() ? 0.0 : ref.sd[ip];
+  // the simulation's extremum of that sign, on its own samples inside the window
+  bool first = true;
+  for (size_t k = 0; k < sim.t.size(); ++k) {
+    if (sim.t[k] < t_begin - 1e-12 || sim.t[k] > t_end + 1e-12) continue;
+    if (first || sign * sim.y[k] > sign * m.peak_sim)
+      m.peak_sim = sim.y[k], m.peak_sim_t = sim.t[k];
+    first = false;
+  }
+  if (!ref.subjects.empty()) {
+    std::vector<double> times;
+    for (const auto& s : ref.subjects) {
+      size_t j = idx[0];
+      for (size_t i : idx)
+        if (sign * s[i] > sign * s[j]) j = i;
+      times.push_back(ref.t[j]);
+    }
+    double mean = 0, var = 0;
+    for (double t : times) mean += t / times.size();
+    for (double t : times) var += (t - mean) * (t - mean) / std::max<size_t>(1, times.size() - 1);
+    m.peak_t_sd = std::sqrt(var);
+  }
+  const double a = 0.05 * scale, b = 0.5 * scale;
+  double se = 0, z = 0;
+  int n1 = 0, n2 = 0;
+  for (size_t i : idx) {
+    const double d = std::abs(Interpolate(sim, ref.t[i]) - ref.mean[i]);
+    se += d * d;
+    const double sd = ref.sd.empty() ? 0.0 : ref.sd[i];
+    n1 += d <= sd;
+    n2 += d <= 2 * sd;
+    z += d <= a ? 1.0 : d >= b ? 0.0 : std::pow((b - d) / (b - a), 2);
+  }
+  m.nrmse = scale > 0 ? std::sqrt(se / idx.size()) / scale : 0.0;
+  m.in_1sd = static_cast<double>(n1) / idx.size();
+  m.in_2sd = static_cast<double>(n2) / idx.size();
+  m.corridor_score = z / idx.size();
+  return m;
+}
+
+}  // namespace mjm

@@ -1,0 +1,45 @@
+// Simulation against measured reference signals (mean ± SD corridor, optional per-subject
+// traces), per channel over a time window:
+//   peak: the extremum of largest magnitude of the reference mean fixes the sign; the
+//     simulation's and each subject's extremum of that sign, with their times;
+//   NRMSE = √(mean (s − m)²) / max|m|  (normalised by the reference's absolute peak);
+//   corridor fractions: share of the window with |s − m| ≤ 1 SD and ≤ 2 SD (point-wise SD);
+//   corridor score (ISO/TS 18571 corridor rating): inner half-width a = 0.05 max|m|, outer
+//     b = 0.5 max|m|; per sample 1 if |s − m| ≤ a, 0 if ≥ b, else ((b − |s − m|)/(b − a))²;
+//     the score is the mean over the window, in [0, 1].
+// The simulation is interpolated linearly onto the reference's sample times.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mjm {
+
+struct ReferenceSignal {
+  std::vector<double> t, mean, sd;            // [s], SI units
+  std::vector<std::vector<double>> subjects;  // optional, each on t
+};
+
+struct Signal {
+  std::vector<double> t, y;  // [s], SI units
+};
+
+struct ChannelMetrics {
+  double peak_ref = 0, peak_ref_t = 0, peak_ref_sd = 0;  // mean's peak, its time, SD there
+  double peak_t_sd = 0;  // SD of the subjects' peak times (0 without subjects) [s]
+  double peak_sim = 0, peak_sim_t = 0;
+  double nrmse = 0;
+  double in_1sd = 0, in_2sd = 0;  // fractions of the window
+  double corridor_score = 0;      // [0, 1]
+  int samples = 0;
+};
+
+// Throws std::invalid_argument when the window holds no reference samples or the simulation
+// does not cover the window.
+ChannelMetrics CompareChannel(const Signal& sim, const ReferenceSignal& ref, double t_begin,
+                              double t_end);
+
+// Linear interpolation of s at time t (held beyond the ends).
+double Interpolate(const Signal& s, double t);
+
+}  // namespace mjm

@@ -1,0 +1,86 @@
+// Comparison metrics on synthetic signals with known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mjm/analysis/compare.hpp"
+
+using namespace mjm;
+
+namespace {
+// reference: a half sine of amplitude 10 over [0, 1] s, SD 1 everywhere, 1001 samples
+ReferenceSignal HalfSine(double sd = 1.0) {
+  ReferenceSignal r;
+  for (int i = 0; i <= 1000; ++i) {
+    const double t = i * 1e-3;
+    r.t.push_back(t);
+    r.mean.push_back(10 * std::sin(M_PI * t));
+    r.sd.push_back(sd);
+  }
+  return r;
+}
+Signal Shifted(double offset, double scale = 1.0, double delay = 0.0) {
+  Signal s;
+  for (int i = 0; i <= 2000; ++i) {
+    const double t = i * 0.5e-3;
+    s.t.push_back(t);
+    const double u = std::clamp(t - delay, 0.0, 1.0);
+    s.y.push_back(scale * 10 * std::sin(M_PI * u) + offset);
+  }
+  return s;
+}
+}  // namespace
+
+TEST(Compare, IdenticalSignalsScorePerfectly) {
+  const ChannelMetrics m = CompareChannel(Shifted(0), HalfSine(), 0, 1);
+  EXPECT_NEAR(m.peak_ref, 10, 1e-12);
+  EXPECT_NEAR(m.peak_ref_t, 0.5, 1e-12);
+  EXPECT_NEAR(m.peak_sim, 10, 1e-12);
+  EXPECT_NEAR(m.nrmse, 0, 1e-12);
+  EXPECT_EQ(m.in_1sd, 1.0);
+  EXPECT_EQ(m.corridor_score, 1.0);
+  EXPECT_EQ(m.samples, 1001);
+}
+
+TEST(Compare, ConstantOffsetGivesTheClosedFormScores) {
+  // offset 1.5 = 0.15 of the peak: NRMSE 0.15; outside 1 SD everywhere, inside 2 SD
+  // everywhere; corridor score ((5 − 1.5) / (5 − 0.5))² = (3.5 / 4.5)²
+  const ChannelMetrics m = CompareChannel(Shifted(1.5), HalfSine(), 0, 1);
+  EXPECT_NEAR(m.nrmse, 0.15, 1e-12);
+  EXPECT_EQ(m.in_1sd, 0.0);
+  EXPECT_EQ(m.in_2sd, 1.0);
+  EXPECT_NEAR(m.corridor_score, std::pow(3.5 / 4.5, 2), 1e-12);
+  EXPECT_NEAR(m.peak_sim, 11.5, 1e-12);
+  // beyond the outer corridor (offset 6 > 5): zero
+  EXPECT_EQ(CompareChannel(Shifted(6), HalfSine(), 0, 1).corridor_score, 0.0);
+}
+
+TEST(Compare, ScaledAndDelayedSignals) {
+  // 20 % too large: peak 12 at the same time; NRMSE = 0.2 √(mean sin²) = 0.2 / √2
+  ChannelMetrics m = CompareChannel(Shifted(0, 1.2), HalfSine(), 0, 1);
+  EXPECT_NEAR(m.peak_sim, 12, 1e-9);
+  EXPECT_NEAR(m.nrmse, 0.2 / std::sqrt(2.0), 2e-3);  // the sampled mean of sin² ≈ ½
+  // delayed by 30 ms: the peak 30 ms late
+  m = CompareChannel(Shifted(0, 1.0, 0.03), HalfSine(), 0, 1);
+  EXPECT_NEAR(m.peak_sim_t, 0.53, 1e-9);
+  // a negative reference peak fixes the sign: the simulation's minimum is taken
+  ReferenceSignal neg = HalfSine();
+  for (double& v : neg.mean) v = -v;
+  Signal s = Shifted(0);
+  for (double& v : s.y) v = -v;
+  m = CompareChannel(s, neg, 0, 1);
+  EXPECT_NEAR(m.peak_ref, -10, 1e-12);
+  EXPECT_NEAR(m.peak_sim, -10, 1e-12);
+}
+
+TEST(Compare, SubjectPeakTimesGiveTheirSpread) {
+  ReferenceSignal r = HalfSine();
+  for (double delay : {-0.02, 0.0, 0.02}) {  // three subjects, peaks at 0.48, 0.5, 0.52 s
+    std::vector<double> y;
+    for (double t : r.t) y.push_back(10 * std::sin(M_PI * std::clamp(t - delay, 0.0, 1.0)));
+    r.subjects.push_back(y);
+  }
+  const ChannelMetrics m = CompareChannel(Shifted(0), r, 0, 1);
+  EXPECT_NEAR(m.peak_t_sd, 0.02, 1e-9);  // sample SD of {−0.02, 0, 0.02}
+  EXPECT_THROW(CompareChannel(Shifted(0), r, 2, 3), std::invalid_argument);
+}
