@@ -44,6 +44,11 @@ struct CaseSpec;
 // A surrogate case (closed-form analysis, `surrogate:` in the case file) into out_dir.
 int RunSurrogate(const CaseSpec& spec, const std::string& out_dir);
 
+struct CompareOptions {
+  std::string run_dir, reference, out_dir;
+};
+int CmdCompare(const CompareOptions& opt);
+
 int CmdRun(const RunOptions& opt);
 int CmdRegress(const RegressOptions& opt);
 int CmdMesh(const MeshOptions& opt);

@@ -35,6 +35,15 @@ int main(int argc, char** argv) {
   cmd_reg->add_flag("--update", reg.update,
                     "Write the golden files from this run (and default tolerances if none)");
 
+  mjm::CompareOptions cmp;
+  auto* cmd_cmp = app.add_subcommand(
+      "compare",
+      "Compare a run's outputs with measured reference channels (peaks, NRMSE, corridors, "
+      "corridor score; compare.json, SVG plots, report.html)");
+  cmd_cmp->add_option("run", cmp.run_dir, "Output folder of `mjm run`")->required();
+  cmd_cmp->add_option("--reference", cmp.reference, "Reference channels (YAML)")->required();
+  cmd_cmp->add_option("-o,--out", cmp.out_dir, "Output folder (default RUN/compare)");
+
   std::string validate_case;
   auto* cmd_val = app.add_subcommand(
       "validate", "Check a case file (syntax, units, physics, stability) without running it");
@@ -161,5 +170,6 @@ int main(int argc, char** argv) {
   }
   if (*cmd_stf) return mjm::CmdStiffness(stf);
   if (*cmd_reg) return mjm::CmdRegress(reg);
+  if (*cmd_cmp) return mjm::CmdCompare(cmp);
   return mjm::kExitBadInput;
 }

@@ -1,0 +1,286 @@
+// mjm compare: a run's outputs against measured reference channels (mjm/analysis/compare.hpp
+// for the metrics); writes compare.json, one SVG per channel and report.html.
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "mjm/analysis/compare.hpp"
+#include "mjm/app/commands.hpp"
+#include "mjm/case/units.hpp"
+#include "mjm/io/csv.hpp"
+#include "mjm/io/svg_plot.hpp"
+#include "mjm/io/writers.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mjm {
+
+namespace {
+
+struct ChannelSpec {
+  std::string name, file, time_column, mean_column = "mean", sd_column = "sd", subject_prefix;
+  std::string unit_text;
+  double time_unit = 1, unit = 1;  // factors to SI
+  double t0 = 0, t1 = 0;           // window [s]
+  std::string model_file = "bodies.csv", model_column, minus_column;
+  double model_unit = 1, scale = 1, time_shift = 0;
+  bool zero_start = false;
+};
+
+struct SpecError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class SpecReader {
+ public:
+  explicit SpecReader(std::string file) : file_(std::move(file)) {}
+  [[noreturn]] void Fail(const YAML::Node& n, const std::string& msg) const {
+    throw SpecError(file_ + ":" + std::to_string(n.Mark().line + 1) + ":" +
+                    std::to_string(n.Mark().column + 1) + ": " + msg);
+  }
+  std::string Str(const YAML::Node& n, const char* key) const {
+    if (!n[key] || !n[key].IsScalar()) Fail(n, std::string("missing '") + key + "'");
+    return n[key].as<std::string>();
+  }
+  // a unit's factor to SI
+  double Unit(const YAML::Node& n, const char* key, double def) const {
+    if (!n[key]) return def;
+    std::string err;
+    auto u = ParseUnit(n[key].as<std::string>(), err);
+    if (!u) Fail(n[key], std::string("'") + key + "': " + err);
+    return u->value;
+  }
+  double Quantity(const YAML::Node& n, const char* what) const {
+    std::string err;
+    auto q = ParseQuantity(n.as<std::string>(), err);
+    if (!q) Fail(n, std::string("'") + what + "': " + err);
+    return q->value;
+  }
+  void Keys(const YAML::Node& n, std::initializer_list<const char*> allowed) const {
+    for (const auto& kv : n) {
+      const std::string k = kv.first.as<std::string>();
+      bool ok = false;
+      for (const char* a : allowed) ok |= k == a;
+      if (!ok) Fail(kv.first, "unknown key '" + k + "'");
+    }
+  }
+
+ private:
+  std::string file_;
+};
+
+std::vector<ChannelSpec> ReadSpec(const std::string& path) {
+  SpecReader r(path);
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw SpecError(path + ": cannot read the reference file");
+  } catch (const YAML::Exception& e) {
+    throw SpecError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                    std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  if (!root.IsMap() || !root["channels"] || !root["channels"].IsSequence())
+    r.Fail(root, "expected 'channels:' with a list of channels");
+  r.Keys(root, {"description", "source", "channels"});
+  std::vector<ChannelSpec> out;
+  for (const YAML::Node& c : root["channels"]) {
+    if (!c.IsMap()) r.Fail(c, "a channel is a map");
+    r.Keys(c, {"name", "file", "time_column", "time_unit", "mean_column", "sd_column",
+               "subject_prefix", "unit", "window", "model"});
+    ChannelSpec s;
+    s.name = r.Str(c, "name");
+    s.file = (fs::path(path).parent_path() / r.Str(c, "file")).string();
+    if (c["time_column"]) s.time_column = c["time_column"].as<std::string>();
+    s.time_unit = r.Unit(c, "time_unit", 1.0);
+    if (c["mean_column"]) s.mean_column = c["mean_column"].as<std::string>();
+    if (c["sd_column"]) s.sd_column = c["sd_column"].as<std::string>();
+    if (c["subject_prefix"]) s.subject_prefix = c["subject_prefix"].as<std::string>();
+    s.unit_text = c["unit"] ? c["unit"].as<std::string>() : "";
+    s.unit = r.Unit(c, "unit", 1.0);
+    if (!c["window"] || !c["window"].IsSequence() || c["window"].size() != 2)
+      r.Fail(c, "'window' must be [begin, end] with time units");
+    s.t0 = r.Quantity(c["window"][0], "window");
+    s.t1 = r.Quantity(c["window"][1], "window");
+    if (!(s.t1 > s.t0)) r.Fail(c["window"], "'window' must end after it begins");
+    const YAML::Node m = c["model"];
+    if (!m || !m.IsMap()) r.Fail(c, "missing 'model: {column, …}'");
+    r.Keys(m, {"file", "column", "unit", "minus", "zero_start", "scale", "time_shift"});
+    if (m["file"]) s.model_file = m["file"].as<std::string>();
+    s.model_column = r.Str(m, "column");
+    s.model_unit = r.Unit(m, "unit", 1.0);
+    if (m["minus"]) s.minus_column = m["minus"].as<std::string>();
+    if (m["zero_start"]) s.zero_start = m["zero_start"].as<bool>();
+    if (m["scale"]) s.scale = r.Quantity(m["scale"], "scale");
+    if (m["time_shift"]) s.time_shift = r.Quantity(m["time_shift"], "time_shift");
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string Fmt(double v, int digits = 4) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+}  // namespace
+
+int CmdCompare(const CompareOptions& o) {
+  std::vector<ChannelSpec> specs;
+  try {
+    specs = ReadSpec(o.reference);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  }
+  const fs::path out = o.out_dir.empty() ? fs::path(o.run_dir) / "compare" : fs::path(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) {
+    std::fprintf(stderr, "%s: cannot create the output folder: %s\n", out.string().c_str(),
+                 ec.message().c_str());
+    return kExitBadInput;
+  }
+  nlohmann::json j;
+  j["run"] = o.run_dir;
+  j["reference"] = o.reference;
+  j["metrics"] =
+      "peak of the reference mean's sign vs mean ± SD; NRMSE normalised by the reference's "
+      "absolute peak; fraction of the window within ±1 SD and ±2 SD; corridor score: ISO/TS "
+      "18571 corridor rating, inner 5 %, outer 50 % of the reference peak, exponent 2";
+  std::string rows_html;
+  std::map<std::string, CsvTable> tables;
+  try {
+    for (const ChannelSpec& s : specs) {
+      const CsvTable ref = ReadCsv(s.file, s.file);
+      auto col = [&](const CsvTable& t, const std::string& name,
+                     const std::string& where) -> const std::vector<double>& {
+        if (const std::vector<double>* c = t.Find(name)) return *c;
+        throw SpecError(where + " has no column '" + name + "' (channel " + s.name + ")");
+      };
+      ReferenceSignal rs;
+      const std::vector<double>& tcol =
+          s.time_column.empty() ? ref.columns.at(0) : col(ref, s.time_column, s.file);
+      for (double t : tcol) rs.t.push_back(t * s.time_unit);
+      for (double v : col(ref, s.mean_column, s.file)) rs.mean.push_back(v * s.unit);
+      if (ref.Find(s.sd_column))
+        for (double v : *ref.Find(s.sd_column)) rs.sd.push_back(v * s.unit);
+      if (!s.subject_prefix.empty())
+        for (size_t c = 0; c < ref.names.size(); ++c)
+          if (ref.names[c].rfind(s.subject_prefix, 0) == 0) {
+            rs.subjects.emplace_back();
+            for (double v : ref.columns[c]) rs.subjects.back().push_back(v * s.unit);
+          }
+      const std::string mpath = (fs::path(o.run_dir) / s.model_file).string();
+      if (!tables.count(mpath)) tables[mpath] = ReadCsv(mpath, mpath);
+      const CsvTable& mt = tables[mpath];
+      Signal sim;
+      const std::vector<double>& mc = col(mt, s.model_column, mpath);
+      const std::vector<double>* minus =
+          s.minus_column.empty() ? nullptr : &col(mt, s.minus_column, mpath);
+      for (size_t i = 0; i < mc.size(); ++i) {
+        sim.t.push_back(mt.columns[0][i] + s.time_shift);
+        sim.y.push_back(s.scale * (mc[i] - (minus ? (*minus)[i] : 0.0)) * s.model_unit);
+      }
+      if (s.zero_start && !sim.y.empty()) {
+        const double y0 = sim.y.front();
+        for (double& y : sim.y) y -= y0;
+      }
+      ChannelMetrics m;
+      try {
+        m = CompareChannel(sim, rs, s.t0, s.t1);
+      } catch (const std::invalid_argument& e) {
+        throw SpecError(s.name + ": " + e.what());
+      }
+      // in the reference's own unit for people
+      const double u = s.unit, ms = 1e3;
+      j["channels"][s.name] = {{"unit", s.unit_text},
+                               {"peak_sim", m.peak_sim / u},
+                               {"peak_sim_t_ms", m.peak_sim_t * ms},
+                               {"peak_ref_mean", m.peak_ref / u},
+                               {"peak_ref_sd", m.peak_ref_sd / u},
+                               {"peak_ref_t_ms", m.peak_ref_t * ms},
+                               {"peak_t_sd_ms", m.peak_t_sd * ms},
+                               {"nrmse", m.nrmse},
+                               {"in_1sd", m.in_1sd},
+                               {"in_2sd", m.in_2sd},
+                               {"corridor_score", m.corridor_score},
+                               {"window_ms", {s.t0 * ms, s.t1 * ms}}};
+      std::printf(
+          "%-16s peak %s %s at %s ms (reference %s ± %s at %s ± %s ms); NRMSE %.3f; within 1 "
+          "SD %.0f %%, 2 SD %.0f %%; corridor score %.3f\n",
+          s.name.c_str(), Fmt(m.peak_sim / u).c_str(), s.unit_text.c_str(),
+          Fmt(m.peak_sim_t * ms).c_str(), Fmt(m.peak_ref / u).c_str(),
+          Fmt(m.peak_ref_sd / u, 3).c_str(), Fmt(m.peak_ref_t * ms).c_str(),
+          Fmt(m.peak_t_sd * ms, 3).c_str(), m.nrmse, 100 * m.in_1sd, 100 * m.in_2sd,
+          m.corridor_score);
+      // the plot: simulation over the mean and its ±1 SD / ±2 SD corridors
+      Plot p;
+      p.title = s.name;
+      p.x_label = "time [ms]";
+      p.y_label = s.unit_text.empty() ? "[SI]" : "[" + s.unit_text + "]";
+      PlotBand b2, b1;
+      b2.label = "mean ± 2 SD";
+      b2.color = "#e6e6e6";
+      b1.label = "mean ± 1 SD";
+      b1.color = "#c8c8c8";
+      PlotSeries mean, simp;
+      mean.label = "reference mean";
+      mean.color = "#333333";
+      mean.dashed = true;
+      simp.label = "simulation";
+      simp.color = "#d62728";
+      for (size_t i = 0; i < rs.t.size(); ++i) {
+        if (rs.t[i] < s.t0 || rs.t[i] > s.t1) continue;
+        const double sd = rs.sd.empty() ? 0 : rs.sd[i];
+        for (PlotBand* b : {&b1, &b2}) b->x.push_back(rs.t[i] * ms);
+        b1.lower.push_back((rs.mean[i] - sd) / u), b1.upper.push_back((rs.mean[i] + sd) / u);
+        b2.lower.push_back((rs.mean[i] - 2 * sd) / u),
+            b2.upper.push_back((rs.mean[i] + 2 * sd) / u);
+        mean.x.push_back(rs.t[i] * ms), mean.y.push_back(rs.mean[i] / u);
+      }
+      for (size_t i = 0; i < sim.t.size(); ++i)
+        if (sim.t[i] >= s.t0 && sim.t[i] <= s.t1)
+          simp.x.push_back(sim.t[i] * ms), simp.y.push_back(sim.y[i] / u);
+      p.bands = {b2, b1};
+      p.series = {mean, simp};
+      WriteFileAtomic((out / (s.name + ".svg")).string(), RenderSvg(p));
+      rows_html += "<tr><td>" + s.name + "</td><td>" + Fmt(m.peak_sim / u) + " at " +
+                   Fmt(m.peak_sim_t * ms) + " ms</td><td>" + Fmt(m.peak_ref / u) + " ± " +
+                   Fmt(m.peak_ref_sd / u, 3) + " at " + Fmt(m.peak_ref_t * ms) + " ± " +
+                   Fmt(m.peak_t_sd * ms, 3) + " ms</td><td>" + Fmt(m.nrmse, 3) + "</td><td>" +
+                   Fmt(100 * m.in_1sd, 3) + " % / " + Fmt(100 * m.in_2sd, 3) + " %</td><td>" +
+                   Fmt(m.corridor_score, 3) + "</td></tr>\n<tr><td colspan=6><img src=\"" + s.name +
+                   ".svg\"></td></tr>\n";
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  }
+  const std::string html =
+      "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>mjm compare</title>"
+      "<style>body{font-family:sans-serif}td{padding:4px 10px}</style></head><body>"
+      "<h1>" +
+      o.run_dir + " against " + o.reference + "</h1><p>" + j["metrics"].get<std::string>() +
+      "</p><table><tr><th>channel</th><th>simulation peak</th><th>reference peak (mean ± SD)"
+      "</th><th>NRMSE</th><th>within 1 SD / 2 SD</th><th>corridor score</th></tr>\n" +
+      rows_html + "</table></body></html>\n";
+  try {
+    WriteFileAtomic((out / "report.html").string(), html);
+    WriteFileAtomic((out / "compare.json").string(), j.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  }
+  std::printf("  outputs: %s/{compare.json, report.html, CHANNEL.svg}\n", out.string().c_str());
+  return kExitOk;
+}
+
+}  // namespace mjm
