@@ -29,7 +29,9 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build build -j"$jobs"
 
 if [ "$mode" = run ]; then
-  ./build/bin/mjm run cases/examples/spring_pendulum.yaml -o out/spring_pendulum --overwrite
+  # the head-neck validation: NBDL 15 g frontal, then the per-channel comparison
+  ./build/bin/mjm run cases/headneck/nbdl_15g.yaml -o out/headneck_nbdl_15g --overwrite
+  ./build/bin/mjm compare out/headneck_nbdl_15g --reference cases/headneck/reference/nbdl_15g.yaml
 else
   ctest --test-dir build --output-on-failure -j"$jobs"
 fi

@@ -31,6 +31,8 @@ struct ChannelSpec {
   std::string model_file = "bodies.csv", model_column, minus_column;
   double model_unit = 1, scale = 1, time_shift = 0;
   bool zero_start = false;
+  char twist = 0;  // 'x' | 'y' | 'z': the body's rotation about that world axis from its
+                   // quaternion, 2 atan2(q_axis, q_w), unwrapped [rad] (no Cardan gimbal lock)
 };
 
 struct SpecError : std::runtime_error {
@@ -111,7 +113,12 @@ std::vector<ChannelSpec> ReadSpec(const std::string& path) {
     if (!(s.t1 > s.t0)) r.Fail(c["window"], "'window' must end after it begins");
     const YAML::Node m = c["model"];
     if (!m || !m.IsMap()) r.Fail(c, "missing 'model: {column, …}'");
-    r.Keys(m, {"file", "column", "unit", "minus", "zero_start", "scale", "time_shift"});
+    r.Keys(m, {"file", "column", "unit", "minus", "zero_start", "scale", "time_shift", "twist"});
+    if (m["twist"]) {
+      const std::string a = m["twist"].as<std::string>();
+      if (a != "x" && a != "y" && a != "z") r.Fail(m["twist"], "'twist' is x, y or z");
+      s.twist = a[0];
+    }
     if (m["file"]) s.model_file = m["file"].as<std::string>();
     s.model_column = r.Str(m, "column");
     s.model_unit = r.Unit(m, "unit", 1.0);
@@ -182,7 +189,20 @@ int CmdCompare(const CompareOptions& o) {
       if (!tables.count(mpath)) tables[mpath] = ReadCsv(mpath, mpath);
       const CsvTable& mt = tables[mpath];
       Signal sim;
-      const std::vector<double>& mc = col(mt, s.model_column, mpath);
+      std::vector<double> twist;
+      if (s.twist) {  // `column` names the body
+        const std::vector<double>& qw = col(mt, s.model_column + ".qw", mpath);
+        const std::vector<double>& qa =
+            col(mt, s.model_column + ".q" + std::string(1, s.twist), mpath);
+        double prev = 0;
+        for (size_t i = 0; i < qw.size(); ++i) {
+          double a = 2 * std::atan2(qa[i], qw[i]);
+          if (i) a = prev + std::remainder(a - prev, 2 * M_PI);  // unwrap
+          twist.push_back(a);
+          prev = a;
+        }
+      }
+      const std::vector<double>& mc = s.twist ? twist : col(mt, s.model_column, mpath);
       const std::vector<double>* minus =
           s.minus_column.empty() ? nullptr : &col(mt, s.minus_column, mpath);
       for (size_t i = 0; i < mc.size(); ++i) {

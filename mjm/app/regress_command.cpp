@@ -30,14 +30,17 @@ constexpr const char* kDefaultTolerances =
     "# Per-column tolerances for `mjm regress`: a column passes when every row has\n"
     "#   |fresh - golden| <= abs + rel * |golden|\n"
     "# Patterns are globs on the column name (file.csv:column or just column); the first\n"
-    "# match wins. Values are in the CSV's units (SI).\n"
+    "# match wins. Values are in the CSV's units (SI). An optional 'only: [globs]' restricts\n"
+    "# the comparison to the matching columns.\n"
     "columns:\n"
     "  - {match: \"*.elements\", abs: 2}           # an element at the edge may flip\n"
     "  - {match: \"*.area\", rel: 1.0e-4, abs: 1.0e-8}\n"
     "  - {match: \"*\", rel: 1.0e-6, abs: 1.0e-9}\n";
 
-// Throws std::runtime_error "file:line:col: message".
-std::vector<Tolerance> ReadTolerances(const std::string& path, const std::string& text) {
+// Throws std::runtime_error "file:line:col: message". `only` receives the optional list of
+// column globs under regression (empty: every column).
+std::vector<Tolerance> ReadTolerances(const std::string& path, const std::string& text,
+                                      std::vector<std::string>& only) {
   auto fail = [&](const YAML::Node& n, const std::string& msg) {
     throw std::runtime_error(path + ":" + std::to_string(n.Mark().line + 1) + ":" +
                              std::to_string(n.Mark().column + 1) + ": " + msg);
@@ -51,6 +54,14 @@ std::vector<Tolerance> ReadTolerances(const std::string& path, const std::string
   }
   if (!root.IsMap() || !root["columns"] || !root["columns"].IsSequence())
     fail(root, "expected 'columns:' with a list of {match, abs, rel}");
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    if (k != "columns" && k != "only") fail(kv.first, "unknown key '" + k + "' (columns, only)");
+  }
+  if (const YAML::Node o = root["only"]) {
+    if (!o.IsSequence()) fail(o, "'only' is a list of column globs");
+    for (const YAML::Node& g : o) only.push_back(g.as<std::string>());
+  }
   std::vector<Tolerance> out;
   for (const YAML::Node& c : root["columns"]) {
     if (!c.IsMap() || !c["match"]) fail(c, "each entry needs 'match' (a glob on column names)");
@@ -93,8 +104,19 @@ std::string ReadText(const fs::path& p) {
   return s.str();
 }
 
+bool Selected(const std::vector<std::string>& only, const std::string& file,
+              const std::string& column) {
+  if (only.empty() || column == "t") return true;
+  const std::string qualified = file + ":" + column;
+  for (const std::string& g : only)
+    if (fnmatch(g.c_str(), column.c_str(), 0) == 0 || fnmatch(g.c_str(), qualified.c_str(), 0) == 0)
+      return true;
+  return false;
+}
+
 // Compares one CSV; prints the failing columns; returns the number of failures.
-int CompareCsv(const fs::path& golden, const fs::path& fresh, const std::vector<Tolerance>& tols) {
+int CompareCsv(const fs::path& golden, const fs::path& fresh, const std::vector<Tolerance>& tols,
+               const std::vector<std::string>& only) {
   const std::string name = golden.filename().string();
   if (!fs::exists(fresh)) {
     std::printf("  FAIL %s: the run wrote no %s\n", name.c_str(), name.c_str());
@@ -104,7 +126,7 @@ int CompareCsv(const fs::path& golden, const fs::path& fresh, const std::vector<
   const CsvTable f = ReadCsv(fresh.string(), name + " (fresh run)");
   int failures = 0;
   for (const std::string& c : f.names)
-    if (!g.Find(c)) {
+    if (Selected(only, name, c) && !g.Find(c)) {
       std::printf("  FAIL %s: new column '%s' (not in the golden file)\n", name.c_str(), c.c_str());
       ++failures;
     }
@@ -119,6 +141,7 @@ int CompareCsv(const fs::path& golden, const fs::path& fresh, const std::vector<
   std::string worst;
   for (size_t ci = 0; ci < g.names.size(); ++ci) {
     const std::string& c = g.names[ci];
+    if (!Selected(only, name, c)) continue;
     const std::vector<double>* fc = f.Find(c);
     if (!fc) {
       std::printf("  FAIL %s: column '%s' is missing from the fresh run\n", name.c_str(),
@@ -212,12 +235,45 @@ int CmdRegress(const RegressOptions& o) {
   const fs::path tol_path = golden / "tolerances.yaml";
   if (o.update) {
     fs::create_directories(golden, ec);
+    // with 'only' in an existing tolerance file, keep just the selected columns
+    std::vector<std::string> only;
+    if (fs::exists(tol_path)) {
+      try {
+        ReadTolerances(tol_path.string(), ReadText(tol_path), only);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return kExitBadInput;
+      }
+    }
     for (const std::string& f : files) {
       if (!fs::exists(tmp / f)) {
         std::fprintf(stderr, "%s: the run wrote no %s\n", o.case_path.c_str(), f.c_str());
         return kExitRunFailed;
       }
-      WriteFileAtomic((golden / f).string(), ReadText(tmp / f));
+      std::string text = ReadText(tmp / f);
+      if (!only.empty()) {
+        std::istringstream in(text);
+        std::string line, out;
+        std::vector<bool> keep;
+        int selected = 0;
+        for (bool header = true; std::getline(in, line); header = false) {
+          std::vector<std::string> cells;
+          std::stringstream ls(line);
+          for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+          if (header)
+            for (const std::string& c : cells) {
+              keep.push_back(Selected(only, f, c));
+              selected += keep.back() && c != "t";
+            }
+          std::string row;
+          for (size_t k = 0; k < cells.size() && k < keep.size(); ++k)
+            if (keep[k]) row += (row.empty() ? "" : ",") + cells[k];
+          out += row + "\n";
+        }
+        if (selected == 0) continue;  // nothing of this file is under regression
+        text = out;
+      }
+      WriteFileAtomic((golden / f).string(), text);
       std::printf("  wrote %s\n", (golden / f).string().c_str());
     }
     if (!fs::exists(tol_path)) {
@@ -228,11 +284,12 @@ int CmdRegress(const RegressOptions& o) {
     return kExitOk;
   }
   std::vector<Tolerance> tols;
+  std::vector<std::string> only;
   try {
     if (!fs::exists(tol_path))
       throw std::runtime_error(tol_path.string() +
                                ": missing (per-column tolerances; `--update` writes defaults)");
-    tols = ReadTolerances(tol_path.string(), ReadText(tol_path));
+    tols = ReadTolerances(tol_path.string(), ReadText(tol_path), only);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;
@@ -240,7 +297,7 @@ int CmdRegress(const RegressOptions& o) {
   int failures = 0;
   std::printf("regression of %s against %s:\n", o.case_path.c_str(), o.golden_dir.c_str());
   try {
-    for (const std::string& f : files) failures += CompareCsv(golden / f, tmp / f, tols);
+    for (const std::string& f : files) failures += CompareCsv(golden / f, tmp / f, tols, only);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;

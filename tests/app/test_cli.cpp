@@ -379,3 +379,65 @@ TEST(Cli, ForearmTwoSegmentsPronateFasterThanOneMergedSegment) {
   EXPECT_NEAR(angle[0] / angle[1], I.merged / I_two, 0.03 * I.merged / I_two);
   EXPECT_GT(angle[0], 10.0);  // [deg] a real pronation, not noise
 }
+
+TEST(Cli, CompareReportsEveryChannelAndRefusesABadReference) {
+  // a synthetic run (bodies.csv: a half sine of 1 m) against a reference CSV of the same half
+  // sine 10 % larger, in mm: the peaks and their time, read back from compare.json
+  const fs::path run = Scratch("cmp_run");
+  fs::create_directories(run);
+  std::string b = "t,head.x\n", r = "time_ms,mean,sd\n";
+  for (int i = 0; i <= 200; ++i) {
+    const double t = i * 1e-3, y = std::sin(M_PI * t / 0.2);
+    b += std::to_string(t) + "," + std::to_string(y) + "\n";
+    r += std::to_string(i) + "," + std::to_string(1.1 * y * 1e3) + ",50\n";  // mm
+  }
+  std::ofstream(run / "bodies.csv") << b;
+  const fs::path ref = WriteCase("cmp_ref/ref.csv", r);
+  const fs::path spec = WriteCase(
+      "cmp_ref/spec.yaml",
+      "channels:\n"
+      "  - {name: hx, file: ref.csv, time_column: time_ms, time_unit: ms, unit: mm, window: [0 "
+      "ms, 200 ms], model: {column: head.x}}\n");
+  Result res = Mjm("compare " + run.string() + " --reference " + spec.string());
+  ASSERT_EQ(res.code, 0) << res.err;
+  EXPECT_EQ(Lines(res.out), 2) << res.out;  // one line per channel, then the outputs
+  const auto j = nlohmann::json::parse(Slurp(run / "compare" / "compare.json"));
+  EXPECT_NEAR(j["channels"]["hx"]["peak_sim"].get<double>(), 1000, 1e-3);  // [mm]
+  EXPECT_NEAR(j["channels"]["hx"]["peak_ref_mean"].get<double>(), 1100, 1e-3);
+  EXPECT_NEAR(j["channels"]["hx"]["peak_ref_t_ms"].get<double>(), 100, 1e-9);
+  EXPECT_TRUE(fs::exists(run / "compare" / "hx.svg"));
+  EXPECT_TRUE(fs::exists(run / "compare" / "report.html"));
+  // a model column that does not exist: one line, exit 2
+  std::ofstream(spec) << "channels:\n  - {name: hx, file: ref.csv, time_column: time_ms, "
+                         "time_unit: ms, unit: mm, window: [0 ms, 200 ms], model: {column: "
+                         "head.y}}\n";
+  res = Mjm("compare " + run.string() + " --reference " + spec.string());
+  EXPECT_EQ(res.code, 2);
+  EXPECT_EQ(Lines(res.err), 1) << res.err;
+  EXPECT_NE(res.err.find("has no column 'head.y'"), std::string::npos) << res.err;
+  std::ofstream(spec) << "channels:\n  - {name: hx, fil: ref.csv}\n";
+  res = Mjm("compare " + run.string() + " --reference " + spec.string());
+  EXPECT_EQ(res.err, spec.string() + ":2:16: unknown key 'fil'\n");
+}
+
+TEST(Cli, HeadNeckValidationRunsAndCompares) {
+  const fs::path out = Scratch("headneck");
+  const std::string src = MJM_SOURCE_DIR;
+  Result r = Mjm("run " + src + "/cases/headneck/nbdl_15g.yaml -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Mjm("compare " + out.string() + " --reference " + src +
+          "/cases/headneck/reference/nbdl_15g.yaml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* ch : {"head_rotation", "head_x_accel", "head_z_accel", "head_ang_accel",
+                         "head_x_disp", "head_z_disp"})
+    EXPECT_NE(r.out.find(ch), std::string::npos) << ch;
+  // the channels the volunteers' data pins best: the head's x deceleration peak lies within
+  // the mean ± 2 SD, and the angular acceleration's too (the rotation does not: see README)
+  const auto j = nlohmann::json::parse(Slurp(out / "compare" / "compare.json"));
+  for (const char* ch : {"head_x_accel", "head_ang_accel"}) {
+    const auto& c = j["channels"][ch];
+    EXPECT_NEAR(c["peak_sim"].get<double>(), c["peak_ref_mean"].get<double>(),
+                2 * c["peak_ref_sd"].get<double>())
+        << ch;
+  }
+}
