@@ -245,7 +245,12 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
   fcl::CollisionRequestd req(1 << 20,
                              false);  // all intersecting triangle pairs, no FCL contact geometry
   fcl::CollisionResultd res;
-  fcl::collide(&oa, &ob, req, res);
+  // broad phase: the two objects' world AABBs (FCL's, from the BVH roots); apart, nothing can
+  // touch or enclose
+  oa.computeAABB();
+  ob.computeAABB();
+  const bool near = oa.getAABB().overlap(ob.getAABB());
+  if (near) fcl::collide(&oa, &ob, req, res);
   // clear the output fields of the previous evaluation's elements
   for (const Sample& e : samples_a_) pressure_a_[e.vertex] = depth_a_[e.vertex] = 0;
   for (const Sample& e : samples_b_) pressure_b_[e.vertex] = depth_b_[e.vertex] = 0;
@@ -256,7 +261,7 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
     for (int v : mesh_a_->faces[c.b1]) seeds_a_.push_back({v, c.b2});
     for (int v : mesh_b_->faces[c.b2]) seeds_b_.push_back({v, c.b1});
   }
-  if (res.numContacts() == 0) {  // no crossing surfaces: one inside the other, or apart
+  if (near && res.numContacts() == 0) {  // no crossing surfaces: one inside the other, or apart
     if (query_b_->Inside(kb.R_WB.transpose() * (Xa * mesh_a_->vertices[0] - Xb.translation())))
       seeds_a_.push_back({0, -1});
     if (query_a_->Inside(ka.R_WB.transpose() * (Xb * mesh_b_->vertices[0] - Xa.translation())))

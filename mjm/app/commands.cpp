@@ -238,12 +238,18 @@ int CmdRun(const RunOptions& opt) {
       "  energy [J]: initial %.6g, final %.6g, work in %.6g, dissipated %.6g, balance drift %.3g\n",
       res.energy.initial, res.energy.final, res.energy.work_in, res.energy.dissipated,
       res.energy.max_drift);
+  int shown = 0, hidden = 0;
   for (const auto& e : model.elements) {
     const auto it = stats.find(e->name() + ".force");
-    if (it != stats.end())
-      std::printf("  %s: force %.4g .. %.4g N\n", e->name().c_str(), it->second.min,
-                  it->second.max);
+    if (it == stats.end()) continue;
+    if (shown == 12) {  // a long list belongs in summary.json
+      ++hidden;
+      continue;
+    }
+    ++shown;
+    std::printf("  %s: force %.4g .. %.4g N\n", e->name().c_str(), it->second.min, it->second.max);
   }
+  if (hidden) std::printf("  … and %d more elements (summary.json: channels)\n", hidden);
   for (const auto& w : res.warnings) std::printf("  warning: %s\n", w.c_str());
   const bool has_contacts = std::any_of(model.elements.begin(), model.elements.end(),
                                         [](const auto& e) { return e->type() == "contact"; });

@@ -38,6 +38,26 @@ Body MeshBody(const std::string& name, BodyKind kind, std::shared_ptr<const TriM
   return b;
 }
 
+// A solid ball of mass m [kg] and radius R [m] (I = 2/5 m R²) at p.
+Body Ball(std::shared_ptr<const TriMesh> mesh, double mass, double R, const Vec3& p) {
+  Body ball = MeshBody("ball", BodyKind::kFree, std::move(mesh), p);
+  ball.mass = mass;
+  ball.I_Bcm_B = Mat3::Identity() * 0.4 * mass * R * R;
+  ball.I_Bcm_B_inv = ball.I_Bcm_B.inverse();
+  ball.I_min = 0.4 * mass * R * R;
+  return ball;
+}
+
+// Adaptive Dormand–Prince settings.
+void Dopri(Model& m, double rtol, double atol, double dt_max, double t_end, double output_dt) {
+  m.settings.integrator = IntegratorKind::kDormandPrince;
+  m.settings.rtol = rtol;
+  m.settings.atol = atol;
+  m.settings.dt_max = dt_max;
+  m.settings.t_end = t_end;
+  m.settings.output_dt = output_dt;
+}
+
 // Vertical force on the sphere pressed δ into the slab.
 double SphereOnGridPlate(int level, double spacing, double delta, const ContactLaw& law,
                          bool swapped = false, double* other = nullptr) {
@@ -165,21 +185,11 @@ TEST(MeshContact, RestingBallCarriesItsWeightWithoutChatter) {
   auto sphere = std::make_shared<const TriMesh>(Icosphere(3, R));
   auto slab = std::make_shared<const TriMesh>(GridPlate(31, 2e-3, 0.01));
   Model m;
-  Body ball = MeshBody("ball", BodyKind::kFree, sphere, Vec3(0, 0, R + 0.2e-3));
-  ball.mass = 0.3;
-  ball.I_Bcm_B = Mat3::Identity() * 0.4 * 0.3 * R * R;
-  ball.I_Bcm_B_inv = ball.I_Bcm_B.inverse();
-  ball.I_min = 0.4 * 0.3 * R * R;
-  m.bodies.push_back(ball);
+  m.bodies.push_back(Ball(sphere, 0.3, R, Vec3(0, 0, R + 0.2e-3)));
   m.bodies.push_back(MeshBody("slab", BodyKind::kFixed, slab, Vec3::Zero()));
   m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
   m.gravity = Vec3(0, 0, -kStandardGravity);
-  m.settings.integrator = IntegratorKind::kDormandPrince;
-  m.settings.rtol = 1e-7;
-  m.settings.atol = 1e-10;
-  m.settings.dt_max = 1e-3;
-  m.settings.t_end = 0.6;
-  m.settings.output_dt = 5e-3;
+  Dopri(m, 1e-7, 1e-10, 1e-3, 0.6, 5e-3);
   m.Finalize();
   Data d(m);
   mjm::test::Recorder rec(
@@ -307,21 +317,12 @@ double ReboundSpeed(const ContactLaw& law, double v0, double* energy_drift = nul
   auto sphere = std::make_shared<const TriMesh>(Icosphere(4, R));
   auto slab = std::make_shared<const TriMesh>(GridPlate(41, 1e-3, 0.01));
   Model m;
-  Body ball = MeshBody("ball", BodyKind::kFree, sphere, Vec3(0, 0, R + 0.05e-3));
-  ball.mass = mass;
-  ball.I_Bcm_B = Mat3::Identity() * 0.4 * mass * R * R;
-  ball.I_Bcm_B_inv = ball.I_Bcm_B.inverse();
-  ball.I_min = 0.4 * mass * R * R;
+  Body ball = Ball(sphere, mass, R, Vec3(0, 0, R + 0.05e-3));
   ball.v_WBo0 = Vec3(0, 0, -v0);
   m.bodies.push_back(ball);
   m.bodies.push_back(MeshBody("slab", BodyKind::kFixed, slab, Vec3::Zero()));
   m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
-  m.settings.integrator = IntegratorKind::kDormandPrince;
-  m.settings.rtol = 1e-9;
-  m.settings.atol = 1e-12;
-  m.settings.dt_max = 1e-4;
-  m.settings.t_end = 0.03;
-  m.settings.output_dt = 1e-3;
+  Dopri(m, 1e-9, 1e-12, 1e-4, 0.03, 1e-3);
   m.Finalize();
   Data d(m);
   mjm::test::Recorder rec([](const Model&, const Data&) { return std::vector<double>{}; });
@@ -402,12 +403,7 @@ std::pair<double, double> BlockOnIncline(double theta, double mu, double alpha, 
                               Vec3::Zero()));
   m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
   m.gravity = kStandardGravity * Vec3(std::sin(theta), 0, -std::cos(theta));
-  m.settings.integrator = IntegratorKind::kDormandPrince;
-  m.settings.rtol = 1e-6;
-  m.settings.atol = 1e-9;
-  m.settings.dt_max = 1e-3;
-  m.settings.t_end = t2;
-  m.settings.output_dt = 1e-3;
+  Dopri(m, 1e-6, 1e-9, 1e-3, t2, 1e-3);
   m.Finalize();
   Data d(m);
   mjm::test::Recorder rec(
