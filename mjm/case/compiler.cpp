@@ -114,6 +114,19 @@ Model Compile(const CaseSpec& spec) {
           mesh = geometry::ReadMesh(g.path, g.unit);
         }
         mesh.source = g.file;
+        // a bone is between a millimetre and a metre: anything else is a unit mistake
+        Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+        for (const Vec3& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+        const double size = mesh.vertices.empty() ? 0.0 : (hi - lo).maxCoeff();
+        if (size > 2.0 || size < 1e-3)
+          throw std::invalid_argument("is " + FormatNumber(size, 4) +
+                                      " m across in the case's units: is 'geometry.unit' "
+                                      "right? (mm: unit: mm)");
+        // a self-intersecting surface has no well-defined inside (mass, contact)
+        const geometry::QualityReport q = geometry::CheckQuality(mesh);
+        if (q.self_intersection_checked && q.self_intersections > 0)
+          throw std::invalid_argument("intersects itself (" + std::to_string(q.self_intersections) +
+                                      " face pairs): repair it, e.g. mjm mesh remesh");
         if (g.density) from_geometry = geometry::ComputeMassProperties(mesh, *g.density);
         b.mesh = std::make_shared<const TriMesh>(std::move(mesh));
       } catch (const std::invalid_argument& e) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "geometry/mesh_io.hpp"
 #include "mjm/case/case_spec.hpp"
 #include "mjm/core/dynamics.hpp"
 #include "mjm/io/csv.hpp"
@@ -481,4 +482,37 @@ TEST(CaseParser, PenaltyJointsAndTheirErrors) {
             "revolute universal");
   EXPECT_EQ(ErrorIn(Replace(base, ", rotational_stiffness: 100 N*m/rad", ""), "."),
             "case.yaml:6:5: tissues[0] 'j': missing required key 'rotational_stiffness'");
+}
+
+TEST(CaseParser, MeshInWrongUnitsOrSelfIntersectingIsRefused) {
+  const std::string dir = std::string(MJM_SOURCE_DIR) + "/cases";
+  const std::string base =
+      "settings: {t_end: 0.1 s, integrator: dopri5, dt: 0.1 ms}\n"  // 1
+      "bodies:\n"                                                   // 2
+      "  - {name: bone, type: fixed, geometry: {mesh: MESH}}\n";    // 3
+  // cases/geometry/ulna.stl is in mm: read as metres it is 269 m long
+  EXPECT_EQ(ErrorIn(Replace(base, "MESH", "geometry/ulna.stl"), dir),
+            "case.yaml:3:41: bodies[0] 'bone': geometry: geometry/ulna.stl: is 269.9 m across in "
+            "the case's units: is 'geometry.unit' right? (mm: unit: mm)");
+  EXPECT_NO_THROW(Compile(
+      ParseCaseString(Replace(base, "MESH", "geometry/ulna.stl, unit: mm"), "case.yaml", dir)));
+  // two overlapping boxes in one closed, consistently oriented mesh intersect each other
+  TriMesh two;
+  for (double off : {0.0, 0.005}) {
+    const int o = static_cast<int>(two.vertices.size());
+    for (int i = 0; i < 8; ++i)
+      two.vertices.push_back(Vec3(i & 1 ? 0.01 : 0, i & 2 ? 0.01 : 0, i & 4 ? 0.01 : 0) +
+                             Vec3::Constant(off));
+    const int f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                          {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    for (const auto& t : f) two.faces.push_back({o + t[0], o + t[1], o + t[2]});
+  }
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("mjm_two_boxes_" + std::to_string(::getpid()) + ".off"))
+                               .string();
+  geometry::WriteMesh(two, path);
+  const std::string err = ErrorIn(Replace(base, "MESH", path), dir);
+  std::filesystem::remove(path);
+  EXPECT_NE(err.find("intersects itself"), std::string::npos) << err;
+  EXPECT_EQ(err.rfind("case.yaml:3:41: bodies[0] 'bone': geometry: ", 0), 0u) << err;
 }
