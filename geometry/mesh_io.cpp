@@ -36,11 +36,101 @@ void CheckFile(const std::string& path) {
   if (std::filesystem::file_size(path, ec) == 0) Fail(path, "the file is empty");
 }
 
+// Object File Format, read here rather than by assimp (whose post-processing aborts the
+// process on some malformed OFF files, found by fuzz/fuzz_mesh): "OFF", counts nv nf ne, nv
+// vertex lines, nf faces "n i1 … in" (polygons are fanned into triangles); '#' comments.
+TriMesh ReadOff(const std::string& path, double unit) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, "cannot open the file");
+  std::string line;
+  int line_no = 0;
+  std::vector<std::string> tokens;
+  std::vector<int> token_line;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    std::istringstream ls(line);
+    for (std::string t; ls >> t;) tokens.push_back(t), token_line.push_back(line_no);
+  }
+  size_t k = 0;
+  auto next = [&](const char* what) -> const std::string& {
+    if (k >= tokens.size()) Fail(path, std::string("ends before ") + what, line_no);
+    return tokens[k++];
+  };
+  auto number = [&](const char* what) {
+    const std::string& t = next(what);
+    char* end = nullptr;
+    const double v = std::strtod(t.c_str(), &end);
+    if (end == t.c_str() || *end != '\0')
+      Fail(path, "'" + t + "' is not a number (" + what + ")", token_line[k - 1]);
+    return v;
+  };
+  auto count = [&](const char* what, double limit) {
+    const double v = number(what);
+    if (!(v >= 0) || v > limit || v != std::floor(v))
+      Fail(path, std::string("bad ") + what + " count", token_line[k - 1]);
+    return static_cast<long>(v);
+  };
+  if (next("the OFF header") != "OFF") Fail(path, "does not start with OFF", 1);
+  const long nv = count("vertex", 5e7), nf = count("face", 1e8);
+  (void)count("edge", 1e9);
+  TriMesh m;
+  m.source = path;
+  m.vertices.reserve(nv);
+  for (long v = 0; v < nv; ++v) {
+    Vec3 p;
+    for (int c = 0; c < 3; ++c) p[c] = number("a vertex coordinate") * unit;
+    if (!p.allFinite())
+      Fail(path, "vertex " + std::to_string(v + 1) + " has a NaN or infinite coordinate",
+           token_line[k - 1]);
+    m.vertices.push_back(p);
+  }
+  for (long f = 0; f < nf; ++f) {
+    const long n = count("face vertex", 1e6);
+    std::vector<int> idx(n);
+    for (long j = 0; j < n; ++j) {
+      const double v = number("a face index");
+      if (!(v >= 0 && v < nv) || v != std::floor(v))
+        Fail(path, "face " + std::to_string(f + 1) + " refers to a vertex that does not exist",
+             token_line[k - 1]);
+      idx[j] = static_cast<int>(v);
+    }
+    // colours may follow the indices on the face's line
+    while (k < tokens.size() && token_line[k] == token_line[k - 1]) ++k;
+    for (long j = 1; j + 1 < n; ++j) m.faces.push_back({idx[0], idx[j], idx[j + 1]});
+  }
+  return m;
+}
+
+// Welds vertices at identical positions: STL stores every triangle's corners separately and
+// assimp keeps corners with different normals apart, but the topology needs them shared.
+void Weld(TriMesh& m) {
+  std::map<std::array<double, 3>, int> index;
+  std::vector<int> remap(m.vertices.size());
+  std::vector<Vec3> welded;
+  for (size_t i = 0; i < m.vertices.size(); ++i) {
+    const Vec3& v = m.vertices[i];
+    auto [it, inserted] = index.try_emplace({v.x(), v.y(), v.z()}, static_cast<int>(welded.size()));
+    if (inserted) welded.push_back(v);
+    remap[i] = it->second;
+  }
+  m.vertices = std::move(welded);
+  for (auto& f : m.faces)
+    for (int& v : f) v = remap[v];
+}
+
 }  // namespace
 
 TriMesh ReadMesh(const std::string& path, double unit) {
   CheckFile(path);
   if (!(unit > 0)) Fail(path, "unit must be positive");
+  if (Ext(path) == ".off") {
+    TriMesh m = ReadOff(path, unit);
+    if (m.faces.empty())
+      Fail(path, "the file holds no triangles (a point cloud? use mjm mesh reconstruct)");
+    Weld(m);
+    return m;
+  }
   Assimp::Importer importer;
   // points and lines are not surfaces: drop them; merge duplicate vertices (STL stores them
   // per face) so that the topology can be checked
@@ -72,20 +162,7 @@ TriMesh ReadMesh(const std::string& path, double unit) {
   }
   if (m.faces.empty())
     Fail(path, "the file holds no triangles (a point cloud? use mjm mesh reconstruct)");
-  // Weld vertices at identical positions: STL stores every triangle's corners separately and
-  // assimp keeps corners with different normals apart, but the topology needs them shared.
-  std::map<std::array<double, 3>, int> index;
-  std::vector<int> remap(m.vertices.size());
-  std::vector<Vec3> welded;
-  for (size_t i = 0; i < m.vertices.size(); ++i) {
-    const Vec3& v = m.vertices[i];
-    auto [it, inserted] = index.try_emplace({v.x(), v.y(), v.z()}, static_cast<int>(welded.size()));
-    if (inserted) welded.push_back(v);
-    remap[i] = it->second;
-  }
-  m.vertices = std::move(welded);
-  for (auto& f : m.faces)
-    for (int& v : f) v = remap[v];
+  Weld(m);
   return m;
 }
 
@@ -217,7 +294,10 @@ PointCloud ReadPointCloud(const std::string& path, double unit) {
   PointCloud pc;
   if (ext == ".xyz" || ext == ".txt" || ext == ".csv" || ext == ".pts") {
     pc = ReadXyz(path, unit);
-  } else if (ext == ".ply" || ext == ".off" || ext == ".obj" || ext == ".stl") {
+  } else if (ext == ".off") {  // our own reader (see ReadOff); the vertices are the cloud
+    pc.source = path;
+    pc.points = ReadOff(path, unit).vertices;
+  } else if (ext == ".ply" || ext == ".obj" || ext == ".stl") {
     // the vertices of a mesh or point-cloud file (assimp reads PLY vertex-only files too)
     Assimp::Importer importer;
     const aiScene* scene = importer.ReadFile(path, aiProcess_JoinIdenticalVertices);

@@ -267,7 +267,9 @@ TriMesh SyntheticMesh(const std::string& spec, double edge) {
 }
 
 PointCloud SyntheticCloud(const std::string& spec, int n, const NoiseSpec& noise) {
-  const auto [name, a] = ParseShapeSpec(spec);
+  const auto parsed = ParseShapeSpec(spec);  // (no structured binding: the lambda captures it)
+  const std::string& name = parsed.first;
+  const std::vector<double>& a = parsed.second;
   auto need = [&](size_t k) {
     if (a.size() != k)
       throw std::invalid_argument("shape '" + spec + "' needs " + std::to_string(k) + " numbers");

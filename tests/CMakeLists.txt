@@ -17,8 +17,10 @@ mjm_test(test_core
   core/test_prescribed.cpp
   core/test_stability.cpp
   core/test_divergence.cpp)
-# own binary: it replaces the global operator new
-mjm_test(test_no_allocation core/test_no_allocation.cpp)
+# own binary: it replaces the global operator new (not under AddressSanitizer, which owns it)
+if(NOT MJM_SANITIZE)
+  mjm_test(test_no_allocation core/test_no_allocation.cpp)
+endif()
 mjm_test(test_tissues
   tissues/test_bushing.cpp
   tissues/test_energy_balance.cpp

@@ -274,6 +274,21 @@ TEST(MeshIo, BadInputSaysWhatIsWrong) {
   const std::string las = write("cloud.las", "x");
   EXPECT_EQ(err([&] { ReadPointCloud(las); }),
             las + ": unknown point-cloud format '.las' (use .xyz, .txt, .csv, .ply or .off)");
+  // OFF is read by mjm itself (assimp aborted the process on a malformed OFF found by fuzzing)
+  const std::string tri = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n";
+  const std::string bad_index = write("bad_index.off", tri + "3 0 1 7\n");
+  EXPECT_EQ(err([&] { ReadMesh(bad_index); }),
+            bad_index + ":6: face 1 refers to a vertex that does not exist");
+  const std::string short_off = write("short.off", "OFF\n3 1 0\n0 0 0\n1 0\n");
+  EXPECT_EQ(err([&] { ReadMesh(short_off); }), short_off + ":4: ends before a vertex coordinate");
+  const std::string not_off = write("not.off", "OF F\n");
+  EXPECT_EQ(err([&] { ReadMesh(not_off); }), not_off + ":1: does not start with OFF");
+  EXPECT_EQ(ReadMesh(write("quad.off",
+                           "OFF # a comment\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n"
+                           "4 0 1 2 3 255 0 0\n"))
+                .faces.size(),
+            2u);  // a quad fanned into two triangles, its colour ignored
+  EXPECT_EQ(ReadPointCloud(write("cloud.off", tri + "3 0 1 2\n")).points.size(), 3u);
 }
 
 TEST(Reconstruction, SimplificationAndDecimationKeepAClosedSurface) {
