@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-run}
-case "$mode" in run | test) ;; *) echo "usage: $0 [run|test]" >&2; exit 2 ;; esac
+case "$mode" in run | test | sanitize) ;; *) echo "usage: $0 [run|test|sanitize]" >&2; exit 2 ;; esac
 
 packages=(g++ cmake ninja-build pkg-config
   libeigen3-dev libfcl-dev libccd-dev libassimp-dev libcgal-dev
@@ -25,6 +25,16 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc)
+if [ "$mode" = sanitize ]; then
+  # the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer, its own build
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMJM_SANITIZE=ON \
+    -DMJM_BUILD_BENCHMARKS=OFF
+  cmake --build build-asan -j"$jobs"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+    UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$PWD/scripts/ubsan-suppressions.txt" \
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 900
+  exit $?
+fi
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build build -j"$jobs"
 
