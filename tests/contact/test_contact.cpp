@@ -38,6 +38,11 @@ Body MeshBody(const std::string& name, BodyKind kind, std::shared_ptr<const TriM
   return b;
 }
 
+// The foundation's aggregate modulus K = (1−ν)E / ((1+ν)(1−2ν)) [Pa].
+double AggregateModulus(const ContactLaw& law) {
+  return law.youngs_modulus * (1 - law.poisson) / ((1 + law.poisson) * (1 - 2 * law.poisson));
+}
+
 // A solid ball of mass m [kg] and radius R [m] (I = 2/5 m R²) at p.
 Body Ball(std::shared_ptr<const TriMesh> mesh, double mass, double R, const Vec3& p) {
   Body ball = MeshBody("ball", BodyKind::kFree, std::move(mesh), p);
@@ -109,8 +114,7 @@ TEST(MeshContact, SphereOnElasticFoundationMatchesTheOverlapVolume) {
   law.youngs_modulus = 10e6;
   law.poisson = 0.45;
   law.thickness = 2e-3;
-  const double K =
-      law.youngs_modulus * (1 - law.poisson) / ((1 + law.poisson) * (1 - 2 * law.poisson));
+  const double K = AggregateModulus(law);
   const double R = 0.02;
   double prev = 1;
   for (int level : {4, 5}) {
@@ -230,8 +234,7 @@ TEST(MeshContact, PerVertexLayerThicknessMatchesTheFoundationIntegral) {
   law.kind = ContactLaw::Kind::kElasticFoundation;
   law.youngs_modulus = 10e6;
   law.poisson = 0.45;
-  const double K =
-      law.youngs_modulus * (1 - law.poisson) / ((1 + law.poisson) * (1 - 2 * law.poisson));
+  const double K = AggregateModulus(law);
   const TriMesh slab = GridPlate(121, 0.5e-3, 0.01);
   for (const Vec3& v : slab.vertices) law.layer_b.per_vertex.push_back(h0 * std::exp(-v.x() / L));
   auto sphere = std::make_shared<const TriMesh>(Icosphere(5, R));
@@ -278,8 +281,7 @@ TEST(MeshContact, SphereInAConcentricCupMatchesTheClosedFormFoundation) {
   law.youngs_modulus = 10e6;
   law.poisson = 0.45;
   law.thickness = 2e-3;
-  const double K =
-      law.youngs_modulus * (1 - law.poisson) / ((1 + law.poisson) * (1 - 2 * law.poisson));
+  const double K = AggregateModulus(law);
   const double r = c / d;
   const double exact =
       K / law.thickness * 2 * kPi * R * R * (d / 3 * (1 - r * r * r) - c / 2 * (1 - r * r));
@@ -492,8 +494,7 @@ TEST(MeshContact, FullEnclosureIsFoundAndApartIsNothing) {
   law.kind = ContactLaw::Kind::kElasticFoundation;
   law.youngs_modulus = 1e6;
   law.thickness = 2e-3;
-  const double K =
-      law.youngs_modulus * (1 - law.poisson) / ((1 + law.poisson) * (1 - 2 * law.poisson));
+  const double K = AggregateModulus(law);
   auto run = [&](double offset, double* elements) {
     Model m;
     m.bodies.push_back(MeshBody("small", BodyKind::kFree,
