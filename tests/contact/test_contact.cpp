@@ -63,6 +63,23 @@ void Dopri(Model& m, double rtol, double atol, double dt_max, double t_end, doub
   m.settings.output_dt = output_dt;
 }
 
+// Bodies a (index 0) and b (index 1) in contact by `law`; not yet finalised.
+Model ContactPair(Body a, Body b, const ContactLaw& law) {
+  Model m;
+  m.bodies.push_back(std::move(a));
+  m.bodies.push_back(std::move(b));
+  m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
+  return m;
+}
+
+// The model finalised and evaluated once at its initial pose.
+Data EvaluateAtStart(Model& m) {
+  m.Finalize();
+  Data d(m);
+  InitializeState(m, d);
+  return d;
+}
+
 // Vertical force on the sphere pressed δ into the slab.
 double SphereOnGridPlate(int level, double spacing, double delta, const ContactLaw& law,
                          bool swapped = false, double* other = nullptr) {
@@ -70,20 +87,10 @@ double SphereOnGridPlate(int level, double spacing, double delta, const ContactL
   auto sphere = std::make_shared<const TriMesh>(Icosphere(level, R));
   const int n = static_cast<int>(std::round(0.03 / spacing)) * 2 + 1;  // grid through the origin
   auto slab = std::make_shared<const TriMesh>(GridPlate(n, spacing, 0.01));
-  Model m;
   Body s = MeshBody("sphere", BodyKind::kFree, sphere, Vec3(0, 0, R - delta));
   Body p = MeshBody("slab", BodyKind::kFixed, slab, Vec3::Zero());
-  if (swapped) {
-    m.bodies.push_back(p);
-    m.bodies.push_back(s);
-  } else {
-    m.bodies.push_back(s);
-    m.bodies.push_back(p);
-  }
-  m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
-  m.Finalize();
-  Data d(m);
-  InitializeState(m, d);
+  Model m = swapped ? ContactPair(p, s, law) : ContactPair(s, p, law);
+  const Data d = EvaluateAtStart(m);
   const int sphere_index = swapped ? 1 : 0;
   if (other) *other = d.element_out[13];  // max penetration
   return d.wrench[sphere_index].f_W[kContact].z();
@@ -188,10 +195,8 @@ TEST(MeshContact, RestingBallCarriesItsWeightWithoutChatter) {
   const double R = 0.02;
   auto sphere = std::make_shared<const TriMesh>(Icosphere(3, R));
   auto slab = std::make_shared<const TriMesh>(GridPlate(31, 2e-3, 0.01));
-  Model m;
-  m.bodies.push_back(Ball(sphere, 0.3, R, Vec3(0, 0, R + 0.2e-3)));
-  m.bodies.push_back(MeshBody("slab", BodyKind::kFixed, slab, Vec3::Zero()));
-  m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
+  Model m = ContactPair(Ball(sphere, 0.3, R, Vec3(0, 0, R + 0.2e-3)),
+                        MeshBody("slab", BodyKind::kFixed, slab, Vec3::Zero()), law);
   m.gravity = Vec3(0, 0, -kStandardGravity);
   Dopri(m, 1e-7, 1e-10, 1e-3, 0.6, 5e-3);
   m.Finalize();
@@ -238,14 +243,10 @@ TEST(MeshContact, PerVertexLayerThicknessMatchesTheFoundationIntegral) {
   const TriMesh slab = GridPlate(121, 0.5e-3, 0.01);
   for (const Vec3& v : slab.vertices) law.layer_b.per_vertex.push_back(h0 * std::exp(-v.x() / L));
   auto sphere = std::make_shared<const TriMesh>(Icosphere(5, R));
-  Model m;
-  m.bodies.push_back(MeshBody("sphere", BodyKind::kFree, sphere, Vec3(0, 0, R - d0)));
-  m.bodies.push_back(
-      MeshBody("slab", BodyKind::kFixed, std::make_shared<const TriMesh>(slab), Vec3::Zero()));
-  m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
-  m.Finalize();
-  Data d(m);
-  InitializeState(m, d);
+  Model m = ContactPair(
+      MeshBody("sphere", BodyKind::kFree, sphere, Vec3(0, 0, R - d0)),
+      MeshBody("slab", BodyKind::kFixed, std::make_shared<const TriMesh>(slab), Vec3::Zero()), law);
+  const Data d = EvaluateAtStart(m);
   const double a = std::sqrt(2 * R * d0 - d0 * d0);  // footprint radius
   const int n = 400;
   double F = 0, Fx = 0;
@@ -290,13 +291,9 @@ TEST(MeshContact, SphereInAConcentricCupMatchesTheClosedFormFoundation) {
     auto ball = std::make_shared<const TriMesh>(Icosphere(level, R));
     const int rings = level == 4 ? 24 : 48;  // edges about as long as the ball's
     auto cup = std::make_shared<const TriMesh>(HemisphericalCup(R + c, R + 0.006, rings));
-    Model m;
-    m.bodies.push_back(MeshBody("ball", BodyKind::kFree, ball, Vec3(0, 0, -d)));
-    m.bodies.push_back(MeshBody("cup", BodyKind::kFixed, cup, Vec3::Zero()));
-    m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
-    m.Finalize();
-    Data data(m);
-    InitializeState(m, data);
+    Model m = ContactPair(MeshBody("ball", BodyKind::kFree, ball, Vec3(0, 0, -d)),
+                          MeshBody("cup", BodyKind::kFixed, cup, Vec3::Zero()), law);
+    const Data data = EvaluateAtStart(m);
     const Vec3 f = data.wrench[0].f_W[kContact];
     const double err = std::abs(f.z() - exact) / exact;
     // the polyhedra lie inside their spheres by the sagitta (edge²/8R ≈ 3 µm at level 5), which
@@ -318,12 +315,9 @@ double ReboundSpeed(const ContactLaw& law, double v0, double* energy_drift = nul
   const double R = 0.02, mass = 0.3;
   auto sphere = std::make_shared<const TriMesh>(Icosphere(4, R));
   auto slab = std::make_shared<const TriMesh>(GridPlate(41, 1e-3, 0.01));
-  Model m;
   Body ball = Ball(sphere, mass, R, Vec3(0, 0, R + 0.05e-3));
   ball.v_WBo0 = Vec3(0, 0, -v0);
-  m.bodies.push_back(ball);
-  m.bodies.push_back(MeshBody("slab", BodyKind::kFixed, slab, Vec3::Zero()));
-  m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
+  Model m = ContactPair(ball, MeshBody("slab", BodyKind::kFixed, slab, Vec3::Zero()), law);
   Dopri(m, 1e-9, 1e-12, 1e-4, 0.03, 1e-3);
   m.Finalize();
   Data d(m);
@@ -378,7 +372,7 @@ TEST(MeshContact, HuntCrossleyRestitutionFollowsTheLaw) {
 
 namespace {
 
-// A 8 × 8 × 4 mm block of 20 g on a fixed 60 mm plate, gravity tilted by θ about y (the same
+// A 8 × 8 × 4 mm block of 20 g on a fixed 120 mm plate, gravity tilted by θ about y (the same
 // as a plate inclined by θ). Returns the block's downhill speed [m/s] at t1 and t2.
 std::pair<double, double> BlockOnIncline(double theta, double mu, double alpha, double t1,
                                          double t2) {
@@ -389,7 +383,6 @@ std::pair<double, double> BlockOnIncline(double theta, double mu, double alpha, 
   law.dissipation = alpha;  // [s/m]
   law.friction = mu;
   law.slip_velocity = 1e-3;
-  Model m;
   Body block =
       MeshBody("block", BodyKind::kFree, std::make_shared<const TriMesh>(GridPlate(5, 2e-3, 4e-3)),
                Vec3(0, 0, 4e-3));  // bottom face on the plate
@@ -399,11 +392,11 @@ std::pair<double, double> BlockOnIncline(double theta, double mu, double alpha, 
   block.I_Bcm_B_inv = block.I_Bcm_B.inverse();
   block.I_min = block.I_Bcm_B.diagonal().minCoeff();
   block.p_BoBcm_B = Vec3(0, 0, -2e-3);
-  m.bodies.push_back(block);
-  m.bodies.push_back(MeshBody("plate", BodyKind::kFixed,
-                              std::make_shared<const TriMesh>(GridPlate(61, 2e-3, 0.01)),
-                              Vec3::Zero()));
-  m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
+  Model m = ContactPair(
+      block,
+      MeshBody("plate", BodyKind::kFixed,
+               std::make_shared<const TriMesh>(GridPlate(61, 2e-3, 0.01)), Vec3::Zero()),
+      law);
   m.gravity = kStandardGravity * Vec3(std::sin(theta), 0, -std::cos(theta));
   Dopri(m, 1e-6, 1e-9, 1e-3, t2, 1e-3);
   m.Finalize();
@@ -458,17 +451,12 @@ TEST(MeshContact, HertzSphereOnSphereWithinTwoPercentAndConvergent) {
     auto b = std::make_shared<const TriMesh>(Icosphere(level, R2));
     double worst = 0;
     for (double delta : {0.2e-3, 0.5e-3, 1e-3}) {
-      Model m;
       Body A = MeshBody("a", BodyKind::kFree, a, Vec3::Zero());
       A.q_WB0 = Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
       Body B = MeshBody("b", BodyKind::kFixed, b, Vec3(0, 0, R1 + R2 - delta));
       B.q_WB0 = Quat(Eigen::AngleAxisd(0.3, Vec3(-2, 1, 1).normalized()));
-      m.bodies.push_back(A);
-      m.bodies.push_back(B);
-      m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
-      m.Finalize();
-      Data d(m);
-      InitializeState(m, d);
+      Model m = ContactPair(A, B, law);
+      const Data d = EvaluateAtStart(m);
       const double F = -d.wrench[0].f_W[kContact].z();
       const double exact = law.stiffness * std::pow(delta, 1.5);
       const double err = std::abs(F - exact) / exact;
@@ -496,16 +484,13 @@ TEST(MeshContact, FullEnclosureIsFoundAndApartIsNothing) {
   law.thickness = 2e-3;
   const double K = AggregateModulus(law);
   auto run = [&](double offset, double* elements) {
-    Model m;
-    m.bodies.push_back(MeshBody("small", BodyKind::kFree,
-                                std::make_shared<const TriMesh>(Icosphere(4, r)),
-                                Vec3(0, 0, offset)));
-    m.bodies.push_back(MeshBody("big", BodyKind::kFixed,
-                                std::make_shared<const TriMesh>(Icosphere(5, Rb)), Vec3::Zero()));
-    m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law));
-    m.Finalize();
-    Data d(m);
-    InitializeState(m, d);
+    Model m =
+        ContactPair(MeshBody("small", BodyKind::kFree,
+                             std::make_shared<const TriMesh>(Icosphere(4, r)), Vec3(0, 0, offset)),
+                    MeshBody("big", BodyKind::kFixed,
+                             std::make_shared<const TriMesh>(Icosphere(5, Rb)), Vec3::Zero()),
+                    law);
+    const Data d = EvaluateAtStart(m);
     *elements = d.element_out[14];
     return d.wrench[0].f_W[kContact];
   };
