@@ -705,6 +705,15 @@ void ParseBushingFrames(const Reader& r, const YAML::Node& n, TissueSpec& t) {
   if (n["frame2"]) t.frame2 = r.Frame(n["frame2"], p, "frame2");
 }
 
+// body1/point1 and body2/point2 of a two-point element (spring-dashpot, joint).
+void ParseAttachmentPoints(const Reader& r, const YAML::Node& n, TissueSpec& t) {
+  const std::string& p = t.path_text;
+  t.body1 = Ref(r, n, "body1", p);
+  t.body2 = Ref(r, n, "body2", p);
+  if (n["point1"]) t.point1 = r.Vector3(n["point1"], dim::kLength, p, "point1");
+  if (n["point2"]) t.point2 = r.Vector3(n["point2"], dim::kLength, p, "point2");
+}
+
 // Table C of seed 004 (Yamaguchi et al. 1990) or any CSV with the same columns.
 void LoadMuscleRow(const Reader& r, const YAML::Node& n, const std::string& p, MuscleParams& m) {
   r.RequireMap(n, p, "'parameters'");
@@ -750,10 +759,7 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
                  "stiffness", "rotational_stiffness", "damping", "rotational_damping"});
     t.joint_kind =
         r.Choice(r.Required(n, "kind", p), p, "kind", {"spherical", "revolute", "universal"});
-    t.body1 = Ref(r, n, "body1", p);
-    t.body2 = Ref(r, n, "body2", p);
-    if (n["point1"]) t.point1 = r.Vector3(n["point1"], dim::kLength, p, "point1");
-    if (n["point2"]) t.point2 = r.Vector3(n["point2"], dim::kLength, p, "point2");
+    ParseAttachmentPoints(r, n, t);
     t.stiffness = r.Positive(r.Required(n, "stiffness", p), dim::kStiffness, p, "stiffness");
     if (n["damping"]) t.damping = r.Quantity(n["damping"], dim::kDamping, p, "damping");
     if (t.joint_kind != "spherical") {
@@ -772,10 +778,7 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
     r.CheckKeys(n, p,
                 {"name", "type", "body1", "point1", "body2", "point2", "stiffness", "damping",
                  "rest_length"});
-    t.body1 = Ref(r, n, "body1", p);
-    t.body2 = Ref(r, n, "body2", p);
-    if (n["point1"]) t.point1 = r.Vector3(n["point1"], dim::kLength, p, "point1");
-    if (n["point2"]) t.point2 = r.Vector3(n["point2"], dim::kLength, p, "point2");
+    ParseAttachmentPoints(r, n, t);
     t.stiffness = r.Quantity(r.Required(n, "stiffness", p), dim::kStiffness, p, "stiffness");
     if (n["damping"]) t.damping = r.Quantity(n["damping"], dim::kDamping, p, "damping");
     if (n["rest_length"])
