@@ -14,6 +14,9 @@ namespace mjm::contact {
 
 struct MeshContact::Fcl {
   std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> a, b;
+  // made once: constructing a CollisionObject recomputes the mesh's local AABB (a pass over
+  // every vertex); per evaluation only the pose and the world AABB change
+  std::unique_ptr<fcl::CollisionObjectd> oa, ob;
   static std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> Build(const TriMesh& m) {
     auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
     std::vector<fcl::Vector3d> pts(m.vertices.begin(), m.vertices.end());
@@ -118,6 +121,8 @@ MeshContact::MeshContact(std::string name, const Model& model, int body_a, int b
   query_b_ = std::make_unique<MeshQuery>(*mesh_b_);
   fcl_->a = Fcl::Build(*mesh_a_);
   fcl_->b = Fcl::Build(*mesh_b_);
+  fcl_->oa = std::make_unique<fcl::CollisionObjectd>(fcl_->a);
+  fcl_->ob = std::make_unique<fcl::CollisionObjectd>(fcl_->b);
   stamp_a_.assign(mesh_a_->vertices.size(), 0);
   stamp_b_.assign(mesh_b_->vertices.size(), 0);
   stack_.reserve(std::max(mesh_a_->vertices.size(), mesh_b_->vertices.size()));
@@ -241,7 +246,9 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
   Xa.translation() = OriginPosition(m.bodies[a_], ka);
   Xb.linear() = kb.R_WB;
   Xb.translation() = OriginPosition(m.bodies[b_], kb);
-  fcl::CollisionObjectd oa(fcl_->a, Xa), ob(fcl_->b, Xb);
+  fcl::CollisionObjectd &oa = *fcl_->oa, &ob = *fcl_->ob;
+  oa.setTransform(Xa);
+  ob.setTransform(Xb);
   fcl::CollisionRequestd req(1 << 20,
                              false);  // all intersecting triangle pairs, no FCL contact geometry
   fcl::CollisionResultd res;
