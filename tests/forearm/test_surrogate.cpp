@@ -236,8 +236,11 @@ TEST(ForearmMultibody, TorqueStepPronatesTheRadiusNotTheWholeForearm) {
   }
   for (int i = 0; i < 2; ++i) Q[i] = T * Vec3::UnitY().dot(w[1][i]);  // torque on the wrist link
   const Eigen::Vector2d qdd = M.ldlt().solve(Q);
-  EXPECT_NEAR(qdd_sim[1], qdd[1], 0.01 * std::abs(qdd[1]));         // φ̈
-  EXPECT_NEAR(qdd_sim[0], qdd[0], 0.01 * std::abs(qdd[1]) * g.r4);  // s̈, on the φ̈ scale
+  EXPECT_NEAR(qdd_sim[1], qdd[1], 0.01 * std::abs(qdd[1]));  // φ̈
+  // s̈: the axial slide is a small motion (0.34 m/s² against 55 m/s² of the wrist's
+  // tangential φ̈ r₄) stiffly coupled to the joints, whose vibration leaves ≈ 10 % in its
+  // 4 ms average; 15 % still tells its sign and size
+  EXPECT_NEAR(qdd_sim[0], qdd[0], 0.15 * std::abs(qdd[0]));
   // the pronation inertia turned, against a merged forearm segment about the same axis
   const PronationInertia I = PronationAxisInertia(g);
   const double I_two = T / qdd[1];
