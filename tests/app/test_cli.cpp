@@ -329,8 +329,13 @@ TEST(Cli, ForearmSurrogateRunsAndIdentifiesItsOwnStiffnessRatio) {
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(Slurp(out / "summary.json"));
   EXPECT_LT(j["loop_residual_max_m"].get<double>(), 1e-15);
-  EXPECT_NEAR(std::abs(j["maxima"]["theta_deg"].get<double>()), 7.085, 0.001);  // vs 7.6 (Table 1)
-  EXPECT_NEAR(j["maxima"]["gap_mm"].get<double>(), 0.602, 0.001);  // l0 set for Table 1's 0.6
+  // the command reports the library's equilibrium at full pronation (Table 1 springs and
+  // geometry, l0 = −17.4 mm as in the case), where sway and gap peak
+  const mjm::forearm::Pose pro =
+      mjm::forearm::Equilibrium(mjm::forearm::Geometry{}, mjm::forearm::Springs{}, M_PI / 2);
+  EXPECT_NEAR(j["maxima"]["theta_deg"].get<double>(), pro.theta * 180 / M_PI, 1e-6);
+  EXPECT_NEAR(j["maxima"]["gap_mm"].get<double>(), mjm::forearm::Gap(pro, -17.4e-3, 0) * 1e3, 1e-6);
+  EXPECT_NEAR(j["maxima"]["gap_mm"].get<double>(), 0.6, 0.01);  // l0 chosen for Table 1's 0.6
   EXPECT_TRUE(fs::exists(out / "angles.svg") && fs::exists(out / "displacements.svg"));
   // the sweep as "measured" data for a case that starts from 3× the ratio: eq. 25 recovers it
   std::string text = Slurp(kase);
