@@ -1,5 +1,6 @@
 #include "contact/mesh_contact.hpp"
 
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/narrowphase/collision.h>
 #include <Eigen/Dense>
@@ -17,6 +18,22 @@ struct MeshContact::Fcl {
   // made once: constructing a CollisionObject recomputes the mesh's local AABB (a pass over
   // every vertex); per evaluation only the pose and the world AABB change
   std::unique_ptr<fcl::CollisionObjectd> oa, ob;
+  // broad phase over the pair's objects (a Model-wide manager would cull across pairs too)
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+  // narrow phase for a pair the broad phase reports: all intersecting triangle pairs of a
+  // against b, whichever order the manager passes them in
+  struct Query {
+    const fcl::CollisionObjectd *a, *b;
+    fcl::CollisionRequestd request{1 << 20, false};  // no FCL contact geometry
+    fcl::CollisionResultd result;
+    bool near = false;
+  };
+  static bool NarrowPhase(fcl::CollisionObjectd*, fcl::CollisionObjectd*, void* data) {
+    auto* q = static_cast<Query*>(data);
+    q->near = true;
+    fcl::collide(q->a, q->b, q->request, q->result);
+    return true;  // the only pair: done
+  }
   static std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> Build(const TriMesh& m) {
     auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
     std::vector<fcl::Vector3d> pts(m.vertices.begin(), m.vertices.end());
@@ -123,6 +140,9 @@ MeshContact::MeshContact(std::string name, const Model& model, int body_a, int b
   fcl_->b = Fcl::Build(*mesh_b_);
   fcl_->oa = std::make_unique<fcl::CollisionObjectd>(fcl_->a);
   fcl_->ob = std::make_unique<fcl::CollisionObjectd>(fcl_->b);
+  fcl_->manager.registerObject(fcl_->oa.get());
+  fcl_->manager.registerObject(fcl_->ob.get());
+  fcl_->manager.setup();
   stamp_a_.assign(mesh_a_->vertices.size(), 0);
   stamp_b_.assign(mesh_b_->vertices.size(), 0);
   stack_.reserve(std::max(mesh_a_->vertices.size(), mesh_b_->vertices.size()));
@@ -249,15 +269,16 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
   fcl::CollisionObjectd &oa = *fcl_->oa, &ob = *fcl_->ob;
   oa.setTransform(Xa);
   ob.setTransform(Xb);
-  fcl::CollisionRequestd req(1 << 20,
-                             false);  // all intersecting triangle pairs, no FCL contact geometry
-  fcl::CollisionResultd res;
-  // broad phase: the two objects' world AABBs (FCL's, from the BVH roots); apart, nothing can
-  // touch or enclose
   oa.computeAABB();
   ob.computeAABB();
-  const bool near = oa.getAABB().overlap(ob.getAABB());
-  if (near) fcl::collide(&oa, &ob, req, res);
+  // broad phase: the FCL manager's AABB tree; apart, nothing can touch or enclose
+  fcl_->manager.update();
+  Fcl::Query q;
+  q.a = &oa;
+  q.b = &ob;
+  fcl_->manager.collide(&q, &Fcl::NarrowPhase);
+  const bool near = q.near;
+  const fcl::CollisionResultd& res = q.result;
   // clear the output fields of the previous evaluation's elements
   for (const Sample& e : samples_a_) pressure_a_[e.vertex] = depth_a_[e.vertex] = 0;
   for (const Sample& e : samples_b_) pressure_b_[e.vertex] = depth_b_[e.vertex] = 0;

@@ -1,5 +1,5 @@
 // Articular contact between the surface meshes of two bodies, as a force element.
-//   Broad phase: the FCL world AABBs of the two meshes (one pair per element).
+//   Broad phase: an FCL collision manager (dynamic AABB tree) over the pair's two objects.
 //   Candidates: FCL (OBBRSS BVHs built once) finds the intersecting triangle pairs; contact
 //   elements are the vertices of each surface lying inside the other, grown from those
 //   triangles over the vertex adjacency (so deep and fully enclosed contacts are found too:
