@@ -17,14 +17,22 @@ class VtkSeriesWriter final : public SampleSink {
   // Writes OUT/vtk/series.pvd (atomically) listing every file written.
   void Finish();
 
- private:
-  std::string dir_;
-  std::vector<int> bodies_;  // bodies with meshes
   struct Entry {
-    double t;
+    double t;  // [s]
     int part;
     std::string file;
   };
+  // What a checkpoint keeps, and how a resumed run takes it back: the series so far.
+  const std::vector<Entry>& entries() const { return entries_; }
+  long samples() const { return sample_; }
+  void Resume(std::vector<Entry> entries, long samples) {
+    entries_ = std::move(entries);
+    sample_ = samples;
+  }
+
+ private:
+  std::string dir_;
+  std::vector<int> bodies_;  // bodies with meshes
   std::vector<Entry> entries_;
   long sample_ = 0;
 };

@@ -2,16 +2,19 @@
 # One command from a fresh Debian 12 machine (as root) to a result:
 #   bash scripts/setup.sh run    install missing packages, build, run the default case
 #   bash scripts/setup.sh test   install missing packages, build, run the whole test suite
+#   bash scripts/setup.sh sanitize   the suite under ASan + UBSan (build-asan/)
+#   bash scripts/setup.sh fuzz   libFuzzer runs on every reader (build-fuzz/, clang)
 # Packages come from Debian only; nothing is downloaded at configure or build time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-run}
-case "$mode" in run | test | sanitize) ;; *) echo "usage: $0 [run|test|sanitize]" >&2; exit 2 ;; esac
+case "$mode" in run | test | sanitize | fuzz) ;; *) echo "usage: $0 [run|test|sanitize|fuzz]" >&2; exit 2 ;; esac
 
 packages=(g++ cmake ninja-build pkg-config
   libeigen3-dev libfcl-dev libccd-dev libassimp-dev libcgal-dev
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libsimbody-dev)  # Simbody: the peer in the contact benchmark only
+[ "$mode" = fuzz ] && packages+=(clang libclang-rt-dev)  # libFuzzer ships with clang's runtime
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -34,6 +37,24 @@ if [ "$mode" = sanitize ]; then
     UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$PWD/scripts/ubsan-suppressions.txt" \
     ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 900
   exit $?
+fi
+if [ "$mode" = fuzz ]; then
+  # libFuzzer on the case parser, the CSV reader and the mesh/point-cloud readers, seeded from
+  # fuzz/corpus/, MJM_FUZZ_SECONDS (default 60) each; the kept crash inputs are replayed first.
+  # A crash leaves crash-* in build-fuzz/artifacts/ and fails this step.
+  CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DMJM_FUZZ=ON -DMJM_BUILD_TESTS=OFF -DMJM_BUILD_BENCHMARKS=OFF
+  cmake --build build-fuzz -j"$jobs"
+  ctest --test-dir build-fuzz --output-on-failure -j"$jobs"
+  mkdir -p build-fuzz/artifacts
+  for t in case csv mesh; do
+    work=$(mktemp -d)  # new inputs go here, the committed corpus stays as it is
+    UBSAN_OPTIONS="halt_on_error=1:suppressions=$PWD/scripts/ubsan-suppressions.txt" \
+      ./build-fuzz/fuzz/fuzz_$t "$work" fuzz/corpus/$t -max_total_time="${MJM_FUZZ_SECONDS:-60}" \
+      -timeout=10 -rss_limit_mb=4096 -artifact_prefix=build-fuzz/artifacts/ -print_final_stats=1
+    rm -rf "$work"
+  done
+  exit 0
 fi
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build build -j"$jobs"

@@ -17,6 +17,7 @@
 #include "mjm/core/integrator.hpp"
 #include "mjm/core/simulator.hpp"
 #include "mjm/core/stability.hpp"
+#include "mjm/io/checkpoint.hpp"
 #include "mjm/io/writers.hpp"
 #include "tissues/ligament.hpp"
 
@@ -114,14 +115,37 @@ int CmdRun(const RunOptions& opt) {
   }
 
   // Output folder: never mix two runs' files.
-  const char* run_files[] = {"summary.json", "bodies.csv",    "tissues.csv",       "contacts.csv",
-                             "vtk",          "surrogate.csv", "displacements.svg", "angles.svg"};
+  const char* run_files[] = {"summary.json",      "bodies.csv", "tissues.csv",
+                             "contacts.csv",      "vtk",        "surrogate.csv",
+                             "displacements.svg", "angles.svg", "checkpoint.json"};
   std::error_code ec;
   if (fs::exists(opt.out_dir, ec) && !fs::is_directory(opt.out_dir, ec)) {
     std::fprintf(stderr, "%s: exists and is not a folder\n", opt.out_dir.c_str());
     return kExitBadInput;
   }
+  // Resuming: the folder holds the interrupted run; its checkpoint must be this case's.
+  const std::string checkpoint_path = (fs::path(opt.out_dir) / "checkpoint.json").string();
+  Checkpoint resume;
+  RunOptions o = opt;
+  if (opt.resume) {
+    try {
+      if (opt.overwrite) throw std::runtime_error("--resume and --overwrite exclude each other");
+      if (spec.surrogate.present)
+        throw std::runtime_error("a surrogate case is solved in closed form: nothing to resume");
+      resume = ReadCheckpoint(checkpoint_path);
+      if (resume.case_digest != FileDigest(opt.case_path) || resume.num_states != model.num_states)
+        throw std::runtime_error(checkpoint_path + " was written for another case, or " +
+                                 opt.case_path + " changed since: resume with the same case");
+      o.vtk = resume.extra.contains("vtk");
+      if (o.checkpoint_every <= 0) o.checkpoint_every = resume.extra.value("checkpoint_every", 0.0);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: cannot resume: %s\n", opt.out_dir.c_str(), e.what());
+      return kExitBadInput;
+    }
+    fs::remove(fs::path(opt.out_dir) / "summary.json", ec);  // the run is not over any more
+  }
   for (const char* f : run_files) {
+    if (opt.resume) break;
     const fs::path p = fs::path(opt.out_dir) / f;
     if (!fs::exists(p, ec)) continue;
     if (!opt.overwrite) {
@@ -163,9 +187,38 @@ int CmdRun(const RunOptions& opt) {
   std::map<std::string, ColumnStats> stats;
   try {
     Data data(model);
-    CsvRunWriter writer(model, opt.out_dir);
+    std::unique_ptr<CsvRunWriter> csv =
+        opt.resume ? std::make_unique<CsvRunWriter>(model, opt.out_dir, resume.csv)
+                   : std::make_unique<CsvRunWriter>(model, opt.out_dir);
+    CsvRunWriter& writer = *csv;
     std::unique_ptr<contact::VtkSeriesWriter> vtk;
-    if (opt.vtk) vtk = std::make_unique<contact::VtkSeriesWriter>(model, opt.out_dir);
+    if (o.vtk) vtk = std::make_unique<contact::VtkSeriesWriter>(model, opt.out_dir);
+    if (vtk && opt.resume) {
+      std::vector<contact::VtkSeriesWriter::Entry> entries;
+      for (const auto& e : resume.extra.at("vtk").at("entries"))
+        entries.push_back({e.at(0).get<double>(), e.at(1).get<int>(), e.at(2).get<std::string>()});
+      vtk->Resume(std::move(entries), resume.extra.at("vtk").at("samples").get<long>());
+    }
+    if (opt.resume) control.resume = &resume.sim;
+    const std::string digest = FileDigest(opt.case_path);
+    control.checkpoint_every = o.checkpoint_every;
+    // a checkpoint: rows on disk first, then the state that produced them, atomically
+    control.checkpoint = [&](const SimulatorState& state) {
+      Checkpoint c;
+      c.case_digest = digest;
+      c.num_states = model.num_states;
+      c.sim = state;
+      c.csv = writer.Checkpoint();
+      c.extra["checkpoint_every"] = o.checkpoint_every;
+      if (vtk) {
+        nlohmann::json entries = nlohmann::json::array();
+        for (const auto& e : vtk->entries()) entries.push_back({e.t, e.part, e.file});
+        c.extra["vtk"] = {{"entries", entries}, {"samples", vtk->samples()}};
+      }
+      c.wall_s = resume.wall_s +
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      WriteCheckpoint(checkpoint_path, c);
+    };
     // both writers see every sample
     struct Both final : SampleSink {
       SampleSink* a;
@@ -189,8 +242,13 @@ int CmdRun(const RunOptions& opt) {
   std::signal(SIGTERM, SIG_DFL);
   if (progress_shown) std::fprintf(stderr, "\n");
   const double wall =
+      resume.wall_s +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   res.warnings.insert(res.warnings.begin(), warnings.begin(), warnings.end());
+  if (res.status == "completed") {  // nothing left to resume
+    fs::remove(checkpoint_path, ec);
+    fs::remove(checkpoint_path + ".partial", ec);
+  }
 
   nlohmann::json j = ToJson(res);
   j["case"] = opt.case_path;
@@ -202,6 +260,7 @@ int CmdRun(const RunOptions& opt) {
   j["t_end"] = model.settings.t_end;
   j["output_dt"] = model.settings.output_dt;
   j["wall_s"] = wall;
+  if (opt.resume) j["resumed_at"] = resume.sim.t;
   j["real_time_factor"] = res.t_reached > 0 ? wall / res.t_reached : 0.0;
   j["stability"] = {{"dt_critical", est.dt_critical},
                     {"omega_max", est.omega_max},
@@ -215,7 +274,7 @@ int CmdRun(const RunOptions& opt) {
       peaks[name] = {{"min", st.min}, {"t_min", st.t_min}, {"max", st.max}, {"t_max", st.t_max}};
   j["channels"] = peaks;
   j["outputs"] = {"bodies.csv", "tissues.csv"};
-  if (opt.vtk) j["outputs"].push_back("vtk/series.pvd");
+  if (o.vtk) j["outputs"].push_back("vtk/series.pvd");
   for (const auto& e : model.elements)
     if (e->type() == "contact") {
       j["outputs"].push_back("contacts.csv");
@@ -254,7 +313,7 @@ int CmdRun(const RunOptions& opt) {
   const bool has_contacts = std::any_of(model.elements.begin(), model.elements.end(),
                                         [](const auto& e) { return e->type() == "contact"; });
   std::printf("  outputs: %s/{summary.json, bodies.csv, tissues.csv%s%s}\n", opt.out_dir.c_str(),
-              has_contacts ? ", contacts.csv" : "", opt.vtk ? ", vtk/series.pvd" : "");
+              has_contacts ? ", contacts.csv" : "", o.vtk ? ", vtk/series.pvd" : "");
   if (res.status == "failed") {
     std::fprintf(stderr, "%s: run failed: %s\n", opt.case_path.c_str(), res.message.c_str());
     return kExitRunFailed;

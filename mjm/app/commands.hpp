@@ -12,6 +12,8 @@ inline constexpr int kExitOk = 0, kExitRegression = 1, kExitBadInput = 2, kExitR
 struct RunOptions {
   std::string case_path, out_dir;
   bool quiet = false, overwrite = false, vtk = false;
+  double checkpoint_every = 0;  // [s] of simulated time; 0: no checkpoints
+  bool resume = false;          // continue from OUT/checkpoint.json
 };
 
 struct LaxityOptions {

@@ -23,6 +23,13 @@ int main(int argc, char** argv) {
                     "OUT/vtk/series.pvd for ParaView");
   cmd_run->add_flag("--overwrite", run.overwrite,
                     "Replace the outputs of an earlier run in the folder");
+  cmd_run
+      ->add_option("--checkpoint-every", run.checkpoint_every,
+                   "Write OUT/checkpoint.json every this many seconds of simulated time [s]")
+      ->check(CLI::PositiveNumber);
+  cmd_run->add_flag("--resume", run.resume,
+                    "Continue an interrupted or killed run in OUT from its last checkpoint "
+                    "(same case file; the result is identical to an uninterrupted run)");
 
   mjm::RegressOptions reg;
   auto* cmd_reg = app.add_subcommand(

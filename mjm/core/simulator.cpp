@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "mjm/core/dynamics.hpp"
 #include "mjm/core/integrator.hpp"
@@ -39,28 +40,47 @@ std::string DescribeStateIndex(const Model& model, int i) {
 RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunControl& control) {
   const Settings& s = model.settings;
   RunResult res;
-  InitializeState(model, data);
-  const EnergyState e0 = CurrentEnergy(model, data);
   const bool has_free_body = std::any_of(model.bodies.begin(), model.bodies.end(),
                                          [](const Body& b) { return b.kind == BodyKind::kFree; });
-  const double E0 = e0.Balance();
-  res.energy.initial = e0.kinetic + e0.potential;
-  res.energy.scale = e0.kinetic + std::abs(e0.potential);
-  sink.Sample(model, data);
-  res.samples = 1;
+  double E0 = 0, h_adaptive = s.dt;
+  long k = 0;
+  if (const SimulatorState* r = control.resume) {
+    if (r->x.size() != data.x.size() || r->discrete.size() != data.element_discrete.size())
+      throw std::invalid_argument("the checkpoint's state does not fit this model");
+    InitializeState(model, data);
+    data.t = r->t;
+    data.x = r->x;
+    data.element_discrete = r->discrete;
+    data.events = r->events;
+    Evaluate(model, data, data.t, data.x, data.xdot);
+    res = r->result;
+    E0 = r->energy_balance0;
+    h_adaptive = r->h_adaptive;
+    k = r->sample_index;
+  } else {
+    InitializeState(model, data);
+    const EnergyState e0 = CurrentEnergy(model, data);
+    E0 = e0.Balance();
+    res.energy.initial = e0.kinetic + e0.potential;
+    res.energy.scale = e0.kinetic + std::abs(e0.potential);
+    sink.Sample(model, data);
+    res.samples = 1;
+    res.dt_min_taken = std::numeric_limits<double>::infinity();
+  }
 
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0;
-  double h_adaptive = s.dt;
-  res.dt_min_taken = std::numeric_limits<double>::infinity();
   const bool adaptive = s.integrator == IntegratorKind::kDormandPrince && s.adaptive;
+  const double checkpoint_every = control.checkpoint ? control.checkpoint_every : 0;
+  // index of the next checkpoint instant: the first multiple of checkpoint_every beyond t
+  long next_checkpoint =
+      checkpoint_every > 0 ? static_cast<long>(std::floor(data.t / checkpoint_every)) + 1 : 0;
 
   auto fail = [&](const std::string& msg) {
     res.status = "failed";
     res.message = msg;
   };
 
-  long k = 0;
   while (data.t < s.t_end * (1 - 1e-12)) {
     ++k;
     const double t_target = std::min(k * s.output_dt, s.t_end);
@@ -182,6 +202,21 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
     res.energy.final = e.kinetic + e.potential;
     res.energy.work_in = e.work_in;
     res.energy.dissipated = e.dissipated;
+    // (none at t_end: the run is over)
+    if (checkpoint_every > 0 && data.t >= next_checkpoint * checkpoint_every * (1 - 1e-12) &&
+        data.t < s.t_end * (1 - 1e-12)) {
+      next_checkpoint = static_cast<long>(std::floor(data.t / checkpoint_every + 1e-9)) + 1;
+      SimulatorState state;
+      state.t = data.t;
+      state.x = data.x;
+      state.discrete = data.element_discrete;
+      state.events = data.events;
+      state.sample_index = k;
+      state.h_adaptive = h_adaptive;
+      state.energy_balance0 = E0;
+      state.result = res;
+      control.checkpoint(state);
+    }
     if (control.progress) {
       const auto now = std::chrono::steady_clock::now();
       if (std::chrono::duration<double>(now - last_progress).count() > 0.1) {

@@ -39,12 +39,32 @@ struct RunResult {
   std::vector<ElementEvent> events;  // e.g. ligament failures, with their times
 };
 
+// Everything the run loop needs to continue exactly where it stopped: a run resumed from it
+// gives bit-identical samples to one that never stopped (issue 10).
+struct SimulatorState {
+  double t = 0;                      // time of the last sample [s]
+  Eigen::VectorXd x;                 // full state at t
+  std::vector<double> discrete;      // element latches
+  std::vector<ElementEvent> events;  // element events so far
+  long sample_index = 0;             // samples taken after t = 0
+  double h_adaptive = 0;             // next adaptive step [s]
+  double energy_balance0 = 0;        // E + D − W at t = 0 [J]
+  RunResult result;                  // counters, extremes and energy report so far
+};
+
 struct RunControl {
   const std::atomic<bool>* stop = nullptr;        // set asynchronously to interrupt
   std::function<void(double fraction)> progress;  // called a few times per second at most
+  // Checkpoints: after the sample that first reaches each multiple of checkpoint_every
+  // (simulated time, so the instants do not depend on the machine) the loop hands its state
+  // to checkpoint, after the sink has seen that sample.
+  double checkpoint_every = 0;  // [s]; 0: no checkpoints
+  std::function<void(const SimulatorState&)> checkpoint;
+  const SimulatorState* resume = nullptr;  // continue from this state instead of t = 0
 };
 
-// Initialises data from the model and runs. The caller has checked stability.
+// Initialises data from the model (or from control.resume) and runs. The caller has checked
+// stability. When resuming, the sink does not see the resumed sample again.
 RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunControl& control);
 
 // Current energy balance E + D − W (conserved quantity) and its parts, from the last

@@ -7,6 +7,9 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 namespace mjm {
 
 namespace {
@@ -50,19 +53,30 @@ void ColumnStats::Add(double t, double v) {
   seen = true;
 }
 
+namespace {
+std::string Header(const std::vector<std::string>& columns) {
+  std::string h;
+  for (size_t i = 0; i < columns.size(); ++i) h += (i ? "," : "") + columns[i];
+  return h + "\n";
+}
+}  // namespace
+
+void CsvRunWriter::Open(File& f, const std::string& name, std::vector<std::string> columns) {
+  f.name = name;
+  f.final_path = (std::filesystem::path(out_dir_) / name).string();
+  f.partial_path = f.final_path + ".partial";
+  f.columns = std::move(columns);
+  f.stats.assign(f.columns.size(), ColumnStats{});
+}
+
 CsvRunWriter::CsvRunWriter(const Model& model, const std::string& out_dir) : out_dir_(out_dir) {
   auto open = [&](File& f, const std::string& name, std::vector<std::string> cols) {
-    f.final_path = (std::filesystem::path(out_dir) / name).string();
-    f.partial_path = f.final_path + ".partial";
-    f.columns = std::move(cols);
-    f.stats.resize(f.columns.size());
-    f.f = std::fopen(f.partial_path.c_str(), "wb");
-    if (!f.f)
+    Open(f, name, std::move(cols));
+    f.fd = ::open(f.partial_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (f.fd < 0)
       throw std::runtime_error("cannot write '" + f.partial_path + "': " + std::strerror(errno));
-    std::setvbuf(f.f, nullptr, _IOFBF, 1 << 16);
-    for (size_t i = 0; i < f.columns.size(); ++i)
-      std::fprintf(f.f, "%s%s", i ? "," : "", f.columns[i].c_str());
-    std::fputc('\n', f.f);
+    f.buffer = Header(f.columns);
+    Drain(f);
   };
   open(bodies_, "bodies.csv", BodyColumns(model));
   open(tissues_, "tissues.csv", TissueColumns(model, false));
@@ -70,9 +84,66 @@ CsvRunWriter::CsvRunWriter(const Model& model, const std::string& out_dir) : out
     open(contacts_, "contacts.csv", TissueColumns(model, true));
 }
 
+CsvRunWriter::CsvRunWriter(const Model& model, const std::string& out_dir,
+                           const CsvWriterState& resume)
+    : out_dir_(out_dir), rows_(resume.rows) {
+  Open(bodies_, "bodies.csv", BodyColumns(model));
+  Open(tissues_, "tissues.csv", TissueColumns(model, false));
+  if (TissueColumns(model, true).size() > 1)
+    Open(contacts_, "contacts.csv", TissueColumns(model, true));
+  for (File* f : {&bodies_, &tissues_, &contacts_}) {
+    if (f->columns.empty()) continue;
+    const CsvWriterState::FileState* st = nullptr;
+    for (const auto& fs : resume.files)
+      if (fs.name == f->name) st = &fs;
+    if (!st || st->stats.size() != f->columns.size())
+      throw std::runtime_error("the checkpoint has no matching record of " + f->name);
+    std::error_code ec;
+    if (!std::filesystem::exists(f->partial_path, ec) && std::filesystem::exists(f->final_path, ec))
+      std::filesystem::rename(f->final_path, f->partial_path);
+    f->fd = ::open(f->partial_path.c_str(), O_RDWR | O_CLOEXEC);
+    if (f->fd < 0)
+      throw std::runtime_error("cannot reopen '" + f->partial_path + "': " + std::strerror(errno));
+    // the header must be this model's: a checkpoint of another case is refused
+    const std::string header = Header(f->columns);
+    std::string head(header.size(), '\0');
+    const ssize_t got = ::pread(f->fd, head.data(), head.size(), 0);
+    const off_t size = ::lseek(f->fd, 0, SEEK_END);
+    if (got != static_cast<ssize_t>(head.size()) || head != header)
+      throw std::runtime_error("'" + f->partial_path + "' has other columns than this case");
+    if (size < st->bytes)
+      throw std::runtime_error("'" + f->partial_path + "' is shorter (" + std::to_string(size) +
+                               " bytes) than at the checkpoint (" + std::to_string(st->bytes) +
+                               " bytes)");
+    if (::ftruncate(f->fd, st->bytes) != 0 || ::lseek(f->fd, st->bytes, SEEK_SET) < 0)
+      throw std::runtime_error("cannot cut '" + f->partial_path + "' back to the checkpoint");
+    f->bytes = st->bytes;
+    f->stats = st->stats;
+  }
+}
+
 CsvRunWriter::~CsvRunWriter() {
   for (File* f : {&bodies_, &tissues_, &contacts_})
-    if (f->f) std::fclose(f->f);
+    if (f->fd >= 0) {
+      try {
+        Drain(*f);
+      } catch (const std::exception&) {  // the file stays .partial: nothing claims it complete
+      }
+      ::close(f->fd);
+    }
+}
+
+void CsvRunWriter::Drain(File& f) {
+  size_t done = 0;
+  while (done < f.buffer.size()) {
+    const ssize_t n = ::write(f.fd, f.buffer.data() + done, f.buffer.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      throw std::runtime_error("write error on '" + f.partial_path + "': " + std::strerror(errno));
+    done += static_cast<size_t>(n);
+  }
+  f.bytes += static_cast<long long>(f.buffer.size());
+  f.buffer.clear();
 }
 
 void CsvRunWriter::Row(File& file, const std::vector<double>& values) {
@@ -80,10 +151,11 @@ void CsvRunWriter::Row(File& file, const std::vector<double>& values) {
   for (size_t i = 0; i < values.size(); ++i) {
     const int n =
         std::snprintf(buf, sizeof buf, i ? ",%.10g" : "%.10g", values[i] + 0.0);  // no "-0"
-    std::fwrite(buf, 1, n, file.f);
+    file.buffer.append(buf, n);
     file.stats[i].Add(values[0], values[i]);
   }
-  std::fputc('\n', file.f);
+  file.buffer.push_back('\n');
+  if (file.buffer.size() >= (1u << 16)) Drain(file);
 }
 
 void CsvRunWriter::Sample(const Model& model, const Data& data) {
@@ -110,7 +182,7 @@ void CsvRunWriter::Sample(const Model& model, const Data& data) {
   }
   Row(bodies_, row_);
   for (File* f : {&tissues_, &contacts_}) {
-    if (!f->f) continue;
+    if (f->fd < 0) continue;
     const bool contacts = f == &contacts_;
     row_.clear();
     row_.push_back(data.t);
@@ -122,10 +194,23 @@ void CsvRunWriter::Sample(const Model& model, const Data& data) {
     }
     Row(*f, row_);
   }
-  if (++rows_ % 64 == 0) {
+  if (++rows_ % 64 == 0) {  // rows reach the files regularly, so a reader can follow the run
     for (File* f : {&bodies_, &tissues_, &contacts_})
-      if (f->f) std::fflush(f->f);
+      if (f->fd >= 0) Drain(*f);
   }
+}
+
+CsvWriterState CsvRunWriter::Checkpoint() {
+  CsvWriterState st;
+  st.rows = rows_;
+  for (File* f : {&bodies_, &tissues_, &contacts_}) {
+    if (f->fd < 0) continue;
+    Drain(*f);
+    if (::fsync(f->fd) != 0)
+      throw std::runtime_error("cannot sync '" + f->partial_path + "': " + std::strerror(errno));
+    st.files.push_back({f->name, f->bytes, f->stats});
+  }
+  return st;
 }
 
 std::map<std::string, ColumnStats> CsvRunWriter::Stats() const {
@@ -137,10 +222,10 @@ std::map<std::string, ColumnStats> CsvRunWriter::Stats() const {
 
 void CsvRunWriter::Finish() {
   for (File* f : {&bodies_, &tissues_, &contacts_}) {
-    if (!f->f) continue;
-    const bool ok = std::fflush(f->f) == 0;
-    std::fclose(f->f);
-    f->f = nullptr;
+    if (f->fd < 0) continue;
+    Drain(*f);
+    const bool ok = ::close(f->fd) == 0;
+    f->fd = -1;
     if (!ok) throw std::runtime_error("write error on '" + f->partial_path + "'");
     std::filesystem::rename(f->partial_path, f->final_path);
   }

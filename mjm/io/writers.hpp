@@ -27,12 +27,32 @@ struct ColumnStats {
   void Add(double t, double v);
 };
 
+// Where a CsvRunWriter stood at a checkpoint: per file its name, length and column extremes.
+struct CsvWriterState {
+  struct FileState {
+    std::string name;     // e.g. "bodies.csv"
+    long long bytes = 0;  // length of the file at the checkpoint [bytes]
+    std::vector<ColumnStats> stats;
+  };
+  std::vector<FileState> files;
+  long rows = 0;
+};
+
+// Rows go to the files whole: the writer buffers complete rows and hands them to the system in
+// one write, so a run killed at any instant leaves each .partial file ending with a full row.
 class CsvRunWriter final : public SampleSink {
  public:
-  // Opens OUT/bodies.csv.partial and OUT/tissues.csv.partial. Throws std::runtime_error.
+  // Opens OUT/bodies.csv.partial and OUT/tissues.csv.partial (and contacts.csv.partial when
+  // the model has contact pairs). Throws std::runtime_error.
   CsvRunWriter(const Model& model, const std::string& out_dir);
+  // Reopens the files of an earlier run (FILE.partial, or FILE when that run ended and renamed
+  // it) cut back to their lengths at the checkpoint. Throws std::runtime_error when a file is
+  // missing, shorter than recorded, or has other columns.
+  CsvRunWriter(const Model& model, const std::string& out_dir, const CsvWriterState& resume);
   ~CsvRunWriter() override;
   void Sample(const Model& model, const Data& data) override;
+  // Writes out every row so far, syncs the files to disk and returns where they stand.
+  CsvWriterState Checkpoint();
   // Flushes and renames the files to their final names.
   void Finish();
   // Extremes of every column ("t" excluded) over the rows written.
@@ -40,12 +60,16 @@ class CsvRunWriter final : public SampleSink {
 
  private:
   struct File {
-    std::FILE* f = nullptr;
-    std::string final_path, partial_path;
+    int fd = -1;
+    std::string name, final_path, partial_path;
     std::vector<std::string> columns;
     std::vector<ColumnStats> stats;
+    std::string buffer;   // complete rows not yet written
+    long long bytes = 0;  // written to the file so far
   };
+  void Open(File& f, const std::string& name, std::vector<std::string> columns);
   void Row(File& file, const std::vector<double>& values);
+  void Drain(File& file);  // writes the buffer out; throws on a write error
   std::string out_dir_;
   File bodies_, tissues_, contacts_;
   std::vector<double> row_;
