@@ -14,3 +14,14 @@ target_link_libraries(bench_contact PRIVATE mjm_contact mjm_geometry mjm_core be
 # Simbody 3.7's headers predate C++20's rewritten comparisons (ambiguous operator==): C++17 here.
 set_target_properties(bench_contact PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
                       CXX_STANDARD 17)
+# MuJoCo (libmujoco-dev) on the same chain as bench_chain; `bench_mujoco --check` compares the
+# two trajectories and is the one benchmark ctest runs (a mismatch makes the timings void).
+# Debian's mujocoConfig.cmake names /usr/include/libqhull_r/, which libmujoco-dev does not pull
+# in, so the imported target fails to generate: the header and library are found directly.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+add_executable(bench_mujoco bench_mujoco.cpp)
+target_include_directories(bench_mujoco SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(bench_mujoco PRIVATE mjm_core mjm_tissues ${MUJOCO_LIBRARY} benchmark::benchmark)
+set_target_properties(bench_mujoco PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME bench.mujoco_same_trajectory COMMAND bench_mujoco --check)

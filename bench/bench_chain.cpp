@@ -3,42 +3,14 @@
 // reported ns per element per step across N.
 #include <benchmark/benchmark.h>
 
+#include "chain_model.hpp"
 #include "mjm/core/dynamics.hpp"
 #include "mjm/core/integrator.hpp"
-#include "tissues/spring_dashpot.hpp"
 
 using namespace mjm;
+using mjm::bench::Chain;
 
 namespace {
-
-Model Chain(int n, IntegratorKind integ) {
-  Model m;
-  Body g;
-  g.name = "ground";
-  g.kind = BodyKind::kFixed;
-  m.bodies.push_back(g);
-  for (int i = 0; i < n; ++i) {
-    Body b;
-    b.name = "b" + std::to_string(i);
-    b.mass = 0.1;  // [kg]
-    b.I_Bcm_B = Vec3(1e-4, 1e-4, 1e-4).asDiagonal();
-    b.I_Bcm_B_inv = b.I_Bcm_B.inverse();
-    b.I_min = 1e-4;
-    b.p_WBo0 = Vec3(0.1 * (i + 1), 0, 0);
-    b.w_WB0 = Vec3(0, 0.1, 0.2);
-    m.bodies.push_back(b);
-  }
-  for (int i = 0; i < n; ++i) {
-    // attachments 10 mm off the centre of mass so rotation couples in
-    m.elements.push_back(std::make_unique<SpringDashpot>("s" + std::to_string(i), m, i,
-                                                         Vec3(0.005, 0.01, 0), i + 1,
-                                                         Vec3(-0.005, 0.01, 0), 1e3, 0.5, 0.095));
-  }
-  m.gravity = Vec3(0, 0, -9.81);
-  m.settings.integrator = integ;
-  m.Finalize();
-  return m;
-}
 
 template <IntegratorKind kInteg>
 void BM_Chain(benchmark::State& state) {

@@ -13,7 +13,7 @@ case "$mode" in run | test | sanitize | fuzz) ;; *) echo "usage: $0 [run|test|sa
 packages=(g++ cmake ninja-build pkg-config
   libeigen3-dev libfcl-dev libccd-dev libassimp-dev libcgal-dev
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libsimbody-dev)  # Simbody: the peer in the contact benchmark only
+  libsimbody-dev libmujoco-dev)  # Simbody, MuJoCo: the peers of the benchmarks only
 [ "$mode" = fuzz ] && packages+=(clang libclang-rt-dev)  # libFuzzer ships with clang's runtime
 missing=()
 for p in "${packages[@]}"; do

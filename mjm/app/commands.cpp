@@ -38,7 +38,8 @@ bool FixedStep(const Settings& s) {
   return s.integrator != IntegratorKind::kDormandPrince || !s.adaptive;
 }
 
-// Refuses (throws InputError) or warns about a fixed step above the critical one.
+}  // namespace
+
 StabilityEstimate CheckStability(const CaseSpec& spec, const Model& model,
                                  std::vector<std::string>& warnings) {
   const Settings& s = model.settings;
@@ -56,6 +57,8 @@ StabilityEstimate CheckStability(const CaseSpec& spec, const Model& model,
   warnings.push_back(msg);
   return est;
 }
+
+namespace {
 
 void PrintProgress(double frac, double t_end) {
   const int width = 30;

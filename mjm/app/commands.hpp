@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace mjm {
 
@@ -43,6 +44,22 @@ struct RegressOptions {
 };
 
 struct CaseSpec;
+struct Model;
+struct StabilityEstimate;
+// Refuses (throws InputError) or warns (appends to warnings) about a fixed step above the
+// critical one of the model's integrator; returns the estimate.
+StabilityEstimate CheckStability(const CaseSpec& spec, const Model& model,
+                                 std::vector<std::string>& warnings);
+
+struct SweepOptions {
+  std::string sweep_file, out_dir;
+  int threads = 0;    // 0: all cores
+  std::string shard;  // "I/N": the variants with index % N == I
+  bool overwrite = false, quiet = false;
+  std::vector<std::string> gather_dirs;  // mjm sweep gather DIR…
+};
+int CmdSweep(const SweepOptions& opt);
+int CmdSweepGather(const SweepOptions& opt);
 // A surrogate case (closed-form analysis, `surrogate:` in the case file) into out_dir.
 int RunSurrogate(const CaseSpec& spec, const std::string& out_dir);
 

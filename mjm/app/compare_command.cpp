@@ -12,6 +12,7 @@
 
 #include "mjm/analysis/compare.hpp"
 #include "mjm/app/commands.hpp"
+#include "mjm/app/yaml_reader.hpp"
 #include "mjm/case/units.hpp"
 #include "mjm/io/csv.hpp"
 #include "mjm/io/svg_plot.hpp"
@@ -23,6 +24,9 @@ namespace mjm {
 
 namespace {
 
+using cli::SpecError;
+using cli::SpecReader;
+
 struct ChannelSpec {
   std::string name, file, time_column, mean_column = "mean", sd_column = "sd", subject_prefix;
   std::string unit_text;
@@ -33,48 +37,6 @@ struct ChannelSpec {
   bool zero_start = false;
   char twist = 0;  // 'x' | 'y' | 'z': the body's rotation about that world axis from its
                    // quaternion, 2 atan2(q_axis, q_w), unwrapped [rad] (no Cardan gimbal lock)
-};
-
-struct SpecError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-class SpecReader {
- public:
-  explicit SpecReader(std::string file) : file_(std::move(file)) {}
-  [[noreturn]] void Fail(const YAML::Node& n, const std::string& msg) const {
-    throw SpecError(file_ + ":" + std::to_string(n.Mark().line + 1) + ":" +
-                    std::to_string(n.Mark().column + 1) + ": " + msg);
-  }
-  std::string Str(const YAML::Node& n, const char* key) const {
-    if (!n[key] || !n[key].IsScalar()) Fail(n, std::string("missing '") + key + "'");
-    return n[key].as<std::string>();
-  }
-  // a unit's factor to SI
-  double Unit(const YAML::Node& n, const char* key, double def) const {
-    if (!n[key]) return def;
-    std::string err;
-    auto u = ParseUnit(n[key].as<std::string>(), err);
-    if (!u) Fail(n[key], std::string("'") + key + "': " + err);
-    return u->value;
-  }
-  double Quantity(const YAML::Node& n, const char* what) const {
-    std::string err;
-    auto q = ParseQuantity(n.as<std::string>(), err);
-    if (!q) Fail(n, std::string("'") + what + "': " + err);
-    return q->value;
-  }
-  void Keys(const YAML::Node& n, std::initializer_list<const char*> allowed) const {
-    for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
-      bool ok = false;
-      for (const char* a : allowed) ok |= k == a;
-      if (!ok) Fail(kv.first, "unknown key '" + k + "'");
-    }
-  }
-
- private:
-  std::string file_;
 };
 
 std::vector<ChannelSpec> ReadSpec(const std::string& path) {

@@ -31,6 +31,25 @@ int main(int argc, char** argv) {
                     "Continue an interrupted or killed run in OUT from its last checkpoint "
                     "(same case file; the result is identical to an uninterrupted run)");
 
+  mjm::SweepOptions sweep;
+  auto* cmd_sweep = app.add_subcommand(
+      "sweep",
+      "Run a base case over a parameter grid or a Latin hypercube sample, in parallel, and "
+      "tabulate chosen outputs (OUT/table.csv, OUT/sweep.json)");
+  cmd_sweep->add_option("sweep", sweep.sweep_file, "Sweep file (YAML)");
+  cmd_sweep->add_option("-o,--out", sweep.out_dir, "Output folder");
+  cmd_sweep->add_option("--threads", sweep.threads, "Worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd_sweep->add_option("--shard", sweep.shard,
+                        "I/N: run only the variants with index % N == I (0 <= I < N), e.g. "
+                        "one task of a Slurm job array");
+  cmd_sweep->add_flag("--overwrite", sweep.overwrite, "Replace an earlier sweep's table");
+  auto* cmd_gather = cmd_sweep->add_subcommand(
+      "gather", "Merge the tables of a sharded sweep's folders into one (checks completeness)");
+  cmd_gather->add_option("shards", sweep.gather_dirs, "Output folders of the shards")->required();
+  cmd_gather->add_option("-o,--out", sweep.out_dir, "Output folder")->required();
+  cmd_gather->add_flag("--overwrite", sweep.overwrite, "Replace an earlier table");
+
   mjm::RegressOptions reg;
   auto* cmd_reg = app.add_subcommand(
       "regress",
@@ -167,6 +186,14 @@ int main(int argc, char** argv) {
     return mjm::kExitBadInput;
   }
   if (*cmd_run) return mjm::CmdRun(run);
+  if (*cmd_gather) return mjm::CmdSweepGather(sweep);
+  if (*cmd_sweep) {
+    if (sweep.sweep_file.empty() || sweep.out_dir.empty()) {
+      std::fprintf(stderr, "mjm sweep: name a sweep file and -o OUT (see mjm sweep --help)\n");
+      return mjm::kExitBadInput;
+    }
+    return mjm::CmdSweep(sweep);
+  }
   if (*cmd_val) return mjm::CmdValidate(validate_case);
   if (*cmd_lax) return mjm::CmdLaxity(lax);
   if (*cmd_mesh) {

@@ -30,13 +30,14 @@ double Num(const nlohmann::json& j) {
 nlohmann::json StatsJson(const std::vector<ColumnStats>& stats) {
   nlohmann::json a = nlohmann::json::array();
   for (const ColumnStats& c : stats)
-    a.push_back({Num(c.min), Num(c.max), Num(c.t_min), Num(c.t_max), c.seen});
+    a.push_back({Num(c.min), Num(c.max), Num(c.t_min), Num(c.t_max), c.seen, Num(c.last)});
   return a;
 }
 std::vector<ColumnStats> StatsFrom(const nlohmann::json& a) {
   std::vector<ColumnStats> v;
   for (const auto& e : a)
-    v.push_back({Num(e.at(0)), Num(e.at(1)), Num(e.at(2)), Num(e.at(3)), e.at(4).get<bool>()});
+    v.push_back({Num(e.at(0)), Num(e.at(1)), Num(e.at(2)), Num(e.at(3)), e.at(4).get<bool>(),
+                 Num(e.at(5))});
   return v;
 }
 

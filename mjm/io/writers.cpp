@@ -51,6 +51,7 @@ void ColumnStats::Add(double t, double v) {
     t_max = t;
   }
   seen = true;
+  last = v;
 }
 
 namespace {
@@ -158,7 +159,7 @@ void CsvRunWriter::Row(File& file, const std::vector<double>& values) {
   if (file.buffer.size() >= (1u << 16)) Drain(file);
 }
 
-void CsvRunWriter::Sample(const Model& model, const Data& data) {
+void BodyRow(const Model& model, const Data& data, std::vector<double>& row_) {
   row_.clear();
   row_.push_back(data.t);
   for (size_t i = 0; i < model.bodies.size(); ++i) {
@@ -180,18 +181,25 @@ void CsvRunWriter::Sample(const Model& model, const Data& data) {
       }
     }
   }
+}
+
+void TissueRow(const Model& model, const Data& data, bool contacts, std::vector<double>& row) {
+  row.clear();
+  row.push_back(data.t);
+  for (size_t e = 0; e < model.elements.size(); ++e) {
+    if ((model.elements[e]->type() == "contact") != contacts) continue;
+    const int o = model.element_output_offset[e];
+    const int n = static_cast<int>(model.elements[e]->OutputNames().size());
+    for (int k = 0; k < n; ++k) row.push_back(data.element_out[o + k]);
+  }
+}
+
+void CsvRunWriter::Sample(const Model& model, const Data& data) {
+  BodyRow(model, data, row_);
   Row(bodies_, row_);
   for (File* f : {&tissues_, &contacts_}) {
     if (f->fd < 0) continue;
-    const bool contacts = f == &contacts_;
-    row_.clear();
-    row_.push_back(data.t);
-    for (size_t e = 0; e < model.elements.size(); ++e) {
-      if ((model.elements[e]->type() == "contact") != contacts) continue;
-      const int o = model.element_output_offset[e];
-      const int n = static_cast<int>(model.elements[e]->OutputNames().size());
-      for (int k = 0; k < n; ++k) row_.push_back(data.element_out[o + k]);
-    }
+    TissueRow(model, data, f == &contacts_, row_);
     Row(*f, row_);
   }
   if (++rows_ % 64 == 0) {  // rows reach the files regularly, so a reader can follow the run

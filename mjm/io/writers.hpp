@@ -20,10 +20,15 @@ std::vector<std::string> BodyColumns(const Model& model);
 // pairs (contacts = true, written to contacts.csv).
 std::vector<std::string> TissueColumns(const Model& model, bool contacts = false);
 
-// Running extremes of a column, for summaries.
+// The values of one sample in the order of BodyColumns / TissueColumns (row[0] = t).
+void BodyRow(const Model& model, const Data& data, std::vector<double>& row);
+void TissueRow(const Model& model, const Data& data, bool contacts, std::vector<double>& row);
+
+// Running extremes of a column, for summaries, and its latest value.
 struct ColumnStats {
   double min = 0, max = 0, t_min = 0, t_max = 0;
   bool seen = false;
+  double last = 0;
   void Add(double t, double v);
 };
 

@@ -1,0 +1,611 @@
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "mjm/app/commands.hpp"
+#include "mjm/app/sweep.hpp"
+#include "mjm/app/yaml_reader.hpp"
+#include "mjm/case/case_spec.hpp"
+#include "mjm/core/simulator.hpp"
+#include "mjm/core/stability.hpp"
+#include "mjm/io/checkpoint.hpp"
+#include "mjm/io/csv.hpp"
+#include "mjm/io/writers.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mjm::sweep {
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSweepSignal(int) {
+  g_stop.store(true);
+}
+
+namespace {
+
+using cli::SpecError;
+using cli::SpecReader;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<std::string> Split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s) {
+    if (c == sep) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+// The node a path token names below n: a map key, a list index, or the list item whose
+// 'name' is the token. Invalid node if there is none.
+YAML::Node Child(const YAML::Node& n, const std::string& tok) {
+  if (n.IsMap()) return n[tok];
+  if (n.IsSequence()) {
+    if (!tok.empty() && std::all_of(tok.begin(), tok.end(), ::isdigit)) {
+      const size_t i = std::stoul(tok);
+      return i < n.size() ? n[i] : YAML::Node(YAML::NodeType::Undefined);
+    }
+    for (const YAML::Node& item : n)
+      if (item.IsMap() && item["name"] && item["name"].as<std::string>() == tok) return item;
+  }
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
+// Sets the scalar at path in root (a clone: yaml-cpp nodes are references). The last key of a
+// map may be new (e.g. a damping the base case leaves at its default). Returns "" or an error.
+std::string SetPath(YAML::Node root, const std::string& path, const std::string& value) {
+  const std::vector<std::string> tok = Split(path, '.');
+  YAML::Node cur;
+  cur.reset(root);
+  for (size_t i = 0; i + 1 < tok.size(); ++i) {
+    YAML::Node next = Child(cur, tok[i]);
+    if (!next.IsDefined()) return "'" + path + "': the base case has nothing at '" + tok[i] + "'";
+    cur.reset(next);
+  }
+  const std::string& last = tok.back();
+  if (cur.IsMap()) {
+    if (cur[last].IsDefined() && !cur[last].IsScalar())
+      return "'" + path + "' is not a single value in the base case";
+    cur[last] = value;
+    return "";
+  }
+  YAML::Node item = Child(cur, last);
+  if (!item.IsDefined() || !item.IsScalar())
+    return "'" + path + "': the base case has no single value at '" + last + "'";
+  item = value;  // replaces the list item's value in place
+  return "";
+}
+
+// The shortest of %.15g / %.17g that reads back as exactly v.
+std::string Exact(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  if (std::strtod(buf, nullptr) != v) std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string Value(double v, const std::string& unit) {
+  return unit.empty() ? Exact(v) : Exact(v) + " " + unit;
+}
+
+// splitmix64 (Steele, Lea & Flood 2014): a small generator with the same stream everywhere,
+// unlike the <random> distributions whose algorithms are left to the library.
+struct SplitMix64 {
+  std::uint64_t s;
+  std::uint64_t Next() {
+    std::uint64_t z = (s += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  }
+  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }  // [0, 1)
+};
+
+// What a variant needs of one sample: the requested channels' running statistics.
+class StatsSink final : public SampleSink {
+ public:
+  StatsSink(const Model& model, const std::vector<Output>& outputs) {
+    const std::vector<std::string> cols[3] = {BodyColumns(model), TissueColumns(model, false),
+                                              TissueColumns(model, true)};
+    for (const Output& o : outputs) {
+      Where w{-1, -1};
+      for (int f = 0; f < 3 && w.file < 0; ++f)
+        for (size_t c = 1; c < cols[f].size(); ++c)
+          if (cols[f][c] == o.channel) w = {f, static_cast<int>(c)};
+      if (w.file < 0)
+        throw std::runtime_error("no output channel '" + o.channel +
+                                 "' (columns of bodies.csv, tissues.csv, contacts.csv)");
+      where_.push_back(w);
+      need_[w.file] = true;
+    }
+    stats_.resize(outputs.size());
+  }
+  void Sample(const Model& model, const Data& data) override {
+    if (need_[0]) BodyRow(model, data, rows_[0]);
+    if (need_[1]) TissueRow(model, data, false, rows_[1]);
+    if (need_[2]) TissueRow(model, data, true, rows_[2]);
+    for (size_t i = 0; i < where_.size(); ++i)
+      stats_[i].Add(data.t, rows_[where_[i].file][where_[i].column]);
+  }
+  const std::vector<ColumnStats>& stats() const { return stats_; }
+
+ private:
+  struct Where {
+    int file, column;
+  };
+  std::vector<Where> where_;
+  bool need_[3] = {false, false, false};
+  std::vector<double> rows_[3];
+  std::vector<ColumnStats> stats_;
+};
+
+double Statistic(const ColumnStats& s, const std::string& stat) {
+  if (!s.seen) return kNaN;
+  if (stat == "min") return s.min;
+  if (stat == "max") return s.max;
+  if (stat == "absmax") return std::max(std::abs(s.min), std::abs(s.max));
+  if (stat == "t_min") return s.t_min;
+  if (stat == "t_max") return s.t_max;
+  return s.last;  // final
+}
+
+struct Loaded {
+  YAML::Node root;
+  std::string base_dir;
+};
+
+Loaded LoadBase(const Spec& spec) {
+  Loaded l;
+  try {
+    l.root = YAML::LoadFile(spec.base_case);
+  } catch (const YAML::BadFile&) {
+    throw SpecError(spec.file + ": cannot read the base case '" + spec.base_case + "'");
+  } catch (const YAML::Exception& e) {
+    throw SpecError(spec.base_case + ":" + std::to_string(e.mark.line + 1) + ":" +
+                    std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  l.base_dir = fs::path(spec.base_case).parent_path().string();
+  return l;
+}
+
+Result RunOne(const Spec& spec, const Loaded& base, const std::vector<double>& values, int index) {
+  Result r;
+  r.outputs.assign(spec.outputs.size(), kNaN);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const YAML::Node root = YAML::Clone(base.root);
+  for (size_t p = 0; p < spec.parameters.size(); ++p) {
+    const std::string err =
+        SetPath(root, spec.parameters[p].path, Value(values[p], spec.parameters[p].unit));
+    if (!err.empty()) return {"refused", err, r.outputs, 0};
+  }
+  YAML::Emitter emit;
+  emit << root;
+  try {
+    const CaseSpec cs = ParseCaseString(
+        emit.c_str(), spec.base_case + " (variant " + std::to_string(index) + ")", base.base_dir);
+    if (cs.surrogate.present) return {"refused", "a sweep runs multibody cases", r.outputs, 0};
+    const Model model = Compile(cs);
+    std::vector<std::string> warnings;
+    CheckStability(cs, model, warnings);
+    Data data(model);
+    StatsSink sink(model, spec.outputs);
+    RunControl control;
+    control.stop = &g_stop;
+    const RunResult res = Simulate(model, data, sink, control);
+    r.status = res.status;
+    r.message = res.message;
+    if (res.status == "completed")
+      for (size_t o = 0; o < spec.outputs.size(); ++o)
+        r.outputs[o] = Statistic(sink.stats()[o], spec.outputs[o].stat);
+  } catch (const InputError& e) {
+    r.status = "refused";
+    r.message = e.what();
+  } catch (const std::exception& e) {
+    r.status = "refused";
+    r.message = e.what();
+  }
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return r;
+}
+
+}  // namespace
+
+Spec ReadSpec(const std::string& path) {
+  SpecReader r(path);
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw SpecError(path + ": cannot read the sweep file");
+  } catch (const YAML::Exception& e) {
+    throw SpecError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                    std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  if (!root.IsMap()) r.Fail(root, "a sweep file is a map (base, parameters, outputs)");
+  r.Keys(root, {"mjm_sweep", "description", "base", "sampling", "parameters", "outputs"});
+  Spec s;
+  s.file = path;
+  s.base_case = (fs::path(path).parent_path() / r.Str(root, "base")).string();
+  if (const YAML::Node smp = root["sampling"]) {
+    if (!smp.IsMap()) r.Fail(smp, "'sampling' is {method: grid} or {method: latin_hypercube, …}");
+    r.Keys(smp, {"method", "samples", "seed"});
+    s.method = r.Str(smp, "method");
+    if (s.method != "grid" && s.method != "latin_hypercube")
+      r.Fail(smp["method"], "'method' is grid or latin_hypercube");
+    if (s.method == "latin_hypercube") {
+      if (!smp["samples"]) r.Fail(smp, "latin_hypercube needs 'samples'");
+      s.samples = smp["samples"].as<int>(0);
+      if (s.samples < 1) r.Fail(smp["samples"], "'samples' must be a positive integer");
+      if (smp["seed"]) s.seed = smp["seed"].as<std::uint64_t>(1);
+    }
+  }
+  const YAML::Node ps = root["parameters"];
+  if (!ps || !ps.IsSequence() || ps.size() == 0)
+    r.Fail(root, "'parameters' must list at least one parameter");
+  std::set<std::string> names;
+  for (const YAML::Node& p : ps) {
+    if (!p.IsMap()) r.Fail(p, "a parameter is a map {name, path, unit, values | min, max}");
+    r.Keys(p, {"name", "path", "unit", "values", "min", "max", "scale"});
+    Parameter q;
+    q.name = r.Str(p, "name");
+    q.path = r.Str(p, "path");
+    q.line = p.Mark().line + 1;
+    q.col = p.Mark().column + 1;
+    if (!names.insert(q.name).second) r.Fail(p["name"], "duplicate parameter '" + q.name + "'");
+    if (p["unit"]) {
+      q.unit = p["unit"].as<std::string>();
+      std::string err;
+      if (!ParseUnit(q.unit, err)) r.Fail(p["unit"], "'unit': " + err);
+    }
+    auto number = [&](const YAML::Node& n, const char* what) {
+      double v = 0;
+      if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
+        r.Fail(n, std::string("'") + what + "' must be a finite number (the unit goes in 'unit')");
+      return v;
+    };
+    if (s.method == "grid") {
+      if (!p["values"] || !p["values"].IsSequence() || p["values"].size() == 0)
+        r.Fail(p, "a grid parameter needs 'values: [v1, v2, …]'");
+      for (const YAML::Node& v : p["values"]) q.values.push_back(number(v, "values"));
+    } else {
+      if (!p["min"] || !p["max"]) r.Fail(p, "a latin_hypercube parameter needs 'min' and 'max'");
+      q.min = number(p["min"], "min");
+      q.max = number(p["max"], "max");
+      if (!(q.max > q.min)) r.Fail(p, "'max' must be greater than 'min'");
+      if (p["scale"]) {
+        const std::string sc = p["scale"].as<std::string>();
+        if (sc != "linear" && sc != "log") r.Fail(p["scale"], "'scale' is linear or log");
+        q.log = sc == "log";
+        if (q.log && !(q.min > 0)) r.Fail(p["min"], "a log scale needs 'min' > 0");
+      }
+    }
+    s.parameters.push_back(q);
+  }
+  const YAML::Node os = root["outputs"];
+  if (!os || !os.IsSequence() || os.size() == 0)
+    r.Fail(root, "'outputs' must list at least one output {name, channel, stat}");
+  for (const YAML::Node& o : os) {
+    if (!o.IsMap()) r.Fail(o, "an output is a map {name, channel, stat}");
+    r.Keys(o, {"name", "channel", "stat"});
+    Output q{r.Str(o, "name"), r.Str(o, "channel"), r.Str(o, "stat")};
+    if (!names.insert(q.name).second) r.Fail(o["name"], "duplicate column name '" + q.name + "'");
+    static const std::set<std::string> kStats = {"min", "max", "absmax", "t_min", "t_max", "final"};
+    if (!kStats.count(q.stat))
+      r.Fail(o["stat"], "'stat' is min, max, absmax, t_min, t_max or final");
+    s.outputs.push_back(q);
+  }
+  if (!fs::exists(s.base_case)) r.Fail(root["base"], "no base case '" + s.base_case + "'");
+  // every path must name a value of the base case, every channel one of its columns
+  const Loaded base = LoadBase(s);
+  for (size_t i = 0; i < s.parameters.size(); ++i) {
+    const std::string err = SetPath(YAML::Clone(base.root), s.parameters[i].path, "0");
+    if (!err.empty()) r.Fail(ps[i]["path"], err);
+  }
+  try {
+    const Model model = Compile(ParseCaseFile(s.base_case));
+    StatsSink check(model, s.outputs);
+  } catch (const InputError& e) {
+    throw SpecError(e.what());
+  } catch (const std::runtime_error& e) {
+    r.Fail(os, e.what());
+  }
+  s.digest = FileDigest(path) + FileDigest(s.base_case);
+  return s;
+}
+
+std::vector<std::vector<double>> Variants(const Spec& spec) {
+  std::vector<std::vector<double>> v;
+  const size_t np = spec.parameters.size();
+  if (spec.method == "grid") {
+    size_t total = 1;
+    for (const auto& p : spec.parameters) total *= p.values.size();
+    for (size_t k = 0; k < total; ++k) {
+      std::vector<double> row(np);
+      size_t rem = k;
+      for (size_t p = np; p-- > 0;) {  // the last parameter varies fastest
+        const auto& vals = spec.parameters[p].values;
+        row[p] = vals[rem % vals.size()];
+        rem /= vals.size();
+      }
+      v.push_back(row);
+    }
+    return v;
+  }
+  // Latin hypercube (McKay, Beckman & Conover 1979): each parameter's range cut into n equal
+  // strata, one sample per stratum at a uniform point inside it, strata paired at random.
+  const int n = spec.samples;
+  SplitMix64 rng{spec.seed};
+  v.assign(n, std::vector<double>(np));
+  for (size_t p = 0; p < np; ++p) {
+    std::vector<int> perm(n);
+    for (int i = 0; i < n; ++i) perm[i] = i;
+    for (int i = n - 1; i > 0; --i)
+      std::swap(perm[i], perm[rng.Next() % static_cast<std::uint64_t>(i + 1)]);
+    const Parameter& q = spec.parameters[p];
+    for (int k = 0; k < n; ++k) {
+      const double u = (perm[k] + rng.Uniform()) / n;
+      v[k][p] = q.log ? std::exp(std::log(q.min) + u * (std::log(q.max) - std::log(q.min)))
+                      : q.min + u * (q.max - q.min);
+    }
+  }
+  return v;
+}
+
+std::vector<Result> Run(const Spec& spec, const std::vector<std::vector<double>>& variants,
+                        const std::vector<int>& which, int threads) {
+  const Loaded base = LoadBase(spec);
+  std::vector<Result> results(which.size());
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < which.size();) {
+      if (g_stop.load()) {
+        results[i] = {"interrupted", "not run", std::vector<double>(spec.outputs.size(), kNaN)};
+        continue;
+      }
+      results[i] = RunOne(spec, base, variants[which[i]], which[i]);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  return results;
+}
+
+std::string Table(const Spec& spec, const std::vector<std::vector<double>>& variants,
+                  const std::vector<int>& which, const std::vector<Result>& results) {
+  std::string s = "variant";
+  for (const auto& p : spec.parameters) s += "," + p.name;
+  s += ",status";
+  for (const auto& o : spec.outputs) s += "," + o.name;
+  s += "\n";
+  char buf[48];
+  for (size_t i = 0; i < which.size(); ++i) {
+    s += std::to_string(which[i]);
+    for (double v : variants[which[i]]) s += "," + Exact(v);
+    s += "," + results[i].status;
+    for (double v : results[i].outputs) {
+      if (std::isnan(v))
+        s += ",";
+      else
+        std::snprintf(buf, sizeof buf, ",%.10g", v + 0.0), s += buf;
+    }
+    s += "\n";
+  }
+  return s;
+}
+
+}  // namespace mjm::sweep
+
+namespace mjm {
+
+namespace {
+
+bool FolderFree(const std::string& out, bool overwrite) {
+  std::error_code ec;
+  for (const char* f : {"table.csv", "sweep.json"}) {
+    const fs::path p = fs::path(out) / f;
+    if (!fs::exists(p, ec)) continue;
+    if (!overwrite) {
+      std::fprintf(stderr, "%s: output folder already holds a sweep (%s); use --overwrite\n",
+                   out.c_str(), f);
+      return false;
+    }
+    fs::remove(p, ec);
+  }
+  fs::create_directories(out, ec);
+  if (ec) {
+    std::fprintf(stderr, "%s: cannot create the output folder: %s\n", out.c_str(),
+                 ec.message().c_str());
+    return false;
+  }
+  return true;
+}
+
+nlohmann::json Describe(const sweep::Spec& spec, size_t total) {
+  nlohmann::json j;
+  j["format"] = "mjm sweep 1";
+  j["sweep"] = spec.file;
+  j["base"] = spec.base_case;
+  j["digest"] = spec.digest;
+  j["method"] = spec.method;
+  if (spec.method == "latin_hypercube") j["seed"] = spec.seed;
+  j["variants"] = total;
+  j["parameters"] = nlohmann::json::array();
+  for (const auto& p : spec.parameters)
+    j["parameters"].push_back({{"name", p.name}, {"path", p.path}, {"unit", p.unit}});
+  j["outputs"] = nlohmann::json::array();
+  for (const auto& o : spec.outputs)
+    j["outputs"].push_back({{"name", o.name}, {"channel", o.channel}, {"stat", o.stat}});
+  return j;
+}
+
+}  // namespace
+
+int CmdSweep(const SweepOptions& opt) {
+  sweep::Spec spec;
+  int shard = 0, shards = 1;
+  try {
+    spec = sweep::ReadSpec(opt.sweep_file);
+    if (!opt.shard.empty()) {
+      const auto slash = opt.shard.find('/');
+      size_t used1 = 0, used2 = 0;
+      if (slash == std::string::npos) throw std::invalid_argument("");
+      shard = std::stoi(opt.shard.substr(0, slash), &used1);
+      shards = std::stoi(opt.shard.substr(slash + 1), &used2);
+      if (used1 != slash || used2 != opt.shard.size() - slash - 1 || shards < 1 || shard < 0 ||
+          shard >= shards)
+        throw std::invalid_argument("");
+    }
+  } catch (const cli::SpecError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::invalid_argument&) {
+    std::fprintf(stderr, "--shard: '%s' must be I/N with 0 <= I < N\n", opt.shard.c_str());
+    return kExitBadInput;
+  }
+  if (!FolderFree(opt.out_dir, opt.overwrite)) return kExitBadInput;
+
+  const auto variants = sweep::Variants(spec);
+  std::vector<int> which;
+  for (int i = 0; i < static_cast<int>(variants.size()); ++i)
+    if (i % shards == shard) which.push_back(i);
+  const int threads =
+      opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+  sweep::g_stop.store(false);
+  std::signal(SIGINT, sweep::OnSweepSignal);
+  std::signal(SIGTERM, sweep::OnSweepSignal);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const auto results = sweep::Run(spec, variants, which, threads);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (sweep::g_stop.load()) {
+    std::fprintf(stderr, "%s: interrupted; no table written\n", opt.sweep_file.c_str());
+    return kExitInterrupted;
+  }
+  nlohmann::json j = Describe(spec, variants.size());
+  j["shard"] = {{"index", shard}, {"count", shards}};
+  j["threads"] = threads;
+  j["wall_s"] = wall;
+  j["rows"] = nlohmann::json::array();
+  int completed = 0;
+  for (size_t i = 0; i < which.size(); ++i) {
+    completed += results[i].status == "completed";
+    j["rows"].push_back({{"variant", which[i]},
+                         {"status", results[i].status},
+                         {"message", results[i].message},
+                         {"wall_s", results[i].wall_s}});
+  }
+  try {
+    WriteFileAtomic((fs::path(opt.out_dir) / "table.csv").string(),
+                    sweep::Table(spec, variants, which, results));
+    WriteFileAtomic((fs::path(opt.out_dir) / "sweep.json").string(), j.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  }
+  std::printf("%s: %zu of %zu variants (shard %d/%d) on %d threads in %.3g s: %d completed\n",
+              opt.sweep_file.c_str(), which.size(), variants.size(), shard, shards, threads, wall,
+              completed);
+  for (size_t i = 0; i < which.size(); ++i)
+    if (results[i].status != "completed")
+      std::printf("  variant %d %s: %s\n", which[i], results[i].status.c_str(),
+                  results[i].message.c_str());
+  std::printf("  outputs: %s/{table.csv, sweep.json}\n", opt.out_dir.c_str());
+  return completed == static_cast<int>(which.size()) ? kExitOk : kExitRunFailed;
+}
+
+int CmdSweepGather(const SweepOptions& opt) {
+  // Shards of one sweep: same digest and variant count, distinct shard indices, together every
+  // variant exactly once. The merged table is the one an unsharded run writes.
+  try {
+    if (opt.gather_dirs.empty()) throw std::runtime_error("name the shards' output folders");
+    nlohmann::json first;
+    std::string header;
+    std::map<int, std::string> rows;
+    std::map<int, nlohmann::json> meta;
+    std::set<int> shards_seen;
+    for (const std::string& dir : opt.gather_dirs) {
+      const fs::path jp = fs::path(dir) / "sweep.json", tp = fs::path(dir) / "table.csv";
+      std::ifstream jin(jp);
+      if (!jin) throw std::runtime_error(jp.string() + ": cannot read (not a sweep's folder?)");
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(jin);
+      } catch (const nlohmann::json::exception& e) {
+        throw std::runtime_error(jp.string() + ": " + e.what());
+      }
+      if (first.is_null()) first = j;
+      if (j.value("digest", "") != first.value("digest", "") ||
+          j.value("variants", -1) != first.value("variants", -1))
+        throw std::runtime_error(jp.string() + ": a shard of another sweep (or of an edited one)");
+      if (j["shard"]["count"] != first["shard"]["count"])
+        throw std::runtime_error(jp.string() + ": split into " + j["shard"]["count"].dump() +
+                                 " shards, the first folder into " +
+                                 first["shard"]["count"].dump());
+      if (!shards_seen.insert(j["shard"]["index"].get<int>()).second)
+        throw std::runtime_error(jp.string() + ": shard " + j["shard"]["index"].dump() +
+                                 " given twice");
+      for (const auto& r : j["rows"]) meta[r["variant"].get<int>()] = r;
+      std::ifstream tin(tp);
+      if (!tin) throw std::runtime_error(tp.string() + ": cannot read");
+      std::string line;
+      std::getline(tin, line);
+      if (header.empty()) header = line;
+      if (line != header) throw std::runtime_error(tp.string() + ": other columns");
+      for (int row = 2; std::getline(tin, line); ++row) {
+        const int v = std::atoi(line.c_str());
+        if (!rows.emplace(v, line).second)
+          throw std::runtime_error(tp.string() + ":" + std::to_string(row) + ": variant " +
+                                   std::to_string(v) + " also in another shard");
+      }
+    }
+    const int total = first["variants"].get<int>();
+    for (int v = 0; v < total; ++v)
+      if (!rows.count(v))
+        throw std::runtime_error("variant " + std::to_string(v) + " of " + std::to_string(total) +
+                                 " is in none of the folders given");
+    if (!FolderFree(opt.out_dir, opt.overwrite)) return kExitBadInput;
+    std::string table = header + "\n";
+    for (const auto& [v, line] : rows) table += line + "\n";
+    nlohmann::json j = first;
+    j.erase("shard");
+    j.erase("threads");
+    j.erase("wall_s");
+    j["gathered_from"] = opt.gather_dirs;
+    j["rows"] = nlohmann::json::array();
+    for (const auto& [v, r] : meta) j["rows"].push_back(r);
+    WriteFileAtomic((fs::path(opt.out_dir) / "table.csv").string(), table);
+    WriteFileAtomic((fs::path(opt.out_dir) / "sweep.json").string(), j.dump(2) + "\n");
+    std::printf("gathered %d variants from %zu folders into %s/table.csv\n", total,
+                opt.gather_dirs.size(), opt.out_dir.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mjm sweep gather: %s\n", e.what());
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
+}  // namespace mjm

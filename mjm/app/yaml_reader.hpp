@@ -1,0 +1,57 @@
+// Reading the small YAML files of the subcommands (reference mappings, sweeps): errors as
+// FILE:LINE:COL: message, thrown as SpecError (exit 2 at the command).
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <initializer_list>
+#include <stdexcept>
+#include <string>
+
+#include "mjm/case/units.hpp"
+
+namespace mjm::cli {
+
+struct SpecError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class SpecReader {
+ public:
+  explicit SpecReader(std::string file) : file_(std::move(file)) {}
+  [[noreturn]] void Fail(const YAML::Node& n, const std::string& msg) const {
+    throw SpecError(file_ + ":" + std::to_string(n.Mark().line + 1) + ":" +
+                    std::to_string(n.Mark().column + 1) + ": " + msg);
+  }
+  std::string Str(const YAML::Node& n, const char* key) const {
+    if (!n[key] || !n[key].IsScalar()) Fail(n, std::string("missing '") + key + "'");
+    return n[key].as<std::string>();
+  }
+  // a unit's factor to SI
+  double Unit(const YAML::Node& n, const char* key, double def) const {
+    if (!n[key]) return def;
+    std::string err;
+    auto u = ParseUnit(n[key].as<std::string>(), err);
+    if (!u) Fail(n[key], std::string("'") + key + "': " + err);
+    return u->value;
+  }
+  double Quantity(const YAML::Node& n, const char* what) const {
+    std::string err;
+    auto q = ParseQuantity(n.as<std::string>(), err);
+    if (!q) Fail(n, std::string("'") + what + "': " + err);
+    return q->value;
+  }
+  void Keys(const YAML::Node& n, std::initializer_list<const char*> allowed) const {
+    for (const auto& kv : n) {
+      const std::string k = kv.first.as<std::string>();
+      bool ok = false;
+      for (const char* a : allowed) ok |= k == a;
+      if (!ok) Fail(kv.first, "unknown key '" + k + "'");
+    }
+  }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace mjm::cli
