@@ -3,12 +3,13 @@
 #   bash scripts/setup.sh run    install missing packages, build, run the default case
 #   bash scripts/setup.sh test   install missing packages, build, run the whole test suite
 #   bash scripts/setup.sh sanitize   the suite under ASan + UBSan (build-asan/)
+#   bash scripts/setup.sh debug  the determinism tests in an unoptimised Debug build (build-debug/)
 #   bash scripts/setup.sh fuzz   libFuzzer runs on every reader (build-fuzz/, clang)
 # Packages come from Debian only; nothing is downloaded at configure or build time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-run}
-case "$mode" in run | test | sanitize | fuzz) ;; *) echo "usage: $0 [run|test|sanitize|fuzz]" >&2; exit 2 ;; esac
+case "$mode" in run | test | sanitize | debug | fuzz) ;; *) echo "usage: $0 [run|test|sanitize|debug|fuzz]" >&2; exit 2 ;; esac
 
 packages=(g++ cmake ninja-build pkg-config
   libeigen3-dev libfcl-dev libccd-dev libassimp-dev libcgal-dev
@@ -36,6 +37,14 @@ if [ "$mode" = sanitize ]; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
     UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$PWD/scripts/ubsan-suppressions.txt" \
     ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 900
+  exit $?
+fi
+if [ "$mode" = debug ]; then
+  # The output hashes recorded in the tests must come out of a -O0 build too (the optimised one
+  # checks them in `test`): same bytes whatever the optimisation. Only mjm and test_app are built.
+  cmake -S . -B build-debug -G Ninja -DCMAKE_BUILD_TYPE=Debug -DMJM_BUILD_BENCHMARKS=OFF
+  cmake --build build-debug -j"$jobs" --target mjm test_app
+  ./build-debug/tests/test_app --gtest_filter='Cli.RunsAreBitIdentical*:Checkpoint.*'
   exit $?
 fi
 if [ "$mode" = fuzz ]; then
