@@ -1,5 +1,7 @@
 #include "contact/mesh_contact.hpp"
 
+#include <chrono>
+
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/narrowphase/collision.h>
@@ -259,6 +261,8 @@ double MeshContact::PeakDepth(const Model& m, const Data& d, int body, int other
 ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*,
                                  double* out) const {
   ++epoch_;
+  const auto t_detect =
+      d.profile.timing ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   const BodyKinematics& ka = d.kin[a_];
   const BodyKinematics& kb = d.kin[b_];
   fcl::Transform3d Xa = fcl::Transform3d::Identity(), Xb = fcl::Transform3d::Identity();
@@ -297,6 +301,10 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
   }
   Collect(m, d, a_, b_, *query_a_, *query_b_, seeds_a_, samples_a_);
   Collect(m, d, b_, a_, *query_b_, *query_a_, seeds_b_, samples_b_);
+  if (d.profile.timing)  // detection = FCL phases + the penetration search; the rest is forces
+    d.profile.contact_detection +=
+        d.profile.period *
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_detect).count();
   const bool both = !samples_a_.empty() && !samples_b_.empty();
   const double wa = both ? 0.5 : 1.0, wb = both ? 0.5 : 1.0;
 

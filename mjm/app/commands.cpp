@@ -176,6 +176,7 @@ int CmdRun(const RunOptions& opt) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   control.stop = &g_stop;
+  control.profile_every = 16;  // summary.json: profile
   if (show_progress) {
     control.progress = [&](double frac) {
       const double wall =
@@ -312,6 +313,16 @@ int CmdRun(const RunOptions& opt) {
     std::printf("  %s: force %.4g .. %.4g N\n", e->name().c_str(), it->second.min, it->second.max);
   }
   if (hidden) std::printf("  … and %d more elements (summary.json: channels)\n", hidden);
+  if (res.profile.total > 0) {
+    const StageTimes& p = res.profile;
+    const auto pc = [&](double v) { return 100 * v / p.total; };
+    std::printf(
+        "  time by stage: contact detection %.0f %%, contact forces %.0f %%, tissues %.0f %%, "
+        "kinematics and dynamics %.0f %%, integration %.0f %%, output %.0f %% (summary.json: "
+        "profile)\n",
+        pc(p.contact_detection), pc(p.contact_forces), pc(p.tissues), pc(p.kinematics_dynamics),
+        pc(p.integration), pc(p.output));
+  }
   for (const auto& w : res.warnings) std::printf("  warning: %s\n", w.c_str());
   const bool has_contacts = std::any_of(model.elements.begin(), model.elements.end(),
                                         [](const auto& e) { return e->type() == "contact"; });

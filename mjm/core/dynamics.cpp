@@ -1,5 +1,7 @@
 #include "mjm/core/dynamics.hpp"
 
+#include <chrono>
+
 #include <algorithm>
 
 namespace mjm {
@@ -122,6 +124,10 @@ void InitializeState(const Model& model, Data& data) {
 
 void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x,
               Eigen::VectorXd& xdot) {
+  StageProfile& prof = data.profile;
+  using Clock = std::chrono::steady_clock;
+  prof.timing = prof.every > 0 && (++prof.evaluations, --prof.countdown <= 0);
+  const Clock::time_point t_start = prof.timing ? Clock::now() : Clock::time_point{};
   // 1. kinematics
   data.t_eval = t;
   UpdateKinematics(model, data, t, x);
@@ -131,12 +137,22 @@ void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x
   double dissipation = 0, active_power = 0;
   const double* xe = x.data() + model.num_body_states;
   double* xedot = xdot.data() + model.num_body_states;
+  Clock::time_point t_prev = prof.timing ? Clock::now() : Clock::time_point{};
   for (size_t e = 0; e < model.elements.size(); ++e) {
     const int so = model.element_state_offset[e];
     data.element_energy[e] = model.elements[e]->Apply(
         model, data, xe + so, xedot + so, data.element_out.data() + model.element_output_offset[e]);
     dissipation += data.element_energy[e].dissipation;
     active_power += data.element_energy[e].active_power;
+    // timed evaluations: a clock read where the kind changes (tissue ↔ contact) and at the end
+    if (prof.timing && (e + 1 == model.elements.size() ||
+                        model.element_is_contact[e + 1] != model.element_is_contact[e])) {
+      const Clock::time_point now = Clock::now();
+      (model.element_is_contact[e] ? prof.contact : prof.tissues) +=
+          prof.period *
+          std::max(0.0, std::chrono::duration<double>(now - t_prev).count() - prof.clock_cost);
+      t_prev = now;
+    }
   }
 
   // 3. loads and gravity (gravity acts on free bodies only; others are driven)
@@ -204,6 +220,14 @@ void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x
   xdot[model.work_state] = power_in;
   xdot[model.dissipation_state] = dissipation;
   data.power_in = power_in;
+  if (prof.timing) {
+    const double took = std::chrono::duration<double>(Clock::now() - t_start).count();
+    // the reads inside this evaluation: start, one per group of elements, end
+    prof.evaluate += prof.period * std::max(0.0, took - prof.clock_cost * 3);
+    ++prof.timed;
+    prof.timing = false;
+    prof.period = prof.countdown = took > 20e-6 ? 1 : prof.every;  // [s]: costly ones all timed
+  }
 }
 
 double KineticEnergy(const Model& model, const Data& data) {

@@ -8,11 +8,6 @@
 
 namespace mjm {
 
-// Per-stage wall time accumulated over a run [s].
-struct StageProfile {
-  double kinematics = 0, elements = 0, loads = 0, bodies = 0;
-};
-
 // Fills data.x with the model's initial state and evaluates once at t = 0.
 void InitializeState(const Model& model, Data& data);
 

@@ -27,8 +27,10 @@ void Model::Finalize() {
   element_state_offset.clear();
   element_output_offset.clear();
   element_discrete_offset.clear();
+  element_is_contact.clear();
   for (size_t i = 0; i < elements.size(); ++i) {
     auto& e = elements[i];
+    element_is_contact.push_back(e->type() == "contact");
     e->set_index(static_cast<int>(i));
     element_state_offset.push_back(num_element_states);
     element_output_offset.push_back(num_element_outputs);

@@ -101,6 +101,7 @@ struct Model {
   // system [J], dissipated energy [J].
   int work_state = 0, dissipation_state = 0;
   int num_states = 0;
+  std::vector<char> element_is_contact;  // per element: a contact pair (profiled apart)
 
   int FindBody(const std::string& body_name) const;
   // Computes the derived layout; call once after filling bodies and elements.
@@ -133,6 +134,24 @@ struct BodyWrench {
   }
 };
 
+// Where the time goes (issue 9), for summary.json. Evaluations that cost more than ~20 µs are
+// all timed (a clock read is ~25 ns); of cheaper ones every `every`-th, and the sums are scaled
+// to all evaluations, so profiling a small model costs a few clock reads per `every` steps.
+struct StageProfile {
+  int every = 0;          // 0: off
+  int countdown = 0;      // evaluations until the next timed one
+  int period = 1;         // evaluations the next timed one stands for (its weight)
+  long evaluations = 0;   // all of them
+  long timed = 0;         // evaluations timed
+  bool timing = false;    // the evaluation in progress is timed (elements may add their split)
+  double clock_cost = 0;  // one clock read, subtracted from every interval [s]
+  // Seconds, each timed evaluation weighted by the evaluations it stands for.
+  double evaluate = 0;           // whole evaluations
+  double tissues = 0;            // non-contact force elements
+  double contact = 0;            // contact pairs, detection included
+  double contact_detection = 0;  // broad + narrow phase and penetration search of the pairs
+};
+
 struct Data {
   explicit Data(const Model& model);
 
@@ -150,6 +169,7 @@ struct Data {
   // zero in ordinary runs. Counted as load.
   std::vector<Vec3> applied_f_W, applied_t_W;
   double power_in = 0;  // power of loads and prescribed bodies into the system [W]
+  StageProfile profile;
   // Integrator scratch, sized once.
   std::vector<Eigen::VectorXd> stage;
   Eigen::VectorXd xtmp, xerr;

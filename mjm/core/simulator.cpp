@@ -70,6 +70,20 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
 
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0;
+  data.profile = StageProfile{};
+  data.profile.every = control.profile_every;
+  if (control.profile_every > 0) {  // the cost of one clock read, to take out of the intervals
+    const auto c0 = std::chrono::steady_clock::now();
+    auto c1 = c0;
+    for (int i = 0; i < 64; ++i) c1 = std::chrono::steady_clock::now();
+    data.profile.clock_cost = std::chrono::duration<double>(c1 - c0).count() / 64;
+  }
+  double output_s = 0;  // sinks and checkpoints [s]
+  auto timed_output = [&](auto&& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    output_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   const bool adaptive = s.integrator == IntegratorKind::kDormandPrince && s.adaptive;
   const double checkpoint_every = control.checkpoint ? control.checkpoint_every : 0;
   // index of the next checkpoint instant: the first multiple of checkpoint_every beyond t
@@ -196,7 +210,7 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
       }
     }
     if (res.status == "failed") break;
-    sink.Sample(model, data);
+    timed_output([&] { sink.Sample(model, data); });
     ++res.samples;
     res.t_reached = data.t;
     res.energy.final = e.kinetic + e.potential;
@@ -215,7 +229,7 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
       state.h_adaptive = h_adaptive;
       state.energy_balance0 = E0;
       state.result = res;
-      control.checkpoint(state);
+      timed_output([&] { control.checkpoint(state); });
     }
     if (control.progress) {
       const auto now = std::chrono::steady_clock::now();
@@ -227,6 +241,21 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
   }
   if (!std::isfinite(res.dt_min_taken)) res.dt_min_taken = 0;
   res.events = data.events;
+  if (control.profile_every > 0) {
+    const StageProfile& p = data.profile;
+    StageTimes& st = res.profile;
+    st = StageTimes{};
+    st.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    st.output = output_s;
+    st.evaluations = p.evaluations;
+    st.timed_evaluations = p.timed;
+    st.contact_detection = p.contact_detection;
+    st.contact_forces = std::max(0.0, p.contact - p.contact_detection);
+    st.tissues = p.tissues;
+    st.kinematics_dynamics = std::max(0.0, p.evaluate - p.tissues - p.contact);
+    st.integration = std::max(0.0, st.total - st.output - p.evaluate);
+    data.profile.every = 0;
+  }
   if (res.status == "completed") {
     res.message = "reached t_end = " + FormatNumber(s.t_end) + " s in " +
                   std::to_string(res.steps) + " steps";

@@ -27,6 +27,19 @@ struct EnergyReport {
   double scale = 0;       // max of KE + |PE| + |W| + D over the samples [J]
 };
 
+// Wall time by stage [s] (issue 9): measured around the loop's parts, and for the parts of an
+// evaluation from the timed evaluations (StageProfile), scaled to all of them.
+struct StageTimes {
+  double total = 0;                // the run loop
+  double contact_detection = 0;    // FCL broad and narrow phase, penetration search
+  double contact_forces = 0;       // contact laws, pressures, friction
+  double tissues = 0;              // the other force elements
+  double kinematics_dynamics = 0;  // kinematics, loads, Newton–Euler per body
+  double integration = 0;          // the integrator's own arithmetic, latches, checks
+  double output = 0;               // samples to the sinks, checkpoints
+  long evaluations = 0, timed_evaluations = 0;
+};
+
 struct RunResult {
   std::string status = "completed";  // completed | failed | interrupted
   std::string message;
@@ -37,6 +50,7 @@ struct RunResult {
   EnergyReport energy;
   std::vector<std::string> warnings;
   std::vector<ElementEvent> events;  // e.g. ligament failures, with their times
+  StageTimes profile;                // filled when RunControl::profile_every > 0
 };
 
 // Everything the run loop needs to continue exactly where it stopped: a run resumed from it
@@ -61,6 +75,7 @@ struct RunControl {
   double checkpoint_every = 0;  // [s]; 0: no checkpoints
   std::function<void(const SimulatorState&)> checkpoint;
   const SimulatorState* resume = nullptr;  // continue from this state instead of t = 0
+  int profile_every = 0;  // time every this many evaluations (RunResult::profile); 0: off
 };
 
 // Initialises data from the model (or from control.resume) and runs. The caller has checked

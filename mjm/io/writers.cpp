@@ -264,6 +264,22 @@ nlohmann::json ToJson(const RunResult& r) {
   j["events"] = nlohmann::json::array();
   for (const auto& e : r.events)
     j["events"].push_back({{"t", e.t}, {"element", e.element}, {"what", e.what}});
+  if (r.profile.evaluations > 0) {
+    const StageTimes& p = r.profile;
+    j["profile"] = {{"unit", "s"},
+                    {"total", p.total},
+                    {"contact_detection", p.contact_detection},
+                    {"contact_forces", p.contact_forces},
+                    {"tissues", p.tissues},
+                    {"kinematics_dynamics", p.kinematics_dynamics},
+                    {"integration", p.integration},
+                    {"output", p.output},
+                    {"evaluations", p.evaluations},
+                    {"timed_evaluations", p.timed_evaluations},
+                    {"note",
+                     "wall time by stage; the parts of an evaluation are measured on the timed "
+                     "evaluations and scaled to all of them"}};
+  }
   j["energy"] = {{"unit", "J"},
                  {"initial", r.energy.initial},
                  {"final", r.energy.final},

@@ -482,3 +482,32 @@ TEST(Cli, RunsAreBitIdenticalAndMatchTheirRecordedHash) {
     EXPECT_EQ(Fnv1a(bytes[0]), c.hash) << c.kase;
   }
 }
+
+TEST(Cli, SummaryProfilesTheRunByStage) {
+  // The stages are measured apart (the integration is the remainder of the loop's wall time):
+  // they must add up to the total, and put the time where the model has its work.
+  for (const char* kase : {"spring_pendulum", "ball_contact"}) {
+    const fs::path out = Scratch(std::string("profile_") + kase);
+    ASSERT_EQ(Mjm("run -q " + kExamples + kase + ".yaml -o " + out.string()).code, 0);
+    const auto p = nlohmann::json::parse(Slurp(out / "summary.json"))["profile"];
+    ASSERT_TRUE(p.is_object()) << kase;
+    double sum = 0;
+    for (const char* k : {"contact_detection", "contact_forces", "tissues", "kinematics_dynamics",
+                          "integration", "output"}) {
+      ASSERT_TRUE(p[k].is_number()) << k;
+      EXPECT_GE(p[k].get<double>(), 0) << k;
+      sum += p[k].get<double>();
+    }
+    const double total = p["total"].get<double>();
+    EXPECT_GT(total, 0);
+    // the remainder is clamped at zero, so a sum above the total means the parts were overcounted
+    EXPECT_LE(sum, 1.05 * total) << kase;
+    EXPECT_GT(p["evaluations"].get<long>(), 0);
+    if (std::string(kase) == "ball_contact") {
+      EXPECT_GT(p["contact_detection"].get<double>(), 0.5 * total);  // FCL + penetration search
+    } else {
+      EXPECT_EQ(p["contact_detection"].get<double>(), 0);
+      EXPECT_EQ(p["contact_forces"].get<double>(), 0);
+    }
+  }
+}
