@@ -13,6 +13,7 @@
 
 #include <Simbody.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -38,8 +39,10 @@ Scene MakeScene(int level) {
   return s;
 }
 
-void BM_MjmElasticFoundation(benchmark::State& state) {
-  const Scene scene = MakeScene(static_cast<int>(state.range(0)));
+// mjm's contact of a sphere mesh pressed delta [m] into a plate mesh, evaluated at a new pose
+// every iteration; counters: triangles of the sphere and the plate, elements in the patch.
+void RunMjm(benchmark::State& state, const mjm::TriMesh& sphere, const mjm::TriMesh& plate,
+            double delta) {
   mjm::Model m;
   auto body = [](const char* name, mjm::BodyKind kind, const mjm::TriMesh& mesh,
                  const mjm::Vec3& p) {
@@ -52,29 +55,54 @@ void BM_MjmElasticFoundation(benchmark::State& state) {
     b.mesh = std::make_shared<const mjm::TriMesh>(mesh);
     return b;
   };
-  m.bodies.push_back(
-      body("sphere", mjm::BodyKind::kFree, scene.sphere, mjm::Vec3(0, 0, kR - kDelta)));
-  m.bodies.push_back(body("plate", mjm::BodyKind::kFixed, scene.plate, mjm::Vec3::Zero()));
+  m.bodies.push_back(body("sphere", mjm::BodyKind::kFree, sphere, mjm::Vec3(0, 0, kR - delta)));
+  m.bodies.push_back(body("plate", mjm::BodyKind::kFixed, plate, mjm::Vec3::Zero()));
   mjm::contact::ContactLaw law;
   law.kind = mjm::contact::ContactLaw::Kind::kElasticFoundation;
   law.youngs_modulus = kE;
   law.poisson = kNu;
   law.thickness = kH;
-  m.elements.push_back(std::make_unique<mjm::contact::MeshContact>("c", m, 0, 1, law));
+  auto contact = std::make_unique<mjm::contact::MeshContact>("c", m, 0, 1, law);
+  const auto names = contact->OutputNames();
+  const int elements_channel =
+      static_cast<int>(std::find(names.begin(), names.end(), "elements") - names.begin());
+  m.elements.push_back(std::move(contact));
   m.Finalize();
   mjm::Data d(m);
   mjm::InitializeState(m, d);
   const double F = d.element_out[2];
+  const double analytic = kK / kH * M_PI * delta * delta * (kR - delta / 3);
   const int z = m.bodies[0].state_offset + 2;  // the sphere's z
   int i = 0;
   for (auto _ : state) {
-    d.x[z] = kR - kDelta + ((++i & 1) ? 1e-9 : 0.0);  // a new pose every evaluation
+    d.x[z] = kR - delta + ((++i & 1) ? 1e-9 : 0.0);  // a new pose every evaluation
     mjm::Evaluate(m, d, 0.0, d.x, d.xdot);
     benchmark::DoNotOptimize(d.element_out[2]);
   }
-  state.counters["tris"] = static_cast<double>(scene.sphere.faces.size());
-  state.counters["F_rel_err"] = std::abs(F - kAnalytic) / kAnalytic;
+  state.counters["tris"] = static_cast<double>(sphere.faces.size());
+  state.counters["plate_tris"] = static_cast<double>(plate.faces.size());
+  state.counters["elements"] = d.element_out[elements_channel];
+  state.counters["F_rel_err"] = std::abs(F - analytic) / analytic;
   state.SetItemsProcessed(state.iterations());
+}
+
+void BM_MjmElasticFoundation(benchmark::State& state) {
+  const Scene scene = MakeScene(static_cast<int>(state.range(0)));
+  RunMjm(state, scene.sphere, scene.plate, kDelta);
+}
+
+// Cost follows the contact patch, not the mesh: (a) the plate grows in extent at a fixed
+// 0.5 mm grid (14k to 920k triangles) under the same patch; (b) on fixed meshes the sphere
+// goes deeper, δ = 0.125 .. 2 mm, and the patch grows in proportion to δ.
+void BM_MjmMeshExtent(benchmark::State& state) {
+  static const mjm::TriMesh sphere = mjm::geometry::Icosphere(5, kR);
+  const int cells = static_cast<int>(state.range(0));
+  RunMjm(state, sphere, mjm::geometry::GridPlate(cells + 1, 0.5e-3, 0.01), kDelta);
+}
+void BM_MjmPatchSize(benchmark::State& state) {
+  static const mjm::TriMesh sphere = mjm::geometry::Icosphere(5, kR);
+  static const mjm::TriMesh plate = mjm::geometry::GridPlate(121, 0.5e-3, 0.01);
+  RunMjm(state, sphere, plate, state.range(0) * 0.125e-3);
 }
 
 SimTK::PolygonalMesh ToSimbody(const mjm::TriMesh& mesh) {
@@ -124,5 +152,7 @@ void BM_SimbodyElasticFoundation(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_MjmElasticFoundation)->DenseRange(4, 7)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MjmMeshExtent)->Arg(60)->Arg(120)->Arg(240)->Arg(480)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MjmPatchSize)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimbodyElasticFoundation)->DenseRange(4, 7)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
