@@ -22,6 +22,7 @@ struct MeshContact::Fcl {
   std::unique_ptr<fcl::CollisionObjectd> oa, ob;
   // broad phase over the pair's objects (a Model-wide manager would cull across pairs too)
   fcl::DynamicAABBTreeCollisionManagerd manager;
+  // kept across evaluations: the contact list keeps its capacity, so a step does not allocate
   // narrow phase for a pair the broad phase reports: all intersecting triangle pairs of a
   // against b, whichever order the manager passes them in
   struct Query {
@@ -30,6 +31,7 @@ struct MeshContact::Fcl {
     fcl::CollisionResultd result;
     bool near = false;
   };
+  Query query;
   static bool NarrowPhase(fcl::CollisionObjectd*, fcl::CollisionObjectd*, void* data) {
     auto* q = static_cast<Query*>(data);
     q->near = true;
@@ -277,9 +279,11 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
   ob.computeAABB();
   // broad phase: the FCL manager's AABB tree; apart, nothing can touch or enclose
   fcl_->manager.update();
-  Fcl::Query q;
+  Fcl::Query& q = fcl_->query;
   q.a = &oa;
   q.b = &ob;
+  q.near = false;
+  q.result.clear();
   fcl_->manager.collide(&q, &Fcl::NarrowPhase);
   const bool near = q.near;
   const fcl::CollisionResultd& res = q.result;

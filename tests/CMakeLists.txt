@@ -20,6 +20,7 @@ mjm_test(test_core
 # own binary: it replaces the global operator new (not under AddressSanitizer, which owns it)
 if(NOT MJM_SANITIZE)
   mjm_test(test_no_allocation core/test_no_allocation.cpp)
+  target_link_libraries(test_no_allocation PRIVATE mjm_contact mjm_geometry)
 endif()
 mjm_test(test_tissues
   tissues/test_bushing.cpp

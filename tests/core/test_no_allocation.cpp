@@ -5,6 +5,8 @@
 #include <atomic>
 #include <cstdlib>
 
+#include "contact/mesh_contact.hpp"
+#include "geometry/synthetic.hpp"
 #include "mjm/core/integrator.hpp"
 #include "test_util.hpp"
 #include "tissues/linear_bushing.hpp"
@@ -83,4 +85,31 @@ TEST(NoAllocation, EveryIntegratorStepIsAllocationFree) {
   EXPECT_GT(g_allocations.load(), probe);
   EXPECT_EQ(tmp.size(), d.x.size());
   EXPECT_TRUE(d.x.allFinite());
+}
+
+TEST(NoAllocation, ContactStepIsAllocationFreeOnceItsBuffersHaveGrown) {
+  // A sphere pressed into a plate: FCL broad and narrow phase, penetration search, forces. The
+  // first evaluations grow the contact buffers (FCL's contact list, the patch); after that a
+  // step with the same patch size must not allocate.
+  Model m;
+  Body ball = FreeBody("ball", 0.1, Vec3(1e-5, 1e-5, 1e-5), Vec3(0, 0, 0.02 - 5e-4));
+  ball.mesh = std::make_shared<const TriMesh>(geometry::Icosphere(4, 0.02));
+  Body plate = FixedBody("plate");
+  plate.mesh = std::make_shared<const TriMesh>(geometry::GridPlate(41, 1.5e-3, 0.01));
+  m.bodies.push_back(ball);
+  m.bodies.push_back(plate);
+  contact::ContactLaw law;
+  law.kind = contact::ContactLaw::Kind::kElasticFoundation;
+  law.youngs_modulus = 10e6;
+  law.poisson = 0.45;
+  law.thickness = 2e-3;
+  m.elements.push_back(std::make_unique<contact::MeshContact>("c", m, 0, 1, law));
+  m.Finalize();
+  Data d(m);
+  InitializeState(m, d);
+  for (int i = 0; i < 5; ++i) StepRk4(m, d, 1e-6);  // warm-up: buffers reach their size
+  ASSERT_GT(d.element_out[2], 0.0);                 // in contact
+  const long before = g_allocations.load();
+  for (int i = 0; i < 20; ++i) StepRk4(m, d, 1e-6);
+  EXPECT_EQ(g_allocations.load() - before, 0);
 }
