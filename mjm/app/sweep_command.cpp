@@ -17,6 +17,7 @@
 
 #include "mjm/app/commands.hpp"
 #include "mjm/app/sweep.hpp"
+#include "mjm/app/yaml_case.hpp"
 #include "mjm/app/yaml_reader.hpp"
 #include "mjm/case/case_spec.hpp"
 #include "mjm/core/simulator.hpp"
@@ -40,73 +41,6 @@ using cli::SpecError;
 using cli::SpecReader;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::vector<std::string> Split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : s) {
-    if (c == sep) {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
-// The node a path token names below n: a map key, a list index, or the list item whose
-// 'name' is the token. Invalid node if there is none.
-YAML::Node Child(const YAML::Node& n, const std::string& tok) {
-  if (n.IsMap()) return n[tok];
-  if (n.IsSequence()) {
-    if (!tok.empty() && std::all_of(tok.begin(), tok.end(), ::isdigit)) {
-      const size_t i = std::stoul(tok);
-      return i < n.size() ? n[i] : YAML::Node(YAML::NodeType::Undefined);
-    }
-    for (const YAML::Node& item : n)
-      if (item.IsMap() && item["name"] && item["name"].as<std::string>() == tok) return item;
-  }
-  return YAML::Node(YAML::NodeType::Undefined);
-}
-
-// Sets the scalar at path in root (a clone: yaml-cpp nodes are references). The last key of a
-// map may be new (e.g. a damping the base case leaves at its default). Returns "" or an error.
-std::string SetPath(YAML::Node root, const std::string& path, const std::string& value) {
-  const std::vector<std::string> tok = Split(path, '.');
-  YAML::Node cur;
-  cur.reset(root);
-  for (size_t i = 0; i + 1 < tok.size(); ++i) {
-    YAML::Node next = Child(cur, tok[i]);
-    if (!next.IsDefined()) return "'" + path + "': the base case has nothing at '" + tok[i] + "'";
-    cur.reset(next);
-  }
-  const std::string& last = tok.back();
-  if (cur.IsMap()) {
-    if (cur[last].IsDefined() && !cur[last].IsScalar())
-      return "'" + path + "' is not a single value in the base case";
-    cur[last] = value;
-    return "";
-  }
-  YAML::Node item = Child(cur, last);
-  if (!item.IsDefined() || !item.IsScalar())
-    return "'" + path + "': the base case has no single value at '" + last + "'";
-  item = value;  // replaces the list item's value in place
-  return "";
-}
-
-// The shortest of %.15g / %.17g that reads back as exactly v.
-std::string Exact(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.15g", v);
-  if (std::strtod(buf, nullptr) != v) std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-std::string Value(double v, const std::string& unit) {
-  return unit.empty() ? Exact(v) : Exact(v) + " " + unit;
-}
 
 // splitmix64 (Steele, Lea & Flood 2014): a small generator with the same stream everywhere,
 // unlike the <random> distributions whose algorithms are left to the library.
@@ -176,14 +110,7 @@ struct Loaded {
 
 Loaded LoadBase(const Spec& spec) {
   Loaded l;
-  try {
-    l.root = YAML::LoadFile(spec.base_case);
-  } catch (const YAML::BadFile&) {
-    throw SpecError(spec.file + ": cannot read the base case '" + spec.base_case + "'");
-  } catch (const YAML::Exception& e) {
-    throw SpecError(spec.base_case + ":" + std::to_string(e.mark.line + 1) + ":" +
-                    std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
+  l.root = cli::LoadYaml(spec.base_case);
   l.base_dir = fs::path(spec.base_case).parent_path().string();
   return l;
 }
@@ -194,36 +121,23 @@ Result RunOne(const Spec& spec, const Loaded& base, const std::vector<double>& v
   const auto wall0 = std::chrono::steady_clock::now();
   const YAML::Node root = YAML::Clone(base.root);
   for (size_t p = 0; p < spec.parameters.size(); ++p) {
-    const std::string err =
-        SetPath(root, spec.parameters[p].path, Value(values[p], spec.parameters[p].unit));
+    const std::string err = cli::SetPath(root, spec.parameters[p].path,
+                                         cli::WithUnit(values[p], spec.parameters[p].unit));
     if (!err.empty()) return {"refused", err, r.outputs, 0};
   }
-  YAML::Emitter emit;
-  emit << root;
-  try {
-    const CaseSpec cs = ParseCaseString(
-        emit.c_str(), spec.base_case + " (variant " + std::to_string(index) + ")", base.base_dir);
-    if (cs.surrogate.present) return {"refused", "a sweep runs multibody cases", r.outputs, 0};
-    const Model model = Compile(cs);
-    std::vector<std::string> warnings;
-    CheckStability(cs, model, warnings);
-    Data data(model);
-    StatsSink sink(model, spec.outputs);
-    RunControl control;
-    control.stop = &g_stop;
-    const RunResult res = Simulate(model, data, sink, control);
-    r.status = res.status;
-    r.message = res.message;
-    if (res.status == "completed")
-      for (size_t o = 0; o < spec.outputs.size(); ++o)
-        r.outputs[o] = Statistic(sink.stats()[o], spec.outputs[o].stat);
-  } catch (const InputError& e) {
-    r.status = "refused";
-    r.message = e.what();
-  } catch (const std::exception& e) {
-    r.status = "refused";
-    r.message = e.what();
-  }
+  std::unique_ptr<StatsSink> sink;
+  const cli::YamlRun run = cli::RunYaml(
+      root, spec.base_case + " (variant " + std::to_string(index) + ")", base.base_dir,
+      [&](const Model& model) -> SampleSink& {
+        sink = std::make_unique<StatsSink>(model, spec.outputs);
+        return *sink;
+      },
+      &g_stop);
+  r.status = run.status;
+  r.message = run.message;
+  if (r.status == "completed")
+    for (size_t o = 0; o < spec.outputs.size(); ++o)
+      r.outputs[o] = Statistic(sink->stats()[o], spec.outputs[o].stat);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }
@@ -318,7 +232,7 @@ Spec ReadSpec(const std::string& path) {
   // every path must name a value of the base case, every channel one of its columns
   const Loaded base = LoadBase(s);
   for (size_t i = 0; i < s.parameters.size(); ++i) {
-    const std::string err = SetPath(YAML::Clone(base.root), s.parameters[i].path, "0");
+    const std::string err = cli::SetPath(YAML::Clone(base.root), s.parameters[i].path, "0");
     if (!err.empty()) r.Fail(ps[i]["path"], err);
   }
   try {
@@ -402,7 +316,7 @@ std::string Table(const Spec& spec, const std::vector<std::vector<double>>& vari
   char buf[48];
   for (size_t i = 0; i < which.size(); ++i) {
     s += std::to_string(which[i]);
-    for (double v : variants[which[i]]) s += "," + Exact(v);
+    for (double v : variants[which[i]]) s += "," + cli::ExactNumber(v);
     s += "," + results[i].status;
     for (double v : results[i].outputs) {
       if (std::isnan(v))

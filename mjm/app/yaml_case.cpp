@@ -1,0 +1,124 @@
+#include "mjm/app/yaml_case.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "mjm/app/commands.hpp"
+#include "mjm/app/yaml_reader.hpp"
+#include "mjm/case/case_spec.hpp"
+#include "mjm/core/input_error.hpp"
+#include "mjm/core/stability.hpp"
+
+namespace mjm::cli {
+
+namespace {
+std::vector<std::string> Split(const std::string& s, char sep) {
+  std::vector<std::string> out(1);
+  for (char c : s) {
+    if (c == sep)
+      out.emplace_back();
+    else
+      out.back() += c;
+  }
+  return out;
+}
+}  // namespace
+
+YAML::Node PathChild(const YAML::Node& n, const std::string& tok) {
+  if (n.IsMap()) return n[tok];
+  if (n.IsSequence()) {
+    if (!tok.empty() && std::all_of(tok.begin(), tok.end(), ::isdigit)) {
+      const size_t i = std::stoul(tok);
+      return i < n.size() ? n[i] : YAML::Node(YAML::NodeType::Undefined);
+    }
+    for (const YAML::Node& item : n)
+      if (item.IsMap() && item["name"] && item["name"].as<std::string>() == tok) return item;
+  }
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
+YAML::Node FindPath(const YAML::Node& root, const std::string& path) {
+  YAML::Node cur;
+  cur.reset(root);
+  for (const std::string& tok : Split(path, '.')) {
+    if (!cur.IsDefined()) break;
+    YAML::Node next = PathChild(cur, tok);
+    cur.reset(next);
+  }
+  return cur;
+}
+
+std::string SetPath(YAML::Node root, const std::string& path, const std::string& value) {
+  const std::vector<std::string> tok = Split(path, '.');
+  YAML::Node cur;
+  cur.reset(root);
+  for (size_t i = 0; i + 1 < tok.size(); ++i) {
+    YAML::Node next = PathChild(cur, tok[i]);
+    if (!next.IsDefined()) return "'" + path + "': the base case has nothing at '" + tok[i] + "'";
+    cur.reset(next);
+  }
+  const std::string& last = tok.back();
+  if (cur.IsMap()) {
+    if (cur[last].IsDefined() && !cur[last].IsScalar())
+      return "'" + path + "' is not a single value in the base case";
+    cur[last] = value;
+    return "";
+  }
+  YAML::Node item = PathChild(cur, last);
+  if (!item.IsDefined() || !item.IsScalar())
+    return "'" + path + "': the base case has no single value at '" + last + "'";
+  item = value;  // replaces the list item's value in place
+  return "";
+}
+
+std::string ExactNumber(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  if (std::strtod(buf, nullptr) != v) std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string WithUnit(double v, const std::string& unit) {
+  return unit.empty() ? ExactNumber(v) : ExactNumber(v) + " " + unit;
+}
+
+YAML::Node LoadYaml(const std::string& path) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw SpecError(path + ": cannot read the file");
+  } catch (const YAML::Exception& e) {
+    throw SpecError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                    std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+}
+
+YamlRun RunYaml(const YAML::Node& root, const std::string& label, const std::string& base_dir,
+                const std::function<SampleSink&(const Model&)>& sink,
+                const std::atomic<bool>* stop) {
+  YamlRun r;
+  YAML::Emitter emit;
+  emit << root;
+  try {
+    const CaseSpec cs = ParseCaseString(emit.c_str(), label, base_dir);
+    if (cs.surrogate.present) return {"refused", "a surrogate case is not run in time", {}};
+    const Model model = Compile(cs);
+    std::vector<std::string> warnings;
+    CheckStability(cs, model, warnings);
+    Data data(model);
+    RunControl control;
+    control.stop = stop;
+    r.result = Simulate(model, data, sink(model), control);
+    r.status = r.result.status;
+    r.message = r.result.message;
+  } catch (const std::exception& e) {  // InputError and the sinks' own errors
+    r.status = "refused";
+    r.message = e.what();
+  }
+  return r;
+}
+
+}  // namespace mjm::cli

@@ -1,0 +1,42 @@
+// Case variants made in memory (sweeps, diagnose): a case's YAML tree, values set at dotted
+// paths, and the variant parsed, compiled, stability-checked and run in process.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include "mjm/core/simulator.hpp"
+
+namespace mjm::cli {
+
+// The node a path token names below n: a map key, a list index, or the list item whose
+// 'name' is the token. Invalid (IsDefined() false) if there is none.
+YAML::Node PathChild(const YAML::Node& n, const std::string& token);
+// The node at a dotted path ("tissues.spring.stiffness"), invalid if there is none.
+YAML::Node FindPath(const YAML::Node& root, const std::string& path);
+// Sets the scalar at path in root (clone it first: yaml-cpp nodes are references). The last key
+// of a map may be new. Returns "" or what is wrong.
+std::string SetPath(YAML::Node root, const std::string& path, const std::string& value);
+
+// The shortest of %.15g / %.17g that reads back as exactly v; with a unit: "v unit".
+std::string ExactNumber(double v);
+std::string WithUnit(double v, const std::string& unit);
+
+// Reads a case file as YAML. Throws cli::SpecError (FILE:LINE:COL: message).
+YAML::Node LoadYaml(const std::string& path);
+
+struct YamlRun {
+  std::string status;  // completed | failed | interrupted | refused (parser, compiler, stability)
+  std::string message;
+  RunResult result;
+};
+// Runs the case tree root (label names it in messages; relative files resolve from base_dir).
+// sink(model) gives the sink for that model's samples; it lives with the caller.
+YamlRun RunYaml(const YAML::Node& root, const std::string& label, const std::string& base_dir,
+                const std::function<SampleSink&(const Model&)>& sink,
+                const std::atomic<bool>* stop = nullptr);
+
+}  // namespace mjm::cli
