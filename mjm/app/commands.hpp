@@ -59,6 +59,13 @@ struct SweepOptions {
   std::vector<std::string> gather_dirs;  // mjm sweep gather DIR…
 };
 int CmdSweep(const SweepOptions& opt);
+
+struct DiagnoseOptions {
+  std::string case_path, measured, out_dir, effects;
+  int threads = 0, max_effects = 3;
+  bool overwrite = false;
+};
+int CmdDiagnose(const DiagnoseOptions& opt);
 int CmdSweepGather(const SweepOptions& opt);
 // A surrogate case (closed-form analysis, `surrogate:` in the case file) into out_dir.
 int RunSurrogate(const CaseSpec& spec, const std::string& out_dir);

@@ -50,6 +50,23 @@ int main(int argc, char** argv) {
   cmd_gather->add_option("-o,--out", sweep.out_dir, "Output folder")->required();
   cmd_gather->add_flag("--overwrite", sweep.overwrite, "Replace an earlier table");
 
+  mjm::DiagnoseOptions diag;
+  auto* cmd_diag = app.add_subcommand(
+      "diagnose",
+      "Find where a case disagrees with measured channels, name the missing effect, add it with "
+      "fitted parameters and show the gap shrink (OUT/diagnosis.json, report.md, plots; "
+      "CASE.diagnosed.yaml beside the case)");
+  cmd_diag->add_option("case", diag.case_path, "Case file (YAML)")->required();
+  cmd_diag->add_option("--measured", diag.measured, "Measured channels (YAML mapping)")->required();
+  cmd_diag->add_option("--effects", diag.effects,
+                       "Only these candidates (comma list of ids or families, e.g. "
+                       "damping,mass:head)");
+  cmd_diag->add_option("-o,--out", diag.out_dir, "Output folder (default CASE.diagnose/)");
+  cmd_diag->add_option("--threads", diag.threads, "Worker threads (default: all cores)");
+  cmd_diag->add_option("--max-effects", diag.max_effects, "Effects added at most")
+      ->capture_default_str();
+  cmd_diag->add_flag("--overwrite", diag.overwrite, "Replace an earlier diagnosis");
+
   mjm::RegressOptions reg;
   auto* cmd_reg = app.add_subcommand(
       "regress",
@@ -187,6 +204,7 @@ int main(int argc, char** argv) {
   }
   if (*cmd_run) return mjm::CmdRun(run);
   if (*cmd_gather) return mjm::CmdSweepGather(sweep);
+  if (*cmd_diag) return mjm::CmdDiagnose(diag);
   if (*cmd_sweep) {
     if (sweep.sweep_file.empty() || sweep.out_dir.empty()) {
       std::fprintf(stderr, "mjm sweep: name a sweep file and -o OUT (see mjm sweep --help)\n");

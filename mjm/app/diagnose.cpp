@@ -1,0 +1,985 @@
+#include "mjm/app/diagnose.hpp"
+
+#include <unsupported/Eigen/NonLinearOptimization>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <memory>
+#include <set>
+#include <thread>
+
+#include "mjm/app/commands.hpp"
+#include "mjm/app/yaml_case.hpp"
+#include "mjm/app/yaml_reader.hpp"
+#include "mjm/case/units.hpp"
+#include "mjm/io/csv.hpp"
+#include "mjm/io/svg_plot.hpp"
+#include "mjm/io/writers.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mjm::diagnose {
+
+namespace {
+
+using cli::SpecError;
+using cli::SpecReader;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// White-noise level from second differences: for y = s + e with s smooth on the sampling scale,
+// Var(e_{i+1} − 2e_i + e_{i−1}) = 6σ². [unit of y]
+double NoiseFromSecondDifferences(const std::vector<double>& y) {
+  if (y.size() < 5) return 0;
+  double s = 0;
+  for (size_t i = 1; i + 1 < y.size(); ++i) {
+    const double d = y[i + 1] - 2 * y[i] + y[i - 1];
+    s += d * d;
+  }
+  return std::sqrt(s / (6.0 * static_cast<double>(y.size() - 2)));
+}
+
+// Records the requested model columns at every output sample.
+class SeriesSink final : public SampleSink {
+ public:
+  SeriesSink(const Model& model, const std::vector<std::string>& columns) {
+    const std::vector<std::string> cols[3] = {BodyColumns(model), TissueColumns(model, false),
+                                              TissueColumns(model, true)};
+    for (const std::string& name : columns) {
+      int file = -1, col = -1;
+      for (int f = 0; f < 3 && file < 0; ++f)
+        for (size_t c = 1; c < cols[f].size(); ++c)
+          if (cols[f][c] == name) file = f, col = static_cast<int>(c);
+      if (file < 0) throw std::runtime_error("the model has no output column '" + name + "'");
+      where_.push_back({file, col});
+      need_[file] = true;
+    }
+    values.resize(columns.size());
+  }
+  void Sample(const Model& model, const Data& data) override {
+    if (need_[0]) BodyRow(model, data, rows_[0]);
+    if (need_[1]) TissueRow(model, data, false, rows_[1]);
+    if (need_[2]) TissueRow(model, data, true, rows_[2]);
+    t.push_back(data.t);
+    for (size_t i = 0; i < where_.size(); ++i)
+      values[i].push_back(rows_[where_[i].first][where_[i].second]);
+  }
+  std::vector<double> t;
+  std::vector<std::vector<double>> values;
+
+ private:
+  std::vector<std::pair<int, int>> where_;
+  bool need_[3] = {false, false, false};
+  std::vector<double> rows_[3];
+};
+
+double Interpolate(const std::vector<double>& t, const std::vector<double>& y, double x) {
+  if (t.empty() || x < t.front() - 1e-12 || x > t.back() + 1e-12) return kNaN;
+  const auto it = std::lower_bound(t.begin(), t.end(), x);
+  if (it == t.begin()) return y.front();
+  if (it == t.end()) return y.back();
+  const size_t i = static_cast<size_t>(it - t.begin());
+  const double w = (x - t[i - 1]) / (t[i] - t[i - 1]);
+  return y[i - 1] + w * (y[i] - y[i - 1]);
+}
+
+// The model's channels at the measured times (NaN where the run did not reach).
+struct Prediction {
+  std::string status, message;
+  std::vector<std::vector<double>> y;  // per channel, per measured sample
+};
+
+struct Problem {
+  const Measured* measured;
+  std::string label, base_dir;
+  std::vector<std::string> columns;
+};
+
+Prediction Predict(const Problem& pb, const YAML::Node& root) {
+  Prediction p;
+  std::unique_ptr<SeriesSink> sink;
+  const cli::YamlRun run =
+      cli::RunYaml(root, pb.label, pb.base_dir, [&](const Model& model) -> SampleSink& {
+        sink = std::make_unique<SeriesSink>(model, pb.columns);
+        return *sink;
+      });
+  p.status = run.status;
+  p.message = run.message;
+  const auto& ch = pb.measured->channels;
+  p.y.resize(ch.size());
+  for (size_t c = 0; c < ch.size(); ++c) {
+    p.y[c].assign(ch[c].t.size(), kNaN);
+    if (!sink || run.status != "completed") continue;
+    for (size_t i = 0; i < ch[c].t.size(); ++i)
+      p.y[c][i] = Interpolate(sink->t, sink->values[c], ch[c].t[i]);
+  }
+  return p;
+}
+
+enum class Part { kFit, kHeldOut, kAll };
+
+bool InPart(const Channel& c, size_t i, Part part) {
+  if (part == Part::kAll) return true;
+  const bool first = c.t[i] < 0.5 * (c.t0 + c.t1);
+  return part == Part::kFit ? first : !first;
+}
+
+// Normalised residuals (model − measured)/sd over a part; a failed run gives a large constant so
+// that the fit steps back.
+Eigen::VectorXd Residuals(const Measured& m, const Prediction& p, Part part) {
+  std::vector<double> r;
+  for (size_t c = 0; c < m.channels.size(); ++c) {
+    const Channel& ch = m.channels[c];
+    for (size_t i = 0; i < ch.t.size(); ++i) {
+      if (!InPart(ch, i, part)) continue;
+      const double v = (p.y[c][i] - ch.y[i]) / ch.sd[i];
+      r.push_back(std::isfinite(v) ? v : 1e3);
+    }
+  }
+  return Eigen::Map<Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()));
+}
+
+double Rms(const Eigen::VectorXd& r) {
+  return r.size() ? std::sqrt(r.squaredNorm() / static_cast<double>(r.size())) : 0.0;
+}
+
+// AICc for Gaussian residuals of known scale... with the scale unknown: N ln(RSS/N) + 2k +
+// 2k(k+1)/(N−k−1) (Hurvich & Tsai 1989).
+double Aicc(double rss, int n, int k) {
+  const double nn = n;
+  return nn * std::log(std::max(rss, 1e-300) / nn) + 2.0 * k +
+         (n - k - 1 > 0 ? 2.0 * k * (k + 1) / (nn - k - 1) : 1e300);
+}
+
+// Significant disagreement: RMS² of the normalised residual beyond the 5σ spread of a χ²/N of
+// pure noise, 1 + 5 √(2/N).
+bool Significant(const Eigen::VectorXd& r) {
+  if (r.size() == 0) return false;
+  const double n = static_cast<double>(r.size());
+  return r.squaredNorm() / n > 1 + 5 * std::sqrt(2 / n);
+}
+
+// Where and how a channel disagrees (step 2).
+nlohmann::json Locate(const Channel& ch, const std::vector<double>& model) {
+  nlohmann::json j;
+  const size_t n = ch.t.size();
+  std::vector<double> r(n);
+  double mean = 0, pos = 0, ss = 0;
+  for (size_t i = 0; i < n; ++i) {
+    r[i] = (model[i] - ch.y[i]) / ch.sd[i];
+    if (!std::isfinite(r[i])) r[i] = 0;
+    mean += r[i];
+    pos += r[i] > 0;
+    ss += r[i] * r[i];
+  }
+  mean /= std::max<size_t>(n, 1);
+  const double rms = std::sqrt(ss / std::max<size_t>(n, 1));
+  j["channel"] = ch.name;
+  j["rms_over_noise"] = rms;
+  j["noise"] = ch.sd.empty() ? 0.0 : ch.sd[0];
+  j["noise_estimated"] = ch.sd_estimated;
+  // windows: runs of at least 5 samples beyond 3 noise levels
+  nlohmann::json windows = nlohmann::json::array();
+  for (size_t i = 0; i < n;) {
+    if (std::abs(r[i]) <= 3) {
+      ++i;
+      continue;
+    }
+    size_t k = i;
+    double peak = 0;
+    while (k < n && std::abs(r[k]) > 3) peak = std::max(peak, std::abs(r[k])), ++k;
+    if (k - i >= 5) windows.push_back({{"from", ch.t[i]}, {"to", ch.t[k - 1]}, {"peak", peak}});
+    i = k;
+  }
+  j["windows"] = windows;
+  // structure: bias, scaling (residual against the measured signal), lag (best shift of the
+  // model against the measurement), growth with amplitude and with rate, one-sidedness
+  double ym = 0;
+  for (double v : ch.y) ym += v;
+  ym /= std::max<size_t>(n, 1);
+  double syy = 0, sry = 0, sa = 0, sra = 0, saa = 0, sv = 0, srv = 0, svv = 0, srr = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double dy = ch.y[i] - ym, a = std::abs(dy);
+    const double rate = i + 1 < n ? (ch.y[i + 1] - ch.y[i]) / (ch.t[i + 1] - ch.t[i]) : 0;
+    syy += dy * dy, sry += r[i] * dy;
+    sa += a, sra += std::abs(r[i]) * a, saa += a * a;
+    sv += rate, srv += r[i] * rate, svv += rate * rate;
+    srr += r[i] * r[i];
+  }
+  auto corr = [&](double sxy, double sxx, double sx, double sy) {
+    const double nn = static_cast<double>(n);
+    const double cov = sxy - sx * sy / nn, vx = sxx - sx * sx / nn, vy = srr - sy * sy / nn;
+    return vx > 0 && vy > 0 ? cov / std::sqrt(vx * vy) : 0.0;
+  };
+  double sr = 0, sabs = 0;
+  for (double v : r) sr += v, sabs += std::abs(v);
+  j["structure"] = {{"bias_over_noise", mean},
+                    {"scaling", syy > 0 ? sry / syy * (ch.sd.empty() ? 1 : ch.sd[0]) : 0.0},
+                    {"grows_with_amplitude", corr(sra, saa, sa, sabs)},
+                    {"follows_rate", corr(srv, svv, sv, sr)},
+                    {"fraction_positive", n ? pos / n : 0.0}};
+  // lag: the shift of the model (in samples, ±10 % of the window) that best matches
+  const int max_lag = static_cast<int>(n / 10);
+  int best_lag = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (int L = -max_lag; L <= max_lag; ++L) {
+    double s = 0;
+    int cnt = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const long k = static_cast<long>(i) + L;
+      if (k < 0 || k >= static_cast<long>(n) || !std::isfinite(model[k])) continue;
+      const double d = model[k] - ch.y[i];
+      s += d * d, ++cnt;
+    }
+    if (cnt > 0 && s / cnt < best) best = s / cnt, best_lag = L;
+  }
+  j["structure"]["lag_s"] =
+      n > 1 ? best_lag * (ch.t.back() - ch.t.front()) / static_cast<double>(n - 1) : 0.0;
+  return j;
+}
+
+// θ in (lo, hi) from an unbounded u: lo + (hi − lo)(1 + tanh u)/2.
+double ToTheta(const ParameterSpec& p, double u) {
+  return p.lo + (p.hi - p.lo) * 0.5 * (1 + std::tanh(u));
+}
+double ToU(const ParameterSpec& p, double theta) {
+  const double x = std::clamp(2 * (theta - p.lo) / (p.hi - p.lo) - 1, -0.999, 0.999);
+  return std::atanh(x);
+}
+
+struct Fit {
+  const Effect* effect = nullptr;
+  std::vector<double> theta, sigma;  // fitted values, 1σ uncertainty
+  std::vector<std::vector<double>> correlation;
+  double rss_fit = 0, aicc = 0, heldout_rms = 0, all_rms = 0;
+  int n_fit = 0, evaluations = 0;
+  bool at_bound = false, identifiable = true, ok = false;
+  std::string message;
+};
+
+// LM on the unbounded parameters; residuals of the chosen part; forward-difference Jacobian
+// (a step of 1e-4 in u: the simulations are smooth in their parameters, and a step far above
+// an adaptive integrator's tolerance keeps the difference quotient clean).
+struct FitFunctor {
+  using Scalar = double;
+  using InputType = Eigen::VectorXd;
+  using ValueType = Eigen::VectorXd;
+  using JacobianType = Eigen::MatrixXd;
+  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
+  const Problem* pb;
+  const YAML::Node* base;
+  const Effect* effect;
+  Part part;
+  int n_values;
+  mutable int evaluations = 0;
+  int inputs() const { return static_cast<int>(effect->parameters.size()); }
+  int values() const { return n_values; }
+  Eigen::VectorXd Eval(const Eigen::VectorXd& u) const {
+    ++evaluations;
+    std::vector<double> th(u.size());
+    for (Eigen::Index i = 0; i < u.size(); ++i) th[i] = ToTheta(effect->parameters[i], u[i]);
+    const YAML::Node root = YAML::Clone(*base);
+    if (!effect->apply(root, th).empty()) return Eigen::VectorXd::Constant(n_values, 1e3);
+    return Residuals(*pb->measured, Predict(*pb, root), part);
+  }
+  int operator()(const Eigen::VectorXd& u, Eigen::VectorXd& f) const {
+    f = Eval(u);
+    return 0;
+  }
+  int df(const Eigen::VectorXd& u, Eigen::MatrixXd& J) const {
+    const Eigen::VectorXd f0 = Eval(u);
+    J.resize(n_values, u.size());
+    for (Eigen::Index k = 0; k < u.size(); ++k) {
+      Eigen::VectorXd v = u;
+      const double h = 1e-4 * std::max(1.0, std::abs(u[k]));
+      v[k] += h;
+      J.col(k) = (Eval(v) - f0) / h;
+    }
+    return 0;
+  }
+};
+
+Fit FitEffect(const Problem& pb, const YAML::Node& base, const Effect& e, Part part,
+              const std::vector<double>* start) {
+  Fit out;
+  out.effect = &e;
+  const int n_fit = static_cast<int>(Residuals(*pb.measured, Predict(pb, base), part).size());
+  FitFunctor f{&pb, &base, &e, part, n_fit};
+  const int k = f.inputs();
+  Eigen::VectorXd u(k);
+  for (int i = 0; i < k; ++i)
+    u[i] = ToU(e.parameters[i], start ? (*start)[i] : e.parameters[i].initial);
+  Eigen::LevenbergMarquardt<FitFunctor> lm(f);
+  lm.parameters.maxfev = 60;  // Jacobian evaluations: each is k + 1 simulations
+  lm.parameters.xtol = 1e-8;
+  lm.parameters.ftol = 1e-10;
+  lm.minimize(u);
+  out.evaluations = f.evaluations;
+  for (int i = 0; i < k; ++i) out.theta.push_back(ToTheta(e.parameters[i], u[i]));
+  const Eigen::VectorXd r = f.Eval(u);
+  out.n_fit = n_fit;
+  out.rss_fit = r.squaredNorm();
+  out.aicc = Aicc(out.rss_fit, n_fit, k);
+  // uncertainty: s² (J_θᵀ J_θ)⁻¹ with J_θ = J_u du/dθ
+  Eigen::MatrixXd J;
+  f.df(u, J);
+  for (int i = 0; i < k; ++i) {
+    const ParameterSpec& p = e.parameters[i];
+    const double dtheta_du = (p.hi - p.lo) * 0.5 * (1 - std::tanh(u[i]) * std::tanh(u[i]));
+    J.col(i) /= dtheta_du;
+    const double margin = 0.01 * (p.hi - p.lo);
+    if (out.theta[i] < p.lo + margin || out.theta[i] > p.hi - margin) out.at_bound = true;
+  }
+  const Eigen::MatrixXd JtJ = J.transpose() * J;
+  const double s2 = n_fit > k ? out.rss_fit / (n_fit - k) : 0;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(JtJ);
+  out.correlation.assign(k, std::vector<double>(k, kNaN));
+  out.sigma.assign(k, kNaN);
+  if (lu.isInvertible()) {
+    const Eigen::MatrixXd cov = s2 * lu.inverse();
+    for (int i = 0; i < k; ++i) out.sigma[i] = std::sqrt(std::max(0.0, cov(i, i)));
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; j < k; ++j) {
+        out.correlation[i][j] = cov(i, j) / std::sqrt(cov(i, i) * cov(j, j));
+        if (i != j && !(std::abs(out.correlation[i][j]) < 0.99)) out.identifiable = false;
+      }
+  } else {
+    out.identifiable = false;
+  }
+  out.ok = std::isfinite(out.rss_fit) && out.rss_fit < 1e3 * 1e3 * n_fit * 0.5;
+  return out;
+}
+
+std::string Q(double v, const std::string& unit) {
+  return cli::WithUnit(v, unit);
+}
+
+// Reads a quantity scalar of the case ("0.2 N/mm", 200) in SI; NaN when it is not one.
+double CaseQuantity(const YAML::Node& n) {
+  if (!n.IsDefined() || !n.IsScalar()) return kNaN;
+  std::string err;
+  const auto q = ParseQuantity(n.as<std::string>(), err);
+  return q ? q->value : kNaN;
+}
+
+}  // namespace
+
+Measured ReadMeasured(const std::string& path) {
+  SpecReader r(path);
+  const YAML::Node root = cli::LoadYaml(path);
+  if (!root.IsMap() || !root["channels"] || !root["channels"].IsSequence())
+    r.Fail(root, "expected 'channels:' with a list of measured channels");
+  r.Keys(root, {"description", "source", "channels", "effects"});
+  Measured m;
+  m.file = path;
+  for (const YAML::Node& c : root["channels"]) {
+    if (!c.IsMap()) r.Fail(c, "a channel is a map");
+    r.Keys(c, {"name", "file", "time_column", "time_unit", "value_column", "unit", "sd",
+               "sd_column", "model", "window"});
+    Channel ch;
+    ch.name = r.Str(c, "name");
+    ch.model_column = r.Str(c, "model");
+    const std::string file = (fs::path(path).parent_path() / r.Str(c, "file")).string();
+    CsvTable table;
+    try {
+      table = ReadCsv(file, r.Str(c, "file"));
+    } catch (const std::exception& e) {
+      r.Fail(c["file"], e.what());
+    }
+    const std::string tc = c["time_column"] ? c["time_column"].as<std::string>() : "t";
+    const std::string vc = r.Str(c, "value_column");
+    const auto* tcol = table.Find(tc);
+    const auto* vcol = table.Find(vc);
+    if (!tcol) r.Fail(c, "'" + file + "' has no column '" + tc + "' (" + table.NameList() + ")");
+    if (!vcol) r.Fail(c, "'" + file + "' has no column '" + vc + "' (" + table.NameList() + ")");
+    const double tu = r.Unit(c, "time_unit", 1.0), vu = r.Unit(c, "unit", 1.0);
+    const std::vector<double>* sdcol = nullptr;
+    if (c["sd_column"]) {
+      sdcol = table.Find(c["sd_column"].as<std::string>());
+      if (!sdcol) r.Fail(c["sd_column"], "no column '" + c["sd_column"].as<std::string>() + "'");
+    }
+    double t0 = -1e300, t1 = 1e300;
+    if (c["window"]) {
+      if (!c["window"].IsSequence() || c["window"].size() != 2)
+        r.Fail(c["window"], "'window' is [begin, end] with time units");
+      t0 = r.Quantity(c["window"][0], "window");
+      t1 = r.Quantity(c["window"][1], "window");
+      if (!(t1 > t0)) r.Fail(c["window"], "'window' must end after it begins");
+    }
+    for (size_t i = 0; i < tcol->size(); ++i) {
+      const double t = (*tcol)[i] * tu;
+      if (t < t0 || t > t1) continue;
+      ch.t.push_back(t);
+      ch.y.push_back((*vcol)[i] * vu);
+      if (sdcol) ch.sd.push_back((*sdcol)[i] * vu);
+    }
+    if (ch.t.size() < 10) r.Fail(c, "fewer than 10 samples in the window");
+    for (size_t i = 1; i < ch.t.size(); ++i)
+      if (!(ch.t[i] > ch.t[i - 1])) r.Fail(c, "the time column must increase");
+    ch.t0 = ch.t.front();
+    ch.t1 = ch.t.back();
+    if (c["sd"]) {
+      const double sd = r.Quantity(c["sd"], "sd");
+      ch.sd.assign(ch.t.size(), sd);
+    } else if (!sdcol) {
+      ch.sd.assign(ch.t.size(), NoiseFromSecondDifferences(ch.y));
+      ch.sd_estimated = true;
+    }
+    for (double s : ch.sd)
+      if (!(s > 0))
+        r.Fail(c,
+               "the measurement uncertainty must be positive (give 'sd' or 'sd_column': the "
+               "estimate from the data is zero)");
+    m.channels.push_back(std::move(ch));
+  }
+  if (m.channels.empty()) r.Fail(root["channels"], "no channels");
+  if (const YAML::Node es = root["effects"]) {
+    if (!es.IsSequence()) r.Fail(es, "'effects' is a list of {name, meaning, parameters}");
+    for (const YAML::Node& e : es) {
+      r.Keys(e, {"name", "meaning", "parameters"});
+      Effect ef;
+      ef.id = "user:" + r.Str(e, "name");
+      ef.family = "user effect '" + r.Str(e, "name") + "'";
+      ef.meaning = e["meaning"] ? e["meaning"].as<std::string>() : "";
+      std::vector<std::string> paths;
+      const YAML::Node ps = e["parameters"];
+      if (!ps || !ps.IsSequence() || ps.size() == 0)
+        r.Fail(e, "an effect needs 'parameters: [{path, unit, min, max, initial}]'");
+      for (const YAML::Node& p : ps) {
+        r.Keys(p, {"path", "unit", "min", "max", "initial"});
+        ParameterSpec q;
+        q.name = r.Str(p, "path");
+        q.unit = p["unit"] ? p["unit"].as<std::string>() : "";
+        if (!p["min"] || !p["max"]) r.Fail(p, "a parameter needs 'min' and 'max'");
+        q.lo = p["min"].as<double>();
+        q.hi = p["max"].as<double>();
+        if (!(q.hi > q.lo)) r.Fail(p, "'max' must be greater than 'min'");
+        q.initial = p["initial"] ? p["initial"].as<double>() : 0.5 * (q.lo + q.hi);
+        paths.push_back(q.name);
+        ef.parameters.push_back(q);
+      }
+      const auto params = ef.parameters;
+      ef.apply = [params](YAML::Node root, const std::vector<double>& th) {
+        for (size_t i = 0; i < params.size(); ++i) {
+          const std::string err = cli::SetPath(root, params[i].name, Q(th[i], params[i].unit));
+          if (!err.empty()) return err;
+        }
+        return std::string();
+      };
+      m.user_effects.push_back(std::move(ef));
+    }
+  }
+  return m;
+}
+
+std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>& user) {
+  std::vector<Effect> out;
+  const YAML::Node tissues = root["tissues"];
+  const YAML::Node bodies = root["bodies"];
+  // the heaviest free body, for damping bounds
+  double m_max = 0;
+  if (bodies && bodies.IsSequence())
+    for (const YAML::Node& b : bodies) {
+      const std::string type = b["type"] ? b["type"].as<std::string>() : "free";
+      if (type == "free" && b["mass"]) m_max = std::max(m_max, CaseQuantity(b["mass"]));
+    }
+  if (tissues && tissues.IsSequence()) {
+    // 1. viscous damping in a tissue group (all elements of a type share one coefficient)
+    for (const char* group : {"spring_dashpot", "ligament"}) {
+      std::vector<std::string> names;
+      double k_max = 0, c_now = 0;
+      for (const YAML::Node& t : tissues) {
+        if (!t["type"] || t["type"].as<std::string>() != group || !t["name"]) continue;
+        names.push_back(t["name"].as<std::string>());
+        if (t["stiffness"]) k_max = std::max(k_max, CaseQuantity(t["stiffness"]));
+        if (t["law"] && t["law"]["stiffness"])
+          k_max = std::max(k_max, CaseQuantity(t["law"]["stiffness"]));
+        if (t["damping"]) c_now = std::max(c_now, CaseQuantity(t["damping"]));
+      }
+      if (names.empty()) continue;
+      Effect e;
+      e.id = std::string("damping:") + group;
+      e.family = "viscous damping in a tissue group";
+      e.meaning = std::string("the ") + group +
+                  " elements dissipate energy in proportion to their lengthening rate "
+                  "(Kelvin-Voigt), which the model leaves out or underestimates";
+      // up to four times critical for the stiffest element on the heaviest body
+      const double c_max =
+          std::isfinite(k_max) && k_max > 0 && m_max > 0 ? 4 * std::sqrt(k_max * m_max) : 1e3;
+      e.parameters.push_back(
+          {"damping", "N*s/m", 0.0, std::max(c_max, 2 * c_now), std::max(c_now, 0.01 * c_max)});
+      e.apply = [names](YAML::Node r, const std::vector<double>& th) {
+        for (const std::string& n : names) {
+          const std::string err = cli::SetPath(r, "tissues." + n + ".damping", Q(th[0], "N*s/m"));
+          if (!err.empty()) return err;
+        }
+        return std::string();
+      };
+      out.push_back(e);
+    }
+    for (const YAML::Node& t : tissues) {
+      if (!t["type"] || !t["name"]) continue;
+      const std::string type = t["type"].as<std::string>(), name = t["name"].as<std::string>();
+      // 2. toe region of a ligament with a linear law (in strain)
+      const YAML::Node law = t["law"];
+      if (type == "ligament" && law && law["type"] && law["type"].as<std::string>() == "linear" &&
+          law["variable"] && law["variable"].as<std::string>() == "strain") {
+        const double k = CaseQuantity(law["stiffness"]);
+        if (std::isfinite(k)) {
+          Effect e;
+          e.id = "toe_region:" + name;
+          e.family = "ligament toe-region nonlinearity";
+          e.meaning = "ligament '" + name +
+                      "' stiffens gradually as its collagen fibres straighten (Blankevoort "
+                      "1991: k e^2/(4 e_l) up to 2 e_l), where the model has it linear from slack";
+          e.parameters.push_back({"transition_strain", "", 0.002, 0.2, 0.03});
+          e.apply = [name, k](YAML::Node r, const std::vector<double>& th) {
+            YAML::Node lig = cli::FindPath(r, "tissues." + name);
+            if (!lig.IsDefined()) return std::string("no ligament '" + name + "'");
+            YAML::Node nl(YAML::NodeType::Map);
+            nl["type"] = "blankevoort";
+            nl["stiffness"] = Q(k, "N");
+            nl["transition_strain"] = cli::ExactNumber(th[0]);
+            lig["law"] = nl;
+            return std::string();
+          };
+          out.push_back(e);
+        }
+      }
+      // 3. slack length / pre-strain error
+      if (type == "spring_dashpot" && t["rest_length"]) {
+        const double L0 = CaseQuantity(t["rest_length"]);
+        if (std::isfinite(L0) && L0 > 0) {
+          Effect e;
+          e.id = "slack:" + name;
+          e.family = "slack length / pre-strain error";
+          e.meaning = "the rest length of '" + name + "' differs from the model's";
+          e.parameters.push_back({"rest_length", "m", 0.8 * L0, 1.2 * L0, L0});
+          e.apply = [name](YAML::Node r, const std::vector<double>& th) {
+            return cli::SetPath(r, "tissues." + name + ".rest_length", Q(th[0], "m"));
+          };
+          out.push_back(e);
+        }
+      }
+      if (type == "ligament" && t["reference_strain"]) {
+        const double e0 = CaseQuantity(t["reference_strain"]);
+        if (std::isfinite(e0)) {
+          Effect e;
+          e.id = "slack:" + name;
+          e.family = "slack length / pre-strain error";
+          e.meaning = "ligament '" + name + "' is pre-strained differently at the reference pose";
+          e.parameters.push_back({"reference_strain", "", e0 - 0.1, e0 + 0.1, e0});
+          e.apply = [name](YAML::Node r, const std::vector<double>& th) {
+            return cli::SetPath(r, "tissues." + name + ".reference_strain",
+                                cli::ExactNumber(th[0]));
+          };
+          out.push_back(e);
+        }
+      }
+    }
+  }
+  // 4. mass error of a free body
+  if (bodies && bodies.IsSequence())
+    for (const YAML::Node& b : bodies) {
+      const std::string type = b["type"] ? b["type"].as<std::string>() : "free";
+      if (type != "free" || !b["mass"] || !b["name"]) continue;
+      const double m0 = CaseQuantity(b["mass"]);
+      if (!(m0 > 0)) continue;
+      const std::string name = b["name"].as<std::string>();
+      Effect e;
+      e.id = "mass:" + name;
+      e.family = "mass error of a body";
+      e.meaning = "body '" + name + "' is heavier or lighter than the model says";
+      e.parameters.push_back({"mass", "kg", 0.5 * m0, 2 * m0, m0});
+      e.apply = [name](YAML::Node r, const std::vector<double>& th) {
+        return cli::SetPath(r, "bodies." + name + ".mass", Q(th[0], "kg"));
+      };
+      out.push_back(e);
+    }
+  // 5. gravity, when the case has none
+  bool has_gravity = false;
+  if (const YAML::Node g = root["gravity"]; g && g.IsSequence())
+    for (const YAML::Node& c : g) has_gravity |= std::abs(CaseQuantity(c)) > 0;
+  if (!has_gravity) {
+    Effect e;
+    e.id = "gravity";
+    e.family = "gravity";
+    e.meaning = "the bodies' weight (along world -z) acts but the model has no gravity";
+    e.parameters.push_back({"g", "m/s^2", 0.0, 20.0, 1.0});
+    e.apply = [](YAML::Node r, const std::vector<double>& th) {
+      YAML::Node g(YAML::NodeType::Sequence);
+      g.push_back(0);
+      g.push_back(0);
+      g.push_back(Q(-th[0], "m/s^2"));
+      r["gravity"] = g;
+      return std::string();
+    };
+    out.push_back(e);
+  }
+  for (const Effect& e : user) out.push_back(e);
+  return out;
+}
+
+nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
+                        const std::string& base_dir, const Measured& measured, const Options& opt,
+                        YAML::Node* augmented, nlohmann::json* plots) {
+  Problem pb{&measured, case_label, base_dir, {}};
+  for (const Channel& c : measured.channels) pb.columns.push_back(c.model_column);
+  YAML::Node current = YAML::Clone(root);
+  std::vector<Effect> candidates = Candidates(root, measured.user_effects);
+  if (!opt.only.empty()) {
+    std::vector<Effect> kept;
+    for (const Effect& e : candidates)
+      for (const std::string& o : opt.only)
+        if (e.id == o || e.id.rfind(o + ":", 0) == 0) {
+          kept.push_back(e);
+          break;
+        }
+    candidates = kept;
+  }
+  nlohmann::json j;
+  j["format"] = "mjm diagnosis 1";
+  j["case"] = case_label;
+  j["measured"] = measured.file;
+  j["candidates"] = nlohmann::json::array();
+  for (const Effect& e : candidates) {
+    nlohmann::json ps = nlohmann::json::array();
+    for (const auto& p : e.parameters)
+      ps.push_back({{"name", p.name}, {"unit", p.unit}, {"min", p.lo}, {"max", p.hi}});
+    j["candidates"].push_back(
+        {{"id", e.id}, {"family", e.family}, {"meaning", e.meaning}, {"parameters", ps}});
+  }
+  const Prediction baseline = Predict(pb, current);
+  if (baseline.status != "completed")
+    throw std::runtime_error(case_label + ": the case itself does not run: " + baseline.message);
+  j["iterations"] = nlohmann::json::array();
+  j["added"] = nlohmann::json::array();
+  std::set<std::string> used;
+  Prediction now = baseline;
+  for (int iter = 0; iter < opt.max_effects; ++iter) {
+    nlohmann::json it;
+    const Eigen::VectorXd r_all = Residuals(measured, now, Part::kAll);
+    const Eigen::VectorXd r_fit = Residuals(measured, now, Part::kFit);
+    const Eigen::VectorXd r_held = Residuals(measured, now, Part::kHeldOut);
+    it["rms_over_noise"] = Rms(r_all);
+    it["located"] = nlohmann::json::array();
+    for (size_t c = 0; c < measured.channels.size(); ++c)
+      it["located"].push_back(Locate(measured.channels[c], now.y[c]));
+    if (!Significant(r_all)) {
+      it["verdict"] = "no significant disagreement: the residual is within the noise";
+      j["iterations"].push_back(it);
+      break;
+    }
+    const double aicc0 = Aicc(r_fit.squaredNorm(), static_cast<int>(r_fit.size()), 0);
+    const double held0 = Rms(r_held);
+    // fit every unused candidate on the first halves, in parallel
+    std::vector<const Effect*> todo;
+    for (const Effect& e : candidates)
+      if (!used.count(e.id)) todo.push_back(&e);
+    std::vector<Fit> fits(todo.size());
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+      for (size_t i; (i = next.fetch_add(1)) < todo.size();) {
+        fits[i] = FitEffect(pb, current, *todo[i], Part::kFit, nullptr);
+        // held-out error of the fitted candidate
+        const YAML::Node trial = YAML::Clone(current);
+        todo[i]->apply(trial, fits[i].theta);
+        const Prediction p = Predict(pb, trial);
+        fits[i].heldout_rms = Rms(Residuals(measured, p, Part::kHeldOut));
+        fits[i].all_rms = Rms(Residuals(measured, p, Part::kAll));
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < std::max(1, opt.threads); ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    // judge
+    const Fit* best = nullptr;
+    nlohmann::json scored = nlohmann::json::array();
+    for (Fit& f : fits) {
+      std::string verdict = "accepted";
+      if (!f.ok)
+        verdict = "rejected: the fit failed";
+      else if (f.at_bound)
+        verdict = "rejected: a parameter sits on its bound";
+      else if (!f.identifiable)
+        verdict = "rejected: not identifiable (parameters correlated beyond 0.99)";
+      else if (!(f.aicc - aicc0 < -10))
+        verdict = "rejected: AICc does not improve by 10";
+      else if (!(f.heldout_rms < 0.95 * held0))
+        verdict = "rejected: no better on the held-out half";
+      f.message = verdict;
+      nlohmann::json th = nlohmann::json::array();
+      for (size_t k = 0; k < f.theta.size(); ++k)
+        th.push_back({{"name", f.effect->parameters[k].name},
+                      {"value", f.theta[k]},
+                      {"sigma", std::isfinite(f.sigma[k]) ? nlohmann::json(f.sigma[k]) : nullptr},
+                      {"unit", f.effect->parameters[k].unit}});
+      scored.push_back({{"id", f.effect->id},
+                        {"parameters", th},
+                        {"delta_aicc", f.aicc - aicc0},
+                        {"heldout_rms_over_noise", f.heldout_rms},
+                        {"all_rms_over_noise", f.all_rms},
+                        {"simulations", f.evaluations},
+                        {"verdict", verdict}});
+      if (verdict == "accepted" && (!best || f.heldout_rms < best->heldout_rms)) best = &f;
+    }
+    it["baseline_heldout_rms_over_noise"] = held0;
+    it["candidates"] = scored;
+    if (!best) {
+      it["verdict"] = "the disagreement is significant but no candidate explains it";
+      j["iterations"].push_back(it);
+      break;
+    }
+    // add the winner, refit on all the data from the first-half values
+    const Effect& e = *best->effect;
+    Fit final = FitEffect(pb, current, e, Part::kAll, &best->theta);
+    e.apply(current, final.theta);
+    used.insert(e.id);
+    now = Predict(pb, current);
+    nlohmann::json th = nlohmann::json::array();
+    for (size_t k = 0; k < final.theta.size(); ++k)
+      th.push_back(
+          {{"name", e.parameters[k].name},
+           {"value", final.theta[k]},
+           {"sigma", std::isfinite(final.sigma[k]) ? nlohmann::json(final.sigma[k]) : nullptr},
+           {"unit", e.parameters[k].unit}});
+    nlohmann::json chosen = {{"id", e.id},
+                             {"family", e.family},
+                             {"meaning", e.meaning},
+                             {"parameters", th},
+                             {"rms_over_noise_before", Rms(r_all)},
+                             {"rms_over_noise_after", Rms(Residuals(measured, now, Part::kAll))}};
+    // why it beats the runners-up
+    nlohmann::json runners = nlohmann::json::array();
+    for (const Fit& f : fits)
+      if (&f != best && f.message == "accepted")
+        runners.push_back({{"id", f.effect->id}, {"heldout_rms_over_noise", f.heldout_rms}});
+    chosen["runners_up"] = runners;
+    it["chosen"] = chosen;
+    j["added"].push_back(chosen);
+    j["iterations"].push_back(it);
+  }
+  // the gap per channel before and after
+  j["gap"] = nlohmann::json::array();
+  for (size_t c = 0; c < measured.channels.size(); ++c) {
+    const Channel& ch = measured.channels[c];
+    auto gap = [&](const std::vector<double>& y) {
+      double ss = 0, mx = 0, lo = 1e300, hi = -1e300;
+      int in = 0;
+      for (size_t i = 0; i < ch.t.size(); ++i) {
+        const double d = y[i] - ch.y[i];
+        ss += d * d;
+        mx = std::max(mx, std::abs(d));
+        lo = std::min(lo, ch.y[i]), hi = std::max(hi, ch.y[i]);
+        in += std::abs(d) <= 2 * ch.sd[i];
+      }
+      const double n = static_cast<double>(ch.t.size());
+      return nlohmann::json{{"nrmse", hi > lo ? std::sqrt(ss / n) / (hi - lo) : 0.0},
+                            {"max_error", mx},
+                            {"within_2sd", in / n}};
+    };
+    j["gap"].push_back({{"channel", ch.name},
+                        {"noise", ch.sd[0]},
+                        {"before", gap(baseline.y[c])},
+                        {"after", gap(now.y[c])}});
+    if (plots)
+      (*plots)[ch.name] = {
+          {"t", ch.t}, {"measured", ch.y}, {"baseline", baseline.y[c]}, {"final", now.y[c]}};
+  }
+  if (augmented) *augmented = current;
+  return j;
+}
+
+}  // namespace mjm::diagnose
+
+namespace mjm {
+
+namespace {
+constexpr double kNaNValue = std::numeric_limits<double>::quiet_NaN();
+}
+
+int CmdDiagnose(const DiagnoseOptions& opt) {
+  diagnose::Measured measured;
+  YAML::Node root;
+  try {
+    measured = diagnose::ReadMeasured(opt.measured);
+    root = cli::LoadYaml(opt.case_path);
+    if (!root.IsMap()) throw cli::SpecError(opt.case_path + ": not a case file");
+  } catch (const cli::SpecError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  }
+  const fs::path case_path(opt.case_path);
+  const std::string out_dir =
+      opt.out_dir.empty()
+          ? (case_path.parent_path() / (case_path.stem().string() + ".diagnose")).string()
+          : opt.out_dir;
+  std::error_code ec;
+  if (fs::exists(fs::path(out_dir) / "diagnosis.json", ec) && !opt.overwrite) {
+    std::fprintf(stderr, "%s: already holds a diagnosis; use --overwrite or another -o\n",
+                 out_dir.c_str());
+    return kExitBadInput;
+  }
+  fs::create_directories(out_dir, ec);
+  diagnose::Options o;
+  o.threads = opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+  o.max_effects = opt.max_effects;
+  if (!opt.effects.empty()) {
+    std::string cur;
+    for (char c : opt.effects + ",") {
+      if (c == ',') {
+        if (!cur.empty()) o.only.push_back(cur);
+        cur.clear();
+      } else {
+        cur += c;
+      }
+    }
+  }
+  nlohmann::json j, plots;
+  YAML::Node augmented;
+  try {
+    j = diagnose::Diagnose(root, opt.case_path, case_path.parent_path().string(), measured, o,
+                           &augmented, &plots);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  }
+  // the augmented case beside the original, so that its relative file names still resolve
+  std::string diagnosed;
+  if (!j["added"].empty()) {
+    diagnosed =
+        (case_path.parent_path() / (case_path.stem().string() + ".diagnosed.yaml")).string();
+    std::string head =
+        "# " + opt.case_path + " with the effects mjm diagnose found in " + opt.measured + ":\n";
+    for (const auto& a : j["added"]) {
+      head += "#   " + a["id"].get<std::string>() + ":";
+      for (const auto& p : a["parameters"])
+        head += " " + p["name"].get<std::string>() + " = " +
+                cli::WithUnit(p["value"].get<double>(), p["unit"].get<std::string>());
+      head += "\n";
+    }
+    YAML::Emitter emit;
+    emit << augmented;
+    j["diagnosed_case"] = diagnosed;
+    try {
+      WriteFileAtomic(diagnosed, head + emit.c_str() + "\n");
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return kExitBadInput;
+    }
+  }
+  // plots and the report
+  std::string report =
+      "# mjm diagnose: " + opt.case_path + "\n\nMeasured: " + opt.measured + "\n\n";
+  for (const auto& it : j["iterations"]) {
+    report += "## Iteration\n\nRMS of the residual over the noise: " +
+              cli::ExactNumber(it["rms_over_noise"].get<double>()) + "\n\n";
+    for (const auto& l : it["located"]) {
+      report += "- " + l["channel"].get<std::string>() + ": " +
+                std::to_string(l["rms_over_noise"].get<double>()) + " x noise, " +
+                std::to_string(l["windows"].size()) + " window(s) beyond 3 noise levels; bias " +
+                std::to_string(l["structure"]["bias_over_noise"].get<double>()) + " noise, lag " +
+                std::to_string(l["structure"]["lag_s"].get<double>()) + " s\n";
+    }
+    if (it.contains("candidates")) {
+      report +=
+          "\n| candidate | parameters | dAICc | held-out RMS/noise | verdict "
+          "|\n|---|---|---:|---:|---|\n";
+      for (const auto& c : it["candidates"]) {
+        std::string ps;
+        for (const auto& p : c["parameters"])
+          ps += p["name"].get<std::string>() + " = " +
+                cli::WithUnit(p["value"].get<double>(), p["unit"].get<std::string>()) + " ";
+        report += "| " + c["id"].get<std::string>() + " | " + ps + " | " +
+                  std::to_string(c["delta_aicc"].get<double>()) + " | " +
+                  std::to_string(c["heldout_rms_over_noise"].get<double>()) + " | " +
+                  c["verdict"].get<std::string>() + " |\n";
+      }
+    }
+    if (it.contains("chosen"))
+      report += "\nChosen: **" + it["chosen"]["id"].get<std::string>() + "** — " +
+                it["chosen"]["meaning"].get<std::string>() + "\n\n";
+    if (it.contains("verdict")) report += "\n" + it["verdict"].get<std::string>() + "\n\n";
+  }
+  report +=
+      "## Gap per channel\n\n| channel | NRMSE before | after | max error before | after | "
+      "within 2 SD before | after |\n|---|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& g : j["gap"]) {
+    const std::string name = g["channel"].get<std::string>();
+    report += "| " + name + " | " + std::to_string(g["before"]["nrmse"].get<double>()) + " | " +
+              std::to_string(g["after"]["nrmse"].get<double>()) + " | " +
+              std::to_string(g["before"]["max_error"].get<double>()) + " | " +
+              std::to_string(g["after"]["max_error"].get<double>()) + " | " +
+              std::to_string(g["before"]["within_2sd"].get<double>()) + " | " +
+              std::to_string(g["after"]["within_2sd"].get<double>()) + " |\n";
+    Plot p;
+    p.title = name + ": measurement, baseline and diagnosed model";
+    p.x_label = "t [s]";
+    p.y_label = name;
+    const auto& d = plots[name];
+    auto series = [&](const char* key, const char* label, const char* color, bool dashed) {
+      PlotSeries s;
+      s.label = label;
+      s.x = d["t"].get<std::vector<double>>();
+      for (const auto& v : d[key]) s.y.push_back(v.is_number() ? v.get<double>() : kNaNValue);
+      s.color = color;
+      s.dashed = dashed;
+      p.series.push_back(s);
+    };
+    series("measured", "measured", "#555555", false);
+    series("baseline", "baseline", "#d62728", true);
+    series("final", "diagnosed", "#1f77b4", false);
+    report += "\n![" + name + "](" + name + ".svg)\n\n";
+    try {
+      WriteFileAtomic((fs::path(out_dir) / (name + ".svg")).string(), RenderSvg(p));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return kExitBadInput;
+    }
+  }
+  try {
+    WriteFileAtomic((fs::path(out_dir) / "report.md").string(), report);
+    WriteFileAtomic((fs::path(out_dir) / "diagnosis.json").string(), j.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  }
+  // one screen on stdout
+  std::printf("%s against %s: %zu candidate effects\n", opt.case_path.c_str(), opt.measured.c_str(),
+              j["candidates"].size());
+  for (const auto& it : j["iterations"]) {
+    std::printf("  residual %.3g x noise", it["rms_over_noise"].get<double>());
+    if (it.contains("chosen")) {
+      const auto& c = it["chosen"];
+      std::printf(" -> adds %s (%s):", c["id"].get<std::string>().c_str(),
+                  c["family"].get<std::string>().c_str());
+      for (const auto& p : c["parameters"])
+        std::printf(
+            " %s = %.4g%s%s", p["name"].get<std::string>().c_str(), p["value"].get<double>(),
+            p["sigma"].is_number()
+                ? (" +- " + cli::ExactNumber(std::round(p["sigma"].get<double>() * 1e4) / 1e4))
+                      .c_str()
+                : "",
+            p["unit"].get<std::string>().empty() ? ""
+                                                 : (" " + p["unit"].get<std::string>()).c_str());
+      std::printf("; then %.3g x noise\n", c["rms_over_noise_after"].get<double>());
+    } else {
+      std::printf(": %s\n", it["verdict"].get<std::string>().c_str());
+    }
+  }
+  for (const auto& g : j["gap"])
+    std::printf("  %s: NRMSE %.3g -> %.3g, within 2 SD %.0f %% -> %.0f %%\n",
+                g["channel"].get<std::string>().c_str(), g["before"]["nrmse"].get<double>(),
+                g["after"]["nrmse"].get<double>(), 100 * g["before"]["within_2sd"].get<double>(),
+                100 * g["after"]["within_2sd"].get<double>());
+  if (!diagnosed.empty()) std::printf("  diagnosed case: %s\n", diagnosed.c_str());
+  std::printf("  outputs: %s/{diagnosis.json, report.md, *.svg}\n", out_dir.c_str());
+  return kExitOk;
+}
+
+}  // namespace mjm

@@ -1,0 +1,73 @@
+// mjm diagnose (issue 8): where a case disagrees with measured channels, which named effect
+// is missing, the case with that effect added and fitted, and the gap before and after.
+//
+//   compare → locate (windows, structure of the residual) → hypothesise (candidate effects,
+//   each a model augmentation with a few bounded parameters) → fit each on the first half of
+//   every channel's window (Levenberg–Marquardt, Eigen) → select by AICc and by the error on the
+//   held-out second half, rejecting fits on a bound or not identifiable → add the winner, refit
+//   on all data → repeat while a further effect is significant.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace mjm::diagnose {
+
+// One measured channel, resampled nowhere: the model is interpolated at the measured times.
+struct Channel {
+  std::string name;
+  std::string model_column;  // column of bodies.csv / tissues.csv / contacts.csv
+  std::vector<double> t, y;  // measured, SI, inside the window
+  std::vector<double> sd;    // per sample: given, or the estimated noise level
+  bool sd_estimated = false;
+  double t0 = 0, t1 = 0;  // window [s]
+};
+
+struct ParameterSpec {
+  std::string name, unit;  // unit of the values written into the case ("" SI)
+  double lo = 0, hi = 1, initial = 0;
+};
+
+struct Effect {
+  std::string id;       // unique: family and target, e.g. "damping:spring_dashpot"
+  std::string family;   // e.g. "viscous damping in a tissue group"
+  std::string meaning;  // one sentence of physics
+  std::vector<ParameterSpec> parameters;
+  // Writes the effect with parameter values theta (in each parameter's unit) into a case tree;
+  // returns "" or what is wrong.
+  std::function<std::string(YAML::Node root, const std::vector<double>& theta)> apply;
+};
+
+struct Measured {
+  std::string file;
+  std::vector<Channel> channels;
+  std::vector<Effect> user_effects;  // `effects:` of the measured file
+};
+
+// Reads the measured-data mapping (see README: mjm diagnose). Throws cli::SpecError.
+Measured ReadMeasured(const std::string& path);
+
+// The built-in candidates that apply to this case (tissue damping per group, toe region per
+// linear ligament, slack length / pre-strain per tissue, mass per free body, gravity) plus the
+// user's.
+std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>& user);
+
+struct Options {
+  int threads = 1;
+  int max_effects = 3;
+  std::vector<std::string> only;  // restrict candidates to these ids or families' prefixes
+};
+
+// The whole loop; returns diagnosis.json's content. The augmented case tree goes to *augmented
+// (unchanged when nothing was added); the per-channel series (measured, baseline, final) to
+// *plots as {channel: {t, measured, baseline, final}}.
+nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
+                        const std::string& base_dir, const Measured& measured, const Options& opt,
+                        YAML::Node* augmented, nlohmann::json* plots);
+
+}  // namespace mjm::diagnose
