@@ -366,6 +366,40 @@ double CaseQuantity(const YAML::Node& n) {
   return q ? q->value : kNaN;
 }
 
+// The effects added so far followed by a candidate, as one effect with their parameters
+// concatenated; applied in that order.
+Effect Combine(const std::vector<const Effect*>& added, const Effect& candidate) {
+  Effect c = candidate;
+  std::vector<const Effect*> all = added;
+  all.push_back(&candidate);
+  c.parameters.clear();
+  for (const Effect* e : all)
+    for (const auto& p : e->parameters) c.parameters.push_back(p);
+  c.apply = [all](YAML::Node root, const std::vector<double>& th) {
+    size_t at = 0;
+    for (const Effect* e : all) {
+      const size_t n = e->parameters.size();
+      const std::string err =
+          e->apply(root, std::vector<double>(th.begin() + at, th.begin() + at + n));
+      if (!err.empty()) return err;
+      at += n;
+    }
+    return std::string();
+  };
+  return c;
+}
+
+// Parameters [from, to) of a fit with their uncertainties.
+nlohmann::json ParamsJson(const Fit& f, size_t from, size_t to) {
+  nlohmann::json a = nlohmann::json::array();
+  for (size_t k = from; k < to; ++k)
+    a.push_back({{"name", f.effect->parameters[k].name},
+                 {"value", f.theta[k]},
+                 {"sigma", std::isfinite(f.sigma[k]) ? nlohmann::json(f.sigma[k]) : nullptr},
+                 {"unit", f.effect->parameters[k].unit}});
+  return a;
+}
+
 }  // namespace
 
 Measured ReadMeasured(const std::string& path) {
@@ -565,21 +599,79 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
           out.push_back(e);
         }
       }
-      if (type == "ligament" && t["reference_strain"]) {
-        const double e0 = CaseQuantity(t["reference_strain"]);
-        if (std::isfinite(e0)) {
-          Effect e;
-          e.id = "slack:" + name;
-          e.family = "slack length / pre-strain error";
-          e.meaning = "ligament '" + name + "' is pre-strained differently at the reference pose";
-          e.parameters.push_back({"reference_strain", "", e0 - 0.1, e0 + 0.1, e0});
-          e.apply = [name](YAML::Node r, const std::vector<double>& th) {
-            return cli::SetPath(r, "tissues." + name + ".reference_strain",
-                                cli::ExactNumber(th[0]));
-          };
-          out.push_back(e);
-        }
+    }
+    // a missing compliant degree of freedom at a joint: a stiff axis of a bushing given by six
+    // values becomes compliant; fitted as log10 of its stiffness, from the stiff value down 7
+    // decades (the stiff end is "no effect", so a fit that stays there is rejected on the bound)
+    for (const YAML::Node& t : tissues) {
+      if (!t["type"] || t["type"].as<std::string>() != "bushing" || !t["name"]) continue;
+      const YAML::Node k = t["stiffness"];
+      if (!k || !k.IsSequence() || k.size() != 6) continue;
+      double kmax[2] = {0, 0};
+      std::vector<double> kv;
+      for (size_t i = 0; i < 6; ++i) {
+        kv.push_back(CaseQuantity(k[i]));
+        if (std::isfinite(kv[i])) kmax[i / 3] = std::max(kmax[i / 3], kv[i]);
       }
+      static const char* kAxis[6] = {"x", "y", "z", "rx", "ry", "rz"};
+      const std::string name = t["name"].as<std::string>();
+      for (size_t i = 0; i < 6; ++i) {
+        if (!(kv[i] > 0) || kv[i] < 0.5 * kmax[i / 3]) continue;  // already compliant
+        const bool rot = i >= 3;
+        Effect e;
+        e.id = "dof:" + name + "." + kAxis[i];
+        e.family = "missing compliant degree of freedom at a joint";
+        e.meaning = std::string("joint '") + name + "' gives way " +
+                    (rot ? "in rotation about " : "in translation along ") + "its " +
+                    std::string(kAxis[i]).substr(rot ? 1 : 0) +
+                    " axis (the model holds it rigid): stiffness 10^log10_stiffness " +
+                    (rot ? "N*m/rad" : "N/m");
+        const double top = std::log10(kv[i]);
+        e.parameters.push_back({"log10_stiffness", "", top - 7, top, top - 1});
+        const std::string unit = rot ? "N*m/rad" : "N/m";
+        e.apply = [name, i, unit](YAML::Node r, const std::vector<double>& th) {
+          return cli::SetPath(r, "tissues." + name + ".stiffness." + std::to_string(i),
+                              Q(std::pow(10.0, th[0]), unit));
+        };
+        out.push_back(e);
+      }
+    }
+    // pre-strain of ligaments: one offset per ligament when there are few, else one per kind
+    // (the Mattucci ligament, or the law's type) shared by every ligament of that kind
+    std::vector<std::pair<std::string, std::string>> ligs;  // name, kind
+    for (const YAML::Node& t : tissues) {
+      if (!t["type"] || t["type"].as<std::string>() != "ligament" || !t["name"] ||
+          !t["reference_strain"] || !std::isfinite(CaseQuantity(t["reference_strain"])))
+        continue;
+      std::string kind = "ligament";
+      if (const YAML::Node law = t["law"]; law && law.IsMap())
+        kind = law["ligament"] ? law["ligament"].as<std::string>()
+                               : (law["type"] ? law["type"].as<std::string>() : kind);
+      ligs.push_back({t["name"].as<std::string>(), kind});
+    }
+    std::map<std::string, std::vector<std::string>> groups;
+    for (const auto& [name, kind] : ligs) groups[ligs.size() <= 6 ? name : kind].push_back(name);
+    for (const auto& [group, names] : groups) {
+      std::vector<double> e0;
+      for (const std::string& n : names)
+        e0.push_back(CaseQuantity(cli::FindPath(root, "tissues." + n + ".reference_strain")));
+      Effect e;
+      e.id = "slack:" + group;
+      e.family = "slack length / pre-strain error";
+      e.meaning = names.size() == 1
+                      ? "ligament '" + group + "' is pre-strained differently at the reference pose"
+                      : "the " + group + " ligaments (" + std::to_string(names.size()) +
+                            ") are pre-strained differently at the reference pose";
+      e.parameters.push_back({"reference_strain_offset", "", -0.1, 0.1, 0.0});
+      e.apply = [names, e0](YAML::Node r, const std::vector<double>& th) {
+        for (size_t i = 0; i < names.size(); ++i) {
+          const std::string err = cli::SetPath(r, "tissues." + names[i] + ".reference_strain",
+                                               cli::ExactNumber(e0[i] + th[0]));
+          if (!err.empty()) return err;
+        }
+        return std::string();
+      };
+      out.push_back(e);
     }
   }
   // 4. mass error of a free body
@@ -659,6 +751,8 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
   j["iterations"] = nlohmann::json::array();
   j["added"] = nlohmann::json::array();
   std::set<std::string> used;
+  std::vector<const Effect*> added;  // in the order they were added
+  std::vector<double> added_theta;   // their parameters, concatenated
   Prediction now = baseline;
   for (int iter = 0; iter < opt.max_effects; ++iter) {
     nlohmann::json it;
@@ -676,18 +770,26 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
     }
     const double aicc0 = Aicc(r_fit.squaredNorm(), static_cast<int>(r_fit.size()), 0);
     const double held0 = Rms(r_held);
-    // fit every unused candidate on the first halves, in parallel
+    // fit every unused candidate on the first halves, in parallel; the effects added so far are
+    // refitted with it (forward selection with a joint refit), from their last values
     std::vector<const Effect*> todo;
     for (const Effect& e : candidates)
       if (!used.count(e.id)) todo.push_back(&e);
+    std::vector<Effect> combined(todo.size());
+    std::vector<std::vector<double>> starts(todo.size());
+    for (size_t i = 0; i < todo.size(); ++i) {
+      combined[i] = Combine(added, *todo[i]);
+      starts[i] = added_theta;
+      for (const auto& p : todo[i]->parameters) starts[i].push_back(p.initial);
+    }
     std::vector<Fit> fits(todo.size());
     std::atomic<size_t> next{0};
     auto work = [&] {
       for (size_t i; (i = next.fetch_add(1)) < todo.size();) {
-        fits[i] = FitEffect(pb, current, *todo[i], Part::kFit, nullptr);
+        fits[i] = FitEffect(pb, root, combined[i], Part::kFit, &starts[i]);
         // held-out error of the fitted candidate
-        const YAML::Node trial = YAML::Clone(current);
-        todo[i]->apply(trial, fits[i].theta);
+        const YAML::Node trial = YAML::Clone(root);
+        combined[i].apply(trial, fits[i].theta);
         const Prediction p = Predict(pb, trial);
         fits[i].heldout_rms = Rms(Residuals(measured, p, Part::kHeldOut));
         fits[i].all_rms = Rms(Residuals(measured, p, Part::kAll));
@@ -707,20 +809,16 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
       else if (f.at_bound)
         verdict = "rejected: a parameter sits on its bound";
       else if (!f.identifiable)
-        verdict = "rejected: not identifiable (parameters correlated beyond 0.99)";
+        verdict = "rejected: not identifiable (singular, or parameters correlated beyond 0.99)";
       else if (!(f.aicc - aicc0 < -10))
         verdict = "rejected: AICc does not improve by 10";
       else if (!(f.heldout_rms < 0.95 * held0))
         verdict = "rejected: no better on the held-out half";
       f.message = verdict;
-      nlohmann::json th = nlohmann::json::array();
-      for (size_t k = 0; k < f.theta.size(); ++k)
-        th.push_back({{"name", f.effect->parameters[k].name},
-                      {"value", f.theta[k]},
-                      {"sigma", std::isfinite(f.sigma[k]) ? nlohmann::json(f.sigma[k]) : nullptr},
-                      {"unit", f.effect->parameters[k].unit}});
-      scored.push_back({{"id", f.effect->id},
-                        {"parameters", th},
+      const size_t own = todo[&f - fits.data()]->parameters.size();
+      scored.push_back({{"id", todo[&f - fits.data()]->id},
+                        {"parameters", ParamsJson(f, f.theta.size() - own, f.theta.size())},
+                        {"refitted", ParamsJson(f, 0, f.theta.size() - own)},
                         {"delta_aicc", f.aicc - aicc0},
                         {"heldout_rms_over_noise", f.heldout_rms},
                         {"all_rms_over_noise", f.all_rms},
@@ -735,34 +833,47 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
       j["iterations"].push_back(it);
       break;
     }
-    // add the winner, refit on all the data from the first-half values
-    const Effect& e = *best->effect;
-    Fit final = FitEffect(pb, current, e, Part::kAll, &best->theta);
-    e.apply(current, final.theta);
+    // add the winner, refit everything added on all the data from the first-half values
+    const size_t w = static_cast<size_t>(best - fits.data());
+    const Effect& e = *todo[w];
+    Fit final = FitEffect(pb, root, combined[w], Part::kAll, &best->theta);
+    current = YAML::Clone(root);
+    combined[w].apply(current, final.theta);
+    added.push_back(&e);
+    added_theta = final.theta;
     used.insert(e.id);
     now = Predict(pb, current);
-    nlohmann::json th = nlohmann::json::array();
-    for (size_t k = 0; k < final.theta.size(); ++k)
-      th.push_back(
-          {{"name", e.parameters[k].name},
-           {"value", final.theta[k]},
-           {"sigma", std::isfinite(final.sigma[k]) ? nlohmann::json(final.sigma[k]) : nullptr},
-           {"unit", e.parameters[k].unit}});
-    nlohmann::json chosen = {{"id", e.id},
-                             {"family", e.family},
-                             {"meaning", e.meaning},
-                             {"parameters", th},
-                             {"rms_over_noise_before", Rms(r_all)},
-                             {"rms_over_noise_after", Rms(Residuals(measured, now, Part::kAll))}};
+    const size_t own = e.parameters.size();
+    nlohmann::json chosen = {
+        {"id", e.id},
+        {"family", e.family},
+        {"meaning", e.meaning},
+        {"parameters", ParamsJson(final, final.theta.size() - own, final.theta.size())},
+        {"refitted", ParamsJson(final, 0, final.theta.size() - own)},
+        {"rms_over_noise_before", Rms(r_all)},
+        {"rms_over_noise_after", Rms(Residuals(measured, now, Part::kAll))}};
     // why it beats the runners-up
     nlohmann::json runners = nlohmann::json::array();
     for (const Fit& f : fits)
       if (&f != best && f.message == "accepted")
-        runners.push_back({{"id", f.effect->id}, {"heldout_rms_over_noise", f.heldout_rms}});
+        runners.push_back(
+            {{"id", todo[&f - fits.data()]->id}, {"heldout_rms_over_noise", f.heldout_rms}});
     chosen["runners_up"] = runners;
     it["chosen"] = chosen;
     j["added"].push_back(chosen);
     j["iterations"].push_back(it);
+  }
+  // the effects with their final values (each refitted with those added after it)
+  {
+    size_t at = 0;
+    for (size_t a = 0; a < added.size(); ++a) {
+      nlohmann::json ps = nlohmann::json::array();
+      for (const auto& p : added[a]->parameters) {
+        ps.push_back({{"name", p.name}, {"value", added_theta[at]}, {"unit", p.unit}});
+        ++at;
+      }
+      j["added"][a]["final_parameters"] = ps;
+    }
   }
   // the gap per channel before and after
   j["gap"] = nlohmann::json::array();
@@ -801,7 +912,12 @@ namespace mjm {
 
 namespace {
 constexpr double kNaNValue = std::numeric_limits<double>::quiet_NaN();
+std::string Short(double v) {  // two significant digits, for uncertainties
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2g", v);
+  return buf;
 }
+}  // namespace
 
 int CmdDiagnose(const DiagnoseOptions& opt) {
   diagnose::Measured measured;
@@ -858,7 +974,7 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
         "# " + opt.case_path + " with the effects mjm diagnose found in " + opt.measured + ":\n";
     for (const auto& a : j["added"]) {
       head += "#   " + a["id"].get<std::string>() + ":";
-      for (const auto& p : a["parameters"])
+      for (const auto& p : a["final_parameters"])
         head += " " + p["name"].get<std::string>() + " = " +
                 cli::WithUnit(p["value"].get<double>(), p["unit"].get<std::string>());
       head += "\n";
@@ -961,10 +1077,7 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
       for (const auto& p : c["parameters"])
         std::printf(
             " %s = %.4g%s%s", p["name"].get<std::string>().c_str(), p["value"].get<double>(),
-            p["sigma"].is_number()
-                ? (" +- " + cli::ExactNumber(std::round(p["sigma"].get<double>() * 1e4) / 1e4))
-                      .c_str()
-                : "",
+            p["sigma"].is_number() ? (" +- " + Short(p["sigma"].get<double>())).c_str() : "",
             p["unit"].get<std::string>().empty() ? ""
                                                  : (" " + p["unit"].get<std::string>()).c_str());
       std::printf("; then %.3g x noise\n", c["rms_over_noise_after"].get<double>());
@@ -977,6 +1090,13 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
                 g["channel"].get<std::string>().c_str(), g["before"]["nrmse"].get<double>(),
                 g["after"]["nrmse"].get<double>(), 100 * g["before"]["within_2sd"].get<double>(),
                 100 * g["after"]["within_2sd"].get<double>());
+  for (const auto& a : j["added"]) {  // the final values, refitted together
+    std::printf("  added %s:", a["id"].get<std::string>().c_str());
+    for (const auto& p : a["final_parameters"])
+      std::printf(" %s = %s", p["name"].get<std::string>().c_str(),
+                  cli::WithUnit(p["value"].get<double>(), p["unit"].get<std::string>()).c_str());
+    std::printf("\n");
+  }
   if (!diagnosed.empty()) std::printf("  diagnosed case: %s\n", diagnosed.c_str());
   std::printf("  outputs: %s/{diagnosis.json, report.md, *.svg}\n", out_dir.c_str());
   return kExitOk;

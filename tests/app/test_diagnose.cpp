@@ -1,0 +1,330 @@
+// mjm diagnose (issue 8) on data in which an effect is hidden: "measured" channels come from a
+// true case that has the effect, plus Gaussian noise of a known level; the workflow gets the
+// baseline case without it and must name the effect, recover its parameters and bring the
+// residual to the noise level — or add nothing when there is nothing to find.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path Dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("mjm_diagnose_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+int Mjm(const std::string& args, const fs::path& log) {
+  const std::string cmd = std::string(MJM_EXE) + " " + args + " >" + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  const size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+struct Noisy {
+  std::string name, column;
+  double sd;  // [SI]
+};
+
+// Runs the true case, adds noise to the chosen bodies.csv columns and writes measured.csv and
+// the mapping measured.yaml into dir; the sd is given to the workflow only if give_sd.
+void MakeMeasured(const fs::path& dir, const std::string& truth, const std::vector<Noisy>& ch,
+                  bool give_sd, unsigned seed) {
+  std::ofstream(dir / "truth.yaml") << truth;
+  ASSERT_EQ(Mjm("run -q " + (dir / "truth.yaml").string() + " -o " + (dir / "truth").string(),
+                dir / "truth.log"),
+            0)
+      << Slurp(dir / "truth.log");
+  std::istringstream in(Slurp(dir / "truth" / "bodies.csv"));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  {
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) names.push_back(c);
+  }
+  std::vector<size_t> idx;
+  for (const auto& c : ch)
+    idx.push_back(std::find(names.begin(), names.end(), c.column) - names.begin());
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::ofstream out(dir / "measured.csv");
+  out.precision(12);
+  out << "t";
+  for (const auto& c : ch) out << "," << c.name;
+  out << "\n";
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) v.push_back(std::stod(c));
+    out << v[0];
+    for (size_t k = 0; k < ch.size(); ++k) out << "," << v[idx[k]] + ch[k].sd * gauss(rng);
+    out << "\n";
+  }
+  std::ofstream m(dir / "measured.yaml");
+  m << "channels:\n";
+  for (const auto& c : ch) {
+    m << "  - {name: " << c.name << ", file: measured.csv, value_column: " << c.name
+      << ", model: " << c.column;
+    if (give_sd) m << ", sd: " << c.sd;
+    m << "}\n";
+  }
+}
+
+nlohmann::json Diagnose(const fs::path& dir, const std::string& base,
+                        const std::string& extra = "") {
+  std::ofstream(dir / "base.yaml") << base;
+  const int code =
+      Mjm("diagnose " + (dir / "base.yaml").string() + " --measured " +
+              (dir / "measured.yaml").string() + " -o " + (dir / "out").string() + " " + extra,
+          dir / "diagnose.log");
+  EXPECT_EQ(code, 0) << Slurp(dir / "diagnose.log");
+  return nlohmann::json::parse(Slurp(dir / "out" / "diagnosis.json"));
+}
+
+// the final value of an added effect's parameter (refitted with the effects added after it)
+double Param(const nlohmann::json& added, const std::string& name) {
+  for (const auto& p : added["final_parameters"])
+    if (p["name"] == name) return p["value"].get<double>();
+  ADD_FAILURE() << "no parameter " << name;
+  return 0;
+}
+
+double Sigma(const nlohmann::json& added, const std::string& name) {
+  for (const auto& p : added["parameters"])
+    if (p["name"] == name) return p["sigma"].get<double>();
+  return 0;
+}
+
+const std::string kPendulum =
+    Slurp(std::string(MJM_SOURCE_DIR) + "/cases/examples/spring_pendulum.yaml");
+const std::string kDamping = "damping: 0.8 N*s/m";
+
+// the last iteration says the residual is within the noise, and each channel is within 2 SD at
+// least 90 % of the time after
+void ExpectGapClosed(const nlohmann::json& j) {
+  EXPECT_EQ(j["iterations"].back()["verdict"],
+            "no significant disagreement: the residual is within the noise");
+  for (const auto& g : j["gap"]) {
+    EXPECT_GE(g["after"]["within_2sd"].get<double>(), 0.9) << g["channel"];
+    EXPECT_LT(g["after"]["nrmse"].get<double>(), g["before"]["nrmse"].get<double>() / 5)
+        << g["channel"];
+  }
+}
+
+TEST(Diagnose, HiddenDampingIsNamedAndFitted) {
+  // truth: the example pendulum (0.8 N s/m); baseline: the same without damping; the noise level
+  // is not given and must be estimated from the data
+  const fs::path dir = Dir("damping");
+  MakeMeasured(dir, kPendulum, {{"z", "bob.z", 1e-3}, {"x", "bob.x", 1e-3}}, false, 1);
+  const auto j = Diagnose(dir, Replace(kPendulum, kDamping, "damping: 0 N*s/m"));
+  ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
+  const auto& a = j["added"][0];
+  EXPECT_EQ(a["id"], "damping:spring_dashpot");
+  const double c = Param(a, "damping");
+  EXPECT_NEAR(c, 0.8, 0.02);                     // 2.5 %
+  EXPECT_NEAR(c, 0.8, 5 * Sigma(a, "damping"));  // and consistent with its own uncertainty
+  ExpectGapClosed(j);
+  // the noise was estimated, within 20 % of the truth
+  for (const auto& l : j["iterations"][0]["located"]) {
+    EXPECT_TRUE(l["noise_estimated"].get<bool>());
+    EXPECT_NEAR(l["noise"].get<double>(), 1e-3, 2e-4);
+  }
+  // the diagnosed case is written beside the case, runs, and carries the fitted value
+  const fs::path diagnosed = dir / "base.diagnosed.yaml";
+  ASSERT_TRUE(fs::exists(diagnosed));
+  char value[40];  // as written: the shortest exact form
+  std::snprintf(value, sizeof value, "%.15g", c);
+  if (std::strtod(value, nullptr) != c) std::snprintf(value, sizeof value, "%.17g", c);
+  EXPECT_NE(Slurp(diagnosed).find(std::string("damping: ") + value + " N*s/m"), std::string::npos);
+  EXPECT_EQ(
+      Mjm("run -q " + diagnosed.string() + " -o " + (dir / "rerun").string(), dir / "rerun.log"),
+      0);
+  EXPECT_TRUE(fs::exists(dir / "out" / "report.md"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "z.svg"));
+}
+
+TEST(Diagnose, NegativeControlAddsNothing) {
+  const fs::path dir = Dir("control");
+  MakeMeasured(dir, kPendulum, {{"z", "bob.z", 1e-3}, {"x", "bob.x", 1e-3}}, true, 2);
+  const auto j = Diagnose(dir, kPendulum);
+  EXPECT_TRUE(j["added"].empty()) << j.dump(1);
+  ASSERT_EQ(j["iterations"].size(), 1u);
+  EXPECT_EQ(j["iterations"][0]["verdict"],
+            "no significant disagreement: the residual is within the noise");
+  EXPECT_FALSE(fs::exists(dir / "base.diagnosed.yaml"));
+}
+
+TEST(Diagnose, HiddenToeRegionOfALigamentIsFound) {
+  // a block pulled by a smooth periodic force through a ligament: the truth has Blankevoort's
+  // toe region (transition strain 0.04), the baseline the same stiffness linear from slack
+  const std::string base = R"(mjm: 1
+name: ligament_block
+settings: {t_end: 1 s, integrator: rk4, dt: 0.1 ms}
+output: {dt: 2 ms}
+bodies:
+  - {name: ground, type: fixed}
+  - {name: block, mass: 0.5 kg, inertia: [1e-4, 1e-4, 1e-4], position: "0 0 -50 mm"}
+tissues:
+  - name: lig
+    type: ligament
+    path: [{body: ground, point: [0, 0, 0]}, {body: block, point: [0, 0, 0]}]
+    law: {type: linear, stiffness: 2000 N, variable: strain}
+    reference_strain: 0
+  - {name: guide, type: spring_dashpot, body1: ground, point1: [0, 0, 0], body2: block,
+     point2: [0, 0, 0], stiffness: 50 N/m, damping: 20 N*s/m}
+loads:
+  - {name: pull, type: force, body: block, direction: [0, 0, -1],
+     magnitude: {type: sine, amplitude: 20 N, frequency: 2 Hz, phase: -90 deg, offset: 20 N}}
+)";
+  const fs::path dir = Dir("toe");
+  MakeMeasured(dir,
+               Replace(base, "{type: linear, stiffness: 2000 N, variable: strain}",
+                       "{type: blankevoort, stiffness: 2000 N, transition_strain: 0.04}"),
+               {{"z", "block.z", 0.05e-3}}, true, 3);
+  const auto j = Diagnose(dir, base);
+  ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["added"][0]["id"], "toe_region:lig");
+  EXPECT_NEAR(Param(j["added"][0], "transition_strain"), 0.04, 0.001);
+  ExpectGapClosed(j);
+}
+
+TEST(Diagnose, TwoHiddenEffectsAreBothFound) {
+  // damping and a heavier bob (1.3 kg) hidden together; the larger disagreement comes first
+  const fs::path dir = Dir("two");
+  MakeMeasured(dir, Replace(kPendulum, "mass: 1 kg", "mass: 1.3 kg"),
+               {{"z", "bob.z", 1e-3}, {"x", "bob.x", 1e-3}}, true, 4);
+  const auto j = Diagnose(dir, Replace(kPendulum, kDamping, "damping: 0 N*s/m"));
+  ASSERT_EQ(j["added"].size(), 2u) << j.dump(1);
+  std::map<std::string, nlohmann::json> found;
+  for (const auto& a : j["added"]) found[a["id"].get<std::string>()] = a;
+  ASSERT_TRUE(found.count("damping:spring_dashpot") && found.count("mass:bob")) << j.dump(1);
+  EXPECT_NEAR(Param(found["mass:bob"], "mass"), 1.3, 0.03);
+  EXPECT_NEAR(Param(found["damping:spring_dashpot"], "damping"), 0.8, 0.04);
+  // each addition shrinks the residual
+  EXPECT_LT(j["added"][0]["rms_over_noise_after"].get<double>(),
+            j["added"][0]["rms_over_noise_before"].get<double>());
+  EXPECT_LT(j["added"][1]["rms_over_noise_after"].get<double>(),
+            j["added"][1]["rms_over_noise_before"].get<double>());
+  ExpectGapClosed(j);
+}
+
+TEST(Diagnose, HeldOutHalfUnmasksADecoy) {
+  // A block hanging on a spring starts at the baseline's equilibrium; in truth the spring is
+  // 4 mm shorter, so the block settles 4 mm higher for the whole run. A user-supplied decoy, a
+  // constant force that stops at 0.5 s, fits the first half exactly as well (F = k ΔL) but not
+  // the held-out second half: the held-out score must pick the rest length.
+  const std::string base = R"(mjm: 1
+name: hanging_block
+gravity: [0, 0, -9.81 m/s^2]
+settings: {t_end: 1 s, integrator: rk4, dt: 0.2 ms}
+output: {dt: 2 ms}
+bodies:
+  - {name: ground, type: fixed}
+  - {name: block, mass: 1 kg, inertia: [1e-3, 1e-3, 1e-3], position: "0 0 -0.10981 m"}
+tissues:
+  - {name: spring, type: spring_dashpot, body1: ground, point1: [0, 0, 0], body2: block,
+     point2: [0, 0, 0], stiffness: 1000 N/m, damping: 10 N*s/m, rest_length: 100 mm}
+loads:
+  - {name: decoy, type: force, body: block, direction: [0, 0, 1],
+     magnitude: {type: smooth_step, start: 0.5 s, end: 0.52 s, from: 0 N, to: 0 N}}
+)";
+  const fs::path dir = Dir("decoy");
+  MakeMeasured(dir, Replace(base, "rest_length: 100 mm", "rest_length: 96 mm"),
+               {{"z", "block.z", 0.1e-3}}, true, 5);
+  {
+    std::ofstream m(dir / "measured.yaml", std::ios::app);
+    m << "effects:\n  - name: early_push\n    meaning: an upward push that lasts until 0.5 s\n"
+         "    parameters: [{path: loads.decoy.magnitude.from, unit: N, min: -10, max: 10, "
+         "initial: 0.5}]\n";
+  }
+  const auto j = Diagnose(dir, base);
+  ASSERT_GE(j["added"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["added"][0]["id"], "slack:spring");
+  EXPECT_NEAR(Param(j["added"][0], "rest_length"), 0.096, 0.0002);
+  // the decoy fitted the first half as well (AICc) but lost on the held-out half
+  bool decoy_seen = false;
+  for (const auto& c : j["iterations"][0]["candidates"])
+    if (c["id"] == "user:early_push") {
+      decoy_seen = true;
+      EXPECT_LT(c["delta_aicc"].get<double>(), -10);
+      EXPECT_GT(c["heldout_rms_over_noise"].get<double>(), 5);
+    }
+  EXPECT_TRUE(decoy_seen);
+}
+
+#ifndef MJM_SANITIZED
+TEST(Diagnose, HiddenLigamentDampingInTheHeadNeckModel) {
+  // The NBDL 15 g case with every ligament damped (200 N s/m, Kelvin-Voigt) is the truth; the
+  // baseline is the purely elastic case, with all 15 candidates in play. (About a minute on two
+  // cores; left out of the sanitizer build, where it takes several, and where the pendulum
+  // scenarios exercise the same code.)
+  const std::string hn = std::string(MJM_SOURCE_DIR) + "/cases/headneck/";
+  const fs::path dir = Dir("headneck");
+  fs::copy(hn + "reference", dir / "reference", fs::copy_options::recursive);
+  std::string base = Slurp(hn + "nbdl_15g.yaml"), truth = base;
+  for (size_t at = 0; (at = truth.find("    reference_strain: 0\n", at)) != std::string::npos;) {
+    at += std::string("    reference_strain: 0\n").size();
+    truth.insert(at, "    damping: 200 N*s/m\n");
+  }
+  MakeMeasured(dir, truth, {{"hx", "head.x", 1e-3}, {"hz", "head.z", 1e-3}}, true, 6);
+  const auto j = Diagnose(dir, base, "--max-effects 1");
+  ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["added"][0]["id"], "damping:ligament");
+  EXPECT_NEAR(Param(j["added"][0], "damping"), 200, 20);  // 10 %
+  EXPECT_LT(j["added"][0]["rms_over_noise_after"].get<double>(), 1.2);
+}
+#endif
+
+TEST(Diagnose, BadMeasuredFilesAreOneLineWithThePlace) {
+  const fs::path dir = Dir("bad");
+  std::ofstream(dir / "m.csv") << "t,z\n0,1\n1,2\n";
+  const struct {
+    std::string text, expect;
+  } cases[] = {
+      {"channels:\n  - {name: z, file: m.csv, value_column: zz, model: bob.z}\n",
+       "has no column 'zz'"},
+      {"channels:\n  - {name: z, file: m.csv, value_column: z, model: bob.z}\n",
+       "fewer than 10 samples"},
+      {"channels:\n  - {name: z, file: nofile.csv, value_column: z, model: bob.z}\n", "nofile"},
+      {"chanels: []\n", "expected 'channels:'"},
+  };
+  std::ofstream(dir / "base.yaml") << kPendulum;
+  for (const auto& c : cases) {
+    std::ofstream(dir / "bad.yaml") << c.text;
+    const int code = Mjm("diagnose " + (dir / "base.yaml").string() + " --measured " +
+                             (dir / "bad.yaml").string() + " -o " + (dir / "out").string(),
+                         dir / "log");
+    const std::string err = Slurp(dir / "log");
+    EXPECT_EQ(code, 2) << c.expect;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(err.find("bad.yaml"), std::string::npos) << err;
+    EXPECT_NE(err.find(c.expect), std::string::npos) << err;
+  }
+}
+
+}  // namespace
