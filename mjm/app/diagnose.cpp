@@ -400,6 +400,20 @@ nlohmann::json ParamsJson(const Fit& f, size_t from, size_t to) {
   return a;
 }
 
+// An effect that sets one value of the case, at path, to its parameter (with its unit).
+Effect OneValue(std::string id, std::string family, std::string meaning, ParameterSpec p,
+                std::string path) {
+  Effect e;
+  e.id = std::move(id);
+  e.family = std::move(family);
+  e.meaning = std::move(meaning);
+  e.parameters.push_back(p);
+  e.apply = [path, unit = p.unit](YAML::Node r, const std::vector<double>& th) {
+    return cli::SetPath(r, path, Q(th[0], unit));
+  };
+  return e;
+}
+
 }  // namespace
 
 Measured ReadMeasured(const std::string& path) {
@@ -588,15 +602,10 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       if (type == "spring_dashpot" && t["rest_length"]) {
         const double L0 = CaseQuantity(t["rest_length"]);
         if (std::isfinite(L0) && L0 > 0) {
-          Effect e;
-          e.id = "slack:" + name;
-          e.family = "slack length / pre-strain error";
-          e.meaning = "the rest length of '" + name + "' differs from the model's";
-          e.parameters.push_back({"rest_length", "m", 0.8 * L0, 1.2 * L0, L0});
-          e.apply = [name](YAML::Node r, const std::vector<double>& th) {
-            return cli::SetPath(r, "tissues." + name + ".rest_length", Q(th[0], "m"));
-          };
-          out.push_back(e);
+          out.push_back(OneValue("slack:" + name, "slack length / pre-strain error",
+                                 "the rest length of '" + name + "' differs from the model's",
+                                 {"rest_length", "m", 0.8 * L0, 1.2 * L0, L0},
+                                 "tissues." + name + ".rest_length"));
         }
       }
     }
@@ -682,15 +691,9 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       const double m0 = CaseQuantity(b["mass"]);
       if (!(m0 > 0)) continue;
       const std::string name = b["name"].as<std::string>();
-      Effect e;
-      e.id = "mass:" + name;
-      e.family = "mass error of a body";
-      e.meaning = "body '" + name + "' is heavier or lighter than the model says";
-      e.parameters.push_back({"mass", "kg", 0.5 * m0, 2 * m0, m0});
-      e.apply = [name](YAML::Node r, const std::vector<double>& th) {
-        return cli::SetPath(r, "bodies." + name + ".mass", Q(th[0], "kg"));
-      };
-      out.push_back(e);
+      out.push_back(OneValue("mass:" + name, "mass error of a body",
+                             "body '" + name + "' is heavier or lighter than the model says",
+                             {"mass", "kg", 0.5 * m0, 2 * m0, m0}, "bodies." + name + ".mass"));
     }
   // 5. gravity, when the case has none
   bool has_gravity = false;

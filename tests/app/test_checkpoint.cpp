@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app_test_util.hpp"
 #include "mjm/case/case_spec.hpp"
 #include "mjm/core/simulator.hpp"
 #include "test_util.hpp"
@@ -24,17 +25,11 @@ namespace fs = std::filesystem;
 namespace mjm {
 namespace {
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::Slurp;
 
 fs::path Scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("mjm_ckpt_" + std::to_string(::getpid())) / name;
+  const fs::path p = test::ScratchRoot("ckpt") / name;
   fs::remove_all(p);
-  fs::create_directories(p.parent_path());
   return p;
 }
 

@@ -13,20 +13,16 @@
 #include <random>
 #include <sstream>
 
+#include "app_test_util.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using mjm::test::Slurp;
 
 fs::path Dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("mjm_diagnose_" + std::to_string(::getpid())) / name;
+  const fs::path d = mjm::test::ScratchRoot("diagnose") / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

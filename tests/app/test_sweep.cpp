@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app_test_util.hpp"
 #include "mjm/app/sweep.hpp"
 #include "mjm/app/yaml_reader.hpp"
 
@@ -19,28 +20,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using mjm::test::Slurp;
+using Result = mjm::test::CliResult;
 
 fs::path Dir() {
-  return fs::temp_directory_path() / ("mjm_sweep_" + std::to_string(::getpid()));
+  return mjm::test::ScratchRoot("sweep");
 }
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
 Result Mjm(const std::string& args) {
-  fs::create_directories(Dir());
-  const std::string cmd = std::string(MJM_EXE) + " " + args + " >" + (Dir() / "out").string() +
-                          " 2>" + (Dir() / "err").string();
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(Dir() / "out"), Slurp(Dir() / "err")};
+  return mjm::test::RunMjm(args, Dir());
 }
 
 const std::string kExamples = std::string(MJM_SOURCE_DIR) + "/cases/examples/";
