@@ -130,13 +130,22 @@ int CmdRun(const RunOptions& opt) {
   const std::string checkpoint_path = (fs::path(opt.out_dir) / "checkpoint.json").string();
   Checkpoint resume;
   RunOptions o = opt;
+  std::string digest;  // of the case file, written into checkpoints and checked on resume
+  if (opt.resume || opt.checkpoint_every > 0) {
+    try {
+      digest = FileDigest(opt.case_path);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return kExitBadInput;
+    }
+  }
   if (opt.resume) {
     try {
       if (opt.overwrite) throw std::runtime_error("--resume and --overwrite exclude each other");
       if (spec.surrogate.present)
         throw std::runtime_error("a surrogate case is solved in closed form: nothing to resume");
       resume = ReadCheckpoint(checkpoint_path);
-      if (resume.case_digest != FileDigest(opt.case_path) || resume.num_states != model.num_states)
+      if (resume.case_digest != digest || resume.num_states != model.num_states)
         throw std::runtime_error(checkpoint_path + " was written for another case, or " +
                                  opt.case_path + " changed since: resume with the same case");
       o.vtk = resume.extra.contains("vtk");
@@ -204,7 +213,6 @@ int CmdRun(const RunOptions& opt) {
       vtk->Resume(std::move(entries), resume.extra.at("vtk").at("samples").get<long>());
     }
     if (opt.resume) control.resume = &resume.sim;
-    const std::string digest = FileDigest(opt.case_path);
     control.checkpoint_every = o.checkpoint_every;
     // a checkpoint: rows on disk first, then the state that produced them, atomically
     control.checkpoint = [&](const SimulatorState& state) {

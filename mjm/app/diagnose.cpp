@@ -46,35 +46,19 @@ double NoiseFromSecondDifferences(const std::vector<double>& y) {
 // Records the requested model columns at every output sample.
 class SeriesSink final : public SampleSink {
  public:
-  SeriesSink(const Model& model, const std::vector<std::string>& columns) {
-    const std::vector<std::string> cols[3] = {BodyColumns(model), TissueColumns(model, false),
-                                              TissueColumns(model, true)};
-    for (const std::string& name : columns) {
-      int file = -1, col = -1;
-      for (int f = 0; f < 3 && file < 0; ++f)
-        for (size_t c = 1; c < cols[f].size(); ++c)
-          if (cols[f][c] == name) file = f, col = static_cast<int>(c);
-      if (file < 0) throw std::runtime_error("the model has no output column '" + name + "'");
-      where_.push_back({file, col});
-      need_[file] = true;
-    }
-    values.resize(columns.size());
-  }
+  SeriesSink(const Model& model, const std::vector<std::string>& columns)
+      : values(columns.size()), picker_(model, columns) {}
   void Sample(const Model& model, const Data& data) override {
-    if (need_[0]) BodyRow(model, data, rows_[0]);
-    if (need_[1]) TissueRow(model, data, false, rows_[1]);
-    if (need_[2]) TissueRow(model, data, true, rows_[2]);
+    picker_.Pick(model, data, row_);
     t.push_back(data.t);
-    for (size_t i = 0; i < where_.size(); ++i)
-      values[i].push_back(rows_[where_[i].first][where_[i].second]);
+    for (size_t i = 0; i < row_.size(); ++i) values[i].push_back(row_[i]);
   }
   std::vector<double> t;
   std::vector<std::vector<double>> values;
 
  private:
-  std::vector<std::pair<int, int>> where_;
-  bool need_[3] = {false, false, false};
-  std::vector<double> rows_[3];
+  ChannelPicker picker_;
+  std::vector<double> row_;
 };
 
 double Interpolate(const std::vector<double>& t, const std::vector<double>& y, double x) {

@@ -58,38 +58,22 @@ struct SplitMix64 {
 // What a variant needs of one sample: the requested channels' running statistics.
 class StatsSink final : public SampleSink {
  public:
-  StatsSink(const Model& model, const std::vector<Output>& outputs) {
-    const std::vector<std::string> cols[3] = {BodyColumns(model), TissueColumns(model, false),
-                                              TissueColumns(model, true)};
-    for (const Output& o : outputs) {
-      Where w{-1, -1};
-      for (int f = 0; f < 3 && w.file < 0; ++f)
-        for (size_t c = 1; c < cols[f].size(); ++c)
-          if (cols[f][c] == o.channel) w = {f, static_cast<int>(c)};
-      if (w.file < 0)
-        throw std::runtime_error("no output channel '" + o.channel +
-                                 "' (columns of bodies.csv, tissues.csv, contacts.csv)");
-      where_.push_back(w);
-      need_[w.file] = true;
-    }
-    stats_.resize(outputs.size());
-  }
+  StatsSink(const Model& model, const std::vector<Output>& outputs)
+      : picker_(model, Channels(outputs)), stats_(outputs.size()) {}
   void Sample(const Model& model, const Data& data) override {
-    if (need_[0]) BodyRow(model, data, rows_[0]);
-    if (need_[1]) TissueRow(model, data, false, rows_[1]);
-    if (need_[2]) TissueRow(model, data, true, rows_[2]);
-    for (size_t i = 0; i < where_.size(); ++i)
-      stats_[i].Add(data.t, rows_[where_[i].file][where_[i].column]);
+    picker_.Pick(model, data, values_);
+    for (size_t i = 0; i < values_.size(); ++i) stats_[i].Add(data.t, values_[i]);
   }
   const std::vector<ColumnStats>& stats() const { return stats_; }
 
  private:
-  struct Where {
-    int file, column;
-  };
-  std::vector<Where> where_;
-  bool need_[3] = {false, false, false};
-  std::vector<double> rows_[3];
+  static std::vector<std::string> Channels(const std::vector<Output>& outputs) {
+    std::vector<std::string> c;
+    for (const Output& o : outputs) c.push_back(o.channel);
+    return c;
+  }
+  ChannelPicker picker_;
+  std::vector<double> values_;
   std::vector<ColumnStats> stats_;
 };
 

@@ -44,10 +44,10 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
                                          [](const Body& b) { return b.kind == BodyKind::kFree; });
   double E0 = 0, h_adaptive = s.dt;
   long k = 0;
+  InitializeState(model, data);
   if (const SimulatorState* r = control.resume) {
     if (r->x.size() != data.x.size() || r->discrete.size() != data.element_discrete.size())
       throw std::invalid_argument("the checkpoint's state does not fit this model");
-    InitializeState(model, data);
     data.t = r->t;
     data.x = r->x;
     data.element_discrete = r->discrete;
@@ -58,7 +58,6 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
     h_adaptive = r->h_adaptive;
     k = r->sample_index;
   } else {
-    InitializeState(model, data);
     const EnergyState e0 = CurrentEnergy(model, data);
     E0 = e0.Balance();
     res.energy.initial = e0.kinetic + e0.potential;

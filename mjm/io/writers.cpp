@@ -194,6 +194,30 @@ void TissueRow(const Model& model, const Data& data, bool contacts, std::vector<
   }
 }
 
+ChannelPicker::ChannelPicker(const Model& model, const std::vector<std::string>& channels) {
+  const std::vector<std::string> cols[3] = {BodyColumns(model), TissueColumns(model, false),
+                                            TissueColumns(model, true)};
+  for (const std::string& name : channels) {
+    int file = -1, col = -1;
+    for (int f = 0; f < 3 && file < 0; ++f)
+      for (size_t c = 1; c < cols[f].size(); ++c)
+        if (cols[f][c] == name) file = f, col = static_cast<int>(c);
+    if (file < 0)
+      throw std::runtime_error("no output channel '" + name +
+                               "' (columns of bodies.csv, tissues.csv, contacts.csv)");
+    where_.push_back({file, col});
+    need_[file] = true;
+  }
+}
+
+void ChannelPicker::Pick(const Model& model, const Data& data, std::vector<double>& values) {
+  if (need_[0]) BodyRow(model, data, rows_[0]);
+  if (need_[1]) TissueRow(model, data, false, rows_[1]);
+  if (need_[2]) TissueRow(model, data, true, rows_[2]);
+  values.resize(where_.size());
+  for (size_t i = 0; i < where_.size(); ++i) values[i] = rows_[where_[i].first][where_[i].second];
+}
+
 void CsvRunWriter::Sample(const Model& model, const Data& data) {
   BodyRow(model, data, row_);
   Row(bodies_, row_);

@@ -24,6 +24,21 @@ std::vector<std::string> TissueColumns(const Model& model, bool contacts = false
 void BodyRow(const Model& model, const Data& data, std::vector<double>& row);
 void TissueRow(const Model& model, const Data& data, bool contacts, std::vector<double>& row);
 
+// Picks named output columns (of bodies.csv, tissues.csv, contacts.csv) from a sample, for
+// sinks that need a few channels rather than the files (sweeps, diagnose).
+class ChannelPicker {
+ public:
+  // Throws std::runtime_error naming a channel the model does not output.
+  ChannelPicker(const Model& model, const std::vector<std::string>& channels);
+  // values[i] = channel i at the sample in data.
+  void Pick(const Model& model, const Data& data, std::vector<double>& values);
+
+ private:
+  std::vector<std::pair<int, int>> where_;  // file (bodies, tissues, contacts), column
+  bool need_[3] = {false, false, false};
+  std::vector<double> rows_[3];
+};
+
 // Running extremes of a column, for summaries, and its latest value.
 struct ColumnStats {
   double min = 0, max = 0, t_min = 0, t_max = 0;
