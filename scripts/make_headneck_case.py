@@ -11,7 +11,23 @@ with open(os.path.join(root, 'cases/reference/cervical/panjabi2001_flexion_exten
     for row in csv.DictReader(f):
         data.setdefault(row['level'], []).append((float(row['rotation_deg']), float(row['moment_Nm'])))
 
+night = {}
+with open(os.path.join(root, 'cases/reference/cervical/nightingale2007_moment_rotation.csv')) as f:
+    for row in csv.DictReader(f):
+        night.setdefault((row['segment'], row['direction'], row['curve']), []).append(
+            (float(row['moment_Nm']), float(row['rotation_deg'])))
+
+def interp(xs, ys, x):
+    pts = sorted(zip(xs, ys))
+    if not pts[0][0] - 0.1 <= x <= pts[-1][0] + 0.1:   # digitised ends differ by < 0.1 N m
+        raise ValueError('outside the data: %g' % x)
+    for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+        if x <= x1 or (x1, y1) == pts[-1]:
+            return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+
 def table(level):
+    """Panjabi et al. (2001)'s loading branches to +-1 N m, the neutral zone as a soft segment
+    through the origin: [(rotation deg, moment N m)]."""
     pts = sorted(data[level])
     ext = [p for p in pts if p[1] < -0.1]            # extension loading branch
     flex = [p for p in pts if p[1] > 0.1]            # flexion loading branch
@@ -19,6 +35,39 @@ def table(level):
     lo, hi = min(r for r, _ in nz), max(r for r, _ in nz)
     out = ext + [(lo, -0.02), (0.0, 0.0), (hi, 0.02)] + flex
     return out
+
+# Beyond +-1 N m the whole segment follows the rotation increments of Nightingale et al.
+# (2007)'s average curve of the nearest tested segment, to +-3.5 N m (O-C2 shared between C0C1
+# and C1C2 in proportion of their Panjabi rotations at 1 N m; C7T1 takes C6C7's data).
+night_of = {'C0C1': 'OC2', 'C1C2': 'OC2', 'C2C3': 'C45', 'C3C4': 'C45', 'C4C5': 'C45',
+            'C5C6': 'C45', 'C6C7': 'C67'}
+
+def target(level):
+    t = table(level)
+    seg = night_of[level]
+    out = list(t)
+    for direction, sgn in (('flex', 1), ('ext', -1)):
+        curve = night[(seg, direction, 'average')]
+        ms, rs = [m * sgn for m, _ in curve], [r * sgn for _, r in curve]
+        end = t[-1] if sgn > 0 else t[0]               # Panjabi's last point (deg, N m)
+        share = 1.0
+        if seg == 'OC2':
+            both = [table(l)[-1 if sgn > 0 else 0][0] for l in ('C0C1', 'C1C2')]
+            share = end[0] / sum(both)
+        r_end = interp(ms, rs, abs(end[1]))
+        for m, r in zip(ms, rs):
+            if m > abs(end[1]) + 0.3:
+                out.append((end[0] + sgn * share * (r - r_end), sgn * m))
+    return sorted(out)
+
+def corridor(seg, direction):
+    """Nightingale et al. (2007)'s corridor at the average curve's moments: [(M, lo, hi)]."""
+    avg = night[(seg, direction, 'average')]
+    bounds = []
+    for c in ('lower', 'upper'):
+        pts = night[(seg, direction, c)]
+        bounds.append([interp([m for m, _ in pts], [r for _, r in pts], m) for m, _ in avg])
+    return [(m, min(a, b), max(a, b)) for (m, _), a, b in zip(avg, *bounds) if abs(m) > 0.3]
 
 # levels from T1 up: joint centre (x forward, z up) [mm], lower and upper body
 levels = [('C7T1', 'C6C7', 'T1', 'C7', (0, 10)),
@@ -94,11 +143,10 @@ for name, src, lower, upper, (x, z) in levels:
     w('      z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)')
     w('      rx: {type: linear, stiffness: 20 N*m/rad}')
     w('      rz: {type: linear, stiffness: 20 N*m/rad}')
-    w('      ry:                  # Panjabi et al. (2001) %s loading branches, +-1 N m; linear beyond' % src)
-    w('        type: table')
-    w('        points:')
-    for r, mo in table(src):
-        w('        - ["%.4f deg", "%.4f N*m"]' % (r, mo))
+    w('      # flexion-extension: calibrated (mjm calibrate calibration_VARIANT.yaml) so that this')
+    w('      # bushing with the ligaments across it follows Panjabi et al. (2001) %s to +-1 N m and' % src)
+    w('      # Nightingale et al. (2007) %s beyond, to +-3.5 N m; linear beyond the table' % night_of[src])
+    w('      ry: {type: table, file: calibrated/VARIANT/%s_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}' % name)
     # rotational damping: seed 002's ligament damping 3.50 kN s/m at a 17 mm lever arm
     w('    damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]')
 # Ligament groups per level, tension-only, slack at the initial (neutral) pose. Attachment
@@ -107,7 +155,20 @@ for name, src, lower, upper, (x, z) in levels:
 groups = [('ALL', 8, 0, 5), ('PLL', -8, 0, 5), ('LF', -20, 0, 8), ('ISL', -35, 0, 8),
           ('CLl', -15, 20, 3), ('CLr', -15, -20, 3)]
 
+def calibrated_slack(fname):
+    """The ligament slack lengths mjm calibrate --update wrote into a case (kept on regeneration)."""
+    out, name = {}, None
+    path = os.path.join(root, 'cases/headneck', fname)
+    if os.path.exists(path):
+        for line in open(path):
+            if line.startswith('  - name: '):
+                name = line.split(':', 1)[1].strip()
+            elif line.startswith('    slack_length: '):
+                out[name] = line.split(':', 1)[1].strip()
+    return out
+
 def ligaments(variant):
+    slack = calibrated_slack('nbdl_15g.yaml' if variant == 'mattucci' else 'nbdl_15g_kelvin_voigt.yaml')
     out = []
     for name, src, lower, upper, (x, z) in levels:
         lx, lz = body_pos[lower]
@@ -124,7 +185,8 @@ def ligaments(variant):
                 # seed 002: 100 lbf/in and 20 lbf s/in, exactly 17.5 kN/m and 3.50 kN s/m
                 out.append('    law: {type: linear, stiffness: 17.5 kN/m}')
                 out.append('    damping: 3.50 kN*s/m')
-            out.append('    reference_strain: 0')
+            # taut at the neutral pose (2 h) until mjm calibrate --update writes the calibrated slack
+            out.append('    slack_length: %s' % slack.get('%s_%s' % (name, g), '%g mm' % (2 * h)))
     return out
 
 def seed002_demo():
@@ -149,8 +211,72 @@ def seed002_demo():
             '# scripts/make_headneck_case.py; kept as a regression of the head motion\n'
             '# (cases/regression/headneck_seed002.golden).\n')
     with open(os.path.join(root, 'cases/regression/headneck_seed002.yaml'), 'w') as f:
-        f.write(head + text.replace('reference/nbdl_15g_frontal', '../headneck/reference/nbdl_15g_frontal') + '\n' + '\n'.join(ligaments('kelvin_voigt')) + '\n')
+        f.write(head + text.replace('reference/nbdl_15g_frontal', '../headneck/reference/nbdl_15g_frontal')
+                .replace('calibrated/VARIANT/', '../headneck/calibrated/kelvin_voigt/')
+                .replace('calibration_VARIANT', 'calibration_kelvin_voigt') + '\n' + '\n'.join(ligaments('kelvin_voigt')) + '\n')
     print('wrote cases/regression/headneck_seed002.yaml')
+
+def calibration(variant, case):
+    """cases/headneck/calibration_VARIANT.yaml: targets per level and the Nightingale corridors."""
+    out = ['# Calibration of the %s intervertebral bushings of %s (issue 7). GENERATED by' % (variant, case),
+           '# scripts/make_headneck_case.py from cases/reference/cervical/ (Panjabi et al. 2001 per level',
+           '# to +-1 N m; beyond, Nightingale et al. 2007 average increments to +-3.5 N m). Run',
+           '#   mjm calibrate cases/headneck/calibration_%s.yaml -o out/cal --update' % variant,
+           '# to rewrite cases/headneck/calibrated/%s/*.csv and the ligament slack lengths in the case' % variant,
+           '# (then rerun the script: it keeps them and copies the Kelvin-Voigt ones into the seed 002',
+           '# demonstration), or with --check to test the case as it is.',
+           'mjm_calibration: 1',
+           'case: %s' % case,
+           'joints:']
+    for name, src, lower, upper, _ in levels:
+        # C0C1 and C1C2 carry the lower-cervical ligament layout as a stand-in for their own lax
+        # membranes; their range of motion needs the larger slack
+        upper_max = ', max: 15 mm' if name in ('C0C1', 'C1C2') else ''
+        out += ['  - tissue: %s' % name,
+                '    axis: ry',
+                '    fixed: %s' % lower,
+                '    loaded: %s' % upper,
+                '    tolerance: 0.25 deg',
+                '    # the least ligament slack for which the ligaments carry at most half the',
+                '    # segment moment at the target\'s ends (assumed; the bushing, disc and facets, the rest)',
+                '    slack:',
+                '      - {tissues: [%s], side: positive, share: 0.5%s}' % (', '.join(
+                    '%s_%s' % (name, g) for g in ('PLL', 'LF', 'ISL', 'CLl', 'CLr')), upper_max),
+                '      - {tissues: [%s_ALL], side: negative, share: 0.5%s}' % (name, upper_max),
+                '    target:   # Panjabi %s, Nightingale %s beyond 1 N m' % (src, night_of[src])]
+        out += ['      - ["%.4f deg", "%.4f N*m"]' % p for p in target(src)]
+    out.append('checks:   # whole segments against Nightingale et al. (2007) corridors')
+    for seg, fixed, loaded, free in (('C45', 'C5', 'C4', []), ('C67', 'C7', 'C6', []),
+                                     ('OC2', 'C2', 'head', ['C1'])):
+        for direction in ('flex', 'ext'):
+            out += ['  - name: Nightingale 2007 %s %s' % (seg, 'flexion' if direction == 'flex' else 'extension'),
+                    '    axis: ry',
+                    '    fixed: %s' % fixed,
+                    '    loaded: %s' % loaded]
+            if free:
+                out.append('    free: [%s]' % ', '.join(free))
+            if seg == 'OC2' and direction == 'ext':
+                out += ['    # Panjabi\'s C0C1 + C1C2 extension at 1 N m (-31.9 deg) lies outside this corridor',
+                        '    # (-25.0 to -12.7 deg): the two data sets disagree and the joints follow Panjabi.',
+                        '    required: false']
+            if seg == 'C45' and direction == 'ext':
+                out += ['    # Panjabi\'s own C4C5 curve lies 0.08 deg outside this corridor at -0.5 N m',
+                        '    # (-4.41 against -4.33 deg), and the joint follows Panjabi',
+                        '    tolerance: 0.2 deg']
+            out.append('    corridor:   # [moment, lower, upper rotation]')
+            out += ['      - ["%.3f N*m", "%.3f deg", "%.3f deg"]' % c for c in corridor(seg, direction)]
+    with open(os.path.join(root, 'cases/headneck', 'calibration_%s.yaml' % variant), 'w') as f:
+        f.write('\n'.join(out) + '\n')
+    # a first law (the target itself) where none was calibrated yet, so that the case reads
+    d = os.path.join(root, 'cases/headneck/calibrated', variant)
+    os.makedirs(d, exist_ok=True)
+    for name, src, _, _, _ in levels:
+        fn = os.path.join(d, name + '_ry.csv')
+        if not os.path.exists(fn):
+            with open(fn, 'w') as f:
+                f.write('# uncalibrated: the target itself\nrotation_deg,moment_Nm\n')
+                f.write(''.join('%.4f,%.4f\n' % p for p in target(src)))
+    print('wrote cases/headneck/calibration_%s.yaml' % variant)
 
 seed002_demo()
 
@@ -159,6 +285,10 @@ for variant, fname in (('mattucci', 'nbdl_15g.yaml'), ('kelvin_voigt', 'nbdl_15g
     head = ('# Ligaments: Mattucci & Cronin (2015) characteristic-average curves (no failure).'
             if variant == 'mattucci' else
             '# Ligaments: seed 002 Kelvin-Voigt, 100 lbf/in = 17.5 kN/m, 20 lbf s/in = 3.50 kN s/m.')
+    ligs = ligaments(variant)   # before the file is truncated: it keeps the calibrated slack
     with open(os.path.join(root, 'cases/headneck', fname), 'w') as f:
-        f.write(head + '\n' + text + '\n' + '\n'.join(ligaments(variant)) + '\n')
+        f.write(head + '\n' + text.replace('calibrated/VARIANT/', 'calibrated/%s/' % variant)
+                .replace('calibration_VARIANT', 'calibration_' + variant) + '\n' +
+                '\n'.join(ligs) + '\n')
     print('wrote cases/headneck/' + fname)
+    calibration(variant, fname)

@@ -68,18 +68,10 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      ry:                  # Panjabi et al. (2001) C6C7 loading branches, +-1 N m; linear beyond
-        type: table
-        points:
-        - ["-3.3593 deg", "-1.0088 N*m"]
-        - ["-3.0795 deg", "-0.6715 N*m"]
-        - ["-2.7009 deg", "-0.3342 N*m"]
-        - ["-1.1858 deg", "-0.0200 N*m"]
-        - ["0.0000 deg", "0.0000 N*m"]
-        - ["1.0869 deg", "0.0200 N*m"]
-        - ["2.7009 deg", "0.3342 N*m"]
-        - ["3.2773 deg", "0.6682 N*m"]
-        - ["3.5566 deg", "1.0138 N*m"]
+      # flexion-extension: calibrated (mjm calibrate calibration_mattucci.yaml) so that this
+      # bushing with the ligaments across it follows Panjabi et al. (2001) C6C7 to +-1 N m and
+      # Nightingale et al. (2007) C67 beyond, to +-3.5 N m; linear beyond the table
+      ry: {type: table, file: calibrated/mattucci/C7T1_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C6C7
     type: nonlinear_bushing
@@ -92,18 +84,10 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      ry:                  # Panjabi et al. (2001) C6C7 loading branches, +-1 N m; linear beyond
-        type: table
-        points:
-        - ["-3.3593 deg", "-1.0088 N*m"]
-        - ["-3.0795 deg", "-0.6715 N*m"]
-        - ["-2.7009 deg", "-0.3342 N*m"]
-        - ["-1.1858 deg", "-0.0200 N*m"]
-        - ["0.0000 deg", "0.0000 N*m"]
-        - ["1.0869 deg", "0.0200 N*m"]
-        - ["2.7009 deg", "0.3342 N*m"]
-        - ["3.2773 deg", "0.6682 N*m"]
-        - ["3.5566 deg", "1.0138 N*m"]
+      # flexion-extension: calibrated (mjm calibrate calibration_mattucci.yaml) so that this
+      # bushing with the ligaments across it follows Panjabi et al. (2001) C6C7 to +-1 N m and
+      # Nightingale et al. (2007) C67 beyond, to +-3.5 N m; linear beyond the table
+      ry: {type: table, file: calibrated/mattucci/C6C7_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C5C6
     type: nonlinear_bushing
@@ -116,18 +100,10 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      ry:                  # Panjabi et al. (2001) C5C6 loading branches, +-1 N m; linear beyond
-        type: table
-        points:
-        - ["-4.4635 deg", "-1.0056 N*m"]
-        - ["-3.9744 deg", "-0.6617 N*m"]
-        - ["-3.7467 deg", "-0.3301 N*m"]
-        - ["-2.2062 deg", "-0.0200 N*m"]
-        - ["0.0000 deg", "0.0000 N*m"]
-        - ["1.4706 deg", "0.0200 N*m"]
-        - ["4.3767 deg", "0.3354 N*m"]
-        - ["4.7619 deg", "0.6687 N*m"]
-        - ["5.0936 deg", "1.0108 N*m"]
+      # flexion-extension: calibrated (mjm calibrate calibration_mattucci.yaml) so that this
+      # bushing with the ligaments across it follows Panjabi et al. (2001) C5C6 to +-1 N m and
+      # Nightingale et al. (2007) C45 beyond, to +-3.5 N m; linear beyond the table
+      ry: {type: table, file: calibrated/mattucci/C5C6_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C4C5
     type: nonlinear_bushing
@@ -140,18 +116,10 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      ry:                  # Panjabi et al. (2001) C4C5 loading branches, +-1 N m; linear beyond
-        type: table
-        points:
-        - ["-5.2342 deg", "-1.0188 N*m"]
-        - ["-4.8098 deg", "-0.6727 N*m"]
-        - ["-4.0441 deg", "-0.3420 N*m"]
-        - ["-2.0694 deg", "-0.0200 N*m"]
-        - ["0.0000 deg", "0.0000 N*m"]
-        - ["1.5508 deg", "0.0200 N*m"]
-        - ["4.2148 deg", "0.3343 N*m"]
-        - ["4.9234 deg", "0.6669 N*m"]
-        - ["5.5194 deg", "1.0092 N*m"]
+      # flexion-extension: calibrated (mjm calibrate calibration_mattucci.yaml) so that this
+      # bushing with the ligaments across it follows Panjabi et al. (2001) C4C5 to +-1 N m and
+      # Nightingale et al. (2007) C45 beyond, to +-3.5 N m; linear beyond the table
+      ry: {type: table, file: calibrated/mattucci/C4C5_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C3C4
     type: nonlinear_bushing
@@ -164,18 +132,10 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      ry:                  # Panjabi et al. (2001) C3C4 loading branches, +-1 N m; linear beyond
-        type: table
-        points:
-        - ["-3.1453 deg", "-1.0105 N*m"]
-        - ["-2.9284 deg", "-0.6699 N*m"]
-        - ["-2.8742 deg", "-0.3311 N*m"]
-        - ["-1.5184 deg", "-0.0200 N*m"]
-        - ["0.0000 deg", "0.0000 N*m"]
-        - ["1.0304 deg", "0.0200 N*m"]
-        - ["3.4165 deg", "0.3273 N*m"]
-        - ["3.9046 deg", "0.6624 N*m"]
-        - ["4.4469 deg", "1.0048 N*m"]
+      # flexion-extension: calibrated (mjm calibrate calibration_mattucci.yaml) so that this
+      # bushing with the ligaments across it follows Panjabi et al. (2001) C3C4 to +-1 N m and
+      # Nightingale et al. (2007) C45 beyond, to +-3.5 N m; linear beyond the table
+      ry: {type: table, file: calibrated/mattucci/C3C4_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C2C3
     type: nonlinear_bushing
@@ -188,18 +148,10 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      ry:                  # Panjabi et al. (2001) C2C3 loading branches, +-1 N m; linear beyond
-        type: table
-        points:
-        - ["-2.7338 deg", "-1.0029 N*m"]
-        - ["-2.6040 deg", "-0.6659 N*m"]
-        - ["-2.2506 deg", "-0.3327 N*m"]
-        - ["-1.3393 deg", "-0.0200 N*m"]
-        - ["0.0000 deg", "0.0000 N*m"]
-        - ["0.5583 deg", "0.0200 N*m"]
-        - ["2.2514 deg", "0.3289 N*m"]
-        - ["2.6609 deg", "0.6603 N*m"]
-        - ["3.0693 deg", "1.0009 N*m"]
+      # flexion-extension: calibrated (mjm calibrate calibration_mattucci.yaml) so that this
+      # bushing with the ligaments across it follows Panjabi et al. (2001) C2C3 to +-1 N m and
+      # Nightingale et al. (2007) C45 beyond, to +-3.5 N m; linear beyond the table
+      ry: {type: table, file: calibrated/mattucci/C2C3_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C1C2
     type: nonlinear_bushing
@@ -212,18 +164,10 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      ry:                  # Panjabi et al. (2001) C1C2 loading branches, +-1 N m; linear beyond
-        type: table
-        points:
-        - ["-12.0951 deg", "-1.0104 N*m"]
-        - ["-11.8927 deg", "-0.6708 N*m"]
-        - ["-11.1842 deg", "-0.3366 N*m"]
-        - ["-8.7045 deg", "-0.0200 N*m"]
-        - ["0.0000 deg", "0.0000 N*m"]
-        - ["4.5040 deg", "0.0200 N*m"]
-        - ["9.2105 deg", "0.3183 N*m"]
-        - ["10.8300 deg", "0.6557 N*m"]
-        - ["12.1964 deg", "0.9881 N*m"]
+      # flexion-extension: calibrated (mjm calibrate calibration_mattucci.yaml) so that this
+      # bushing with the ligaments across it follows Panjabi et al. (2001) C1C2 to +-1 N m and
+      # Nightingale et al. (2007) OC2 beyond, to +-3.5 N m; linear beyond the table
+      ry: {type: table, file: calibrated/mattucci/C1C2_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C0C1
     type: nonlinear_bushing
@@ -236,18 +180,10 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      ry:                  # Panjabi et al. (2001) C0C1 loading branches, +-1 N m; linear beyond
-        type: table
-        points:
-        - ["-19.7876 deg", "-1.0130 N*m"]
-        - ["-19.7388 deg", "-0.6711 N*m"]
-        - ["-19.1389 deg", "-0.3294 N*m"]
-        - ["-13.9774 deg", "-0.0200 N*m"]
-        - ["0.0000 deg", "0.0000 N*m"]
-        - ["3.1572 deg", "0.0200 N*m"]
-        - ["6.2134 deg", "0.3270 N*m"]
-        - ["6.5140 deg", "0.6602 N*m"]
-        - ["6.8629 deg", "1.0054 N*m"]
+      # flexion-extension: calibrated (mjm calibrate calibration_mattucci.yaml) so that this
+      # bushing with the ligaments across it follows Panjabi et al. (2001) C0C1 to +-1 N m and
+      # Nightingale et al. (2007) OC2 beyond, to +-3.5 N m; linear beyond the table
+      ry: {type: table, file: calibrated/mattucci/C0C1_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C7T1_ALL
     type: ligament
@@ -255,333 +191,333 @@ tissues:
       - {body: T1, point: [8 mm, 0 mm, 5 mm]}
       - {body: C7, point: [7 mm, 0 mm, -4 mm]}
     law: {type: mattucci, ligament: ALL, failure: false}
-    reference_strain: 0
+    slack_length: 10.0000 mm
   - name: C7T1_PLL
     type: ligament
     path:
       - {body: T1, point: [-8 mm, 0 mm, 5 mm]}
       - {body: C7, point: [-9 mm, 0 mm, -4 mm]}
     law: {type: mattucci, ligament: PLL, failure: false}
-    reference_strain: 0
+    slack_length: 10.7568 mm
   - name: C7T1_LF
     type: ligament
     path:
       - {body: T1, point: [-20 mm, 0 mm, 2 mm]}
       - {body: C7, point: [-21 mm, 0 mm, -1 mm]}
     law: {type: mattucci, ligament: LF, failure: false}
-    reference_strain: 0
+    slack_length: 16.7568 mm
   - name: C7T1_ISL
     type: ligament
     path:
       - {body: T1, point: [-35 mm, 0 mm, 2 mm]}
       - {body: C7, point: [-36 mm, 0 mm, -1 mm]}
     law: {type: mattucci, ligament: ISL, failure: false}
-    reference_strain: 0
+    slack_length: 16.7568 mm
   - name: C7T1_CLl
     type: ligament
     path:
       - {body: T1, point: [-15 mm, 20 mm, 7 mm]}
       - {body: C7, point: [-16 mm, 20 mm, -6 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 6.7568 mm
   - name: C7T1_CLr
     type: ligament
     path:
       - {body: T1, point: [-15 mm, -20 mm, 7 mm]}
       - {body: C7, point: [-16 mm, -20 mm, -6 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 6.7568 mm
   - name: C6C7_ALL
     type: ligament
     path:
       - {body: C7, point: [9 mm, 0 mm, 4 mm]}
       - {body: C6, point: [6.5 mm, 0 mm, -4 mm]}
     law: {type: mattucci, ligament: ALL, failure: false}
-    reference_strain: 0
+    slack_length: 10.0000 mm
   - name: C6C7_PLL
     type: ligament
     path:
       - {body: C7, point: [-7 mm, 0 mm, 4 mm]}
       - {body: C6, point: [-9.5 mm, 0 mm, -4 mm]}
     law: {type: mattucci, ligament: PLL, failure: false}
-    reference_strain: 0
+    slack_length: 10.7568 mm
   - name: C6C7_LF
     type: ligament
     path:
       - {body: C7, point: [-19 mm, 0 mm, 1 mm]}
       - {body: C6, point: [-21.5 mm, 0 mm, -1 mm]}
     law: {type: mattucci, ligament: LF, failure: false}
-    reference_strain: 0
+    slack_length: 16.7568 mm
   - name: C6C7_ISL
     type: ligament
     path:
       - {body: C7, point: [-34 mm, 0 mm, 1 mm]}
       - {body: C6, point: [-36.5 mm, 0 mm, -1 mm]}
     law: {type: mattucci, ligament: ISL, failure: false}
-    reference_strain: 0
+    slack_length: 16.7568 mm
   - name: C6C7_CLl
     type: ligament
     path:
       - {body: C7, point: [-14 mm, 20 mm, 6 mm]}
       - {body: C6, point: [-16.5 mm, 20 mm, -6 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 6.7568 mm
   - name: C6C7_CLr
     type: ligament
     path:
       - {body: C7, point: [-14 mm, -20 mm, 6 mm]}
       - {body: C6, point: [-16.5 mm, -20 mm, -6 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 6.7568 mm
   - name: C5C6_ALL
     type: ligament
     path:
       - {body: C6, point: [9.5 mm, 0 mm, 4 mm]}
       - {body: C5, point: [7 mm, 0 mm, -4 mm]}
     law: {type: mattucci, ligament: ALL, failure: false}
-    reference_strain: 0
+    slack_length: 10.0000 mm
   - name: C5C6_PLL
     type: ligament
     path:
       - {body: C6, point: [-6.5 mm, 0 mm, 4 mm]}
       - {body: C5, point: [-9 mm, 0 mm, -4 mm]}
     law: {type: mattucci, ligament: PLL, failure: false}
-    reference_strain: 0
+    slack_length: 11.4258 mm
   - name: C5C6_LF
     type: ligament
     path:
       - {body: C6, point: [-18.5 mm, 0 mm, 1 mm]}
       - {body: C5, point: [-21 mm, 0 mm, -1 mm]}
     law: {type: mattucci, ligament: LF, failure: false}
-    reference_strain: 0
+    slack_length: 17.4258 mm
   - name: C5C6_ISL
     type: ligament
     path:
       - {body: C6, point: [-33.5 mm, 0 mm, 1 mm]}
       - {body: C5, point: [-36 mm, 0 mm, -1 mm]}
     law: {type: mattucci, ligament: ISL, failure: false}
-    reference_strain: 0
+    slack_length: 17.4258 mm
   - name: C5C6_CLl
     type: ligament
     path:
       - {body: C6, point: [-13.5 mm, 20 mm, 6 mm]}
       - {body: C5, point: [-16 mm, 20 mm, -6 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 7.4258 mm
   - name: C5C6_CLr
     type: ligament
     path:
       - {body: C6, point: [-13.5 mm, -20 mm, 6 mm]}
       - {body: C5, point: [-16 mm, -20 mm, -6 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 7.4258 mm
   - name: C4C5_ALL
     type: ligament
     path:
       - {body: C5, point: [9 mm, 0 mm, 4 mm]}
       - {body: C4, point: [7.5 mm, 0 mm, -4 mm]}
     law: {type: mattucci, ligament: ALL, failure: false}
-    reference_strain: 0
+    slack_length: 10.0000 mm
   - name: C4C5_PLL
     type: ligament
     path:
       - {body: C5, point: [-7 mm, 0 mm, 4 mm]}
       - {body: C4, point: [-8.5 mm, 0 mm, -4 mm]}
     law: {type: mattucci, ligament: PLL, failure: false}
-    reference_strain: 0
+    slack_length: 11.5210 mm
   - name: C4C5_LF
     type: ligament
     path:
       - {body: C5, point: [-19 mm, 0 mm, 1 mm]}
       - {body: C4, point: [-20.5 mm, 0 mm, -1 mm]}
     law: {type: mattucci, ligament: LF, failure: false}
-    reference_strain: 0
+    slack_length: 17.5210 mm
   - name: C4C5_ISL
     type: ligament
     path:
       - {body: C5, point: [-34 mm, 0 mm, 1 mm]}
       - {body: C4, point: [-35.5 mm, 0 mm, -1 mm]}
     law: {type: mattucci, ligament: ISL, failure: false}
-    reference_strain: 0
+    slack_length: 17.5210 mm
   - name: C4C5_CLl
     type: ligament
     path:
       - {body: C5, point: [-14 mm, 20 mm, 6 mm]}
       - {body: C4, point: [-15.5 mm, 20 mm, -6 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 7.5210 mm
   - name: C4C5_CLr
     type: ligament
     path:
       - {body: C5, point: [-14 mm, -20 mm, 6 mm]}
       - {body: C4, point: [-15.5 mm, -20 mm, -6 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 7.5210 mm
   - name: C3C4_ALL
     type: ligament
     path:
       - {body: C4, point: [8.5 mm, 0 mm, 4 mm]}
       - {body: C3, point: [8 mm, 0 mm, -4 mm]}
     law: {type: mattucci, ligament: ALL, failure: false}
-    reference_strain: 0
+    slack_length: 10.0000 mm
   - name: C3C4_PLL
     type: ligament
     path:
       - {body: C4, point: [-7.5 mm, 0 mm, 4 mm]}
       - {body: C3, point: [-8 mm, 0 mm, -4 mm]}
     law: {type: mattucci, ligament: PLL, failure: false}
-    reference_strain: 0
+    slack_length: 11.1206 mm
   - name: C3C4_LF
     type: ligament
     path:
       - {body: C4, point: [-19.5 mm, 0 mm, 1 mm]}
       - {body: C3, point: [-20 mm, 0 mm, -1 mm]}
     law: {type: mattucci, ligament: LF, failure: false}
-    reference_strain: 0
+    slack_length: 17.1206 mm
   - name: C3C4_ISL
     type: ligament
     path:
       - {body: C4, point: [-34.5 mm, 0 mm, 1 mm]}
       - {body: C3, point: [-35 mm, 0 mm, -1 mm]}
     law: {type: mattucci, ligament: ISL, failure: false}
-    reference_strain: 0
+    slack_length: 17.1206 mm
   - name: C3C4_CLl
     type: ligament
     path:
       - {body: C4, point: [-14.5 mm, 20 mm, 6 mm]}
       - {body: C3, point: [-15 mm, 20 mm, -6 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 7.1206 mm
   - name: C3C4_CLr
     type: ligament
     path:
       - {body: C4, point: [-14.5 mm, -20 mm, 6 mm]}
       - {body: C3, point: [-15 mm, -20 mm, -6 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 7.1206 mm
   - name: C2C3_ALL
     type: ligament
     path:
       - {body: C3, point: [8 mm, 0 mm, 4 mm]}
       - {body: C2, point: [8.5 mm, 0 mm, -4 mm]}
     law: {type: mattucci, ligament: ALL, failure: false}
-    reference_strain: 0
+    slack_length: 10.0000 mm
   - name: C2C3_PLL
     type: ligament
     path:
       - {body: C3, point: [-8 mm, 0 mm, 4 mm]}
       - {body: C2, point: [-7.5 mm, 0 mm, -4 mm]}
     law: {type: mattucci, ligament: PLL, failure: false}
-    reference_strain: 0
+    slack_length: 10.6226 mm
   - name: C2C3_LF
     type: ligament
     path:
       - {body: C3, point: [-20 mm, 0 mm, 1 mm]}
       - {body: C2, point: [-19.5 mm, 0 mm, -1 mm]}
     law: {type: mattucci, ligament: LF, failure: false}
-    reference_strain: 0
+    slack_length: 16.6226 mm
   - name: C2C3_ISL
     type: ligament
     path:
       - {body: C3, point: [-35 mm, 0 mm, 1 mm]}
       - {body: C2, point: [-34.5 mm, 0 mm, -1 mm]}
     law: {type: mattucci, ligament: ISL, failure: false}
-    reference_strain: 0
+    slack_length: 16.6226 mm
   - name: C2C3_CLl
     type: ligament
     path:
       - {body: C3, point: [-15 mm, 20 mm, 6 mm]}
       - {body: C2, point: [-14.5 mm, 20 mm, -6 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 6.6226 mm
   - name: C2C3_CLr
     type: ligament
     path:
       - {body: C3, point: [-15 mm, -20 mm, 6 mm]}
       - {body: C2, point: [-14.5 mm, -20 mm, -6 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 6.6226 mm
   - name: C1C2_ALL
     type: ligament
     path:
       - {body: C2, point: [7.5 mm, 0 mm, 4 mm]}
       - {body: C1, point: [8.5 mm, 0 mm, -3.5 mm]}
     law: {type: mattucci, ligament: ALL, failure: false}
-    reference_strain: 0
+    slack_length: 10.6482 mm
   - name: C1C2_PLL
     type: ligament
     path:
       - {body: C2, point: [-8.5 mm, 0 mm, 4 mm]}
       - {body: C1, point: [-7.5 mm, 0 mm, -3.5 mm]}
     law: {type: mattucci, ligament: PLL, failure: false}
-    reference_strain: 0
+    slack_length: 16.3977 mm
   - name: C1C2_LF
     type: ligament
     path:
       - {body: C2, point: [-20.5 mm, 0 mm, 1 mm]}
       - {body: C1, point: [-19.5 mm, 0 mm, -0.5 mm]}
     law: {type: mattucci, ligament: LF, failure: false}
-    reference_strain: 0
+    slack_length: 22.3977 mm
   - name: C1C2_ISL
     type: ligament
     path:
       - {body: C2, point: [-35.5 mm, 0 mm, 1 mm]}
       - {body: C1, point: [-34.5 mm, 0 mm, -0.5 mm]}
     law: {type: mattucci, ligament: ISL, failure: false}
-    reference_strain: 0
+    slack_length: 22.3977 mm
   - name: C1C2_CLl
     type: ligament
     path:
       - {body: C2, point: [-15.5 mm, 20 mm, 6 mm]}
       - {body: C1, point: [-14.5 mm, 20 mm, -5.5 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 12.3977 mm
   - name: C1C2_CLr
     type: ligament
     path:
       - {body: C2, point: [-15.5 mm, -20 mm, 6 mm]}
       - {body: C1, point: [-14.5 mm, -20 mm, -5.5 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 12.3977 mm
   - name: C0C1_ALL
     type: ligament
     path:
       - {body: C1, point: [7.5 mm, 0 mm, 3.5 mm]}
       - {body: head, point: [-12 mm, 0 mm, -30 mm]}
     law: {type: mattucci, ligament: ALL, failure: false}
-    reference_strain: 0
+    slack_length: 11.6663 mm
   - name: C0C1_PLL
     type: ligament
     path:
       - {body: C1, point: [-8.5 mm, 0 mm, 3.5 mm]}
       - {body: head, point: [-28 mm, 0 mm, -30 mm]}
     law: {type: mattucci, ligament: PLL, failure: false}
-    reference_strain: 0
+    slack_length: 12.5635 mm
   - name: C0C1_LF
     type: ligament
     path:
       - {body: C1, point: [-20.5 mm, 0 mm, 0.5 mm]}
       - {body: head, point: [-40 mm, 0 mm, -27 mm]}
     law: {type: mattucci, ligament: LF, failure: false}
-    reference_strain: 0
+    slack_length: 18.5635 mm
   - name: C0C1_ISL
     type: ligament
     path:
       - {body: C1, point: [-35.5 mm, 0 mm, 0.5 mm]}
       - {body: head, point: [-55 mm, 0 mm, -27 mm]}
     law: {type: mattucci, ligament: ISL, failure: false}
-    reference_strain: 0
+    slack_length: 18.5635 mm
   - name: C0C1_CLl
     type: ligament
     path:
       - {body: C1, point: [-15.5 mm, 20 mm, 5.5 mm]}
       - {body: head, point: [-35 mm, 20 mm, -32 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 8.5635 mm
   - name: C0C1_CLr
     type: ligament
     path:
       - {body: C1, point: [-15.5 mm, -20 mm, 5.5 mm]}
       - {body: head, point: [-35 mm, -20 mm, -32 mm]}
     law: {type: mattucci, ligament: CL, failure: false}
-    reference_strain: 0
+    slack_length: 8.5635 mm

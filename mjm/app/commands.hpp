@@ -70,6 +70,14 @@ int CmdSweepGather(const SweepOptions& opt);
 // A surrogate case (closed-form analysis, `surrogate:` in the case file) into out_dir.
 int RunSurrogate(const CaseSpec& spec, const std::string& out_dir);
 
+struct CalibrateOptions {
+  std::string spec, out_dir;
+  bool check = false;   // evaluate the case as written, no calibration
+  bool update = false;  // write the calibrated laws into the files the case's laws name
+  int max_iterations = 8;
+};
+int CmdCalibrate(const CalibrateOptions& opt);
+
 struct CompareOptions {
   std::string run_dir, reference, out_dir;
 };

@@ -87,6 +87,21 @@ int main(int argc, char** argv) {
   cmd_cmp->add_option("--reference", cmp.reference, "Reference channels (YAML)")->required();
   cmd_cmp->add_option("-o,--out", cmp.out_dir, "Output folder (default RUN/compare)");
 
+  mjm::CalibrateOptions cal;
+  auto* cmd_cal = app.add_subcommand(
+      "calibrate",
+      "Adjust tabulated bushing laws so each motion segment (bushing + ligaments) follows a "
+      "measured moment-rotation curve; corridor checks (calibration.json, SVG plots)");
+  cmd_cal->add_option("spec", cal.spec, "Calibration file (YAML)")->required();
+  cmd_cal->add_option("-o,--out", cal.out_dir, "Output folder")->required();
+  cmd_cal->add_flag("--check", cal.check,
+                    "Evaluate the case as written against the targets and corridors (exit 1 if "
+                    "outside)");
+  cmd_cal->add_flag("--update", cal.update,
+                    "Write the calibrated laws into the CSV files the case's table laws name");
+  cmd_cal->add_option("--iterations", cal.max_iterations, "Most fixed-point iterations")
+      ->capture_default_str();
+
   std::string validate_case;
   auto* cmd_val = app.add_subcommand(
       "validate", "Check a case file (syntax, units, physics, stability) without running it");
@@ -214,6 +229,7 @@ int main(int argc, char** argv) {
   }
   if (*cmd_val) return mjm::CmdValidate(validate_case);
   if (*cmd_lax) return mjm::CmdLaxity(lax);
+  if (*cmd_cal) return mjm::CmdCalibrate(cal);
   if (*cmd_mesh) {
     for (auto* sub : {m_rec, m_rem, m_chk, m_prp, m_syn})
       if (*sub) mesh.action = sub->get_name();

@@ -175,11 +175,14 @@ int CompareCsv(const fs::path& golden, const fs::path& fresh, const std::vector<
       ++failures;
     }
   }
+  char ratio_text[32];  // a ratio, not an int: a failing column can be 1e300 × its tolerance
+  std::snprintf(ratio_text, sizeof ratio_text, "%.3g %%", 100 * worst_ratio);
   std::printf("  %s %s: %d columns x %zu rows%s\n", failures ? "FAIL" : "ok  ", name.c_str(),
               checked, rows_g,
               worst.empty() ? ""
-                            : (", closest to its tolerance: " + worst + " at " +
-                               std::to_string(static_cast<int>(100 * worst_ratio)) + " %")
+                            : (std::string(failures ? ", farthest beyond its tolerance: "
+                                                    : ", closest to its tolerance: ") +
+                               worst + " at " + ratio_text)
                                   .c_str());
   return failures;
 }

@@ -96,6 +96,33 @@ YAML::Node LoadYaml(const std::string& path) {
   }
 }
 
+std::string ReplaceScalars(const std::string& text,
+                           std::vector<std::pair<size_t, std::string>> replacements) {
+  std::sort(replacements.begin(), replacements.end());
+  std::string out;
+  size_t at = 0;
+  for (const auto& [pos, value] : replacements) {
+    if (pos < at || pos >= text.size()) throw std::invalid_argument("overlapping replacements");
+    size_t end = pos;
+    const char q = text[pos];
+    if (q == '"' || q == '\'') {
+      end = text.find(q, pos + 1);
+      if (end == std::string::npos) throw std::invalid_argument("unterminated quoted scalar");
+      ++end;
+    } else {
+      while (end < text.size() && text[end] != '\n' && text[end] != ',' && text[end] != ']' &&
+             text[end] != '}' && !(text[end] == '#' && end > pos && text[end - 1] == ' '))
+        ++end;
+      while (end > pos && (text[end - 1] == ' ' || text[end - 1] == '\t')) --end;
+    }
+    out.append(text, at, pos - at);
+    out += value;
+    at = end;
+  }
+  out.append(text, at, std::string::npos);
+  return out;
+}
+
 YamlRun RunYaml(const YAML::Node& root, const std::string& label, const std::string& base_dir,
                 const std::function<SampleSink&(const Model&)>& sink,
                 const std::atomic<bool>* stop) {

@@ -7,6 +7,8 @@
 #include <atomic>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "mjm/core/simulator.hpp"
 
@@ -27,6 +29,12 @@ std::string WithUnit(double v, const std::string& unit);
 
 // Reads a case file as YAML. Throws cli::SpecError (FILE:LINE:COL: message).
 YAML::Node LoadYaml(const std::string& path);
+
+// text with the scalar starting at each byte offset (a node's Mark().pos, from the same text)
+// replaced by its new text; comments and layout are kept. Plain scalars end at a comma, a
+// closing bracket, " #" or the line's end; quoted ones at their closing quote.
+std::string ReplaceScalars(const std::string& text,
+                           std::vector<std::pair<size_t, std::string>> replacements);
 
 struct YamlRun {
   std::string status;  // completed | failed | interrupted | refused (parser, compiler, stability)

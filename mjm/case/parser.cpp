@@ -659,6 +659,39 @@ LawSpec ParseLaw(const Reader& r, const YAML::Node& n, const std::string& p, con
         c.push_back(r.Quantity(cn[i], CoefficientDim(force, len, static_cast<int>(i) + 1), p,
                                k + "coefficients[" + std::to_string(i) + "]"));
       ls.law = MakePolynomialLaw(c);
+    } else if (type == "table" && n["file"]) {
+      // the points from two columns of a CSV file (e.g. a calibrated law, `mjm calibrate`)
+      r.CheckKeys(n, p, {"type", "file", "x_column", "f_column", "x_unit", "f_unit", "variable"});
+      read_variable();
+      const Dimension xd = (rotational || strain) ? dim::kNone : dim::kLength;
+      const std::string rel = r.String(n["file"], p, k + "file");
+      const CsvTable table = ReadCsv((std::filesystem::path(r.base_dir_) / rel).string(), rel);
+      auto column = [&](const char* field) -> const std::vector<double>& {
+        const std::string name = r.String(r.Required(n, field, p), p, k + field);
+        if (const std::vector<double>* col = table.Find(name)) return *col;
+        r.Fail(n[field], p,
+               "'" + k + field + "': " + rel + " has no column '" + name +
+                   "' (columns: " + table.NameList() + ")");
+      };
+      auto unit_of = [&](const char* field, const Dimension& want) {
+        if (!n[field]) return 1.0;
+        std::string err;
+        auto u = ParseUnit(r.String(n[field], p, k + field), err);
+        if (!u) r.Fail(n[field], p, "'" + k + field + "': " + err);
+        if (u->dimension != want)
+          r.Fail(n[field], p,
+                 "'" + k + field + "' must be " + DimensionName(want) + ", got " +
+                     DimensionName(u->dimension));
+        return u->value;
+      };
+      const std::vector<double>& xc = column("x_column");
+      const std::vector<double>& fc = column("f_column");
+      const double xs = unit_of("x_unit", xd), fs = unit_of("f_unit", force);
+      if (xc.size() < 2) r.Fail(n["file"], p, "'" + k + "file': " + rel + " has fewer than 2 rows");
+      std::vector<double> x(xc.size()), f(fc.size());
+      for (size_t i = 0; i < x.size(); ++i) x[i] = xc[i] * xs;
+      for (size_t i = 0; i < f.size(); ++i) f[i] = fc[i] * fs;
+      ls.law = MakeTabulatedLaw(x, f, p + " " + key + " (" + rel + ")");
     } else if (type == "table") {
       r.CheckKeys(n, p, {"type", "points", "variable"});
       read_variable();

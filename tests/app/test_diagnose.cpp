@@ -282,11 +282,14 @@ TEST(Diagnose, HiddenLigamentDampingInTheHeadNeckModel) {
   const std::string hn = std::string(MJM_SOURCE_DIR) + "/cases/headneck/";
   const fs::path dir = Dir("headneck");
   fs::copy(hn + "reference", dir / "reference", fs::copy_options::recursive);
+  fs::copy(hn + "calibrated", dir / "calibrated", fs::copy_options::recursive);
   std::string base = Slurp(hn + "nbdl_15g.yaml"), truth = base;
-  for (size_t at = 0; (at = truth.find("    reference_strain: 0\n", at)) != std::string::npos;) {
-    at += std::string("    reference_strain: 0\n").size();
+  int damped = 0;  // after each ligament's slack_length line
+  for (size_t at = 0; (at = truth.find("    slack_length: ", at)) != std::string::npos; ++damped) {
+    at = truth.find('\n', at) + 1;
     truth.insert(at, "    damping: 200 N*s/m\n");
   }
+  ASSERT_EQ(damped, 48);  // 8 levels × 6 ligament groups
   MakeMeasured(dir, truth, {{"hx", "head.x", 1e-3}, {"hz", "head.z", 1e-3}}, true, 6);
   const auto j = Diagnose(dir, base, "--max-effects 1");
   ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);

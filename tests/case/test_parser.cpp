@@ -516,3 +516,26 @@ TEST(CaseParser, MeshInWrongUnitsOrSelfIntersectingIsRefused) {
   EXPECT_NE(err.find("intersects itself"), std::string::npos) << err;
   EXPECT_EQ(err.rfind("case.yaml:3:41: bodies[0] 'bone': geometry: ", 0), 0u) << err;
 }
+
+// A tabulated law read from two columns of a CSV (what mjm calibrate --update writes).
+TEST(CaseParser, TableLawFromACsvFileAndItsErrors) {
+  const std::string dir = testing::TempDir() + "/law_file_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/law.csv")
+      << "# a calibrated law\nrotation_deg,moment_Nm\n-5,-1\n0,0\n5,1\n";
+  const std::string lig =
+      "    type: nonlinear_bushing\n"
+      "    axes:\n"
+      "      ry: {type: table, file: law.csv, x_column: rotation_deg, f_column: moment_Nm, "
+      "x_unit: deg, f_unit: N*m}\n";
+  const std::string ok =
+      Replace(Replace(kBase, "    type: spring_dashpot\n", lig), "    stiffness: 100 N/m\n", "");
+  EXPECT_EQ(ErrorIn(ok, dir), "");
+  EXPECT_EQ(ErrorIn(Replace(ok, "f_column: moment_Nm", "f_column: M"), dir),
+            "case.yaml:16:74: tissues[0] 'spring': 'axes.ry.f_column': law.csv has no column 'M' "
+            "(columns: rotation_deg moment_Nm)");
+  EXPECT_EQ(
+      ErrorIn(Replace(ok, "f_unit: N*m", "f_unit: N"), dir),
+      "case.yaml:16:106: tissues[0] 'spring': 'axes.ry.f_unit' must be a torque or rotational "
+      "stiffness (N*m, N*m/rad), got a force (N)");
+}

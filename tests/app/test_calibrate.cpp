@@ -1,0 +1,262 @@
+// mjm calibrate: a bushing law recovered from the curve of a segment built with a known law; the
+// head–neck cases follow Panjabi (2001) per level and Nightingale (2007)'s corridors; failing
+// corridors and bad calibration files; the comment-keeping scalar edit of --update.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app_test_util.hpp"
+#include "mjm/app/yaml_case.hpp"
+#include "mjm/io/csv.hpp"
+
+namespace fs = std::filesystem;
+using mjm::test::RunMjm;
+using mjm::test::ScratchRoot;
+using mjm::test::Slurp;
+
+namespace {
+
+void Write(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+}
+
+// b(θ) = 2 θ + 40 θ³ [N·m, θ in rad]: the law the calibration must find
+double TrueLaw(double theta) {
+  return 2 * theta + 40 * theta * theta * theta;
+}
+
+// A vertebra-like block on a fixed base: a bushing (tabulated ry from `law_file`) and a posterior
+// tension-only ligament 30 mm behind the joint that stretches in flexion.
+std::string SegmentCase(const std::string& law_file, const std::string& slack) {
+  return "mjm: 1\n"
+         "name: segment\n"
+         "settings: {t_end: 0.1 s, integrator: rk4, dt: 0.01 ms}\n"
+         "bodies:\n"
+         "  - {name: base, type: fixed}\n"
+         "  - {name: top, mass: 0.4 kg, inertia: [2e-4, 2e-4, 3e-4], position: [0, 0, 20 mm]}\n"
+         "tissues:\n"
+         "  - name: joint\n"
+         "    type: nonlinear_bushing\n"
+         "    body1: base\n"
+         "    body2: top\n"
+         "    frame1: {position: [0, 0, 10 mm]}\n"
+         "    axes:\n"
+         "      x: {type: linear, stiffness: 100 N/mm}\n"
+         "      y: {type: linear, stiffness: 100 N/mm}\n"
+         "      z: {type: linear, stiffness: 1000 N/mm}\n"
+         "      rx: {type: linear, stiffness: 20 N*m/rad}\n"
+         "      rz: {type: linear, stiffness: 20 N*m/rad}\n"
+         "      ry: {type: table, file: " +
+         law_file +
+         ", x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}\n"
+         "  - name: back\n"
+         "    type: ligament\n"
+         "    path:\n"
+         "      - {body: base, point: [-30 mm, 0, 5 mm]}\n"
+         "      - {body: top, point: [-30 mm, 0, -5 mm]}\n"
+         "    law: {type: linear, stiffness: 2 N/mm}\n"
+         "    slack_length: " +
+         slack + "\n";
+}
+
+// The tabulated law as the case reads it: linear between whole degrees, linear beyond ±8°.
+double TableLaw(double deg) {
+  const double k = std::clamp(std::floor(deg), -8.0, 7.0);
+  const double b0 = TrueLaw(k * M_PI / 180), b1 = TrueLaw((k + 1) * M_PI / 180);
+  return b0 + (deg - k) * (b1 - b0);
+}
+
+std::string LawCsv(double scale) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "rotation_deg,moment_Nm\n";
+  for (int k = -8; k <= 8; ++k) {
+    const double deg = k;  // −8° … 8°
+    s << deg << "," << scale * TrueLaw(deg * M_PI / 180) << "\n";
+  }
+  return s.str();
+}
+
+nlohmann::json ReadJson(const fs::path& p) {
+  return nlohmann::json::parse(Slurp(p));
+}
+
+}  // namespace
+
+// The target is the laxity curve of the segment with the true law; the calibration starts from
+// the target itself (bushing = whole segment, ligament on top: too stiff) and must return the
+// true law — the ligament's share subtracted — at the target's rotations.
+TEST(Calibrate, RecoversAKnownBushingLawUnderALigament) {
+  const fs::path dir = ScratchRoot("calibrate_law");
+  Write(dir / "true/law.csv", LawCsv(1.0));
+  Write(dir / "true/segment.yaml", SegmentCase("law.csv", "10 mm"));
+  auto lax = RunMjm("laxity " + (dir / "true/segment.yaml").string() +
+                        " --body top --reference base --direction \"0 1 0\" --max \"0.5 N*m\" "
+                        "--steps 5 -o " +
+                        (dir / "true/lax").string(),
+                    dir / "true/log");
+  ASSERT_EQ(lax.code, 0) << lax.err;
+  const mjm::CsvTable rows = mjm::ReadCsv((dir / "true/lax/laxity.csv").string(), "laxity.csv");
+  const auto& m = *rows.Find("moment_Nm");
+  const auto& th = *rows.Find("rotation_deg");
+  std::ostringstream spec;
+  spec.precision(12);
+  spec << "mjm_calibration: 1\ncase: segment.yaml\njoints:\n"
+          "  - {tissue: joint, axis: ry, fixed: base, loaded: top, tolerance: 0.01 deg,\n"
+          "     target: [";
+  // sorted by moment = sorted by rotation (the segment is monotone)
+  std::vector<std::pair<double, double>> pts;
+  for (size_t i = 0; i < m.size(); ++i) pts.push_back({m[i], th[i]});
+  std::sort(pts.begin(), pts.end());
+  for (size_t i = 0; i < pts.size(); ++i)
+    spec << (i ? ", " : "") << "[\"" << pts[i].second << " deg\", \"" << pts[i].first << " N*m\"]";
+  spec << "]}\n";
+  Write(dir / "cal/law.csv", LawCsv(3.0));  // a wrong law in the case: calibration ignores it
+  Write(dir / "cal/segment.yaml", SegmentCase("law.csv", "10 mm"));
+  Write(dir / "cal/calibration.yaml", spec.str());
+  auto cal = RunMjm("calibrate " + (dir / "cal/calibration.yaml").string() + " -o " +
+                        (dir / "cal/out").string() + " --update",
+                    dir / "cal/log");
+  ASSERT_EQ(cal.code, 0) << cal.out << cal.err;
+  const mjm::CsvTable law = mjm::ReadCsv((dir / "cal/law.csv").string(), "law.csv");
+  const auto& lr = *law.Find("rotation_deg");
+  const auto& lm = *law.Find("moment_Nm");
+  ASSERT_EQ(lr.size(), pts.size());
+  double max_m = 0;
+  for (double v : lm) max_m = std::max(max_m, std::abs(v));
+  for (size_t i = 0; i < lr.size(); ++i)  // within 1 % of the largest moment
+    EXPECT_NEAR(lm[i], TableLaw(lr[i]), 0.01 * max_m) << "at " << lr[i] << " deg";
+  // the updated case reproduces the target as written
+  auto check = RunMjm("calibrate " + (dir / "cal/calibration.yaml").string() + " -o " +
+                          (dir / "cal/check").string() + " --check",
+                      dir / "cal/log2");
+  EXPECT_EQ(check.code, 0) << check.out << check.err;
+}
+
+// The least slack for which the ligament carries at most half the target: with a stiff ligament
+// the calibrated slack is positive, the law stays monotone and the segment follows the target.
+TEST(Calibrate, LigamentSlackKeepsItsShareBelowTheBound) {
+  const fs::path dir = ScratchRoot("calibrate_slack");
+  Write(dir / "law.csv", LawCsv(1.0));
+  std::string c = SegmentCase("law.csv", "10 mm");
+  c.replace(c.find("stiffness: 2 N/mm"), 17, "stiffness: 40 N/mm");  // 20× the ligament
+  Write(dir / "segment.yaml", c);
+  std::ostringstream spec;
+  spec << "mjm_calibration: 1\ncase: segment.yaml\njoints:\n"
+          "  - tissue: joint\n    axis: ry\n    fixed: base\n    loaded: top\n"
+          "    slack: [{tissues: [back], side: positive, share: 0.5}]\n    target:\n";
+  for (int k = -8; k <= 8; ++k)
+    spec << "      - [\"" << k << " deg\", \"" << TrueLaw(k * M_PI / 180) << " N*m\"]\n";
+  Write(dir / "calibration.yaml", spec.str());
+  auto cal = RunMjm("calibrate " + (dir / "calibration.yaml").string() + " -o " +
+                        (dir / "out").string() + " --update",
+                    dir / "log");
+  ASSERT_EQ(cal.code, 0) << cal.out << cal.err;
+  const nlohmann::json j = ReadJson(dir / "out/calibration.json");
+  const double slack_mm = j["joints"][0]["slack"][0]["added_slack_mm"];
+  EXPECT_GT(slack_mm, 0.05);
+  EXPECT_LT(slack_mm, 5.0);
+  // the ligament's moment at +8° about the joint centre C (the top turned about C, rigid; its
+  // bushing's shear is negligible) is at most half the target's there, and at least 40 % (the
+  // bisection's least slack, not any slack). Frame (x, z) [mm]: base point P, top point Q.
+  const double a = 8 * M_PI / 180;
+  const double cx = 0, cz = 10, px = -30, pz = 5, qx0 = -30 - cx, qz0 = 15 - cz;
+  const double rx = qx0 * std::cos(a) + qz0 * std::sin(a),
+               rz = -qx0 * std::sin(a) + qz0 * std::cos(a);
+  const double dx = px - (cx + rx), dz = pz - (cz + rz), len = std::hypot(dx, dz);
+  const double tension = 40 * std::max(0.0, len - (10 + slack_mm));                  // [N]
+  const double m_lig = -(rz * tension * dx / len - rx * tension * dz / len) * 1e-3;  // [N·m]
+  EXPECT_LE(m_lig, 0.5 * TrueLaw(8 * M_PI / 180) * 1.05);
+  EXPECT_GE(m_lig, 0.4 * TrueLaw(8 * M_PI / 180));
+  // --update wrote the slack into the case and kept its layout
+  const std::string updated = Slurp(dir / "segment.yaml");
+  EXPECT_EQ(updated.find("slack_length: 10 mm"), std::string::npos);
+  EXPECT_NE(updated.find("    slack_length: 1"), std::string::npos);
+  EXPECT_NE(updated.find("  - {name: base, type: fixed}"), std::string::npos);
+}
+
+// Both head–neck variants as committed: each level within 0.25° of its Panjabi (+ Nightingale)
+// target, the required Nightingale corridors (C4–C5, C6–C7 flexion and extension, O–C2 flexion)
+// met; O–C2 extension is reported outside (Panjabi's C0–C2 extension lies outside it).
+TEST(Calibrate, HeadNeckSegmentsFollowPanjabiAndNightingale) {
+  const fs::path dir = ScratchRoot("calibrate_headneck");
+  for (const std::string v : {"mattucci", "kelvin_voigt"}) {
+    auto r = RunMjm("calibrate " + std::string(MJM_SOURCE_DIR) + "/cases/headneck/calibration_" +
+                        v + ".yaml --check -o " + (dir / v).string(),
+                    dir / ("log_" + v));
+    EXPECT_EQ(r.code, 0) << v << "\n" << r.out << r.err;
+    const nlohmann::json j = ReadJson(dir / v / "calibration.json");
+    ASSERT_EQ(j["joints"].size(), 8u);
+    for (const auto& jj : j["joints"]) {
+      EXPECT_TRUE(jj["within"].get<bool>()) << v << " " << jj["tissue"];
+      EXPECT_LE(jj["max_error_deg"].get<double>(), 0.25) << v << " " << jj["tissue"];
+    }
+    int required = 0;
+    for (const auto& c : j["checks"]) {
+      if (c["required"].get<bool>()) {
+        ++required;
+        EXPECT_TRUE(c["pass"].get<bool>()) << v << " " << c["name"];
+      } else {
+        EXPECT_EQ(c["name"], "Nightingale 2007 OC2 extension");
+        EXPECT_LT(c["inside"].get<int>(), c["points"].get<int>());
+      }
+    }
+    EXPECT_EQ(required, 5);
+  }
+}
+
+TEST(Calibrate, CorridorMissedIsExitOneAndBadFilesAreExitTwo) {
+  const fs::path dir = ScratchRoot("calibrate_bad");
+  Write(dir / "law.csv", LawCsv(1.0));
+  Write(dir / "segment.yaml", SegmentCase("law.csv", "10 mm"));
+  Write(dir / "miss.yaml",
+        "mjm_calibration: 1\ncase: segment.yaml\njoints: []\nchecks:\n"
+        "  - name: too stiff\n    axis: ry\n    fixed: base\n    loaded: top\n"
+        "    corridor: [[\"0.2 N*m\", \"0.1 deg\", \"0.2 deg\"], [\"0.4 N*m\", \"0.2 deg\", "
+        "\"0.3 deg\"]]\n");
+  auto miss =
+      RunMjm("calibrate " + (dir / "miss.yaml").string() + " --check -o " + (dir / "out").string(),
+             dir / "log1");
+  EXPECT_EQ(miss.code, 1) << miss.out << miss.err;
+  EXPECT_NE(miss.out.find("FAILED"), std::string::npos) << miss.out;
+  Write(dir / "bad.yaml",
+        "mjm_calibration: 1\ncase: segment.yaml\njoints:\n"
+        "  - {tissue: joint, axis: ry, fixed: base, loaded: top,\n"
+        "     target: [[\"1 deg\", \"0.1 N*m\"], [\"2 deg\", \"3 N\"]]}\n");
+  auto bad = RunMjm("calibrate " + (dir / "bad.yaml").string() + " -o " + (dir / "o2").string(),
+                    dir / "log2");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("bad.yaml:5:"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("expected a moment"), std::string::npos) << bad.err;
+  Write(dir / "axis.yaml",
+        "mjm_calibration: 1\ncase: segment.yaml\njoints:\n"
+        "  - {tissue: nothere, axis: ry, fixed: base, loaded: top,\n"
+        "     target: [[\"1 deg\", \"0.1 N*m\"], [\"2 deg\", \"0.3 N*m\"]]}\n");
+  auto axis = RunMjm("calibrate " + (dir / "axis.yaml").string() + " -o " + (dir / "o3").string(),
+                     dir / "log3");
+  EXPECT_EQ(axis.code, 2);
+  EXPECT_NE(axis.err.find("no tissue 'nothere'"), std::string::npos) << axis.err;
+}
+
+TEST(ReplaceScalars, EditsValuesAndKeepsCommentsAndLayout) {
+  const std::string text =
+      "# a comment\n"
+      "a: 10 mm   # keep me\n"
+      "b: [1, \"2 deg\", 3]\n"
+      "c: {x: 4, y: 5}\n";
+  const YAML::Node n = YAML::Load(text);
+  const std::string out = mjm::cli::ReplaceScalars(text, {{n["a"].Mark().pos, "12.5 mm"},
+                                                          {n["b"][1].Mark().pos, "\"7 deg\""},
+                                                          {n["c"]["y"].Mark().pos, "6"}});
+  EXPECT_EQ(out,
+            "# a comment\n"
+            "a: 12.5 mm   # keep me\n"
+            "b: [1, \"7 deg\", 3]\n"
+            "c: {x: 4, y: 6}\n");
+}
