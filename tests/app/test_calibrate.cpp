@@ -65,7 +65,9 @@ std::string SegmentCase(const std::string& law_file, const std::string& slack) {
          slack + "\n";
 }
 
-// The tabulated law as the case reads it: linear between whole degrees, linear beyond ±8°.
+// The tabulated law as the case reads it, to within 0.2 % of its range: the case interpolates the
+// whole-degree points by monotone cubic Hermite and extrapolates with its end slopes; here chords
+// between them and beyond ±8° (the test's 1 % tolerance covers the difference).
 double TableLaw(double deg) {
   const double k = std::clamp(std::floor(deg), -8.0, 7.0);
   const double b0 = TrueLaw(k * M_PI / 180), b1 = TrueLaw((k + 1) * M_PI / 180);
