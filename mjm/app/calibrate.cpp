@@ -126,15 +126,7 @@ void ReadPairs(const SpecReader& r, const YAML::Node& list, const char* what,
 
 Spec ReadCalibrationSpec(const std::string& path) {
   SpecReader r(path);
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw SpecError(path + ": cannot read the calibration file");
-  } catch (const YAML::Exception& e) {
-    throw SpecError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                    std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
+  const YAML::Node root = cli::LoadSpecFile(path, "the calibration file");
   if (!root.IsMap()) r.Fail(root, "a calibration file is a map");
   r.Keys(root, {"mjm_calibration", "description", "case", "joints", "checks"});
   Spec s;

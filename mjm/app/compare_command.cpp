@@ -41,15 +41,7 @@ struct ChannelSpec {
 
 std::vector<ChannelSpec> ReadSpec(const std::string& path) {
   SpecReader r(path);
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw SpecError(path + ": cannot read the reference file");
-  } catch (const YAML::Exception& e) {
-    throw SpecError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                    std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
+  const YAML::Node root = cli::LoadSpecFile(path, "the reference file");
   if (!root.IsMap() || !root["channels"] || !root["channels"].IsSequence())
     r.Fail(root, "expected 'channels:' with a list of channels");
   r.Keys(root, {"description", "source", "channels"});

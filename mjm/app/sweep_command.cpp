@@ -130,15 +130,7 @@ Result RunOne(const Spec& spec, const Loaded& base, const std::vector<double>& v
 
 Spec ReadSpec(const std::string& path) {
   SpecReader r(path);
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw SpecError(path + ": cannot read the sweep file");
-  } catch (const YAML::Exception& e) {
-    throw SpecError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                    std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
+  const YAML::Node root = cli::LoadSpecFile(path, "the sweep file");
   if (!root.IsMap()) r.Fail(root, "a sweep file is a map (base, parameters, outputs)");
   r.Keys(root, {"mjm_sweep", "description", "base", "sampling", "parameters", "outputs"});
   Spec s;

@@ -16,6 +16,18 @@ struct SpecError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A subcommand's YAML file; `what` names it when it cannot be read ("the sweep file").
+inline YAML::Node LoadSpecFile(const std::string& path, const std::string& what) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw SpecError(path + ": cannot read " + what);
+  } catch (const YAML::Exception& e) {
+    throw SpecError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                    std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+}
+
 class SpecReader {
  public:
   explicit SpecReader(std::string file) : file_(std::move(file)) {}

@@ -341,19 +341,8 @@ class Reader {
           n["time_column"] ? String(n["time_column"], path, k + "time_column") : "";
       const std::string value_col =
           String(Required(n, "value_column", path), path, k + "value_column");
-      auto unit_of = [&](const char* field, const Dimension& want) {
-        if (!n[field]) return 1.0;
-        std::string err;
-        auto u = ParseUnit(String(n[field], path, k + field), err);
-        if (!u) Fail(n[field], path, k + field + ": " + err);
-        if (u->dimension != want)
-          Fail(n[field], path,
-               "'" + k + field + "' must be " + DimensionName(want) + ", got " +
-                   DimensionName(u->dimension));
-        return u->value;
-      };
-      const double ts = unit_of("time_unit", dim::kTime);
-      const double vs = unit_of("value_unit", d);
+      const double ts = UnitFactor(n, path, k, "time_unit", dim::kTime);
+      const double vs = UnitFactor(n, path, k, "value_unit", d);
       const double scale = n["scale"] ? Quantity(n["scale"], dim::kNone, path, k + "scale") : 1.0;
       const double shift =
           n["time_shift"] ? Quantity(n["time_shift"], dim::kTime, path, k + "time_shift") : 0.0;
@@ -380,6 +369,20 @@ class Reader {
     } catch (const std::invalid_argument& e) {
       Fail(n, path, "'" + key + "': " + e.what());
     }
+  }
+
+  // The SI factor of the unit at n[field] (1 when absent), which must have dimension want.
+  double UnitFactor(const YAML::Node& n, const std::string& path, const std::string& k,
+                    const char* field, const Dimension& want) const {
+    if (!n[field]) return 1.0;
+    std::string err;
+    auto u = ParseUnit(String(n[field], path, k + field), err);
+    if (!u) Fail(n[field], path, "'" + k + field + "': " + err);
+    if (u->dimension != want)
+      Fail(n[field], path,
+           "'" + k + field + "' must be " + DimensionName(want) + ", got " +
+               DimensionName(u->dimension));
+    return u->value;
   }
 
   std::string file_, base_dir_;
@@ -673,20 +676,10 @@ LawSpec ParseLaw(const Reader& r, const YAML::Node& n, const std::string& p, con
                "'" + k + field + "': " + rel + " has no column '" + name +
                    "' (columns: " + table.NameList() + ")");
       };
-      auto unit_of = [&](const char* field, const Dimension& want) {
-        if (!n[field]) return 1.0;
-        std::string err;
-        auto u = ParseUnit(r.String(n[field], p, k + field), err);
-        if (!u) r.Fail(n[field], p, "'" + k + field + "': " + err);
-        if (u->dimension != want)
-          r.Fail(n[field], p,
-                 "'" + k + field + "' must be " + DimensionName(want) + ", got " +
-                     DimensionName(u->dimension));
-        return u->value;
-      };
       const std::vector<double>& xc = column("x_column");
       const std::vector<double>& fc = column("f_column");
-      const double xs = unit_of("x_unit", xd), fs = unit_of("f_unit", force);
+      const double xs = r.UnitFactor(n, p, k, "x_unit", xd);
+      const double fs = r.UnitFactor(n, p, k, "f_unit", force);
       if (xc.size() < 2) r.Fail(n["file"], p, "'" + k + "file': " + rel + " has fewer than 2 rows");
       std::vector<double> x(xc.size()), f(fc.size());
       for (size_t i = 0; i < x.size(); ++i) x[i] = xc[i] * xs;
