@@ -72,4 +72,55 @@ ChannelMetrics CompareChannel(const Signal& sim, const ReferenceSignal& ref, dou
   return m;
 }
 
+namespace {
+double Excursion(const std::vector<double>& x, const std::vector<double>& y) {
+  double e = 0;
+  for (size_t i = 0; i < x.size(); ++i) e = std::max(e, std::hypot(x[i] - x[0], y[i] - y[0]));
+  return e;
+}
+}  // namespace
+
+PathMetrics ComparePath(const Signal& sim_x, const Signal& sim_y, const ReferenceSignal& ref_x,
+                        const ReferenceSignal& ref_y, double t_begin, double t_end) {
+  for (const Signal* s : {&sim_x, &sim_y})
+    if (s->t.empty() || s->t.front() > t_begin + 1e-12 || s->t.back() < t_end - 1e-12)
+      throw std::invalid_argument("the simulation does not cover the comparison window");
+  if (ref_x.t != ref_y.t) throw std::invalid_argument("the two channels have other sample times");
+  std::vector<size_t> idx;
+  for (size_t i = 0; i < ref_x.t.size(); ++i)
+    if (ref_x.t[i] >= t_begin - 1e-12 && ref_x.t[i] <= t_end + 1e-12) idx.push_back(i);
+  if (idx.empty()) throw std::invalid_argument("no reference samples in the window");
+  PathMetrics m;
+  m.samples = static_cast<int>(idx.size());
+  std::vector<double> rx, ry, sx, sy;
+  double sum = 0;
+  for (size_t i : idx) {
+    const double t = ref_x.t[i];
+    rx.push_back(ref_x.mean[i]), ry.push_back(ref_y.mean[i]);
+    sx.push_back(Interpolate(sim_x, t)), sy.push_back(Interpolate(sim_y, t));
+    const double d = std::hypot(sx.back() - rx.back(), sy.back() - ry.back());
+    sum += d * d;
+    if (d > m.max_distance) m.max_distance = d, m.max_distance_t = t;
+  }
+  m.rms_distance = std::sqrt(sum / idx.size());
+  m.excursion_ref = Excursion(rx, ry);
+  m.excursion_sim = Excursion(sx, sy);
+  if (!(m.excursion_ref > 0)) throw std::invalid_argument("the reference path does not move");
+  m.nrms_distance = m.rms_distance / m.excursion_ref;
+  const size_t n = std::min(ref_x.subjects.size(), ref_y.subjects.size());
+  if (n >= 2) {
+    std::vector<double> e;
+    for (size_t k = 0; k < n; ++k) {
+      std::vector<double> x, y;
+      for (size_t i : idx) x.push_back(ref_x.subjects[k][i]), y.push_back(ref_y.subjects[k][i]);
+      e.push_back(Excursion(x, y));
+    }
+    double mean = 0, var = 0;
+    for (double v : e) mean += v / n;
+    for (double v : e) var += (v - mean) * (v - mean) / (n - 1);
+    m.excursion_sd = std::sqrt(var);
+  }
+  return m;
+}
+
 }  // namespace mjm

@@ -39,6 +39,22 @@ struct ChannelMetrics {
 ChannelMetrics CompareChannel(const Signal& sim, const ReferenceSignal& ref, double t_begin,
                               double t_end);
 
+// A planar path (two channels, e.g. the head's x and z displacement) against the reference's
+// mean path, at the reference's sample times in the window:
+//   d(t) = |p_sim(t) − p_ref(t)|; NRMS distance = √(mean d²) / excursion_ref;
+//   excursion: a path's largest distance from its own first point in the window (the subjects'
+//   spread of it as their SD, 0 without subjects).
+struct PathMetrics {
+  double rms_distance = 0, nrms_distance = 0;  // [SI], [-]
+  double max_distance = 0, max_distance_t = 0;
+  double excursion_ref = 0, excursion_sim = 0, excursion_sd = 0;
+  int samples = 0;
+};
+// Both reference channels must share their sample times. Throws std::invalid_argument as
+// CompareChannel does, or when the reference path does not move.
+PathMetrics ComparePath(const Signal& sim_x, const Signal& sim_y, const ReferenceSignal& ref_x,
+                        const ReferenceSignal& ref_y, double t_begin, double t_end);
+
 // Linear interpolation of s at time t (held beyond the ends).
 double Interpolate(const Signal& s, double t);
 

@@ -39,13 +39,24 @@ struct ChannelSpec {
                    // quaternion, 2 atan2(q_axis, q_w), unwrapped [rad] (no Cardan gimbal lock)
 };
 
-std::vector<ChannelSpec> ReadSpec(const std::string& path) {
+// A planar path made of two channels (the head's x and z displacement: its trajectory).
+struct PathSpec {
+  std::string name, x, y;
+};
+
+struct ReferenceSpec {
+  std::vector<ChannelSpec> channels;
+  std::vector<PathSpec> paths;
+};
+
+ReferenceSpec ReadSpec(const std::string& path) {
   SpecReader r(path);
   const YAML::Node root = cli::LoadSpecFile(path, "the reference file");
   if (!root.IsMap() || !root["channels"] || !root["channels"].IsSequence())
     r.Fail(root, "expected 'channels:' with a list of channels");
-  r.Keys(root, {"description", "source", "channels"});
-  std::vector<ChannelSpec> out;
+  r.Keys(root, {"description", "source", "channels", "paths"});
+  ReferenceSpec spec;
+  std::vector<ChannelSpec>& out = spec.channels;
   for (const YAML::Node& c : root["channels"]) {
     if (!c.IsMap()) r.Fail(c, "a channel is a map");
     r.Keys(c, {"name", "file", "time_column", "time_unit", "mean_column", "sd_column",
@@ -82,7 +93,21 @@ std::vector<ChannelSpec> ReadSpec(const std::string& path) {
     if (m["time_shift"]) s.time_shift = r.Quantity(m["time_shift"], "time_shift");
     out.push_back(s);
   }
-  return out;
+  if (const YAML::Node ps = root["paths"]) {
+    if (!ps.IsSequence()) r.Fail(ps, "'paths' is a list of {name, x, y} (channel names)");
+    for (const YAML::Node& p : ps) {
+      if (!p.IsMap()) r.Fail(p, "a path is a map {name, x, y}");
+      r.Keys(p, {"name", "x", "y"});
+      PathSpec q{r.Str(p, "name"), r.Str(p, "x"), r.Str(p, "y")};
+      for (const std::string* c : {&q.x, &q.y}) {
+        bool found = false;
+        for (const ChannelSpec& ch : out) found |= ch.name == *c;
+        if (!found) r.Fail(p, "path '" + q.name + "': no channel named '" + *c + "'");
+      }
+      spec.paths.push_back(q);
+    }
+  }
+  return spec;
 }
 
 std::string Fmt(double v, int digits = 4) {
@@ -94,9 +119,9 @@ std::string Fmt(double v, int digits = 4) {
 }  // namespace
 
 int CmdCompare(const CompareOptions& o) {
-  std::vector<ChannelSpec> specs;
+  ReferenceSpec spec;
   try {
-    specs = ReadSpec(o.reference);
+    spec = ReadSpec(o.reference);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;
@@ -118,8 +143,14 @@ int CmdCompare(const CompareOptions& o) {
       "18571 corridor rating, inner 5 %, outer 50 % of the reference peak, exponent 2";
   std::string rows_html;
   std::map<std::string, CsvTable> tables;
+  struct Loaded {
+    const ChannelSpec* spec;
+    Signal sim;
+    ReferenceSignal ref;
+  };
+  std::map<std::string, Loaded> loaded;  // by channel name, for the paths
   try {
-    for (const ChannelSpec& s : specs) {
+    for (const ChannelSpec& s : spec.channels) {
       const CsvTable ref = ReadCsv(s.file, s.file);
       auto col = [&](const CsvTable& t, const std::string& name,
                      const std::string& where) -> const std::vector<double>& {
@@ -167,6 +198,7 @@ int CmdCompare(const CompareOptions& o) {
         const double y0 = sim.y.front();
         for (double& y : sim.y) y -= y0;
       }
+      loaded[s.name] = {&s, sim, rs};
       ChannelMetrics m;
       try {
         m = CompareChannel(sim, rs, s.t0, s.t1);
@@ -233,6 +265,69 @@ int CmdCompare(const CompareOptions& o) {
                    Fmt(100 * m.in_1sd, 3) + " % / " + Fmt(100 * m.in_2sd, 3) + " %</td><td>" +
                    Fmt(m.corridor_score, 3) + "</td></tr>\n<tr><td colspan=6><img src=\"" + s.name +
                    ".svg\"></td></tr>\n";
+    }
+    for (const PathSpec& ps : spec.paths) {
+      const Loaded& lx = loaded.at(ps.x);
+      const Loaded& ly = loaded.at(ps.y);
+      const double t0 = std::max(lx.spec->t0, ly.spec->t0), t1 = std::min(lx.spec->t1, ly.spec->t1);
+      PathMetrics m;
+      try {
+        m = ComparePath(lx.sim, ly.sim, lx.ref, ly.ref, t0, t1);
+      } catch (const std::invalid_argument& e) {
+        throw SpecError(ps.name + ": " + e.what());
+      }
+      const double u = lx.spec->unit, ms = 1e3;
+      const std::string& ut = lx.spec->unit_text;
+      j["paths"][ps.name] = {{"x", ps.x},
+                             {"y", ps.y},
+                             {"unit", ut},
+                             {"rms_distance", m.rms_distance / u},
+                             {"nrms_distance", m.nrms_distance},
+                             {"max_distance", m.max_distance / u},
+                             {"max_distance_t_ms", m.max_distance_t * ms},
+                             {"excursion_sim", m.excursion_sim / u},
+                             {"excursion_ref_mean", m.excursion_ref / u},
+                             {"excursion_ref_sd", m.excursion_sd / u},
+                             {"window_ms", {t0 * ms, t1 * ms}}};
+      std::printf(
+          "%-16s path %s vs %s: excursion %s %s (reference %s ± %s); RMS distance %s %s "
+          "(%.3f of the reference excursion), largest %s %s at %s ms\n",
+          ps.name.c_str(), ps.y.c_str(), ps.x.c_str(), Fmt(m.excursion_sim / u).c_str(), ut.c_str(),
+          Fmt(m.excursion_ref / u).c_str(), Fmt(m.excursion_sd / u, 3).c_str(),
+          Fmt(m.rms_distance / u).c_str(), ut.c_str(), m.nrms_distance,
+          Fmt(m.max_distance / u).c_str(), ut.c_str(), Fmt(m.max_distance_t * ms).c_str());
+      Plot p;
+      p.title = ps.name + ": " + ps.y + " against " + ps.x;
+      p.x_label = ps.x + " [" + ut + "]";
+      p.y_label = ps.y + " [" + ly.spec->unit_text + "]";
+      auto window = [&](double t) { return t >= t0 - 1e-12 && t <= t1 + 1e-12; };
+      for (size_t k = 0; k < std::min(lx.ref.subjects.size(), ly.ref.subjects.size()); ++k) {
+        PlotSeries sub{k ? "" : "subjects", {}, {}, "#bbbbbb", false, false};
+        for (size_t i = 0; i < lx.ref.t.size(); ++i)
+          if (window(lx.ref.t[i]))
+            sub.x.push_back(lx.ref.subjects[k][i] / u),
+                sub.y.push_back(ly.ref.subjects[k][i] / ly.spec->unit);
+        p.series.push_back(sub);
+      }
+      PlotSeries mean{"reference mean", {}, {}, "#333333", false, true};
+      for (size_t i = 0; i < lx.ref.t.size(); ++i)
+        if (window(lx.ref.t[i]))
+          mean.x.push_back(lx.ref.mean[i] / u), mean.y.push_back(ly.ref.mean[i] / ly.spec->unit);
+      PlotSeries simp{"simulation", {}, {}, "#d62728", false, false};
+      for (size_t i = 0; i < lx.sim.t.size(); ++i)
+        if (window(lx.sim.t[i]))
+          simp.x.push_back(lx.sim.y[i] / u),
+              simp.y.push_back(Interpolate(ly.sim, lx.sim.t[i]) / ly.spec->unit);
+      p.series.push_back(mean);
+      p.series.push_back(simp);
+      WriteFileAtomic((out / (ps.name + ".svg")).string(), RenderSvg(p));
+      rows_html += "<tr><td>" + ps.name + "</td><td colspan=5>excursion " +
+                   Fmt(m.excursion_sim / u) + " " + ut + " (reference " + Fmt(m.excursion_ref / u) +
+                   " ± " + Fmt(m.excursion_sd / u, 3) + "); RMS distance " +
+                   Fmt(m.rms_distance / u) + " " + ut + " (" + Fmt(m.nrms_distance, 3) +
+                   " of the reference excursion)</td></tr>\n"
+                   "<tr><td colspan=6><img src=\"" +
+                   ps.name + ".svg\"></td></tr>\n";
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -104,6 +104,7 @@ std::string RenderSvg(const Plot& plot, int W, int H) {
     ly += 16;
   }
   for (const auto& ser : plot.series) {
+    if (ser.label.empty()) continue;  // unlabelled series (e.g. one of many subjects) stay out
     s << "<line x1='" << L + 10 << "' y1='" << ly - 4 << "' x2='" << L + 28 << "' y2='" << ly - 4
       << "' stroke='" << ser.color << "' stroke-width='2'"
       << (ser.dashed ? " stroke-dasharray='6,4'" : "") << "/><text x='" << L + 34 << "' y='" << ly

@@ -84,3 +84,35 @@ TEST(Compare, SubjectPeakTimesGiveTheirSpread) {
   EXPECT_NEAR(m.peak_t_sd, 0.02, 1e-9);  // sample SD of {−0.02, 0, 0.02}
   EXPECT_THROW(CompareChannel(Shifted(0), r, 2, 3), std::invalid_argument);
 }
+
+// Reference: a quarter circle of radius 100 mm about (0, −100) mm traced over 1 s; simulation:
+// the same arc at radius 110 mm about the same centre (every point 10 mm farther out, radially).
+TEST(ComparePath, ConcentricArcsAreTheirRadialGapApart) {
+  ReferenceSignal rx, ry;
+  Signal sx, sy;
+  for (int i = 0; i <= 1000; ++i) {
+    const double t = i * 1e-3, a = 0.5 * M_PI * t;
+    rx.t.push_back(t), ry.t.push_back(t);
+    rx.mean.push_back(0.1 * std::sin(a)), ry.mean.push_back(-0.1 + 0.1 * std::cos(a));
+    sx.t.push_back(t), sy.t.push_back(t);
+    sx.y.push_back(0.11 * std::sin(a)), sy.y.push_back(-0.1 + 0.11 * std::cos(a));
+  }
+  // each subject: the arc scaled by 0.9, 1.0, 1.1 → excursions 0.9, 1.0, 1.1 × √2 R
+  for (double k : {0.9, 1.0, 1.1}) {
+    rx.subjects.emplace_back(), ry.subjects.emplace_back();
+    for (size_t i = 0; i < rx.t.size(); ++i) {
+      rx.subjects.back().push_back(k * rx.mean[i]);
+      ry.subjects.back().push_back(-0.1 + k * (ry.mean[i] + 0.1));
+    }
+  }
+  const PathMetrics m = ComparePath(sx, sy, rx, ry, 0.0, 1.0);
+  EXPECT_NEAR(m.rms_distance, 0.01, 1e-12);
+  EXPECT_NEAR(m.max_distance, 0.01, 1e-12);
+  // the chord from the start (0, 0) to the end (0.1, −0.1) is the largest: √2 R
+  EXPECT_NEAR(m.excursion_ref, std::sqrt(2.0) * 0.1, 1e-12);
+  EXPECT_NEAR(m.excursion_sim, std::sqrt(2.0) * 0.11, 1e-12);
+  EXPECT_NEAR(m.nrms_distance, 0.01 / (std::sqrt(2.0) * 0.1), 1e-12);
+  EXPECT_NEAR(m.excursion_sd, 0.1 * std::sqrt(2.0) * 0.1, 1e-12);  // SD of 0.9, 1, 1.1 is 0.1
+  EXPECT_EQ(m.samples, 1001);
+  EXPECT_THROW(ComparePath(sx, sy, rx, ry, 0.0, 2.0), std::invalid_argument);
+}

@@ -53,3 +53,5 @@ channels:
     unit: mm
     window: [0 ms, 250 ms]
     model: {column: head.z, minus: T1.z, zero_start: true}
+paths:   # the head's trajectory relative to T1 (x forward, z up)
+  - {name: head_trajectory, x: head_x_disp, y: head_z_disp}
