@@ -108,8 +108,10 @@ enum class Part { kFit, kHeldOut, kAll };
 
 bool InPart(const Channel& c, size_t i, Part part) {
   if (part == Part::kAll) return true;
-  const bool first = c.t[i] < 0.5 * (c.t0 + c.t1);
-  return part == Part::kFit ? first : !first;
+  const int block = std::min(c.split_blocks - 1,
+                             static_cast<int>(c.split_blocks * (c.t[i] - c.t0) / (c.t1 - c.t0)));
+  const bool fitted = block % 2 == 0;
+  return part == Part::kFit ? fitted : !fitted;
 }
 
 // Normalised residuals (model − measured)/sd over a part; a failed run gives a large constant so
@@ -242,6 +244,7 @@ struct Fit {
   double rss_fit = 0, aicc = 0, heldout_rms = 0, all_rms = 0;
   int n_fit = 0, evaluations = 0;
   bool at_bound = false, identifiable = true, ok = false;
+  std::vector<bool> free;  // per parameter: at a free_below bound
   std::string message;
 };
 
@@ -311,25 +314,38 @@ Fit FitEffect(const Problem& pb, const YAML::Node& base, const Effect& e, Part p
   // uncertainty: s² (J_θᵀ J_θ)⁻¹ with J_θ = J_u du/dθ
   Eigen::MatrixXd J;
   f.df(u, J);
+  out.free.assign(k, false);
+  std::vector<int> kept;  // the parameters the covariance is about (not free)
   for (int i = 0; i < k; ++i) {
     const ParameterSpec& p = e.parameters[i];
     const double dtheta_du = (p.hi - p.lo) * 0.5 * (1 - std::tanh(u[i]) * std::tanh(u[i]));
     J.col(i) /= dtheta_du;
     const double margin = 0.01 * (p.hi - p.lo);
-    if (out.theta[i] < p.lo + margin || out.theta[i] > p.hi - margin) out.at_bound = true;
+    if (p.free_below && out.theta[i] < p.lo + margin)
+      out.free[i] = true;  // the element no longer matters: no uncertainty to speak of
+    else if (out.theta[i] < p.lo + margin || out.theta[i] > p.hi - margin)
+      out.at_bound = true;
+    if (!out.free[i]) kept.push_back(i);
   }
-  const Eigen::MatrixXd JtJ = J.transpose() * J;
+  const int kk = static_cast<int>(kept.size());
+  Eigen::MatrixXd Jk(J.rows(), kk);
+  for (int c = 0; c < kk; ++c) Jk.col(c) = J.col(kept[c]);
+  const Eigen::MatrixXd JtJ = Jk.transpose() * Jk;
   const double s2 = n_fit > k ? out.rss_fit / (n_fit - k) : 0;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(JtJ);
   out.correlation.assign(k, std::vector<double>(k, kNaN));
   out.sigma.assign(k, kNaN);
-  if (lu.isInvertible()) {
+  Eigen::FullPivLU<Eigen::MatrixXd> lu;
+  if (kk > 0) lu.compute(JtJ);
+  if (kk == 0) {
+    // every parameter free: nothing to be identified beyond "free"
+  } else if (lu.isInvertible()) {
     const Eigen::MatrixXd cov = s2 * lu.inverse();
-    for (int i = 0; i < k; ++i) out.sigma[i] = std::sqrt(std::max(0.0, cov(i, i)));
-    for (int i = 0; i < k; ++i)
-      for (int j = 0; j < k; ++j) {
-        out.correlation[i][j] = cov(i, j) / std::sqrt(cov(i, i) * cov(j, j));
-        if (i != j && !(std::abs(out.correlation[i][j]) < 0.99)) out.identifiable = false;
+    for (int a = 0; a < kk; ++a) out.sigma[kept[a]] = std::sqrt(std::max(0.0, cov(a, a)));
+    for (int a = 0; a < kk; ++a)
+      for (int b = 0; b < kk; ++b) {
+        const double c = cov(a, b) / std::sqrt(cov(a, a) * cov(b, b));
+        out.correlation[kept[a]][kept[b]] = c;
+        if (a != b && !(std::abs(c) < 0.99)) out.identifiable = false;
       }
   } else {
     out.identifiable = false;
@@ -380,7 +396,8 @@ nlohmann::json ParamsJson(const Fit& f, size_t from, size_t to) {
     a.push_back({{"name", f.effect->parameters[k].name},
                  {"value", f.theta[k]},
                  {"sigma", std::isfinite(f.sigma[k]) ? nlohmann::json(f.sigma[k]) : nullptr},
-                 {"unit", f.effect->parameters[k].unit}});
+                 {"unit", f.effect->parameters[k].unit},
+                 {"free", k < f.free.size() && f.free[k]}});
   return a;
 }
 
@@ -405,9 +422,16 @@ Measured ReadMeasured(const std::string& path) {
   const YAML::Node root = cli::LoadYaml(path);
   if (!root.IsMap() || !root["channels"] || !root["channels"].IsSequence())
     r.Fail(root, "expected 'channels:' with a list of measured channels");
-  r.Keys(root, {"description", "source", "channels", "effects"});
+  r.Keys(root, {"description", "source", "channels", "effects", "split_blocks"});
   Measured m;
   m.file = path;
+  int blocks = 2;
+  if (const YAML::Node b = root["split_blocks"]) {
+    const double v = r.Quantity(b, "split_blocks");
+    if (!(v >= 2 && v <= 100 && v == std::floor(v)))
+      r.Fail(b, "'split_blocks' is a whole number from 2 to 100");
+    blocks = static_cast<int>(v);
+  }
   for (const YAML::Node& c : root["channels"]) {
     if (!c.IsMap()) r.Fail(c, "a channel is a map");
     r.Keys(c, {"name", "file", "time_column", "time_unit", "value_column", "unit", "sd",
@@ -454,6 +478,7 @@ Measured ReadMeasured(const std::string& path) {
       if (!(ch.t[i] > ch.t[i - 1])) r.Fail(c, "the time column must increase");
     ch.t0 = ch.t.front();
     ch.t1 = ch.t.back();
+    ch.split_blocks = blocks;
     if (c["sd"]) {
       const double sd = r.Quantity(c["sd"], "sd");
       ch.sd.assign(ch.t.size(), sd);
@@ -620,7 +645,7 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
                     " axis (the model holds it rigid): stiffness 10^log10_stiffness " +
                     (rot ? "N*m/rad" : "N/m");
         const double top = std::log10(kv[i]);
-        e.parameters.push_back({"log10_stiffness", "", top - 7, top, top - 1});
+        e.parameters.push_back({"log10_stiffness", "", top - 7, top, top - 1, true});
         const std::string unit = rot ? "N*m/rad" : "N/m";
         e.apply = [name, i, unit](YAML::Node r, const std::vector<double>& th) {
           return cli::SetPath(r, "tissues." + name + ".stiffness." + std::to_string(i),
@@ -631,35 +656,52 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
     }
     // pre-strain of ligaments: one offset per ligament when there are few, else one per kind
     // (the Mattucci ligament, or the law's type) shared by every ligament of that kind
+    // (a reference strain offset, or a slack-length offset [m] where the case gives lengths)
     std::vector<std::pair<std::string, std::string>> ligs;  // name, kind
+    std::set<std::string> by_length;                        // given by slack_length
     for (const YAML::Node& t : tissues) {
-      if (!t["type"] || t["type"].as<std::string>() != "ligament" || !t["name"] ||
-          !t["reference_strain"] || !std::isfinite(CaseQuantity(t["reference_strain"])))
-        continue;
-      std::string kind = "ligament";
+      if (!t["type"] || t["type"].as<std::string>() != "ligament" || !t["name"]) continue;
+      const char* key = t["reference_strain"] ? "reference_strain"
+                        : t["slack_length"]   ? "slack_length"
+                                              : nullptr;
+      if (!key || !std::isfinite(CaseQuantity(t[key]))) continue;
+      std::string kind;
       if (const YAML::Node law = t["law"]; law && law.IsMap())
-        kind = law["ligament"] ? law["ligament"].as<std::string>()
-                               : (law["type"] ? law["type"].as<std::string>() : kind);
+        kind += law["ligament"] ? law["ligament"].as<std::string>()
+                                : (law["type"] ? law["type"].as<std::string>() : "ligament");
+      else
+        kind += "ligament";
+      if (key == std::string("slack_length")) kind += ".slack_length";  // not merged with strains
       ligs.push_back({t["name"].as<std::string>(), kind});
+      if (key == std::string("slack_length")) by_length.insert(ligs.back().first);
     }
     std::map<std::string, std::vector<std::string>> groups;
     for (const auto& [name, kind] : ligs) groups[ligs.size() <= 6 ? name : kind].push_back(name);
     for (const auto& [group, names] : groups) {
+      const bool lengths = by_length.count(names[0]) > 0;
+      const std::string key = lengths ? "slack_length" : "reference_strain";
       std::vector<double> e0;
       for (const std::string& n : names)
-        e0.push_back(CaseQuantity(cli::FindPath(root, "tissues." + n + ".reference_strain")));
+        e0.push_back(CaseQuantity(cli::FindPath(root, "tissues." + n + "." + key)));
       Effect e;
       e.id = "slack:" + group;
       e.family = "slack length / pre-strain error";
-      e.meaning = names.size() == 1
-                      ? "ligament '" + group + "' is pre-strained differently at the reference pose"
-                      : "the " + group + " ligaments (" + std::to_string(names.size()) +
-                            ") are pre-strained differently at the reference pose";
-      e.parameters.push_back({"reference_strain_offset", "", -0.1, 0.1, 0.0});
-      e.apply = [names, e0](YAML::Node r, const std::vector<double>& th) {
+      const std::string how = lengths ? "slacker or tauter than the model says (one slack-length "
+                                        "offset)"
+                                      : "pre-strained differently at the reference pose";
+      e.meaning = names.size() == 1 ? "ligament '" + group + "' is " + how
+                                    : "the " + group + " ligaments (" +
+                                          std::to_string(names.size()) + ") are " + how;
+      if (lengths) {  // ±10 % of the shortest slack length, in metres
+        const double L = *std::min_element(e0.begin(), e0.end());
+        e.parameters.push_back({"slack_length_offset", "m", -0.1 * L, 0.1 * L, 0.0});
+      } else {
+        e.parameters.push_back({"reference_strain_offset", "", -0.1, 0.1, 0.0});
+      }
+      e.apply = [names, e0, key, lengths](YAML::Node r, const std::vector<double>& th) {
         for (size_t i = 0; i < names.size(); ++i) {
-          const std::string err = cli::SetPath(r, "tissues." + names[i] + ".reference_strain",
-                                               cli::ExactNumber(e0[i] + th[0]));
+          const std::string v = lengths ? Q(e0[i] + th[0], "m") : cli::ExactNumber(e0[i] + th[0]);
+          const std::string err = cli::SetPath(r, "tissues." + names[i] + "." + key, v);
           if (!err.empty()) return err;
         }
         return std::string();
@@ -762,57 +804,65 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
     std::vector<const Effect*> todo;
     for (const Effect& e : candidates)
       if (!used.count(e.id)) todo.push_back(&e);
-    std::vector<Effect> combined(todo.size());
-    std::vector<std::vector<double>> starts(todo.size());
-    for (size_t i = 0; i < todo.size(); ++i) {
-      combined[i] = Combine(added, *todo[i]);
-      starts[i] = added_theta;
-      for (const auto& p : todo[i]->parameters) starts[i].push_back(p.initial);
-    }
-    std::vector<Fit> fits(todo.size());
-    std::atomic<size_t> next{0};
-    auto work = [&] {
-      for (size_t i; (i = next.fetch_add(1)) < todo.size();) {
-        fits[i] = FitEffect(pb, root, combined[i], Part::kFit, &starts[i]);
-        // held-out error of the fitted candidate
-        const YAML::Node trial = YAML::Clone(root);
-        combined[i].apply(trial, fits[i].theta);
-        const Prediction p = Predict(pb, trial);
-        fits[i].heldout_rms = Rms(Residuals(measured, p, Part::kHeldOut));
-        fits[i].all_rms = Rms(Residuals(measured, p, Part::kAll));
+    std::vector<Effect> combined;
+    std::vector<Fit> fits;
+    auto fit_all = [&](const std::vector<const Effect*>& list) {
+      combined.assign(list.size(), Effect{});
+      std::vector<std::vector<double>> starts(list.size());
+      for (size_t i = 0; i < list.size(); ++i) {
+        combined[i] = Combine(added, *list[i]);
+        starts[i] = added_theta;
+        for (const auto& p : list[i]->parameters) starts[i].push_back(p.initial);
       }
+      fits.assign(list.size(), Fit{});
+      std::atomic<size_t> next{0};
+      auto work = [&] {
+        for (size_t i; (i = next.fetch_add(1)) < list.size();) {
+          fits[i] = FitEffect(pb, root, combined[i], Part::kFit, &starts[i]);
+          // held-out error of the fitted candidate
+          const YAML::Node trial = YAML::Clone(root);
+          combined[i].apply(trial, fits[i].theta);
+          const Prediction p = Predict(pb, trial);
+          fits[i].heldout_rms = Rms(Residuals(measured, p, Part::kHeldOut));
+          fits[i].all_rms = Rms(Residuals(measured, p, Part::kAll));
+        }
+      };
+      std::vector<std::thread> pool;
+      for (int t = 1; t < std::max(1, opt.threads); ++t) pool.emplace_back(work);
+      work();
+      for (auto& t : pool) t.join();
     };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < std::max(1, opt.threads); ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
+    fit_all(todo);
     // judge
     const Fit* best = nullptr;
     nlohmann::json scored = nlohmann::json::array();
-    for (Fit& f : fits) {
-      std::string verdict = "accepted";
-      if (!f.ok)
-        verdict = "rejected: the fit failed";
-      else if (f.at_bound)
-        verdict = "rejected: a parameter sits on its bound";
-      else if (!f.identifiable)
-        verdict = "rejected: not identifiable (singular, or parameters correlated beyond 0.99)";
-      else if (!(f.aicc - aicc0 < -10))
-        verdict = "rejected: AICc does not improve by 10";
-      else if (!(f.heldout_rms < 0.95 * held0))
-        verdict = "rejected: no better on the held-out half";
-      f.message = verdict;
-      const size_t own = todo[&f - fits.data()]->parameters.size();
-      scored.push_back({{"id", todo[&f - fits.data()]->id},
-                        {"parameters", ParamsJson(f, f.theta.size() - own, f.theta.size())},
-                        {"refitted", ParamsJson(f, 0, f.theta.size() - own)},
-                        {"delta_aicc", f.aicc - aicc0},
-                        {"heldout_rms_over_noise", f.heldout_rms},
-                        {"all_rms_over_noise", f.all_rms},
-                        {"simulations", f.evaluations},
-                        {"verdict", verdict}});
-      if (verdict == "accepted" && (!best || f.heldout_rms < best->heldout_rms)) best = &f;
-    }
+    auto judge = [&] {
+      for (Fit& f : fits) {
+        std::string verdict = "accepted";
+        if (!f.ok)
+          verdict = "rejected: the fit failed";
+        else if (f.at_bound)
+          verdict = "rejected: a parameter sits on its bound";
+        else if (!f.identifiable)
+          verdict = "rejected: not identifiable (singular, or parameters correlated beyond 0.99)";
+        else if (!(f.aicc - aicc0 < -10))
+          verdict = "rejected: AICc does not improve by 10";
+        else if (!(f.heldout_rms < 0.95 * held0))
+          verdict = "rejected: no better on the held-out half";
+        f.message = verdict;
+        const size_t own = todo[&f - fits.data()]->parameters.size();
+        scored.push_back({{"id", todo[&f - fits.data()]->id},
+                          {"parameters", ParamsJson(f, f.theta.size() - own, f.theta.size())},
+                          {"refitted", ParamsJson(f, 0, f.theta.size() - own)},
+                          {"delta_aicc", f.aicc - aicc0},
+                          {"heldout_rms_over_noise", f.heldout_rms},
+                          {"all_rms_over_noise", f.all_rms},
+                          {"simulations", f.evaluations},
+                          {"verdict", verdict}});
+        if (verdict == "accepted" && (!best || f.heldout_rms < best->heldout_rms)) best = &f;
+      }
+    };
+    judge();
     it["baseline_heldout_rms_over_noise"] = held0;
     it["candidates"] = scored;
     if (!best) {

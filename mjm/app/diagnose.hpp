@@ -26,11 +26,17 @@ struct Channel {
   std::vector<double> sd;    // per sample: given, or the estimated noise level
   bool sd_estimated = false;
   double t0 = 0, t1 = 0;  // window [s]
+  // the window cut into this many equal blocks: fitted on the even ones, held out on the odd
+  // (2: the first half fitted, the second held out)
+  int split_blocks = 2;
 };
 
 struct ParameterSpec {
   std::string name, unit;  // unit of the values written into the case ("" SI)
   double lo = 0, hi = 1, initial = 0;
+  // At its lower bound the element no longer acts on the motion (a stiffness decades below
+  // what matters): a fit there means "free", reported as such, not a rejection on the bound.
+  bool free_below = false;
 };
 
 struct Effect {

@@ -28,7 +28,10 @@ std::vector<std::string> Split(const std::string& s, char sep) {
 }  // namespace
 
 YAML::Node PathChild(const YAML::Node& n, const std::string& tok) {
-  if (n.IsMap()) return n[tok];
+  if (n.IsMap()) {  // a missing key of a const map is a zombie node, which reset() refuses
+    const YAML::Node c = n[tok];
+    return c.IsDefined() ? c : YAML::Node(YAML::NodeType::Undefined);
+  }
   if (n.IsSequence()) {
     if (!tok.empty() && std::all_of(tok.begin(), tok.end(), ::isdigit)) {
       const size_t i = std::stoul(tok);

@@ -240,6 +240,18 @@ TEST(Calibrate, CorridorMissedIsExitOneAndBadFilesAreExitTwo) {
         "mjm_calibration: 1\ncase: segment.yaml\njoints:\n"
         "  - {tissue: nothere, axis: ry, fixed: base, loaded: top,\n"
         "     target: [[\"1 deg\", \"0.1 N*m\"], [\"2 deg\", \"0.3 N*m\"]]}\n");
+  Write(dir / "noslack.yaml",
+        "mjm_calibration: 1\ncase: segment.yaml\njoints:\n"
+        "  - {tissue: joint, axis: ry, fixed: base, loaded: top,\n"
+        "     slack: [{tissues: [joint], side: positive}],\n"
+        "     target: [[\"1 deg\", \"0.1 N*m\"], [\"2 deg\", \"0.3 N*m\"]]}\n");
+  auto noslack =
+      RunMjm("calibrate " + (dir / "noslack.yaml").string() + " -o " + (dir / "o4").string(),
+             dir / "log4");
+  EXPECT_EQ(noslack.code, 2);
+  EXPECT_NE(noslack.err.find("ligament 'joint' needs a slack_length in the case"),
+            std::string::npos)
+      << noslack.err;
   auto axis = RunMjm("calibrate " + (dir / "axis.yaml").string() + " -o " + (dir / "o3").string(),
                      dir / "log3");
   EXPECT_EQ(axis.code, 2);

@@ -8,9 +8,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "app_test_util.hpp"
@@ -206,6 +208,78 @@ loads:
   ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
   EXPECT_EQ(j["added"][0]["id"], "toe_region:lig");
   EXPECT_NEAR(Param(j["added"][0], "transition_strain"), 0.04, 0.001);
+  ExpectGapClosed(j);
+}
+
+TEST(Diagnose, HiddenSlackLengthErrorOfALigamentIsFound) {
+  // the same block on a ligament whose slack length the case gives: the truth's ligament is
+  // 1.5 mm slacker (51.5 against 50 mm) than the baseline's
+  const std::string base = R"(mjm: 1
+name: ligament_block
+settings: {t_end: 1 s, integrator: rk4, dt: 0.1 ms}
+output: {dt: 2 ms}
+bodies:
+  - {name: ground, type: fixed}
+  - {name: block, mass: 0.5 kg, inertia: [1e-4, 1e-4, 1e-4], position: "0 0 -50 mm"}
+tissues:
+  - name: lig
+    type: ligament
+    path: [{body: ground, point: [0, 0, 0]}, {body: block, point: [0, 0, 0]}]
+    law: {type: linear, stiffness: 40 N/mm}
+    slack_length: 50 mm
+  - {name: guide, type: spring_dashpot, body1: ground, point1: [0, 0, 0], body2: block,
+     point2: [0, 0, 0], stiffness: 50 N/m, damping: 20 N*s/m}
+loads:
+  - {name: pull, type: force, body: block, direction: [0, 0, -1],
+     magnitude: {type: sine, amplitude: 20 N, frequency: 2 Hz, phase: -90 deg, offset: 20 N}}
+)";
+  const fs::path dir = Dir("slack_length");
+  MakeMeasured(dir, Replace(base, "slack_length: 50 mm", "slack_length: 51.5 mm"),
+               {{"z", "block.z", 0.05e-3}}, true, 3);
+  const auto j = Diagnose(dir, base);
+  ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["added"][0]["id"], "slack:lig");
+  EXPECT_NEAR(Param(j["added"][0], "slack_length_offset"), 1.5e-3, 0.02e-3);  // 1.3 %
+  ExpectGapClosed(j);
+}
+
+// Seed 000's story: the forearm's ulna sways (rz) and slides (y) at the elbow; the baseline holds
+// the humero-ulnar joint rigid in both. Forward selection names both axes (the slide first, then
+// the sway with the slide refitted); a stiffness fitted to its compliant end means "free". The
+// 50 ms transient grows with time, so the window is cut into 10 blocks (fit on the even,
+// validate on the odd) instead of halves.
+TEST(Diagnose, HiddenSwayAndAxialSlideOfTheUlnaAreBothNamed) {
+  const std::string truth =
+      Slurp(std::string(MJM_SOURCE_DIR) + "/cases/forearm/multibody_torque_step.yaml");
+  const std::string base =
+      Replace(truth,
+              "stiffness: [\"1e6 N/m\", \"37.5 N/m\", \"1e6 N/m\", \"1000 N*m/rad\", \"1000 "
+              "N*m/rad\", \"0.01175 N*m/rad\"]",
+              "stiffness: [\"1e6 N/m\", \"1e6 N/m\", \"1e6 N/m\", \"1000 N*m/rad\", \"1000 "
+              "N*m/rad\", \"1000 N*m/rad\"]");
+  const fs::path dir = Dir("forearm");
+  MakeMeasured(
+      dir, truth,
+      {{"sway", "ulna.rz", 0.5e-3}, {"slide", "ulna.y", 0.5e-6}, {"pronation", "radius.ry", 0.02}},
+      true, 7);
+  std::ofstream(dir / "measured.yaml", std::ios::app) << "split_blocks: 10\n";
+  const auto j = Diagnose(dir, base);
+  ASSERT_GE(j["added"].size(), 2u) << j.dump(1);
+  std::set<std::string> ids = {j["added"][0]["id"], j["added"][1]["id"]};
+  EXPECT_EQ(ids, (std::set<std::string>{"dof:humero_ulnar.y", "dof:humero_ulnar.rz"})) << j.dump(1);
+  // the stiffnesses: both far on the compliant side of the rigid baseline (10^6 N/m, 10^3
+  // N*m/rad) — their values are not identifiable from a 50 ms torque step: seed 000's c_s and
+  // c_theta act on a time scale of a second (sqrt(c_s / m_ulna) = 6 rad/s), so inertia and the
+  // loop's kinematics set the sway and slide, and a softer joint fits as well
+  for (const auto& a : j["added"]) {
+    const double v = Param(a, "log10_stiffness");
+    if (a["id"] == "dof:humero_ulnar.y") {
+      EXPECT_LT(v, 3.0);  // truth log10 37.5 = 1.57
+    } else if (a["id"] == "dof:humero_ulnar.rz") {
+      EXPECT_LT(v, -1.0);  // truth log10 0.01175 = -1.93
+    }
+  }
+  EXPECT_LT(j["added"].back()["rms_over_noise_after"].get<double>(), 1.2);
   ExpectGapClosed(j);
 }
 
