@@ -223,8 +223,30 @@ nlohmann::json Locate(const Channel& ch, const std::vector<double>& model) {
     }
     if (cnt > 0 && s / cnt < best) best = s / cnt, best_lag = L;
   }
-  j["structure"]["lag_s"] =
-      n > 1 ? best_lag * (ch.t.back() - ch.t.front()) / static_cast<double>(n - 1) : 0.0;
+  const double dt = n > 1 ? (ch.t.back() - ch.t.front()) / static_cast<double>(n - 1) : 0.0;
+  j["structure"]["lag_s"] = best_lag * dt;
+  // periodicity: the first maximum of the residual's autocorrelation (mean removed) after its
+  // first zero crossing; periodic when it exceeds 0.5
+  std::vector<double> c(n / 2 + 1, 0.0);
+  double c0 = 0;
+  for (size_t i = 0; i < n; ++i) c0 += (r[i] - mean) * (r[i] - mean);
+  for (size_t L = 1; L < c.size() && c0 > 0; ++L) {
+    double acc = 0;
+    for (size_t i = 0; i + L < n; ++i) acc += (r[i] - mean) * (r[i + L] - mean);
+    c[L] = acc / c0 * static_cast<double>(n) / static_cast<double>(n - L);  // unbiased
+  }
+  size_t L = 1;
+  while (L < c.size() && c[L] > 0) ++L;  // past the first zero crossing
+  size_t peak = 0;
+  for (; L + 1 < c.size(); ++L)
+    if (c[L] > c[L - 1] && c[L] >= c[L + 1]) {
+      peak = L;
+      break;
+    }
+  const bool periodic = peak > 0 && c[peak] > 0.5;
+  j["structure"]["periodic"] = periodic;
+  j["structure"]["period_s"] = periodic ? nlohmann::json(peak * dt) : nlohmann::json(nullptr);
+  j["structure"]["autocorrelation_at_period"] = peak > 0 ? c[peak] : 0.0;
   return j;
 }
 
@@ -1037,7 +1059,12 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
                 std::to_string(l["rms_over_noise"].get<double>()) + " x noise, " +
                 std::to_string(l["windows"].size()) + " window(s) beyond 3 noise levels; bias " +
                 std::to_string(l["structure"]["bias_over_noise"].get<double>()) + " noise, lag " +
-                std::to_string(l["structure"]["lag_s"].get<double>()) + " s\n";
+                std::to_string(l["structure"]["lag_s"].get<double>()) + " s" +
+                (l["structure"]["periodic"].get<bool>()
+                     ? ", periodic (period " +
+                           std::to_string(l["structure"]["period_s"].get<double>()) + " s)"
+                     : "") +
+                "\n";
     }
     if (it.contains("candidates")) {
       report +=

@@ -177,6 +177,35 @@ TEST(Diagnose, NegativeControlAddsNothing) {
   EXPECT_FALSE(fs::exists(dir / "base.diagnosed.yaml"));
 }
 
+TEST(Diagnose, APeriodicDisagreementIsLocatedWithItsPeriod) {
+  // the measured z carries, besides noise, a 0.25 s oscillation of 10 noise levels that no model
+  // has (a vibrating sensor mount, say): the residual's structure must say periodic, 0.25 s
+  const fs::path dir = Dir("periodic");
+  MakeMeasured(dir, kPendulum, {{"z", "bob.z", 1e-3}}, true, 4);
+  const std::string csv = Slurp(dir / "measured.csv");
+  std::istringstream in(csv);
+  std::ostringstream out;
+  out.precision(12);
+  std::string line;
+  std::getline(in, line);
+  out << line << "\n";
+  while (std::getline(in, line)) {
+    const size_t comma = line.find(',');
+    const double t = std::stod(line.substr(0, comma)), z = std::stod(line.substr(comma + 1));
+    out << t << "," << z + 10e-3 * std::sin(2 * M_PI * t / 0.25) << "\n";
+  }
+  std::ofstream(dir / "measured.csv") << out.str();
+  const auto j = Diagnose(dir, kPendulum, "--max-effects 1");
+  const auto& st = j["iterations"][0]["located"][0]["structure"];
+  EXPECT_TRUE(st["periodic"].get<bool>()) << st.dump();
+  EXPECT_NEAR(st["period_s"].get<double>(), 0.25, 0.0125) << st.dump();  // 5 %
+  // and the negative control's residual (noise only) is not periodic
+  const fs::path d2 = Dir("aperiodic");
+  MakeMeasured(d2, kPendulum, {{"z", "bob.z", 1e-3}}, true, 4);
+  const auto j2 = Diagnose(d2, kPendulum);
+  EXPECT_FALSE(j2["iterations"][0]["located"][0]["structure"]["periodic"].get<bool>());
+}
+
 TEST(Diagnose, HiddenToeRegionOfALigamentIsFound) {
   // a block pulled by a smooth periodic force through a ligament: the truth has Blankevoort's
   // toe region (transition strain 0.04), the baseline the same stiffness linear from slack
