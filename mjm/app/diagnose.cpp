@@ -676,6 +676,67 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
         out.push_back(e);
       }
     }
+    // a passive joint-limit torque at a joint (Winters & Stark 1985, tissues/joint_limit.hpp),
+    // symmetric about the initial pose, for each rotational axis a bushing moves about:
+    //   τ = 1 N·m · (exp(−r (θ + θ_lim)) − exp(−r (θ_lim − θ))): θ_lim is the angle at which the
+    //   limit torque reaches 1 N·m and r its sharpness (the torque scale and θ_lim are confounded
+    //   in an exponential, so the scale is fixed)
+    for (const YAML::Node& t : tissues) {
+      if (!t["type"] || !t["name"] || !t["body1"] || !t["body2"]) continue;
+      const std::string type = t["type"].as<std::string>();
+      if (type != "bushing" && type != "nonlinear_bushing") continue;
+      const std::string name = t["name"].as<std::string>();
+      static const char* kRot[3] = {"rx", "ry", "rz"};
+      // only the axes the joint moves about: a 6-value bushing's compliant rotations (below half
+      // its stiffest), a nonlinear bushing's axes with a tabulated or polynomial law
+      bool moves[3] = {false, false, false};
+      if (type == "bushing") {
+        const YAML::Node k = t["stiffness"];
+        if (!k || !k.IsSequence() || k.size() != 6) continue;
+        double kmax = 0;
+        for (int a = 0; a < 3; ++a) kmax = std::max(kmax, CaseQuantity(k[3 + a]));
+        for (int a = 0; a < 3; ++a) moves[a] = CaseQuantity(k[3 + a]) < 0.5 * kmax;
+      } else if (const YAML::Node axes = t["axes"]; axes && axes.IsMap()) {
+        for (int a = 0; a < 3; ++a) {
+          const YAML::Node law = axes[kRot[a]];
+          moves[a] = law && law.IsMap() && law["type"] && law["type"].as<std::string>() != "linear";
+        }
+      }
+      for (int a = 0; a < 3; ++a) {
+        if (!moves[a]) continue;
+        Effect e;
+        e.id = "limit:" + name + "." + kRot[a];
+        e.family = "passive joint-limit torque";
+        e.meaning = "joint '" + name + "' meets a passive limit in rotation about its " +
+                    std::string(kRot[a]).substr(1) +
+                    " axis: 1 N*m at +-limit from the initial pose, rising as exp(rate * angle)";
+        e.parameters.push_back({"limit", "rad", 0.5 * kPi / 180, 0.5 * kPi, 0.5, false});
+        e.parameters.push_back({"log10_rate", "", 0.0, 2.5, 1.0, false});
+        const YAML::Node t0 = YAML::Clone(t);
+        e.apply = [t0, name, a](YAML::Node r, const std::vector<double>& th) {
+          YAML::Node lim(YAML::NodeType::Map);
+          lim["name"] = "limit_" + name + "_" + kRot[a];
+          lim["type"] = "joint_limit";
+          lim["body1"] = t0["body1"];
+          if (t0["frame1"]) lim["frame1"] = YAML::Clone(t0["frame1"]);
+          lim["body2"] = t0["body2"];
+          if (t0["frame2"]) lim["frame2"] = YAML::Clone(t0["frame2"]);
+          YAML::Node axis(YAML::NodeType::Sequence);
+          for (int k = 0; k < 3; ++k) axis.push_back(k == a ? 1 : 0);
+          lim["axis"] = axis;
+          const std::string rate = cli::ExactNumber(std::pow(10.0, th[1]));
+          lim["lower"] = cli::ExactNumber(-th[0]);
+          lim["upper"] = cli::ExactNumber(th[0]);
+          lim["k_lower"] = "1 N*m";
+          lim["rate_lower"] = rate;
+          lim["k_upper"] = "1 N*m";
+          lim["rate_upper"] = rate;
+          r["tissues"].push_back(lim);
+          return std::string();
+        };
+        out.push_back(e);
+      }
+    }
     // pre-strain of ligaments: one offset per ligament when there are few, else one per kind
     // (the Mattucci ligament, or the law's type) shared by every ligament of that kind
     // (a reference strain offset, or a slack-length offset [m] where the case gives lengths)

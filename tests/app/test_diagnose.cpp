@@ -272,6 +272,7 @@ loads:
   ExpectGapClosed(j);
 }
 
+#ifndef MJM_SANITIZED  // ~10 s here, minutes under the sanitizers (the same code as the rest)
 // Seed 000's story: the forearm's ulna sways (rz) and slides (y) at the elbow; the baseline holds
 // the humero-ulnar joint rigid in both. Forward selection names both axes (the slide first, then
 // the sway with the slide refitted); a stiffness fitted to its compliant end means "free". The
@@ -309,6 +310,44 @@ TEST(Diagnose, HiddenSwayAndAxialSlideOfTheUlnaAreBothNamed) {
     }
   }
   EXPECT_LT(j["added"].back()["rms_over_noise_after"].get<double>(), 1.2);
+  ExpectGapClosed(j);
+}
+
+#endif
+
+TEST(Diagnose, HiddenJointLimitIsNamedWithItsAngle) {
+  // a bar on a hinge-like bushing (soft about z) swung ±40° by a sine torque; the truth's joint
+  // meets a passive limit (1 N·m at ±20°, rate 20/rad), the baseline's does not
+  const std::string base = R"(mjm: 1
+name: hinge
+settings: {t_end: 2 s, integrator: dopri5, dt: 0.1 ms, rtol: 1e-8, atol: 1e-10}
+output: {dt: 5 ms}
+bodies:
+  - {name: ground, type: fixed}
+  - {name: bar, mass: 1 kg, inertia: [3e-3, 3e-3, 5e-3]}
+tissues:
+  - name: hinge
+    type: bushing
+    body1: ground
+    body2: bar
+    stiffness: ["1e5 N/m", "1e5 N/m", "1e5 N/m", "100 N*m/rad", "100 N*m/rad", "0.5 N*m/rad"]
+    damping: ["10 N*s/m", "10 N*s/m", "10 N*s/m", "0.05 N*m*s/rad", "0.05 N*m*s/rad", "0.01 N*m*s/rad"]
+loads:
+  - {name: twist, type: torque, body: bar, direction: [0, 0, 1],
+     magnitude: {type: sine, amplitude: 0.4 N*m, frequency: 1 Hz}}
+)";
+  const std::string limit =
+      R"(  - {name: stop, type: joint_limit, body1: ground, body2: bar, axis: [0, 0, 1],
+     lower: -20 deg, upper: 20 deg, k_lower: 1 N*m, rate_lower: 20, k_upper: 1 N*m,
+     rate_upper: 20}
+loads:)";
+  const fs::path dir = Dir("limit");
+  MakeMeasured(dir, Replace(base, "loads:", limit), {{"angle", "bar.rz", 0.2}}, true, 9);
+  const auto j = Diagnose(dir, base);
+  ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["added"][0]["id"], "limit:hinge.rz");
+  EXPECT_NEAR(Param(j["added"][0], "limit"), 20 * M_PI / 180, 1 * M_PI / 180);  // 1°
+  EXPECT_NEAR(Param(j["added"][0], "log10_rate"), std::log10(20.0), 0.1);       // 26 %
   ExpectGapClosed(j);
 }
 
