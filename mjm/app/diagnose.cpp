@@ -444,7 +444,7 @@ Measured ReadMeasured(const std::string& path) {
   const YAML::Node root = cli::LoadYaml(path);
   if (!root.IsMap() || !root["channels"] || !root["channels"].IsSequence())
     r.Fail(root, "expected 'channels:' with a list of measured channels");
-  r.Keys(root, {"description", "source", "channels", "effects", "split_blocks"});
+  r.Keys(root, {"description", "source", "channels", "effects", "split_blocks", "refit"});
   Measured m;
   m.file = path;
   int blocks = 2;
@@ -516,6 +516,29 @@ Measured ReadMeasured(const std::string& path) {
     m.channels.push_back(std::move(ch));
   }
   if (m.channels.empty()) r.Fail(root["channels"], "no channels");
+  // [{path, unit, min, max, initial}] → the effect's parameters and its apply
+  auto read_parameters = [&](const YAML::Node& ps, Effect& ef) {
+    for (const YAML::Node& p : ps) {
+      r.Keys(p, {"path", "unit", "min", "max", "initial"});
+      ParameterSpec q;
+      q.name = r.Str(p, "path");
+      q.unit = p["unit"] ? p["unit"].as<std::string>() : "";
+      if (!p["min"] || !p["max"]) r.Fail(p, "a parameter needs 'min' and 'max'");
+      q.lo = p["min"].as<double>();
+      q.hi = p["max"].as<double>();
+      if (!(q.hi > q.lo)) r.Fail(p, "'max' must be greater than 'min'");
+      q.initial = p["initial"] ? p["initial"].as<double>() : 0.5 * (q.lo + q.hi);
+      ef.parameters.push_back(q);
+    }
+    const auto params = ef.parameters;
+    ef.apply = [params](YAML::Node root, const std::vector<double>& th) {
+      for (size_t i = 0; i < params.size(); ++i) {
+        const std::string err = cli::SetPath(root, params[i].name, Q(th[i], params[i].unit));
+        if (!err.empty()) return err;
+      }
+      return std::string();
+    };
+  };
   if (const YAML::Node es = root["effects"]) {
     if (!es.IsSequence()) r.Fail(es, "'effects' is a list of {name, meaning, parameters}");
     for (const YAML::Node& e : es) {
@@ -524,33 +547,20 @@ Measured ReadMeasured(const std::string& path) {
       ef.id = "user:" + r.Str(e, "name");
       ef.family = "user effect '" + r.Str(e, "name") + "'";
       ef.meaning = e["meaning"] ? e["meaning"].as<std::string>() : "";
-      std::vector<std::string> paths;
       const YAML::Node ps = e["parameters"];
       if (!ps || !ps.IsSequence() || ps.size() == 0)
         r.Fail(e, "an effect needs 'parameters: [{path, unit, min, max, initial}]'");
-      for (const YAML::Node& p : ps) {
-        r.Keys(p, {"path", "unit", "min", "max", "initial"});
-        ParameterSpec q;
-        q.name = r.Str(p, "path");
-        q.unit = p["unit"] ? p["unit"].as<std::string>() : "";
-        if (!p["min"] || !p["max"]) r.Fail(p, "a parameter needs 'min' and 'max'");
-        q.lo = p["min"].as<double>();
-        q.hi = p["max"].as<double>();
-        if (!(q.hi > q.lo)) r.Fail(p, "'max' must be greater than 'min'");
-        q.initial = p["initial"] ? p["initial"].as<double>() : 0.5 * (q.lo + q.hi);
-        paths.push_back(q.name);
-        ef.parameters.push_back(q);
-      }
-      const auto params = ef.parameters;
-      ef.apply = [params](YAML::Node root, const std::vector<double>& th) {
-        for (size_t i = 0; i < params.size(); ++i) {
-          const std::string err = cli::SetPath(root, params[i].name, Q(th[i], params[i].unit));
-          if (!err.empty()) return err;
-        }
-        return std::string();
-      };
+      read_parameters(ps, ef);
       m.user_effects.push_back(std::move(ef));
     }
+  }
+  if (const YAML::Node rf = root["refit"]) {
+    if (!rf.IsSequence() || rf.size() == 0)
+      r.Fail(rf, "'refit' is a list of the baseline's parameters {path, unit, min, max, initial}");
+    m.refit.id = "refit";
+    m.refit.family = "the baseline's own free parameters";
+    m.refit.meaning = "refitted with every candidate";
+    read_parameters(rf, m.refit);
   }
   return m;
 }
@@ -866,6 +876,20 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
   std::vector<const Effect*> added;  // in the order they were added
   std::vector<double> added_theta;   // their parameters, concatenated
   Prediction now = baseline;
+  const bool refit = !measured.refit.parameters.empty();
+  if (refit) {  // the baseline's own free parameters first, on all the data
+    const Fit f0 = FitEffect(pb, root, measured.refit, Part::kAll, nullptr);
+    current = YAML::Clone(root);
+    measured.refit.apply(current, f0.theta);
+    added.push_back(&measured.refit);
+    added_theta = f0.theta;
+    now = Predict(pb, current);
+    nlohmann::json rj = nlohmann::json::object();
+    rj["parameters"] = ParamsJson(f0, 0, f0.theta.size());
+    rj["rms_over_noise_before"] = Rms(Residuals(measured, baseline, Part::kAll));
+    rj["rms_over_noise_after"] = Rms(Residuals(measured, now, Part::kAll));
+    j["refit"] = rj;
+  }
   for (int iter = 0; iter < opt.max_effects; ++iter) {
     nlohmann::json it;
     const Eigen::VectorXd r_all = Residuals(measured, now, Part::kAll);
@@ -992,7 +1016,10 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
         ps.push_back({{"name", p.name}, {"value", added_theta[at]}, {"unit", p.unit}});
         ++at;
       }
-      j["added"][a]["final_parameters"] = ps;
+      if (refit && a == 0)
+        j["refit"]["final_parameters"] = ps;
+      else
+        j["added"][a - (refit ? 1 : 0)]["final_parameters"] = ps;
     }
   }
   // the gap per channel before and after
@@ -1092,7 +1119,14 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
         (case_path.parent_path() / (case_path.stem().string() + ".diagnosed.yaml")).string();
     std::string head =
         "# " + opt.case_path + " with the effects mjm diagnose found in " + opt.measured + ":\n";
-    for (const auto& a : j["added"]) {
+    std::vector<nlohmann::json> listed(j["added"].begin(), j["added"].end());
+    if (j.contains("refit")) {
+      nlohmann::json r = nlohmann::json::object();
+      r["id"] = "refit (the baseline's own)";
+      r["final_parameters"] = j["refit"]["final_parameters"];
+      listed.insert(listed.begin(), r);
+    }
+    for (const auto& a : listed) {
       head += "#   " + a["id"].get<std::string>() + ":";
       for (const auto& p : a["final_parameters"])
         head += " " + p["name"].get<std::string>() + " = " +
@@ -1215,6 +1249,13 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
                 g["channel"].get<std::string>().c_str(), g["before"]["nrmse"].get<double>(),
                 g["after"]["nrmse"].get<double>(), 100 * g["before"]["within_2sd"].get<double>(),
                 100 * g["after"]["within_2sd"].get<double>());
+  if (j.contains("refit")) {
+    std::printf("  refitted baseline parameters:");
+    for (const auto& p : j["refit"]["final_parameters"])
+      std::printf(" %s = %s", p["name"].get<std::string>().c_str(),
+                  cli::WithUnit(p["value"].get<double>(), p["unit"].get<std::string>()).c_str());
+    std::printf("\n");
+  }
   for (const auto& a : j["added"]) {  // the final values, refitted together
     std::printf("  added %s:", a["id"].get<std::string>().c_str());
     for (const auto& p : a["final_parameters"])

@@ -53,6 +53,9 @@ struct Measured {
   std::string file;
   std::vector<Channel> channels;
   std::vector<Effect> user_effects;  // `effects:` of the measured file
+  // `refit:` of the measured file: the baseline's own free parameters, refitted on all data
+  // before any effect and jointly with every candidate (no parameters: none)
+  Effect refit;
 };
 
 // Reads the measured-data mapping (see README: mjm diagnose). Throws cli::SpecError.

@@ -351,6 +351,28 @@ loads:)";
   ExpectGapClosed(j);
 }
 
+TEST(Diagnose, TheBaselinesOwnParametersAreRefittedWithTheCandidates) {
+  // truth: the example pendulum; baseline: without damping AND with its spring 4 % too stiff.
+  // With the spring's stiffness declared free (`refit:`), the damping is still the one effect
+  // named and fitted, and the stiffness comes back to the truth's.
+  const std::string truth = kPendulum;  // spring 0.2 N/mm = 200 N/m
+  const double k = 200;
+  const std::string base = Replace(Replace(truth, kDamping, "damping: 0 N*s/m"),
+                                   "stiffness: 0.2 N/mm", "stiffness: 208 N/m");
+  const fs::path dir = Dir("refit");
+  MakeMeasured(dir, truth, {{"z", "bob.z", 1e-3}, {"x", "bob.x", 1e-3}}, true, 3);
+  std::ofstream(dir / "measured.yaml", std::ios::app)
+      << "refit:\n  - {path: tissues.spring.stiffness, unit: N/m, min: " << 0.8 * k
+      << ", max: " << 1.2 * k << ", initial: " << 1.04 * k << "}\n";
+  const auto j = Diagnose(dir, base);
+  ASSERT_TRUE(j.contains("refit")) << j.dump(1);
+  ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["added"][0]["id"], "damping:spring_dashpot");
+  EXPECT_NEAR(Param(j["added"][0], "damping"), 0.8, 0.02);
+  EXPECT_NEAR(j["refit"]["final_parameters"][0]["value"].get<double>(), k, 0.002 * k);  // 0.2 %
+  ExpectGapClosed(j);
+}
+
 TEST(Diagnose, TwoHiddenEffectsAreBothFound) {
   // damping and a heavier bob (1.3 kg) hidden together; the larger disagreement comes first
   const fs::path dir = Dir("two");
