@@ -306,8 +306,7 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
   Collect(m, d, a_, b_, *query_a_, *query_b_, seeds_a_, samples_a_);
   Collect(m, d, b_, a_, *query_b_, *query_a_, seeds_b_, samples_b_);
   if (d.profile.timing)  // detection = FCL phases + the penetration search; the rest is forces
-    d.profile.contact_detection +=
-        d.profile.period *
+    d.profile.pending_detection +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_detect).count();
   const bool both = !samples_a_.empty() && !samples_b_.empty();
   const double wa = both ? 0.5 : 1.0, wb = both ? 0.5 : 1.0;

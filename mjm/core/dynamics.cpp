@@ -148,8 +148,7 @@ void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x
     if (prof.timing && (e + 1 == model.elements.size() ||
                         model.element_is_contact[e + 1] != model.element_is_contact[e])) {
       const Clock::time_point now = Clock::now();
-      (model.element_is_contact[e] ? prof.contact : prof.tissues) +=
-          prof.period *
+      (model.element_is_contact[e] ? prof.pending_contact : prof.pending_tissues) +=
           std::max(0.0, std::chrono::duration<double>(now - t_prev).count() - prof.clock_cost);
       t_prev = now;
     }
@@ -223,7 +222,16 @@ void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x
   if (prof.timing) {
     const double took = std::chrono::duration<double>(Clock::now() - t_start).count();
     // the reads inside this evaluation: start, one per group of elements, end
-    prof.evaluate += prof.period * std::max(0.0, took - prof.clock_cost * 3);
+    const double net = std::max(0.0, took - prof.clock_cost * 3);
+    // a sampled evaluation stands for `period` cheap ones; one that took longer than a cheap
+    // one can (preempted by the OS) would multiply the interruption: it counts at most as
+    // 20 µs, its parts scaled alike
+    const double w = prof.period * (prof.period > 1 && net > 20e-6 ? 20e-6 / net : 1.0);
+    prof.evaluate += w * net;
+    prof.tissues += w * prof.pending_tissues;
+    prof.contact += w * prof.pending_contact;
+    prof.contact_detection += w * prof.pending_detection;
+    prof.pending_tissues = prof.pending_contact = prof.pending_detection = 0;
     ++prof.timed;
     prof.timing = false;
     prof.period = prof.countdown = took > 20e-6 ? 1 : prof.every;  // [s]: costly ones all timed

@@ -150,6 +150,8 @@ struct StageProfile {
   double tissues = 0;            // non-contact force elements
   double contact = 0;            // contact pairs, detection included
   double contact_detection = 0;  // broad + narrow phase and penetration search of the pairs
+  // the evaluation in progress, unweighted (its weight is known only at its end)
+  double pending_tissues = 0, pending_contact = 0, pending_detection = 0;
 };
 
 struct Data {

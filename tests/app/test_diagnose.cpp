@@ -122,6 +122,29 @@ const std::string kPendulum =
     Slurp(std::string(MJM_SOURCE_DIR) + "/cases/examples/spring_pendulum.yaml");
 const std::string kDamping = "damping: 0.8 N*s/m";
 
+// A 0.5 kg block pulled by a smooth periodic force through ligament 'lig' (its law and slack
+// given by law_lines) beside a soft guide spring.
+std::string LigamentBlock(const std::string& law_lines) {
+  return "mjm: 1\n"
+         "name: ligament_block\n"
+         "settings: {t_end: 1 s, integrator: rk4, dt: 0.1 ms}\n"
+         "output: {dt: 2 ms}\n"
+         "bodies:\n"
+         "  - {name: ground, type: fixed}\n"
+         "  - {name: block, mass: 0.5 kg, inertia: [1e-4, 1e-4, 1e-4], position: \"0 0 -50 mm\"}\n"
+         "tissues:\n"
+         "  - name: lig\n"
+         "    type: ligament\n"
+         "    path: [{body: ground, point: [0, 0, 0]}, {body: block, point: [0, 0, 0]}]\n" +
+         law_lines +
+         "  - {name: guide, type: spring_dashpot, body1: ground, point1: [0, 0, 0], body2: block,\n"
+         "     point2: [0, 0, 0], stiffness: 50 N/m, damping: 20 N*s/m}\n"
+         "loads:\n"
+         "  - {name: pull, type: force, body: block, direction: [0, 0, -1],\n"
+         "     magnitude: {type: sine, amplitude: 20 N, frequency: 2 Hz, phase: -90 deg, offset: "
+         "20 N}}\n";
+}
+
 // the last iteration says the residual is within the noise, and each channel is within 2 SD at
 // least 90 % of the time after
 void ExpectGapClosed(const nlohmann::json& j) {
@@ -209,25 +232,9 @@ TEST(Diagnose, APeriodicDisagreementIsLocatedWithItsPeriod) {
 TEST(Diagnose, HiddenToeRegionOfALigamentIsFound) {
   // a block pulled by a smooth periodic force through a ligament: the truth has Blankevoort's
   // toe region (transition strain 0.04), the baseline the same stiffness linear from slack
-  const std::string base = R"(mjm: 1
-name: ligament_block
-settings: {t_end: 1 s, integrator: rk4, dt: 0.1 ms}
-output: {dt: 2 ms}
-bodies:
-  - {name: ground, type: fixed}
-  - {name: block, mass: 0.5 kg, inertia: [1e-4, 1e-4, 1e-4], position: "0 0 -50 mm"}
-tissues:
-  - name: lig
-    type: ligament
-    path: [{body: ground, point: [0, 0, 0]}, {body: block, point: [0, 0, 0]}]
-    law: {type: linear, stiffness: 2000 N, variable: strain}
-    reference_strain: 0
-  - {name: guide, type: spring_dashpot, body1: ground, point1: [0, 0, 0], body2: block,
-     point2: [0, 0, 0], stiffness: 50 N/m, damping: 20 N*s/m}
-loads:
-  - {name: pull, type: force, body: block, direction: [0, 0, -1],
-     magnitude: {type: sine, amplitude: 20 N, frequency: 2 Hz, phase: -90 deg, offset: 20 N}}
-)";
+  const std::string base = LigamentBlock(
+      "    law: {type: linear, stiffness: 2000 N, variable: strain}\n"
+      "    reference_strain: 0\n");
   const fs::path dir = Dir("toe");
   MakeMeasured(dir,
                Replace(base, "{type: linear, stiffness: 2000 N, variable: strain}",
@@ -243,25 +250,9 @@ loads:
 TEST(Diagnose, HiddenSlackLengthErrorOfALigamentIsFound) {
   // the same block on a ligament whose slack length the case gives: the truth's ligament is
   // 1.5 mm slacker (51.5 against 50 mm) than the baseline's
-  const std::string base = R"(mjm: 1
-name: ligament_block
-settings: {t_end: 1 s, integrator: rk4, dt: 0.1 ms}
-output: {dt: 2 ms}
-bodies:
-  - {name: ground, type: fixed}
-  - {name: block, mass: 0.5 kg, inertia: [1e-4, 1e-4, 1e-4], position: "0 0 -50 mm"}
-tissues:
-  - name: lig
-    type: ligament
-    path: [{body: ground, point: [0, 0, 0]}, {body: block, point: [0, 0, 0]}]
-    law: {type: linear, stiffness: 40 N/mm}
-    slack_length: 50 mm
-  - {name: guide, type: spring_dashpot, body1: ground, point1: [0, 0, 0], body2: block,
-     point2: [0, 0, 0], stiffness: 50 N/m, damping: 20 N*s/m}
-loads:
-  - {name: pull, type: force, body: block, direction: [0, 0, -1],
-     magnitude: {type: sine, amplitude: 20 N, frequency: 2 Hz, phase: -90 deg, offset: 20 N}}
-)";
+  const std::string base = LigamentBlock(
+      "    law: {type: linear, stiffness: 40 N/mm}\n"
+      "    slack_length: 50 mm\n");
   const fs::path dir = Dir("slack_length");
   MakeMeasured(dir, Replace(base, "slack_length: 50 mm", "slack_length: 51.5 mm"),
                {{"z", "block.z", 0.05e-3}}, true, 3);
