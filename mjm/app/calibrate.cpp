@@ -115,7 +115,7 @@ void ReadPairs(const SpecReader& r, const YAML::Node& list, const char* what,
       std::string err;
       auto q = ParseQuantity(p[k].as<std::string>(), err);
       if (!q) r.Fail(p[k], std::string("'") + what + "': " + err);
-      if (q->dimension != dims[k] && !(q->dimension == dim::kNone && dims[k] == dim::kNone))
+      if (q->dimension != dims[k])
         r.Fail(p[k], std::string("'") + what + "': expected " +
                          (dims[k] == dim::kTorque ? "a moment (N*m)" : "an angle (deg, rad)") +
                          ", got '" + p[k].as<std::string>() + "'");
@@ -492,7 +492,9 @@ Plot JointPlot(const JointSpec& j, const JointResult& r) {
   for (double t : r.curve.theta) seg.x.push_back(t * kDeg);
   PlotSeries law{"bushing law alone", {}, r.law, "#d62728", false, true};
   for (double t : j.theta) law.x.push_back(t * kDeg);
-  p.series = {target, seg, law};
+  p.series = {target, seg};
+  if (std::all_of(r.law.begin(), r.law.end(), [](double v) { return std::isfinite(v); }))
+    p.series.push_back(law);  // not in --check: the law is the case's own, not calibrated here
   return p;
 }
 
