@@ -15,14 +15,26 @@ double Interpolate(const Signal& s, double t) {
   return (1 - w) * s.y[i - 1] + w * s.y[i];
 }
 
-ChannelMetrics CompareChannel(const Signal& sim, const ReferenceSignal& ref, double t_begin,
-                              double t_end) {
+namespace {
+void RequireCoverage(const Signal& sim, double t_begin, double t_end) {
   if (sim.t.empty() || sim.t.front() > t_begin + 1e-12 || sim.t.back() < t_end - 1e-12)
     throw std::invalid_argument("the simulation does not cover the comparison window");
+}
+
+// Indices of the reference samples inside [t_begin, t_end]; throws when there are none.
+std::vector<size_t> WindowSamples(const std::vector<double>& t, double t_begin, double t_end) {
   std::vector<size_t> idx;
-  for (size_t i = 0; i < ref.t.size(); ++i)
-    if (ref.t[i] >= t_begin - 1e-12 && ref.t[i] <= t_end + 1e-12) idx.push_back(i);
+  for (size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t_begin - 1e-12 && t[i] <= t_end + 1e-12) idx.push_back(i);
   if (idx.empty()) throw std::invalid_argument("no reference samples in the window");
+  return idx;
+}
+}  // namespace
+
+ChannelMetrics CompareChannel(const Signal& sim, const ReferenceSignal& ref, double t_begin,
+                              double t_end) {
+  RequireCoverage(sim, t_begin, t_end);
+  const std::vector<size_t> idx = WindowSamples(ref.t, t_begin, t_end);
   ChannelMetrics m;
   m.samples = static_cast<int>(idx.size());
   // the reference peak: largest magnitude of the mean fixes the sign
@@ -82,14 +94,9 @@ double Excursion(const std::vector<double>& x, const std::vector<double>& y) {
 
 PathMetrics ComparePath(const Signal& sim_x, const Signal& sim_y, const ReferenceSignal& ref_x,
                         const ReferenceSignal& ref_y, double t_begin, double t_end) {
-  for (const Signal* s : {&sim_x, &sim_y})
-    if (s->t.empty() || s->t.front() > t_begin + 1e-12 || s->t.back() < t_end - 1e-12)
-      throw std::invalid_argument("the simulation does not cover the comparison window");
+  for (const Signal* s : {&sim_x, &sim_y}) RequireCoverage(*s, t_begin, t_end);
   if (ref_x.t != ref_y.t) throw std::invalid_argument("the two channels have other sample times");
-  std::vector<size_t> idx;
-  for (size_t i = 0; i < ref_x.t.size(); ++i)
-    if (ref_x.t[i] >= t_begin - 1e-12 && ref_x.t[i] <= t_end + 1e-12) idx.push_back(i);
-  if (idx.empty()) throw std::invalid_argument("no reference samples in the window");
+  const std::vector<size_t> idx = WindowSamples(ref_x.t, t_begin, t_end);
   PathMetrics m;
   m.samples = static_cast<int>(idx.size());
   std::vector<double> rx, ry, sx, sy;
