@@ -174,6 +174,9 @@ TEST(Calibrate, LigamentSlackKeepsItsShareBelowTheBound) {
   const double dx = px - (cx + rx), dz = pz - (cz + rz), len = std::hypot(dx, dz);
   const double tension = 40 * std::max(0.0, len - (10 + slack_mm));                  // [N]
   const double m_lig = -(rz * tension * dx / len - rx * tension * dz / len) * 1e-3;  // [N·m]
+  // 5 % over the half: the calibration tests the share through the segment's laxity curve
+  // (interpolated between 0.1 N·m steps, the bushing's shear compliance included), this check
+  // through the rigid closed-form geometry
   EXPECT_LE(m_lig, 0.5 * TrueLaw(8 * M_PI / 180) * 1.05);
   EXPECT_GE(m_lig, 0.4 * TrueLaw(8 * M_PI / 180));
   // --update wrote the slack into the case and kept its layout
