@@ -1,4 +1,4 @@
-# mjm_tissues: force elements (spring-dashpots, bushings, ligaments, joint limits, muscles,
+# mjm_tissues: force elements (spring-dashpots, bushings, ligaments, joint limits and friction, muscles,
 # paths with wrapping) and their force laws. Depends on mjm_core.
 add_library(mjm_tissues
   spring_dashpot.cpp
@@ -9,6 +9,7 @@ add_library(mjm_tissues
   path.cpp
   ligament.cpp
   joint_limit.cpp
+  joint_friction.cpp
   muscle.cpp
   penalty_joint.cpp)
 target_link_libraries(mjm_tissues PUBLIC mjm_core)

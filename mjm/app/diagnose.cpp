@@ -712,8 +712,45 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
           moves[a] = law && law.IsMap() && law["type"] && law["type"].as<std::string>() != "linear";
         }
       }
+      // an element between the joint's frames about its axis a (a YAML map to complete). The
+      // joint is kept as text and parsed for each call: the fits run on several threads, and
+      // yaml-cpp nodes shared between trees share (and merge) their memory.
+      const std::string joint_text = YAML::Dump(t);
+      auto about_axis = [joint_text](const std::string& element, const std::string& type, int a) {
+        const YAML::Node t0 = YAML::Load(joint_text);
+        YAML::Node n(YAML::NodeType::Map);
+        n["name"] = element;
+        n["type"] = type;
+        n["body1"] = t0["body1"].as<std::string>();
+        if (t0["frame1"]) n["frame1"] = YAML::Clone(t0["frame1"]);
+        n["body2"] = t0["body2"].as<std::string>();
+        if (t0["frame2"]) n["frame2"] = YAML::Clone(t0["frame2"]);
+        YAML::Node axis(YAML::NodeType::Sequence);
+        for (int k = 0; k < 3; ++k) axis.push_back(k == a ? 1 : 0);
+        n["axis"] = axis;
+        return n;
+      };
       for (int a = 0; a < 3; ++a) {
         if (!moves[a]) continue;
+        // dry friction (tissues/joint_friction.hpp): τ = −τ_c tanh(θ̇/ω_s), ω_s = 0.1 rad/s fixed
+        // (below the joints' working rates; smaller makes the ODE stiff), fitted as log10 τ_c
+        // over 10 µN·m … 100 N·m; a fit at the lower end is "no friction", rejected on the bound
+        Effect f;
+        f.id = "friction:" + name + "." + kRot[a];
+        f.family = "joint friction";
+        f.meaning = "joint '" + name + "' resists rotation about its " +
+                    std::string(kRot[a]).substr(1) +
+                    " axis with a dry (Coulomb) friction torque 10^log10_torque N*m, "
+                    "independent of the speed, where the model has none";
+        f.parameters.push_back({"log10_torque", "", -5.0, 2.0, -2.0, false});
+        f.apply = [about_axis, name, a](YAML::Node r, const std::vector<double>& th) {
+          YAML::Node fr = about_axis("friction_" + name + "_" + kRot[a], "joint_friction", a);
+          fr["torque"] = Q(std::pow(10.0, th[0]), "N*m");
+          fr["slip_rate"] = "0.1 rad/s";
+          r["tissues"].push_back(fr);
+          return std::string();
+        };
+        out.push_back(f);
         Effect e;
         e.id = "limit:" + name + "." + kRot[a];
         e.family = "passive joint-limit torque";
@@ -722,18 +759,8 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
                     " axis: 1 N*m at +-limit from the initial pose, rising as exp(rate * angle)";
         e.parameters.push_back({"limit", "rad", 0.5 * kPi / 180, 0.5 * kPi, 0.5, false});
         e.parameters.push_back({"log10_rate", "", 0.0, 2.5, 1.0, false});
-        const YAML::Node t0 = YAML::Clone(t);
-        e.apply = [t0, name, a](YAML::Node r, const std::vector<double>& th) {
-          YAML::Node lim(YAML::NodeType::Map);
-          lim["name"] = "limit_" + name + "_" + kRot[a];
-          lim["type"] = "joint_limit";
-          lim["body1"] = t0["body1"];
-          if (t0["frame1"]) lim["frame1"] = YAML::Clone(t0["frame1"]);
-          lim["body2"] = t0["body2"];
-          if (t0["frame2"]) lim["frame2"] = YAML::Clone(t0["frame2"]);
-          YAML::Node axis(YAML::NodeType::Sequence);
-          for (int k = 0; k < 3; ++k) axis.push_back(k == a ? 1 : 0);
-          lim["axis"] = axis;
+        e.apply = [about_axis, name, a](YAML::Node r, const std::vector<double>& th) {
+          YAML::Node lim = about_axis("limit_" + name + "_" + kRot[a], "joint_limit", a);
           const std::string rate = cli::ExactNumber(std::pow(10.0, th[1]));
           lim["lower"] = cli::ExactNumber(-th[0]);
           lim["upper"] = cli::ExactNumber(th[0]);

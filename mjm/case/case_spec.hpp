@@ -12,6 +12,7 @@
 #include "mjm/core/model.hpp"
 #include "mjm/forearm/surrogate.hpp"
 #include "tissues/force_law.hpp"
+#include "tissues/joint_friction.hpp"
 #include "tissues/joint_limit.hpp"
 #include "tissues/ligament.hpp"
 #include "tissues/muscle.hpp"
@@ -110,6 +111,8 @@ struct TissueSpec {
   // joint_limit
   Vec3 axis = Vec3::UnitZ();
   JointLimitParams limit;
+  // joint_friction: axis above
+  JointFrictionParams friction;
   // joint (penalty): kind, point1/point2, axis (axis1), axis2, stiffness/damping above
   std::string joint_kind;
   Vec3 axis2 = Vec3::UnitZ();

@@ -9,6 +9,7 @@
 #include "geometry/mass_properties.hpp"
 #include "geometry/surface.hpp"
 #include "mjm/case/case_spec.hpp"
+#include "tissues/joint_friction.hpp"
 #include "tissues/joint_limit.hpp"
 #include "tissues/ligament.hpp"
 #include "tissues/linear_bushing.hpp"
@@ -193,7 +194,8 @@ Model Compile(const CaseSpec& spec) {
             t.rest_length ? *t.rest_length : InitialDistance(m, a, t.point1, b, t.point2);
         m.elements.push_back(std::make_unique<SpringDashpot>(t.name, m, a, t.point1, b, t.point2,
                                                              t.stiffness, t.damping, L0));
-      } else if (t.type == "bushing" || t.type == "nonlinear_bushing" || t.type == "joint_limit") {
+      } else if (t.type == "bushing" || t.type == "nonlinear_bushing" || t.type == "joint_limit" ||
+                 t.type == "joint_friction") {
         const FrameSpec f2 = t.frame2 ? *t.frame2 : CoincidentFrame(m, a, t.frame1, b);
         if (t.type == "bushing") {
           m.elements.push_back(std::make_unique<LinearBushing>(
@@ -205,8 +207,11 @@ Model Compile(const CaseSpec& spec) {
           if (t.type == "nonlinear_bushing")
             m.elements.push_back(std::make_unique<NonlinearBushing>(t.name, frames, t.axis_laws,
                                                                     t.stiffness6, t.damping6));
-          else
+          else if (t.type == "joint_limit")
             m.elements.push_back(std::make_unique<JointLimit>(t.name, frames, t.axis, t.limit));
+          else
+            m.elements.push_back(
+                std::make_unique<JointFriction>(t.name, frames, t.axis, t.friction));
         }
       } else {  // ligament, muscle: a path
         std::vector<PathPoint> pts;

@@ -778,7 +778,7 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
   t.name = r.String(r.Required(n, "name", p), p, "name");
   t.type = r.Choice(r.Required(n, "type", p), p, "type",
                     {"spring_dashpot", "bushing", "ligament", "nonlinear_bushing", "joint_limit",
-                     "muscle", "joint"});
+                     "joint_friction", "muscle", "joint"});
   if (t.type == "joint") {
     r.CheckKeys(n, p,
                 {"name", "type", "kind", "body1", "point1", "axis1", "body2", "point2", "axis2",
@@ -873,6 +873,19 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
     L.k3 = r.Quantity(r.Required(n, "k_upper", p), dim::kTorque, p, "k_upper");
     L.k4 = r.Quantity(r.Required(n, "rate_upper", p), dim::kNone, p, "rate_upper");
     if (n["damping"]) L.damping = r.Quantity(n["damping"], dim::kRotDamping, p, "damping");
+  } else if (t.type == "joint_friction") {
+    r.CheckKeys(n, p,
+                {"name", "type", "body1", "frame1", "body2", "frame2", "axis", "torque",
+                 "slip_rate", "viscous"});
+    ParseBushingFrames(r, n, t);
+    if (n["axis"]) t.axis = r.Vector3(n["axis"], dim::kNone, p, "axis");
+    JointFrictionParams& F = t.friction;
+    F.torque = r.Quantity(r.Required(n, "torque", p), dim::kTorque, p, "torque");
+    if (!(F.torque >= 0)) r.Fail(n["torque"], p, "'torque' must be >= 0");
+    if (n["slip_rate"])
+      F.slip_rate = r.Positive(n["slip_rate"], dim::kAngularVelocity, p, "slip_rate");
+    if (n["viscous"]) F.viscous = r.Quantity(n["viscous"], dim::kRotDamping, p, "viscous");
+    if (!(F.viscous >= 0)) r.Fail(n["viscous"], p, "'viscous' must be >= 0");
   } else {  // muscle
     r.CheckKeys(n, p, {"name",           "type",
                        "path",           "body1",

@@ -342,6 +342,41 @@ loads:)";
   ExpectGapClosed(j);
 }
 
+// The hinge of the joint-limit scenario, swung by the same sine torque; the truth's joint has dry
+// friction (0.03 N·m, regularised at 0.1 rad/s as the candidate is), the baseline's none. Viscous
+// damping of the bushing, a joint limit, a mass error and gravity are the other candidates.
+TEST(Diagnose, HiddenJointFrictionIsNamedWithItsTorque) {
+  const std::string base = R"(mjm: 1
+name: hinge
+settings: {t_end: 2 s, integrator: dopri5, dt: 0.1 ms, rtol: 1e-8, atol: 1e-10}
+output: {dt: 5 ms}
+bodies:
+  - {name: ground, type: fixed}
+  - {name: bar, mass: 1 kg, inertia: [3e-3, 3e-3, 5e-3]}
+tissues:
+  - name: hinge
+    type: bushing
+    body1: ground
+    body2: bar
+    stiffness: ["1e5 N/m", "1e5 N/m", "1e5 N/m", "100 N*m/rad", "100 N*m/rad", "0.5 N*m/rad"]
+    damping: ["10 N*s/m", "10 N*s/m", "10 N*s/m", "0.05 N*m*s/rad", "0.05 N*m*s/rad", "0.01 N*m*s/rad"]
+loads:
+  - {name: twist, type: torque, body: bar, direction: [0, 0, 1],
+     magnitude: {type: sine, amplitude: 0.4 N*m, frequency: 1 Hz}}
+)";
+  const std::string friction =
+      R"(  - {name: rub, type: joint_friction, body1: ground, body2: bar, axis: [0, 0, 1],
+     torque: 0.03 N*m, slip_rate: 0.1 rad/s}
+loads:)";
+  const fs::path dir = Dir("friction");
+  MakeMeasured(dir, Replace(base, "loads:", friction), {{"angle", "bar.rz", 0.2}}, true, 13);
+  const auto j = Diagnose(dir, base);
+  ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["added"][0]["id"], "friction:hinge.rz");
+  EXPECT_NEAR(Param(j["added"][0], "log10_torque"), std::log10(0.03), 0.02);  // 5 %
+  ExpectGapClosed(j);
+}
+
 TEST(Diagnose, TheBaselinesOwnParametersAreRefittedWithTheCandidates) {
   // truth: the example pendulum; baseline: without damping AND with its spring 4 % too stiff.
   // With the spring's stiffness declared free (`refit:`), the damping is still the one effect

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "test_util.hpp"
+#include "tissues/joint_friction.hpp"
 #include "tissues/joint_limit.hpp"
 #include "tissues/ligament.hpp"
 #include "tissues/linear_bushing.hpp"
@@ -103,7 +104,7 @@ TEST(EnergyBalance, BushingsWithDrivenBaseLoadsAndGravity) {
   CheckBalance(TwoBodyChain(true));
 }
 
-TEST(EnergyBalance, NonlinearBushingJointLimitAndWrappedDampedLigament) {
+TEST(EnergyBalance, NonlinearBushingJointLimitFrictionAndWrappedDampedLigament) {
   Model m = TwoBodyChain(false);
   m.elements.clear();
   // nonlinear bushing torso–b1: tabulated flexion curve, cubic polynomial elsewhere
@@ -147,6 +148,12 @@ TEST(EnergyBalance, NonlinearBushingJointLimitAndWrappedDampedLigament) {
   m.elements.push_back(
       std::make_unique<Ligament>("lig", std::move(path), MakeBlankevoortLaw(2000, 0.03),
                                  LawVariable::kStrain, 0.97 * L_init, 3.0, std::nullopt));
+  // dry friction b1–b2 about x (regularised Coulomb): it only dissipates
+  m.elements.push_back(
+      std::make_unique<JointFriction>("friction",
+                                      BushingFrames(m, 1, Vec3(0, 0, 0.06), Quat::Identity(), 2,
+                                                    Vec3(-0.02, -0.01, -0.06), Quat::Identity()),
+                                      Vec3::UnitX(), JointFrictionParams{0.02, 0.5, 0.001}));
   m.Finalize();
   const std::vector<double> peak = CheckBalance(m);
   // the interesting regimes were visited: the limit torque engaged, the ligament wrapped
@@ -156,6 +163,7 @@ TEST(EnergyBalance, NonlinearBushingJointLimitAndWrappedDampedLigament) {
   EXPECT_GT(peak[limit_torque], 0.05);
   EXPECT_GT(peak[lig_force], 0.1);
   EXPECT_EQ(peak[lig_wrapped], 1.0);
+  EXPECT_GT(peak[m.element_output_offset[4] + 1], 0.01);  // friction slipped (|τ| near 0.02)
 }
 
 TEST(SpringDashpot, ForceIsMinusDerivativeOfPotential) {

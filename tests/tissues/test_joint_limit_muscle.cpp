@@ -1,4 +1,5 @@
-// Joint-limit torque against the Winters & Stark formula and its potential; Hill muscle:
+// Joint-limit torque against the Winters & Stark formula and its potential; joint friction
+// against the closed-form stopping of a spinning body; Hill muscle:
 // isometric force–length, force–velocity, activation step response time constants, elastic
 // tendon equilibrium, short-range stiffness, and energy balance with active work.
 #include <gtest/gtest.h>
@@ -6,6 +7,7 @@
 #include <cmath>
 
 #include "test_util.hpp"
+#include "tissues/joint_friction.hpp"
 #include "tissues/joint_limit.hpp"
 #include "tissues/muscle.hpp"
 
@@ -35,6 +37,50 @@ TEST(JointLimit, TorqueIsTheWintersStarkDoubleExponential) {
   EXPECT_NEAR(d.element_out[0], 1.25, 1e-12);
   EXPECT_NEAR(d.wrench[1].t_W[kTissue].z(), jl.Torque(1.25, 0.0), 1e-9);
   EXPECT_LT(d.wrench[1].t_W[kTissue].z(), -1.0);
+}
+
+// A body spinning about z on a frictional joint with the ground: while |ω| ≫ ω_s the torque is
+// the constant τ_c, so ω(t) = ω₀ − τ_c t / I and the body stops at t = I ω₀ / τ_c after turning
+// I ω₀² / (2 τ_c) (the regularised law creeps at the end: a tail of order ω_s I / τ_c).
+TEST(JointFriction, CoulombTorqueStopsASpinningBodyAtTheClosedFormTime) {
+  const double I = 2e-3, w0 = 3.0, tau = 0.01, ws = 1e-3;  // [kg m²], [rad/s], [N m], [rad/s]
+  Model m;
+  m.bodies.push_back(FixedBody("ground"));
+  Body b = FreeBody("disc", 1.0, Vec3(I, I, I));
+  b.w_WB0 = Vec3(0, 0, w0);
+  m.bodies.push_back(b);
+  const BushingFrames f(m, 0, Vec3::Zero(), Quat::Identity(), 1, Vec3::Zero(), Quat::Identity());
+  const JointFrictionParams p{tau, ws, 0.0};
+  const JointFriction jf("friction", f, Vec3::UnitZ(), p);
+  EXPECT_NEAR(jf.Torque(2.0), -tau * std::tanh(2.0 / ws), 1e-15);
+  EXPECT_NEAR(jf.Torque(-0.5e-3), tau * std::tanh(0.5), 1e-15);
+  EXPECT_EQ(jf.Torque(0.0), 0.0);
+  m.elements.push_back(std::make_unique<JointFriction>("friction", f, Vec3::UnitZ(), p));
+  m.settings.integrator = IntegratorKind::kDormandPrince;
+  m.settings.rtol = 1e-9;
+  m.settings.atol = 1e-12;
+  m.settings.dt = 1e-5;
+  m.settings.t_end = 0.8;
+  m.settings.output_dt = 1e-3;
+  m.Finalize();
+  Data d(m);
+  Recorder rec([](const Model&, const Data& data) {
+    return std::vector<double>{data.element_out[0], data.element_out[1]};
+  });
+  const RunResult r = Simulate(m, d, rec, {});
+  ASSERT_EQ(r.status, "completed") << r.message;
+  const double t_stop = I * w0 / tau;  // 0.6 s
+  const std::vector<double> rate = rec.Column(0);
+  for (size_t i = 0; i < rec.t.size(); ++i) {
+    if (rec.t[i] < t_stop - 0.01) {
+      EXPECT_NEAR(rate[i], w0 - tau * rec.t[i] / I, 1e-3) << "t = " << rec.t[i];
+    }
+    if (rec.t[i] > t_stop + 0.01) {
+      EXPECT_LT(std::abs(rate[i]), 0.02) << "t = " << rec.t[i];
+    }
+  }
+  // the dissipated energy is the initial kinetic energy of the spin
+  EXPECT_NEAR(r.energy.dissipated, 0.5 * I * w0 * w0, 1e-3 * 0.5 * I * w0 * w0);
 }
 
 namespace {
