@@ -829,6 +829,49 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       out.push_back(e);
     }
   }
+  // articular contact between two bodies with surface meshes that the case lets pass through
+  // each other: a penalty contact p = k·depth (contact/mesh_contact.hpp), fitted as log10 k
+  // over 10⁶ … 10¹² Pa/m (a cartilage layer of E ≈ 5 MPa, h ≈ 2 mm is ≈ 10⁹·⁵)
+  if (bodies && bodies.IsSequence()) {
+    std::set<std::pair<std::string, std::string>> paired;
+    if (const YAML::Node cs = root["contacts"]; cs && cs.IsSequence())
+      for (const YAML::Node& c : cs)
+        if (c["body1"] && c["body2"]) {
+          const std::string a = c["body1"].as<std::string>(), b = c["body2"].as<std::string>();
+          paired.insert({std::min(a, b), std::max(a, b)});
+        }
+    std::vector<std::pair<std::string, bool>> meshed;  // name, fixed
+    for (const YAML::Node& b : bodies)
+      if (b["name"] && b["geometry"] && b["geometry"].IsMap() && b["geometry"]["mesh"])
+        meshed.push_back(
+            {b["name"].as<std::string>(), b["type"] && b["type"].as<std::string>() == "fixed"});
+    for (size_t i = 0; i < meshed.size(); ++i)
+      for (size_t j = i + 1; j < meshed.size(); ++j) {
+        const std::string& a = meshed[i].first;
+        const std::string& b = meshed[j].first;
+        if ((meshed[i].second && meshed[j].second) ||
+            paired.count({std::min(a, b), std::max(a, b)}))
+          continue;
+        Effect e;
+        e.id = "contact:" + a + "-" + b;
+        e.family = "articular contact between two bodies";
+        e.meaning = "the surfaces of '" + a + "' and '" + b +
+                    "' press on each other (cartilage as a foundation of 10^log10_stiffness "
+                    "Pa/m), where the model lets them pass through";
+        e.parameters.push_back({"log10_stiffness", "", 6.0, 12.0, 9.0, false});
+        e.apply = [a, b](YAML::Node r, const std::vector<double>& th) {
+          YAML::Node c(YAML::NodeType::Map);
+          c["name"] = "contact_" + a + "_" + b;
+          c["body1"] = a;
+          c["body2"] = b;
+          c["law"] = "penalty";
+          c["stiffness"] = Q(std::pow(10.0, th[0]), "N/m^3");
+          r["contacts"].push_back(c);
+          return std::string();
+        };
+        out.push_back(e);
+      }
+  }
   // 4. mass error of a free body
   if (bodies && bodies.IsSequence())
     for (const YAML::Node& b : bodies) {

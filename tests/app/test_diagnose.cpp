@@ -377,6 +377,42 @@ loads:)";
   ExpectGapClosed(j);
 }
 
+// A 20 mm ball (mesh) hangs on a soft spring above a fixed 40 mm ball (mesh) and drops 1 mm
+// onto it: in the truth the two surfaces meet (penalty contact, 3·10⁹ Pa/m), in the baseline the
+// ball passes through and sinks to where the spring holds it. Spring damping, rest length and
+// mass are the other candidates (a shorter rest length also holds the ball up, but not at a
+// surface).
+#ifndef MJM_SANITIZED  // ~35 s here (99 % of it FCL), many minutes under the sanitizers
+TEST(Diagnose, HiddenArticularContactIsNamedWithItsStiffness) {
+  const std::string geo = std::string(MJM_SOURCE_DIR) + "/cases/geometry/";
+  const std::string base = R"(mjm: 1
+name: ball_on_spring
+gravity: [0, 0, "-9.80665 m/s^2"]
+settings: {t_end: 0.15 s, integrator: dopri5, dt: 0.1 ms, rtol: 1e-6, atol: 1e-9, dt_max: 1 ms}
+output: {dt: 1 ms}
+bodies:
+  - {name: base, type: fixed, geometry: {mesh: )" +
+                           geo + R"(ball_r40.stl}}
+  - {name: ball, position: "0 0 61 mm", geometry: {mesh: )" +
+                           geo + R"(ball_r20.stl, density: 1850 kg/m^3}}
+  - {name: anchor, type: fixed, position: "0 0 161 mm"}
+tissues:
+  - {name: spring, type: spring_dashpot, body1: anchor, point1: [0, 0, 0], body2: ball,
+     point2: [0, 0, 0], stiffness: 20 N/m, damping: 0.2 N*s/m, rest_length: 100 mm}
+)";
+  const std::string contact = R"(contacts:
+  - {name: cartilage, body1: ball, body2: base, law: penalty, stiffness: 3e9 N/m^3}
+)";
+  const fs::path dir = Dir("contact");
+  MakeMeasured(dir, base + contact, {{"height", "ball.z", 2e-5}}, true, 17);
+  const auto j = Diagnose(dir, base);
+  ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["added"][0]["id"], "contact:base-ball");
+  EXPECT_NEAR(Param(j["added"][0], "log10_stiffness"), std::log10(3e9), 0.02);  // 5 %
+  ExpectGapClosed(j);
+}
+#endif
+
 TEST(Diagnose, TheBaselinesOwnParametersAreRefittedWithTheCandidates) {
   // truth: the example pendulum; baseline: without damping AND with its spring 4 % too stiff.
   // With the spring's stiffness declared free (`refit:`), the damping is still the one effect
