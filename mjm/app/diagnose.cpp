@@ -43,7 +43,8 @@ double NoiseFromSecondDifferences(const std::vector<double>& y) {
   return std::sqrt(s / (6.0 * static_cast<double>(y.size() - 2)));
 }
 
-// Records the requested model columns at every output sample.
+// Records the requested model columns at every output sample, in SI (bodies.csv's angles in
+// radians), as the measured channels are read.
 class SeriesSink final : public SampleSink {
  public:
   SeriesSink(const Model& model, const std::vector<std::string>& columns)
@@ -51,7 +52,7 @@ class SeriesSink final : public SampleSink {
   void Sample(const Model& model, const Data& data) override {
     picker_.Pick(model, data, row_);
     t.push_back(data.t);
-    for (size_t i = 0; i < row_.size(); ++i) values[i].push_back(row_[i]);
+    for (size_t i = 0; i < row_.size(); ++i) values[i].push_back(row_[i] * picker_.SiFactor(i));
   }
   std::vector<double> t;
   std::vector<std::vector<double>> values;
@@ -69,6 +70,18 @@ double Interpolate(const std::vector<double>& t, const std::vector<double>& y, d
   const size_t i = static_cast<size_t>(it - t.begin());
   const double w = (x - t[i - 1]) / (t[i] - t[i - 1]);
   return y[i - 1] + w * (y[i] - y[i - 1]);
+}
+
+// y where x first reaches the value v, interpolated in the sample interval that brackets it
+// (NaN when x never reaches v): the model against its driving variable.
+double AtFirstCrossing(const std::vector<double>& x, const std::vector<double>& y, double v) {
+  for (size_t k = 1; k < x.size(); ++k) {
+    const double a = x[k - 1], b = x[k];
+    if (!((a <= v && v <= b) || (b <= v && v <= a))) continue;
+    if (a == b) return y[k];
+    return y[k - 1] + (v - a) / (b - a) * (y[k] - y[k - 1]);
+  }
+  return kNaN;
 }
 
 // The model's channels at the measured times (NaN where the run did not reach).
@@ -98,8 +111,16 @@ Prediction Predict(const Problem& pb, const YAML::Node& root) {
   for (size_t c = 0; c < ch.size(); ++c) {
     p.y[c].assign(ch[c].t.size(), kNaN);
     if (!sink || run.status != "completed") continue;
-    for (size_t i = 0; i < ch[c].t.size(); ++i)
-      p.y[c][i] = Interpolate(sink->t, sink->values[c], ch[c].t[i]);
+    if (ch[c].abscissa_model.empty()) {
+      for (size_t i = 0; i < ch[c].t.size(); ++i)
+        p.y[c][i] = Interpolate(sink->t, sink->values[c], ch[c].t[i]);
+    } else {
+      const size_t a = static_cast<size_t>(
+          std::find(pb.columns.begin(), pb.columns.end(), ch[c].abscissa_model) -
+          pb.columns.begin());
+      for (size_t i = 0; i < ch[c].t.size(); ++i)
+        p.y[c][i] = AtFirstCrossing(sink->values[a], sink->values[c], ch[c].t[i]);
+    }
   }
   return p;
 }
@@ -224,7 +245,8 @@ nlohmann::json Locate(const Channel& ch, const std::vector<double>& model) {
     if (cnt > 0 && s / cnt < best) best = s / cnt, best_lag = L;
   }
   const double dt = n > 1 ? (ch.t.back() - ch.t.front()) / static_cast<double>(n - 1) : 0.0;
-  j["structure"]["lag_s"] = best_lag * dt;
+  j["abscissa"] = ch.abscissa_model.empty() ? "t" : ch.abscissa_model;
+  j["structure"]["lag"] = best_lag * dt;  // [s], or the driving variable's SI unit
   // periodicity: the first maximum of the residual's autocorrelation (mean removed) after its
   // first zero crossing; periodic when it exceeds 0.5
   std::vector<double> c(n / 2 + 1, 0.0);
@@ -245,7 +267,7 @@ nlohmann::json Locate(const Channel& ch, const std::vector<double>& model) {
     }
   const bool periodic = peak > 0 && c[peak] > 0.5;
   j["structure"]["periodic"] = periodic;
-  j["structure"]["period_s"] = periodic ? nlohmann::json(peak * dt) : nlohmann::json(nullptr);
+  j["structure"]["period"] = periodic ? nlohmann::json(peak * dt) : nlohmann::json(nullptr);
   j["structure"]["autocorrelation_at_period"] = peak > 0 ? c[peak] : 0.0;
   return j;
 }
@@ -456,7 +478,7 @@ Measured ReadMeasured(const std::string& path) {
   }
   for (const YAML::Node& c : root["channels"]) {
     if (!c.IsMap()) r.Fail(c, "a channel is a map");
-    r.Keys(c, {"name", "file", "time_column", "time_unit", "value_column", "unit", "sd",
+    r.Keys(c, {"name", "file", "time_column", "time_unit", "abscissa", "value_column", "unit", "sd",
                "sd_column", "model", "window"});
     Channel ch;
     ch.name = r.Str(c, "name");
@@ -468,13 +490,27 @@ Measured ReadMeasured(const std::string& path) {
     } catch (const std::exception& e) {
       r.Fail(c["file"], e.what());
     }
-    const std::string tc = c["time_column"] ? c["time_column"].as<std::string>() : "t";
+    std::string tc = c["time_column"] ? c["time_column"].as<std::string>() : "t";
+    double tu = r.Unit(c, "time_unit", 1.0);
+    // a driving variable as the abscissa: {column, unit, model}
+    if (const YAML::Node a = c["abscissa"]) {
+      if (!a.IsMap() || !a["column"] || !a["model"])
+        r.Fail(a, "'abscissa' is {column: C, unit: U, model: MODEL_COLUMN}");
+      if (c["time_column"] || c["time_unit"])
+        r.Fail(a, "give 'abscissa' or 'time_column'/'time_unit', not both");
+      r.Keys(a, {"column", "unit", "model"});
+      tc = r.Str(a, "column");
+      ch.abscissa_model = r.Str(a, "model");
+      tu = r.Unit(a, "unit", 1.0);
+      ch.abscissa_unit = a["unit"] ? a["unit"].as<std::string>() : "SI";
+      ch.abscissa_scale = tu;
+    }
     const std::string vc = r.Str(c, "value_column");
     const auto* tcol = table.Find(tc);
     const auto* vcol = table.Find(vc);
     if (!tcol) r.Fail(c, "'" + file + "' has no column '" + tc + "' (" + table.NameList() + ")");
     if (!vcol) r.Fail(c, "'" + file + "' has no column '" + vc + "' (" + table.NameList() + ")");
-    const double tu = r.Unit(c, "time_unit", 1.0), vu = r.Unit(c, "unit", 1.0);
+    const double vu = r.Unit(c, "unit", 1.0);
     const std::vector<double>* sdcol = nullptr;
     if (c["sd_column"]) {
       sdcol = table.Find(c["sd_column"].as<std::string>());
@@ -483,7 +519,7 @@ Measured ReadMeasured(const std::string& path) {
     double t0 = -1e300, t1 = 1e300;
     if (c["window"]) {
       if (!c["window"].IsSequence() || c["window"].size() != 2)
-        r.Fail(c["window"], "'window' is [begin, end] with time units");
+        r.Fail(c["window"], "'window' is [begin, end] in the abscissa's units (time by default)");
       t0 = r.Quantity(c["window"][0], "window");
       t1 = r.Quantity(c["window"][1], "window");
       if (!(t1 > t0)) r.Fail(c["window"], "'window' must end after it begins");
@@ -497,7 +533,9 @@ Measured ReadMeasured(const std::string& path) {
     }
     if (ch.t.size() < 10) r.Fail(c, "fewer than 10 samples in the window");
     for (size_t i = 1; i < ch.t.size(); ++i)
-      if (!(ch.t[i] > ch.t[i - 1])) r.Fail(c, "the time column must increase");
+      if (!(ch.t[i] > ch.t[i - 1]))
+        r.Fail(c, ch.abscissa_model.empty() ? "the time column must increase"
+                                            : "the abscissa column must increase");
     ch.t0 = ch.t.front();
     ch.t1 = ch.t.back();
     ch.split_blocks = blocks;
@@ -913,6 +951,8 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
                         YAML::Node* augmented, nlohmann::json* plots) {
   Problem pb{&measured, case_label, base_dir, {}};
   for (const Channel& c : measured.channels) pb.columns.push_back(c.model_column);
+  for (const Channel& c : measured.channels)
+    if (!c.abscissa_model.empty()) pb.columns.push_back(c.abscissa_model);
   YAML::Node current = YAML::Clone(root);
   std::vector<Effect> candidates = Candidates(root, measured.user_effects);
   if (!opt.only.empty()) {
@@ -1216,20 +1256,27 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
   // plots and the report
   std::string report =
       "# mjm diagnose: " + opt.case_path + "\n\nMeasured: " + opt.measured + "\n\n";
+  // a located lag or period in the unit its channel's abscissa is shown in
+  auto shown = [&](const nlohmann::json& located, double v) {
+    for (const diagnose::Channel& ch : measured.channels)
+      if (ch.name == located["channel"])
+        return cli::ExactNumber(v / ch.abscissa_scale) + " " + ch.abscissa_unit;
+    return cli::ExactNumber(v);
+  };
   for (const auto& it : j["iterations"]) {
     report += "## Iteration\n\nRMS of the residual over the noise: " +
               cli::ExactNumber(it["rms_over_noise"].get<double>()) + "\n\n";
     for (const auto& l : it["located"]) {
-      report += "- " + l["channel"].get<std::string>() + ": " +
-                std::to_string(l["rms_over_noise"].get<double>()) + " x noise, " +
-                std::to_string(l["windows"].size()) + " window(s) beyond 3 noise levels; bias " +
-                std::to_string(l["structure"]["bias_over_noise"].get<double>()) + " noise, lag " +
-                std::to_string(l["structure"]["lag_s"].get<double>()) + " s" +
-                (l["structure"]["periodic"].get<bool>()
-                     ? ", periodic (period " +
-                           std::to_string(l["structure"]["period_s"].get<double>()) + " s)"
-                     : "") +
-                "\n";
+      report +=
+          "- " + l["channel"].get<std::string>() + ": " +
+          std::to_string(l["rms_over_noise"].get<double>()) + " x noise, " +
+          std::to_string(l["windows"].size()) + " window(s) beyond 3 noise levels; bias " +
+          std::to_string(l["structure"]["bias_over_noise"].get<double>()) + " noise, lag " +
+          shown(l, l["structure"]["lag"].get<double>()) +
+          (l["structure"]["periodic"].get<bool>()
+               ? ", periodic (period " + shown(l, l["structure"]["period"].get<double>()) + ")"
+               : "") +
+          "\n";
     }
     if (it.contains("candidates")) {
       report +=
@@ -1264,13 +1311,17 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
               std::to_string(g["after"]["within_2sd"].get<double>()) + " |\n";
     Plot p;
     p.title = name + ": measurement, baseline and diagnosed model";
-    p.x_label = "t [s]";
+    const diagnose::Channel* ch = nullptr;
+    for (const diagnose::Channel& c : measured.channels)
+      if (c.name == name) ch = &c;
+    p.x_label =
+        ch->abscissa_model.empty() ? "t [s]" : ch->abscissa_model + " [" + ch->abscissa_unit + "]";
     p.y_label = name;
     const auto& d = plots[name];
     auto series = [&](const char* key, const char* label, const char* color, bool dashed) {
       PlotSeries s;
       s.label = label;
-      s.x = d["t"].get<std::vector<double>>();
+      for (const auto& v : d["t"]) s.x.push_back(v.get<double>() / ch->abscissa_scale);
       for (const auto& v : d[key]) s.y.push_back(v.is_number() ? v.get<double>() : kNaNValue);
       s.color = color;
       s.dashed = dashed;

@@ -22,8 +22,15 @@ namespace mjm::diagnose {
 struct Channel {
   std::string name;
   std::string model_column;  // column of bodies.csv / tissues.csv / contacts.csv
-  std::vector<double> t, y;  // measured, SI, inside the window
-  std::vector<double> sd;    // per sample: given, or the estimated noise level
+  // measured, SI, inside the window; t is the abscissa: time [s], or the driving variable
+  std::vector<double> t, y;
+  // The driving variable as the abscissa (e.g. the pronation angle): the model column whose
+  // value the measured abscissa gives; the model is read where that column first reaches each
+  // measured value. Empty: time.
+  std::string abscissa_model;
+  std::string abscissa_unit = "s";  // how t is shown (plots, report); t itself stays SI
+  double abscissa_scale = 1;        // SI per shown unit
+  std::vector<double> sd;           // per sample: given, or the estimated noise level
   bool sd_estimated = false;
   double t0 = 0, t1 = 0;  // window [s]
   // the window cut into this many equal blocks: fitted on the even ones, held out on the odd

@@ -207,6 +207,10 @@ ChannelPicker::ChannelPicker(const Model& model, const std::vector<std::string>&
                                "' (columns of bodies.csv, tissues.csv, contacts.csv)");
     where_.push_back({file, col});
     need_[file] = true;
+    const std::string tail = name.size() > 3 ? name.substr(name.size() - 3) : "";
+    si_factor_.push_back(file == 0 && (tail == ".rx" || tail == ".ry" || tail == ".rz")
+                             ? std::acos(-1.0) / 180
+                             : 1.0);
   }
 }
 

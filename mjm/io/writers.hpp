@@ -32,9 +32,12 @@ class ChannelPicker {
   ChannelPicker(const Model& model, const std::vector<std::string>& channels);
   // values[i] = channel i at the sample in data.
   void Pick(const Model& model, const Data& data, std::vector<double>& values);
+  // SI per unit of channel i as written: π/180 for bodies.csv's Cardan angles (degrees), else 1.
+  double SiFactor(size_t i) const { return si_factor_[i]; }
 
  private:
   std::vector<std::pair<int, int>> where_;  // file (bodies, tissues, contacts), column
+  std::vector<double> si_factor_;
   bool need_[3] = {false, false, false};
   std::vector<double> rows_[3];
 };

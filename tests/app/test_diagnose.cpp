@@ -50,8 +50,15 @@ struct Noisy {
 
 // Runs the true case, adds noise to the chosen bodies.csv columns and writes measured.csv and
 // the mapping measured.yaml into dir; the sd is given to the workflow only if give_sd.
+// The abscissa of the measured channels when it is a driving variable: a bodies.csv column
+// written noise-free, divided by factor, and declared in the given unit.
+struct Abscissa {
+  std::string column, model, unit;
+  double factor = 1;
+};
+
 void MakeMeasured(const fs::path& dir, const std::string& truth, const std::vector<Noisy>& ch,
-                  bool give_sd, unsigned seed) {
+                  bool give_sd, unsigned seed, const Abscissa* abscissa = nullptr) {
   std::ofstream(dir / "truth.yaml") << truth;
   ASSERT_EQ(Mjm("run -q " + (dir / "truth.yaml").string() + " -o " + (dir / "truth").string(),
                 dir / "truth.log"),
@@ -68,18 +75,20 @@ void MakeMeasured(const fs::path& dir, const std::string& truth, const std::vect
   std::vector<size_t> idx;
   for (const auto& c : ch)
     idx.push_back(std::find(names.begin(), names.end(), c.column) - names.begin());
+  const size_t ia =
+      abscissa ? std::find(names.begin(), names.end(), abscissa->model) - names.begin() : 0;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::ofstream out(dir / "measured.csv");
   out.precision(12);
-  out << "t";
+  out << (abscissa ? abscissa->column : "t");
   for (const auto& c : ch) out << "," << c.name;
   out << "\n";
   while (std::getline(in, line)) {
     std::vector<double> v;
     std::stringstream ls(line);
     for (std::string c; std::getline(ls, c, ',');) v.push_back(std::stod(c));
-    out << v[0];
+    out << (abscissa ? v[ia] / abscissa->factor : v[0]);
     for (size_t k = 0; k < ch.size(); ++k) out << "," << v[idx[k]] + ch[k].sd * gauss(rng);
     out << "\n";
   }
@@ -88,7 +97,14 @@ void MakeMeasured(const fs::path& dir, const std::string& truth, const std::vect
   for (const auto& c : ch) {
     m << "  - {name: " << c.name << ", file: measured.csv, value_column: " << c.name
       << ", model: " << c.column;
-    if (give_sd) m << ", sd: " << c.sd;
+    // bodies.csv's angles are in degrees; the workflow reads every channel in SI
+    const std::string tail = c.column.substr(c.column.size() - 3);
+    const bool angle = tail == ".rx" || tail == ".ry" || tail == ".rz";
+    if (angle) m << ", unit: deg";
+    if (give_sd) m << ", sd: \"" << c.sd << (angle ? " deg\"" : "\"");
+    if (abscissa)
+      m << ",\n     abscissa: {column: " << abscissa->column << ", unit: " << abscissa->unit
+        << ", model: " << abscissa->model << "}";
     m << "}\n";
   }
 }
@@ -221,7 +237,7 @@ TEST(Diagnose, APeriodicDisagreementIsLocatedWithItsPeriod) {
   const auto j = Diagnose(dir, kPendulum, "--max-effects 1");
   const auto& st = j["iterations"][0]["located"][0]["structure"];
   EXPECT_TRUE(st["periodic"].get<bool>()) << st.dump();
-  EXPECT_NEAR(st["period_s"].get<double>(), 0.25, 0.0125) << st.dump();  // 5 %
+  EXPECT_NEAR(st["period"].get<double>(), 0.25, 0.0125) << st.dump();  // 5 %
   // and the negative control's residual (noise only) is not periodic
   const fs::path d2 = Dir("aperiodic");
   MakeMeasured(d2, kPendulum, {{"z", "bob.z", 1e-3}}, true, 4);
@@ -412,6 +428,62 @@ tissues:
   ExpectGapClosed(j);
 }
 #endif
+
+// A driving variable as the abscissa: two bars in series on hinges (soft about z), the outer one
+// twisted by a slowly rising torque; measured, the inner bar's angle against the outer bar's (in
+// degrees, the way seed 000 gives the ulna's sway against the pronation angle). The truth's
+// outer hinge meets a passive limit at ±15°, so beyond it the inner bar takes the rotation; and
+// the truth was twisted twice as slowly as the model, so a comparison at equal times would be
+// meaningless while one at equal outer-bar angles is not.
+TEST(Diagnose, ADrivingVariableAsTheAbscissaLocatesAndNamesTheHiddenLimit) {
+  const std::string base = R"(mjm: 1
+name: two_bars
+settings: {t_end: 3 s, integrator: dopri5, dt: 0.1 ms, rtol: 1e-8, atol: 1e-10}
+output: {dt: 10 ms}
+bodies:
+  - {name: ground, type: fixed}
+  - {name: inner, mass: 1 kg, inertia: [3e-3, 3e-3, 5e-3]}
+  - {name: outer, mass: 1 kg, inertia: [3e-3, 3e-3, 5e-3]}
+tissues:
+  - name: hinge1
+    type: bushing
+    body1: ground
+    body2: inner
+    stiffness: ["1e5 N/m", "1e5 N/m", "1e5 N/m", "100 N*m/rad", "100 N*m/rad", "2 N*m/rad"]
+    damping: ["10 N*s/m", "10 N*s/m", "10 N*s/m", "0.05 N*m*s/rad", "0.05 N*m*s/rad", "0.02 N*m*s/rad"]
+  - name: hinge2
+    type: bushing
+    body1: inner
+    body2: outer
+    stiffness: ["1e5 N/m", "1e5 N/m", "1e5 N/m", "100 N*m/rad", "100 N*m/rad", "2 N*m/rad"]
+    damping: ["10 N*s/m", "10 N*s/m", "10 N*s/m", "0.05 N*m*s/rad", "0.05 N*m*s/rad", "0.02 N*m*s/rad"]
+loads:
+  - {name: twist, type: torque, body: outer, direction: [0, 0, 1],
+     magnitude: {type: smooth_step, start: 0 s, end: 3 s, to: 1.5 N*m}}
+)";
+  std::string truth = Replace(base, "t_end: 3 s", "t_end: 6 s");
+  truth = Replace(truth, "end: 3 s", "end: 6 s");
+  truth = Replace(
+      truth,
+      "loads:", R"(  - {name: stop, type: joint_limit, body1: inner, body2: outer, axis: [0, 0, 1],
+     lower: -15 deg, upper: 15 deg, k_lower: 1 N*m, rate_lower: 20, k_upper: 1 N*m,
+     rate_upper: 20}
+loads:)");
+  const fs::path dir = Dir("abscissa");
+  const Abscissa phi{"outer_angle", "outer.rz", "deg", 1.0};  // bodies.csv has degrees
+  MakeMeasured(dir, truth, {{"inner_angle", "inner.rz", 0.3}}, true, 21, &phi);
+  const auto j = Diagnose(dir, base);
+  const auto& located = j["iterations"][0]["located"][0];
+  EXPECT_EQ(located["abscissa"], "outer.rz");
+  ASSERT_FALSE(located["windows"].empty());
+  // the inner bar turns more than the baseline says from where the limit bites (beyond ~15°)
+  EXPECT_GT(located["windows"][0]["from"].get<double>(), 15 * M_PI / 180);
+  ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["added"][0]["id"], "limit:hinge2.rz");
+  EXPECT_NEAR(Param(j["added"][0], "limit"), 15 * M_PI / 180, 1 * M_PI / 180);  // 1°
+  ExpectGapClosed(j);
+  EXPECT_NE(Slurp(dir / "out" / "inner_angle.svg").find("outer.rz [deg]"), std::string::npos);
+}
 
 TEST(Diagnose, TheBaselinesOwnParametersAreRefittedWithTheCandidates) {
   // truth: the example pendulum; baseline: without damping AND with its spring 4 % too stiff.
