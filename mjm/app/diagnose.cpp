@@ -15,7 +15,9 @@
 #include "mjm/app/commands.hpp"
 #include "mjm/app/yaml_case.hpp"
 #include "mjm/app/yaml_reader.hpp"
+#include "mjm/case/case_spec.hpp"
 #include "mjm/case/units.hpp"
+#include "mjm/forearm/surrogate.hpp"
 #include "mjm/io/csv.hpp"
 #include "mjm/io/svg_plot.hpp"
 #include "mjm/io/writers.hpp"
@@ -75,9 +77,10 @@ double Interpolate(const std::vector<double>& t, const std::vector<double>& y, d
 // y where x first reaches the value v, interpolated in the sample interval that brackets it
 // (NaN when x never reaches v): the model against its driving variable.
 double AtFirstCrossing(const std::vector<double>& x, const std::vector<double>& y, double v) {
+  const double tol = 1e-12 * std::max(1.0, std::abs(v));  // an end reached to round-off
   for (size_t k = 1; k < x.size(); ++k) {
     const double a = x[k - 1], b = x[k];
-    if (!((a <= v && v <= b) || (b <= v && v <= a))) continue;
+    if (!((a - tol <= v && v <= b + tol) || (b - tol <= v && v <= a + tol))) continue;
     if (a == b) return y[k];
     return y[k - 1] + (v - a) / (b - a) * (y[k] - y[k - 1]);
   }
@@ -96,30 +99,91 @@ struct Problem {
   std::vector<std::string> columns;
 };
 
-Prediction Predict(const Problem& pb, const YAML::Node& root) {
-  Prediction p;
+// The model's output series: the abscissa of its samples (time, or φ* [rad] for a surrogate
+// case) and the requested columns, SI.
+struct Series {
+  std::string status, message;
+  std::vector<double> t;
+  std::vector<std::vector<double>> values;
+};
+
+// Seed 000's surrogate mechanism (a `surrogate:` case) swept quasi-statically: its equilibria
+// as samples over φ*, columns phi_star phi s theta psi1 psi2 gap wrist_tilt classical_tilt.
+Series SurrogateSeries(const Problem& pb, const YAML::Node& root) {
+  Series out;
+  try {
+    YAML::Emitter emit;
+    emit << root;
+    const SurrogateSpec S = ParseCaseString(emit.c_str(), pb.label, pb.base_dir).surrogate;
+    const std::vector<forearm::SweepPoint> rows =
+        forearm::Sweep(S.geometry, S.springs, S.phi_from, S.phi_to, S.phi_step, S.l0, S.gap0);
+    for (const std::string& c : pb.columns) {
+      std::vector<double> v;
+      for (const forearm::SweepPoint& r : rows) {
+        const double x = c == "phi_star"         ? r.phi_star
+                         : c == "phi"            ? r.p.phi
+                         : c == "s"              ? r.p.s
+                         : c == "theta"          ? r.p.theta
+                         : c == "psi1"           ? r.p.psi1
+                         : c == "psi2"           ? r.p.psi2
+                         : c == "gap"            ? r.gap
+                         : c == "wrist_tilt"     ? r.tilt
+                         : c == "classical_tilt" ? r.classical_tilt
+                                                 : kNaN;
+        if (std::isnan(x))
+          throw std::runtime_error("no surrogate output '" + c +
+                                   "' (phi_star, phi, s, theta, psi1, psi2, gap, wrist_tilt, "
+                                   "classical_tilt)");
+        v.push_back(x);
+      }
+      out.values.push_back(std::move(v));
+    }
+    for (const forearm::SweepPoint& r : rows) out.t.push_back(r.phi_star);
+    out.status = "completed";
+  } catch (const std::exception& e) {
+    out.status = "refused";
+    out.message = e.what();
+  }
+  return out;
+}
+
+Series RunSeries(const Problem& pb, const YAML::Node& root) {
+  if (root["surrogate"]) return SurrogateSeries(pb, root);
   std::unique_ptr<SeriesSink> sink;
   const cli::YamlRun run =
       cli::RunYaml(root, pb.label, pb.base_dir, [&](const Model& model) -> SampleSink& {
         sink = std::make_unique<SeriesSink>(model, pb.columns);
         return *sink;
       });
+  Series out;
+  out.status = run.status;
+  out.message = run.message;
+  if (sink) {
+    out.t = std::move(sink->t);
+    out.values = std::move(sink->values);
+  }
+  return out;
+}
+
+Prediction Predict(const Problem& pb, const YAML::Node& root) {
+  Prediction p;
+  const Series run = RunSeries(pb, root);
   p.status = run.status;
   p.message = run.message;
   const auto& ch = pb.measured->channels;
   p.y.resize(ch.size());
   for (size_t c = 0; c < ch.size(); ++c) {
     p.y[c].assign(ch[c].t.size(), kNaN);
-    if (!sink || run.status != "completed") continue;
+    if (run.status != "completed" || run.values.size() != pb.columns.size()) continue;
     if (ch[c].abscissa_model.empty()) {
       for (size_t i = 0; i < ch[c].t.size(); ++i)
-        p.y[c][i] = Interpolate(sink->t, sink->values[c], ch[c].t[i]);
+        p.y[c][i] = Interpolate(run.t, run.values[c], ch[c].t[i]);
     } else {
       const size_t a = static_cast<size_t>(
           std::find(pb.columns.begin(), pb.columns.end(), ch[c].abscissa_model) -
           pb.columns.begin());
       for (size_t i = 0; i < ch[c].t.size(); ++i)
-        p.y[c][i] = AtFirstCrossing(sink->values[a], sink->values[c], ch[c].t[i]);
+        p.y[c][i] = AtFirstCrossing(run.values[a], run.values[c], ch[c].t[i]);
     }
   }
   return p;
@@ -127,8 +191,15 @@ Prediction Predict(const Problem& pb, const YAML::Node& root) {
 
 enum class Part { kFit, kHeldOut, kAll };
 
-bool InPart(const Channel& c, size_t i, Part part) {
+// fold ≥ 0 (point data, Measured::channel_folds): the fitted part is every channel but that
+// one, the held-out part that channel; fold −1 there means all the data.
+bool InPart(const Measured& m, size_t channel, size_t i, Part part, int fold) {
+  const Channel& c = m.channels[channel];
   if (part == Part::kAll) return true;
+  if (m.channel_folds) {
+    if (fold < 0) return true;
+    return (static_cast<int>(channel) == fold) == (part == Part::kHeldOut);
+  }
   const int block = std::min(c.split_blocks - 1,
                              static_cast<int>(c.split_blocks * (c.t[i] - c.t0) / (c.t1 - c.t0)));
   const bool fitted = block % 2 == 0;
@@ -137,12 +208,12 @@ bool InPart(const Channel& c, size_t i, Part part) {
 
 // Normalised residuals (model − measured)/sd over a part; a failed run gives a large constant so
 // that the fit steps back.
-Eigen::VectorXd Residuals(const Measured& m, const Prediction& p, Part part) {
+Eigen::VectorXd Residuals(const Measured& m, const Prediction& p, Part part, int fold = -1) {
   std::vector<double> r;
   for (size_t c = 0; c < m.channels.size(); ++c) {
     const Channel& ch = m.channels[c];
     for (size_t i = 0; i < ch.t.size(); ++i) {
-      if (!InPart(ch, i, part)) continue;
+      if (!InPart(m, c, i, part, fold)) continue;
       const double v = (p.y[c][i] - ch.y[i]) / ch.sd[i];
       r.push_back(std::isfinite(v) ? v : 1e3);
     }
@@ -158,8 +229,8 @@ double Rms(const Eigen::VectorXd& r) {
 // 2k(k+1)/(N−k−1) (Hurvich & Tsai 1989).
 double Aicc(double rss, int n, int k) {
   const double nn = n;
-  return nn * std::log(std::max(rss, 1e-300) / nn) + 2.0 * k +
-         (n - k - 1 > 0 ? 2.0 * k * (k + 1) / (nn - k - 1) : 1e300);
+  if (n - k - 1 <= 0) return kNaN;  // undefined: as many parameters as data
+  return nn * std::log(std::max(rss, 1e-300) / nn) + 2.0 * k + 2.0 * k * (k + 1) / (nn - k - 1);
 }
 
 // Significant disagreement: RMS² of the normalised residual beyond the 5σ spread of a χ²/N of
@@ -305,6 +376,7 @@ struct FitFunctor {
   const YAML::Node* base;
   const Effect* effect;
   Part part;
+  int fold;
   int n_values;
   mutable int evaluations = 0;
   int inputs() const { return static_cast<int>(effect->parameters.size()); }
@@ -315,7 +387,7 @@ struct FitFunctor {
     for (Eigen::Index i = 0; i < u.size(); ++i) th[i] = ToTheta(effect->parameters[i], u[i]);
     const YAML::Node root = YAML::Clone(*base);
     if (!effect->apply(root, th).empty()) return Eigen::VectorXd::Constant(n_values, 1e3);
-    return Residuals(*pb->measured, Predict(*pb, root), part);
+    return Residuals(*pb->measured, Predict(*pb, root), part, fold);
   }
   int operator()(const Eigen::VectorXd& u, Eigen::VectorXd& f) const {
     f = Eval(u);
@@ -335,15 +407,25 @@ struct FitFunctor {
 };
 
 Fit FitEffect(const Problem& pb, const YAML::Node& base, const Effect& e, Part part,
-              const std::vector<double>* start) {
+              const std::vector<double>* start, int fold = -1) {
   Fit out;
   out.effect = &e;
-  const int n_fit = static_cast<int>(Residuals(*pb.measured, Predict(pb, base), part).size());
-  FitFunctor f{&pb, &base, &e, part, n_fit};
+  const int n_fit = static_cast<int>(Residuals(*pb.measured, Predict(pb, base), part, fold).size());
+  FitFunctor f{&pb, &base, &e, part, fold, n_fit};
   const int k = f.inputs();
   Eigen::VectorXd u(k);
   for (int i = 0; i < k; ++i)
     u[i] = ToU(e.parameters[i], start ? (*start)[i] : e.parameters[i].initial);
+  if (k == 1 && e.parameters[0].scan) {
+    const ParameterSpec& p = e.parameters[0];
+    double best = f.Eval(u).squaredNorm();
+    for (int i = 0; i < 15; ++i) {
+      Eigen::VectorXd v(1);
+      v[0] = ToU(p, p.lo + (p.hi - p.lo) * (i + 0.5) / 15);
+      const double ss = f.Eval(v).squaredNorm();
+      if (ss < best) best = ss, u = v;
+    }
+  }
   Eigen::LevenbergMarquardt<FitFunctor> lm(f);
   lm.parameters.maxfev = 60;  // Jacobian evaluations: each is k + 1 simulations
   lm.parameters.xtol = 1e-8;
@@ -531,7 +613,12 @@ Measured ReadMeasured(const std::string& path) {
       ch.y.push_back((*vcol)[i] * vu);
       if (sdcol) ch.sd.push_back((*sdcol)[i] * vu);
     }
-    if (ch.t.size() < 10) r.Fail(c, "fewer than 10 samples in the window");
+    if (ch.t.empty()) r.Fail(c, "no samples in the window");
+    if (ch.t.size() < 10 && !c["sd"] && !sdcol)
+      r.Fail(c,
+             "fewer than 10 samples in the window: point data needs its uncertainty ('sd' or "
+             "'sd_column'; the noise cannot be estimated from so few)");
+    if (ch.t.size() < 10) m.channel_folds = true;
     for (size_t i = 1; i < ch.t.size(); ++i)
       if (!(ch.t[i] > ch.t[i - 1]))
         r.Fail(c, ch.abscissa_model.empty() ? "the time column must increase"
@@ -554,6 +641,10 @@ Measured ReadMeasured(const std::string& path) {
     m.channels.push_back(std::move(ch));
   }
   if (m.channels.empty()) r.Fail(root["channels"], "no channels");
+  if (m.channel_folds && m.channels.size() < 2)
+    r.Fail(root["channels"],
+           "point data (a channel of fewer than 10 samples) needs at least two channels: each is "
+           "held out in turn while the others are fitted");
   // [{path, unit, min, max, initial}] → the effect's parameters and its apply
   auto read_parameters = [&](const YAML::Node& ps, Effect& ef) {
     for (const YAML::Node& p : ps) {
@@ -605,6 +696,37 @@ Measured ReadMeasured(const std::string& path) {
 
 std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>& user) {
   std::vector<Effect> out;
+  if (const YAML::Node S = root["surrogate"]) {
+    // seed 000's mechanism: its two humero-ulnar springs are the joint's compliant degrees of
+    // freedom; each may be missing (held rigid by a stiff value): fitted as log10 of the
+    // stiffness from the case's value down seven decades (only c_ϑ/c_s shapes the path)
+    const struct {
+      const char *key, *axis, *unit, *what;
+    } springs[] = {{"c_theta", "sway", "N*m",
+                    "sways (rotates about the axis normal to the "
+                    "ulna and the elbow's flexion axis)"},
+                   {"c_s", "axial", "N/m", "slides along the ulna's axis"}};
+    for (const auto& k : springs) {
+      const double v = CaseQuantity(S[k.key]);
+      if (!(v > 0)) continue;
+      Effect e;
+      e.id = std::string("dof:humero_ulnar.") + k.axis;
+      e.family = "missing compliant degree of freedom at a joint";
+      e.meaning = std::string("the ulna ") + k.what + " at the humero-ulnar joint against a " +
+                  "spring of 10^log10_stiffness " + k.unit + ", more than the model lets it";
+      const double top = std::log10(v);
+      ParameterSpec p{"log10_stiffness", "", top - 7, top, top - 1, false};
+      p.scan = true;  // the path is flat in c_ϑ/c_s far from its working range
+      e.parameters.push_back(p);
+      const std::string key = k.key, unit = k.unit;
+      e.apply = [key, unit](YAML::Node r, const std::vector<double>& th) {
+        return cli::SetPath(r, "surrogate." + key, Q(std::pow(10.0, th[0]), unit));
+      };
+      out.push_back(e);
+    }
+    for (const Effect& e : user) out.push_back(e);
+    return out;
+  }
   const YAML::Node tissues = root["tissues"];
   const YAML::Node bodies = root["bodies"];
   // the heaviest free body, for damping bounds
@@ -1035,13 +1157,32 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
       std::atomic<size_t> next{0};
       auto work = [&] {
         for (size_t i; (i = next.fetch_add(1)) < list.size();) {
-          fits[i] = FitEffect(pb, root, combined[i], Part::kFit, &starts[i]);
-          // held-out error of the fitted candidate
-          const YAML::Node trial = YAML::Clone(root);
-          combined[i].apply(trial, fits[i].theta);
-          const Prediction p = Predict(pb, trial);
-          fits[i].heldout_rms = Rms(Residuals(measured, p, Part::kHeldOut));
-          fits[i].all_rms = Rms(Residuals(measured, p, Part::kAll));
+          if (!measured.channel_folds) {
+            fits[i] = FitEffect(pb, root, combined[i], Part::kFit, &starts[i]);
+            // held-out error of the fitted candidate
+            const YAML::Node trial = YAML::Clone(root);
+            combined[i].apply(trial, fits[i].theta);
+            const Prediction p = Predict(pb, trial);
+            fits[i].heldout_rms = Rms(Residuals(measured, p, Part::kHeldOut));
+            fits[i].all_rms = Rms(Residuals(measured, p, Part::kAll));
+            continue;
+          }
+          // point data: scored on all of it; held out, each channel predicted by a fit to the
+          // others (leave one channel out)
+          fits[i] = FitEffect(pb, root, combined[i], Part::kAll, &starts[i]);
+          double ss = 0;
+          long n = 0;
+          for (size_t c = 0; c < measured.channels.size(); ++c) {
+            const int fold = static_cast<int>(c);
+            const Fit fc = FitEffect(pb, root, combined[i], Part::kFit, &fits[i].theta, fold);
+            const YAML::Node trial = YAML::Clone(root);
+            combined[i].apply(trial, fc.theta);
+            const Eigen::VectorXd r = Residuals(measured, Predict(pb, trial), Part::kHeldOut, fold);
+            ss += r.squaredNorm();
+            n += r.size();
+          }
+          fits[i].heldout_rms = n ? std::sqrt(ss / static_cast<double>(n)) : kNaN;
+          fits[i].all_rms = std::sqrt(fits[i].rss_fit / std::max(1, fits[i].n_fit));
         }
       };
       std::vector<std::thread> pool;
@@ -1062,7 +1203,7 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
           verdict = "rejected: a parameter sits on its bound";
         else if (!f.identifiable)
           verdict = "rejected: not identifiable (singular, or parameters correlated beyond 0.99)";
-        else if (!(f.aicc - aicc0 < -10))
+        else if (std::isfinite(f.aicc) && std::isfinite(aicc0) && !(f.aicc - aicc0 < -10))
           verdict = "rejected: AICc does not improve by 10";
         else if (!(f.heldout_rms < 0.95 * held0))
           verdict = "rejected: no better on the held-out half";
@@ -1147,7 +1288,7 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
         in += std::abs(d) <= 2 * ch.sd[i];
       }
       const double n = static_cast<double>(ch.t.size());
-      return nlohmann::json{{"nrmse", hi > lo ? std::sqrt(ss / n) / (hi - lo) : 0.0},
+      return nlohmann::json{{"nrmse", hi > lo ? std::sqrt(ss / n) / (hi - lo) : kNaN},
                             {"max_error", mx},
                             {"within_2sd", in / n}};
     };
@@ -1365,11 +1506,19 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
       std::printf(": %s\n", it["verdict"].get<std::string>().c_str());
     }
   }
-  for (const auto& g : j["gap"])
-    std::printf("  %s: NRMSE %.3g -> %.3g, within 2 SD %.0f %% -> %.0f %%\n",
-                g["channel"].get<std::string>().c_str(), g["before"]["nrmse"].get<double>(),
-                g["after"]["nrmse"].get<double>(), 100 * g["before"]["within_2sd"].get<double>(),
+  for (const auto& g : j["gap"]) {
+    const char* what = "NRMSE";
+    double before = g["before"]["nrmse"].get<double>(), after = g["after"]["nrmse"].get<double>();
+    if (!std::isfinite(before)) {  // point data: no range to normalise by
+      what = "max error [SI]";
+      before = g["before"]["max_error"].get<double>();
+      after = g["after"]["max_error"].get<double>();
+    }
+    std::printf("  %s: %s %.3g -> %.3g, within 2 SD %.0f %% -> %.0f %%\n",
+                g["channel"].get<std::string>().c_str(), what, before, after,
+                100 * g["before"]["within_2sd"].get<double>(),
                 100 * g["after"]["within_2sd"].get<double>());
+  }
   if (j.contains("refit")) {
     std::printf("  refitted baseline parameters:");
     for (const auto& p : j["refit"]["final_parameters"])

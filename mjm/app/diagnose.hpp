@@ -44,6 +44,10 @@ struct ParameterSpec {
   // At its lower bound the element no longer acts on the motion (a stiffness decades below
   // what matters): a fit there means "free", reported as such, not a rejection on the bound.
   bool free_below = false;
+  // A one-parameter fit first scans the range (15 points) and starts from the best: for
+  // responses flat over part of the range (a stiffness far above what matters), where a local
+  // start would not see the way. For cheap models.
+  bool scan = false;
 };
 
 struct Effect {
@@ -59,6 +63,10 @@ struct Effect {
 struct Measured {
   std::string file;
   std::vector<Channel> channels;
+  // Point data (a channel of fewer than 10 samples, e.g. a paper's table of maxima): candidates
+  // are scored on all of it and held out one channel at a time (fitted to the others); AICc is
+  // left out where a candidate has as many parameters as data.
+  bool channel_folds = false;
   std::vector<Effect> user_effects;  // `effects:` of the measured file
   // `refit:` of the measured file: the baseline's own free parameters, refitted on all data
   // before any effect and jointly with every candidate (no parameters: none)

@@ -37,23 +37,10 @@ double RatioForSway(const forearm::Geometry& g, double phi_end, double theta_tar
 int RunSurrogate(const CaseSpec& spec, const std::string& out_dir) {
   const SurrogateSpec& S = spec.surrogate;
   const forearm::Geometry& g = S.geometry;
-  struct Row {
-    double phi_star;
-    forearm::Pose p;
-    double gap, tilt, classical;
-  };
+  using Row = forearm::SweepPoint;
   std::vector<Row> rows;
   try {
-    double s = 0, phi = S.phi_from;
-    const int n = static_cast<int>(std::floor((S.phi_to - S.phi_from) / S.phi_step + 1e-9));
-    for (int i = 0; i <= n; ++i) {
-      const double phi_star = i == n ? S.phi_to : S.phi_from + i * S.phi_step;
-      const forearm::Pose p = forearm::Equilibrium(g, S.springs, phi_star, s, phi);
-      s = p.s;
-      phi = p.phi;
-      rows.push_back({phi_star, p, forearm::Gap(p, S.l0, S.gap0), forearm::WristTilt(p),
-                      forearm::ClassicalWristTilt(g, p.phi)});
-    }
+    rows = forearm::Sweep(g, S.springs, S.phi_from, S.phi_to, S.phi_step, S.l0, S.gap0);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", spec.file.c_str(), e.what());
     return kExitRunFailed;
@@ -73,7 +60,7 @@ int RunSurrogate(const CaseSpec& spec, const std::string& out_dir) {
     std::snprintf(buf, sizeof buf, "%.6g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.3g\n",
                   r.phi_star / kDeg, r.p.phi / kDeg, r.p.s * 1e3, r.p.theta / kDeg, r.p.psi1 / kDeg,
                   r.p.psi2 / kDeg, r.gap * 1e3, r.p.J_s * 1e-3, r.p.J_phi, r.tilt / kDeg,
-                  r.classical / kDeg, res);
+                  r.classical_tilt / kDeg, res);
     csv += buf;
     if (std::abs(r.p.theta) > std::abs(th_max->p.theta)) th_max = &r;
     if (r.gap > gap_max->gap) gap_max = &r;
@@ -111,7 +98,8 @@ int RunSurrogate(const CaseSpec& spec, const std::string& out_dir) {
   angles.series.push_back(
       series("wrist tilt", "#9467bd", [](const Row& r) { return r.tilt / kDeg; }));
   angles.series.push_back(series(
-      "wrist tilt, fixed ulna", "#8c564b", [](const Row& r) { return r.classical / kDeg; }, true));
+      "wrist tilt, fixed ulna", "#8c564b", [](const Row& r) { return r.classical_tilt / kDeg; },
+      true));
   if (S.theta_max_ref > 0)
     angles.series.push_back(level("-theta_max, Table 1", -S.theta_max_ref / kDeg, "#d62728"));
   Plot disp;
@@ -160,7 +148,7 @@ int RunSurrogate(const CaseSpec& spec, const std::string& out_dir) {
                  {"gap_at_phi_deg", gap_max->p.phi / kDeg},
                  {"s_mm", s_max->p.s * 1e3},
                  {"wrist_tilt_deg", rows.back().tilt / kDeg},
-                 {"classical_wrist_tilt_deg", rows.back().classical / kDeg}};
+                 {"classical_wrist_tilt_deg", rows.back().classical_tilt / kDeg}};
   j["loop_residual_max_m"] = residual;
   if (S.theta_max_ref > 0) {
     const double ratio = RatioForSway(g, rows.back().p.phi, S.theta_max_ref);
@@ -201,7 +189,7 @@ int RunSurrogate(const CaseSpec& spec, const std::string& out_dir) {
   if (S.gap_max_ref > 0) std::printf(" (reference %.3g mm)", S.gap_max_ref * 1e3);
   std::printf("; max axial s %.3f mm\n", s_max->p.s * 1e3);
   std::printf("  wrist tilt at the end of the sweep %.2f deg (fixed-ulna model %.2f deg)\n",
-              rows.back().tilt / kDeg, rows.back().classical / kDeg);
+              rows.back().tilt / kDeg, rows.back().classical_tilt / kDeg);
   if (j.contains("identification"))
     std::printf("  identified c_theta/c_s = %.4g mm^2 (weighted rms %.3g)\n",
                 j["identification"]["ratio_mm2"].get<double>(),

@@ -190,4 +190,19 @@ Identified Identify(const Geometry& g, const Measured& m, double l0, double gap0
   return out;
 }
 
+std::vector<SweepPoint> Sweep(const Geometry& g, const Springs& k, double from, double to,
+                              double step, double l0, double gap0) {
+  std::vector<SweepPoint> rows;
+  double s = 0, phi = from;
+  const int n = static_cast<int>(std::floor((to - from) / step + 1e-9));
+  for (int i = 0; i <= n; ++i) {
+    const double phi_star = i == n ? to : from + i * step;
+    const Pose p = Equilibrium(g, k, phi_star, s, phi);
+    s = p.s;
+    phi = p.phi;
+    rows.push_back({phi_star, p, Gap(p, l0, gap0), WristTilt(p), ClassicalWristTilt(g, p.phi)});
+  }
+  return rows;
+}
+
 }  // namespace mjm::forearm

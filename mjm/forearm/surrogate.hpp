@@ -69,6 +69,19 @@ double WristTilt(const Pose& p);
 // through S and the distal ulna D): the wrist tilt at pronation φ [rad].
 double ClassicalWristTilt(const Geometry& g, double phi);
 
+// One equilibrium of a sweep of the control input φ*, with the observed gap, the wrist tilt and
+// the classical (fixed-ulna) model's tilt at the same pronation [rad], [m].
+struct SweepPoint {
+  double phi_star = 0;
+  Pose p;
+  double gap = 0, tilt = 0, classical_tilt = 0;
+};
+
+// The equilibria for φ* from `from` to `to` in steps of `step` [rad] (the last point at `to`),
+// each Newton–Raphson started from the previous; throws as Equilibrium does.
+std::vector<SweepPoint> Sweep(const Geometry& g, const Springs& k, double from, double to,
+                              double step, double l0, double gap0);
+
 // Stiffness identification (eq. 25) with φ prescribed: the ratio c_ϑ/c_s [m²] (and the gap
 // offset s̄₀ when fit_gap0) that best fits measured sway ϑ_M(φ) and gap s̄_M(φ), residuals
 // weighted by their measurement scatter (σ_ϑ [rad], σ_s [m]) so that the two kinds of data

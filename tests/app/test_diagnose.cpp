@@ -597,6 +597,36 @@ TEST(Diagnose, HiddenLigamentDampingInTheHeadNeckModel) {
 }
 #endif
 
+// Seed 000's real data: its Table 1 gives two numbers, the largest sway of the ulna (7.6°) and
+// the largest humero-ulnar gap (0.6 mm). Against the surrogate forearm with the sway held rigid
+// (the ulna only slides), the workflow names the sway at the humero-ulnar joint and fits its
+// spring, with Table 1's axial spring kept, to Table 1's own 11.75 N mm (the seed fitted it to
+// its Fig. 12 curves). The gap model's l0 (-17.4 mm) was chosen in the case so that Table 1's
+// springs give 0.6 mm, so the gap channel agrees with Table 1 by construction; the sway channel
+// is the independent part (it alone would ask for a softer spring: held out, the gap is then
+// missed by ~5 noise levels).
+TEST(Diagnose, SeedZeroTableOneMaximaNameTheSwayAndItsStiffness) {
+  const fs::path dir = Dir("seed000");
+  const std::string src = std::string(MJM_SOURCE_DIR) + "/cases/forearm/diagnose/";
+  for (const char* f : {"surrogate_rigid_sway.yaml", "table1_maxima.yaml", "table1_maxima.csv"})
+    fs::copy_file(src + f, dir / f);
+  const int code = Mjm("diagnose " + (dir / "surrogate_rigid_sway.yaml").string() + " --measured " +
+                           (dir / "table1_maxima.yaml").string() + " -o " + (dir / "out").string(),
+                       dir / "diagnose.log");
+  ASSERT_EQ(code, 0) << Slurp(dir / "diagnose.log");
+  const auto j = nlohmann::json::parse(Slurp(dir / "out" / "diagnosis.json"));
+  ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["added"][0]["id"], "dof:humero_ulnar.sway");
+  const double c_theta = std::pow(10.0, Param(j["added"][0], "log10_stiffness"));  // [N m/rad]
+  EXPECT_NEAR(c_theta, 11.75e-3, 0.02 * 11.75e-3);  // Table 1, within 2 %
+  EXPECT_EQ(j["iterations"].back()["verdict"],
+            "no significant disagreement: the residual is within the noise");
+  const double held = j["iterations"][0]["candidates"][0]["heldout_rms_over_noise"];
+  EXPECT_GT(held, 3.0);  // the two maxima do not ask for quite the same spring
+  EXPECT_LT(held, 10.0);
+  EXPECT_NE(Slurp(dir / "surrogate_rigid_sway.diagnosed.yaml").find("c_theta"), std::string::npos);
+}
+
 TEST(Diagnose, BadMeasuredFilesAreOneLineWithThePlace) {
   const fs::path dir = Dir("bad");
   std::ofstream(dir / "m.csv") << "t,z\n0,1\n1,2\n";
@@ -608,6 +638,11 @@ TEST(Diagnose, BadMeasuredFilesAreOneLineWithThePlace) {
       {"channels:\n  - {name: z, file: m.csv, value_column: z, model: bob.z}\n",
        "fewer than 10 samples"},
       {"channels:\n  - {name: z, file: nofile.csv, value_column: z, model: bob.z}\n", "nofile"},
+      {"channels:\n  - {name: z, file: m.csv, value_column: z, model: bob.z, sd: 1 mm}\n",
+       "needs at least two channels"},
+      {"channels:\n  - {name: z, file: m.csv, value_column: z, model: bob.z,\n"
+       "     abscissa: {column: t, model: bob.x}, time_unit: s}\n",
+       "not both"},
       {"chanels: []\n", "expected 'channels:'"},
   };
   std::ofstream(dir / "base.yaml") << kPendulum;
