@@ -322,10 +322,8 @@ TEST(Diagnose, HiddenSwayAndAxialSlideOfTheUlnaAreBothNamed) {
 
 #endif
 
-TEST(Diagnose, HiddenJointLimitIsNamedWithItsAngle) {
-  // a bar on a hinge-like bushing (soft about z) swung ±40° by a sine torque; the truth's joint
-  // meets a passive limit (1 N·m at ±20°, rate 20/rad), the baseline's does not
-  const std::string base = R"(mjm: 1
+// A bar on a hinge-like bushing (soft about z) swung ±40° by a sine torque.
+const std::string kHinge = R"(mjm: 1
 name: hinge
 settings: {t_end: 2 s, integrator: dopri5, dt: 0.1 ms, rtol: 1e-8, atol: 1e-10}
 output: {dt: 5 ms}
@@ -343,6 +341,11 @@ loads:
   - {name: twist, type: torque, body: bar, direction: [0, 0, 1],
      magnitude: {type: sine, amplitude: 0.4 N*m, frequency: 1 Hz}}
 )";
+
+TEST(Diagnose, HiddenJointLimitIsNamedWithItsAngle) {
+  // a bar on a hinge-like bushing (soft about z) swung ±40° by a sine torque; the truth's joint
+  // meets a passive limit (1 N·m at ±20°, rate 20/rad), the baseline's does not
+  const std::string& base = kHinge;
   const std::string limit =
       R"(  - {name: stop, type: joint_limit, body1: ground, body2: bar, axis: [0, 0, 1],
      lower: -20 deg, upper: 20 deg, k_lower: 1 N*m, rate_lower: 20, k_upper: 1 N*m,
@@ -362,24 +365,7 @@ loads:)";
 // friction (0.03 N·m, regularised at 0.1 rad/s as the candidate is), the baseline's none. Viscous
 // damping of the bushing, a joint limit, a mass error and gravity are the other candidates.
 TEST(Diagnose, HiddenJointFrictionIsNamedWithItsTorque) {
-  const std::string base = R"(mjm: 1
-name: hinge
-settings: {t_end: 2 s, integrator: dopri5, dt: 0.1 ms, rtol: 1e-8, atol: 1e-10}
-output: {dt: 5 ms}
-bodies:
-  - {name: ground, type: fixed}
-  - {name: bar, mass: 1 kg, inertia: [3e-3, 3e-3, 5e-3]}
-tissues:
-  - name: hinge
-    type: bushing
-    body1: ground
-    body2: bar
-    stiffness: ["1e5 N/m", "1e5 N/m", "1e5 N/m", "100 N*m/rad", "100 N*m/rad", "0.5 N*m/rad"]
-    damping: ["10 N*s/m", "10 N*s/m", "10 N*s/m", "0.05 N*m*s/rad", "0.05 N*m*s/rad", "0.01 N*m*s/rad"]
-loads:
-  - {name: twist, type: torque, body: bar, direction: [0, 0, 1],
-     magnitude: {type: sine, amplitude: 0.4 N*m, frequency: 1 Hz}}
-)";
+  const std::string& base = kHinge;
   const std::string friction =
       R"(  - {name: rub, type: joint_friction, body1: ground, body2: bar, axis: [0, 0, 1],
      torque: 0.03 N*m, slip_rate: 0.1 rad/s}
