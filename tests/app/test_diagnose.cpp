@@ -583,6 +583,48 @@ TEST(Diagnose, HiddenLigamentDampingInTheHeadNeckModel) {
 }
 #endif
 
+// Seed 000's story in the seed's own terms: the surrogate mechanism with Table 1's springs is the
+// truth, measured as the sway and the gap along the pronation sweep (the driving variable as the
+// abscissa, 37 points each, noise 0.2° and 0.02 mm); the baseline holds the sway rigid. The sway
+// at the humero-ulnar joint is named and its spring recovered (only c_ϑ/c_s shapes the path, so
+// with c_s kept the fit is c_ϑ itself).
+TEST(Diagnose, HiddenSwayOfTheSurrogateForearmIsRecoveredAlongTheSweep) {
+  const fs::path dir = Dir("surrogate");
+  const std::string src = std::string(MJM_SOURCE_DIR) + "/cases/forearm/";
+  fs::copy_file(src + "surrogate_seed000.yaml", dir / "truth.yaml");
+  ASSERT_EQ(Mjm("run -q " + (dir / "truth.yaml").string() + " -o " + (dir / "truth").string(),
+                dir / "truth.log"),
+            0)
+      << Slurp(dir / "truth.log");
+  std::istringstream in(Slurp(dir / "truth" / "surrogate.csv"));
+  std::string line;
+  std::getline(in, line);  // phi_star_deg,phi_deg,s_mm,theta_deg,psi1_deg,psi2_deg,gap_mm,...
+  std::mt19937_64 rng(31);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::ofstream out(dir / "sweep.csv");
+  out.precision(12);
+  out << "phi_deg,theta_deg,gap_mm\n";
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) v.push_back(std::stod(c));
+    out << v[1] << "," << v[3] + 0.2 * gauss(rng) << "," << v[6] + 0.02 * gauss(rng) << "\n";
+  }
+  out.close();
+  std::ofstream(dir / "measured.yaml")
+      << "channels:\n"
+         "  - {name: sway, file: sweep.csv, abscissa: {column: phi_deg, unit: deg, model: phi},\n"
+         "     value_column: theta_deg, unit: deg, sd: 0.2 deg, model: theta}\n"
+         "  - {name: gap, file: sweep.csv, abscissa: {column: phi_deg, unit: deg, model: phi},\n"
+         "     value_column: gap_mm, unit: mm, sd: 0.02 mm, model: gap}\n";
+  const auto j = Diagnose(dir, Slurp(src + "diagnose/surrogate_rigid_sway.yaml"));
+  ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["added"][0]["id"], "dof:humero_ulnar.sway");
+  const double c_theta = std::pow(10.0, Param(j["added"][0], "log10_stiffness"));
+  EXPECT_NEAR(c_theta, 11.75e-3, 0.02 * 11.75e-3);  // 2 %
+  ExpectGapClosed(j);
+}
+
 // Seed 000's real data: its Table 1 gives two numbers, the largest sway of the ulna (7.6°) and
 // the largest humero-ulnar gap (0.6 mm). Against the surrogate forearm with the sway held rigid
 // (the ulna only slides), the workflow names the sway at the humero-ulnar joint and fits its
