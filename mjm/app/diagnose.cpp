@@ -565,6 +565,11 @@ Measured ReadMeasured(const std::string& path) {
     Channel ch;
     ch.name = r.Str(c, "name");
     ch.model_column = r.Str(c, "model");
+    auto place = [&](const YAML::Node& n) {
+      return path + ":" + std::to_string(n.Mark().line + 1) + ":" +
+             std::to_string(n.Mark().column + 1);
+    };
+    ch.model_place = place(c["model"]);
     const std::string file = (fs::path(path).parent_path() / r.Str(c, "file")).string();
     CsvTable table;
     try {
@@ -583,6 +588,7 @@ Measured ReadMeasured(const std::string& path) {
       r.Keys(a, {"column", "unit", "model"});
       tc = r.Str(a, "column");
       ch.abscissa_model = r.Str(a, "model");
+      ch.abscissa_place = place(a["model"]);
       tu = r.Unit(a, "unit", 1.0);
       ch.abscissa_unit = a["unit"] ? a["unit"].as<std::string>() : "SI";
       ch.abscissa_scale = tu;
@@ -1100,8 +1106,16 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
         {{"id", e.id}, {"family", e.family}, {"meaning", e.meaning}, {"parameters", ps}});
   }
   const Prediction baseline = Predict(pb, current);
-  if (baseline.status != "completed")
+  if (baseline.status != "completed") {
+    // a column the case does not output: said at the measured file's line that asks for it
+    for (const Channel& c : measured.channels)
+      for (const auto& [col, at] : {std::pair{c.model_column, c.model_place},
+                                    std::pair{c.abscissa_model, c.abscissa_place}})
+        if (!col.empty() && (baseline.message.find("output '" + col + "'") != std::string::npos ||
+                             baseline.message.find("channel '" + col + "'") != std::string::npos))
+          throw std::runtime_error(at + ": " + baseline.message);
     throw std::runtime_error(case_label + ": the case itself does not run: " + baseline.message);
+  }
   j["iterations"] = nlohmann::json::array();
   j["added"] = nlohmann::json::array();
   std::set<std::string> used;

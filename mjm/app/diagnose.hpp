@@ -21,7 +21,8 @@ namespace mjm::diagnose {
 // One measured channel, resampled nowhere: the model is interpolated at the measured times.
 struct Channel {
   std::string name;
-  std::string model_column;  // column of bodies.csv / tissues.csv / contacts.csv
+  std::string model_column;                 // column of bodies.csv / tissues.csv / contacts.csv
+  std::string model_place, abscissa_place;  // FILE:LINE:COL of `model` keys, for errors
   // measured, SI, inside the window; t is the abscissa: time [s], or the driving variable
   std::vector<double> t, y;
   // The driving variable as the abscissa (e.g. the pronation angle): the model column whose

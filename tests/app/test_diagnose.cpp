@@ -658,6 +658,11 @@ TEST(Diagnose, SeedZeroTableOneMaximaNameTheSwayAndItsStiffness) {
 TEST(Diagnose, BadMeasuredFilesAreOneLineWithThePlace) {
   const fs::path dir = Dir("bad");
   std::ofstream(dir / "m.csv") << "t,z\n0,1\n1,2\n";
+  {
+    std::ofstream m12(dir / "m12.csv");
+    m12 << "t,z\n";
+    for (int i = 0; i < 12; ++i) m12 << 0.01 * i << "," << -0.1 << "\n";
+  }
   const struct {
     std::string text, expect;
   } cases[] = {
@@ -672,6 +677,10 @@ TEST(Diagnose, BadMeasuredFilesAreOneLineWithThePlace) {
        "     abscissa: {column: t, model: bob.x}, time_unit: s}\n",
        "not both"},
       {"chanels: []\n", "expected 'channels:'"},
+      // a column the case does not output: at the line of the measured file that names it
+      {"channels:\n  - {name: z, file: m12.csv, value_column: z, sd: 1 mm,\n"
+       "     model: bob.nope}\n",
+       "bad.yaml:3:13: no output channel 'bob.nope'"},
   };
   std::ofstream(dir / "base.yaml") << kPendulum;
   for (const auto& c : cases) {
