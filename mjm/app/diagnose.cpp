@@ -541,7 +541,52 @@ Effect OneValue(std::string id, std::string family, std::string meaning, Paramet
   return e;
 }
 
+// [{path, unit, min, max, initial}] → the effect's parameters and its apply
+void ReadParameters(const cli::SpecReader& r, const YAML::Node& ps, Effect& ef) {
+  for (const YAML::Node& p : ps) {
+    r.Keys(p, {"path", "unit", "min", "max", "initial"});
+    ParameterSpec q;
+    q.name = r.Str(p, "path");
+    q.unit = p["unit"] ? p["unit"].as<std::string>() : "";
+    if (!p["min"] || !p["max"]) r.Fail(p, "a parameter needs 'min' and 'max'");
+    q.lo = p["min"].as<double>();
+    q.hi = p["max"].as<double>();
+    if (!(q.hi > q.lo)) r.Fail(p, "'max' must be greater than 'min'");
+    q.initial = p["initial"] ? p["initial"].as<double>() : 0.5 * (q.lo + q.hi);
+    ef.parameters.push_back(q);
+  }
+  const auto params = ef.parameters;
+  ef.apply = [params](YAML::Node root, const std::vector<double>& th) {
+    for (size_t i = 0; i < params.size(); ++i) {
+      const std::string err = cli::SetPath(root, params[i].name, Q(th[i], params[i].unit));
+      if (!err.empty()) return err;
+    }
+    return std::string();
+  };
+}
+
 }  // namespace
+
+// `effects:` of a measured file or `diagnose_effects:` of a case: [{name, meaning, parameters}].
+std::vector<Effect> ReadUserEffects(const std::string& file, const YAML::Node& es,
+                                    const std::string& key) {
+  const cli::SpecReader r(file);
+  if (!es.IsSequence()) r.Fail(es, "'" + key + "' is a list of {name, meaning, parameters}");
+  std::vector<Effect> out;
+  for (const YAML::Node& e : es) {
+    r.Keys(e, {"name", "meaning", "parameters"});
+    Effect ef;
+    ef.id = "user:" + r.Str(e, "name");
+    ef.family = "user effect '" + r.Str(e, "name") + "'";
+    ef.meaning = e["meaning"] ? e["meaning"].as<std::string>() : "";
+    const YAML::Node ps = e["parameters"];
+    if (!ps || !ps.IsSequence() || ps.size() == 0)
+      r.Fail(e, "an effect needs 'parameters: [{path, unit, min, max, initial}]'");
+    ReadParameters(r, ps, ef);
+    out.push_back(std::move(ef));
+  }
+  return out;
+}
 
 Measured ReadMeasured(const std::string& path) {
   SpecReader r(path);
@@ -651,51 +696,14 @@ Measured ReadMeasured(const std::string& path) {
     r.Fail(root["channels"],
            "point data (a channel of fewer than 10 samples) needs at least two channels: each is "
            "held out in turn while the others are fitted");
-  // [{path, unit, min, max, initial}] → the effect's parameters and its apply
-  auto read_parameters = [&](const YAML::Node& ps, Effect& ef) {
-    for (const YAML::Node& p : ps) {
-      r.Keys(p, {"path", "unit", "min", "max", "initial"});
-      ParameterSpec q;
-      q.name = r.Str(p, "path");
-      q.unit = p["unit"] ? p["unit"].as<std::string>() : "";
-      if (!p["min"] || !p["max"]) r.Fail(p, "a parameter needs 'min' and 'max'");
-      q.lo = p["min"].as<double>();
-      q.hi = p["max"].as<double>();
-      if (!(q.hi > q.lo)) r.Fail(p, "'max' must be greater than 'min'");
-      q.initial = p["initial"] ? p["initial"].as<double>() : 0.5 * (q.lo + q.hi);
-      ef.parameters.push_back(q);
-    }
-    const auto params = ef.parameters;
-    ef.apply = [params](YAML::Node root, const std::vector<double>& th) {
-      for (size_t i = 0; i < params.size(); ++i) {
-        const std::string err = cli::SetPath(root, params[i].name, Q(th[i], params[i].unit));
-        if (!err.empty()) return err;
-      }
-      return std::string();
-    };
-  };
-  if (const YAML::Node es = root["effects"]) {
-    if (!es.IsSequence()) r.Fail(es, "'effects' is a list of {name, meaning, parameters}");
-    for (const YAML::Node& e : es) {
-      r.Keys(e, {"name", "meaning", "parameters"});
-      Effect ef;
-      ef.id = "user:" + r.Str(e, "name");
-      ef.family = "user effect '" + r.Str(e, "name") + "'";
-      ef.meaning = e["meaning"] ? e["meaning"].as<std::string>() : "";
-      const YAML::Node ps = e["parameters"];
-      if (!ps || !ps.IsSequence() || ps.size() == 0)
-        r.Fail(e, "an effect needs 'parameters: [{path, unit, min, max, initial}]'");
-      read_parameters(ps, ef);
-      m.user_effects.push_back(std::move(ef));
-    }
-  }
+  if (const YAML::Node es = root["effects"]) m.user_effects = ReadUserEffects(path, es, "effects");
   if (const YAML::Node rf = root["refit"]) {
     if (!rf.IsSequence() || rf.size() == 0)
       r.Fail(rf, "'refit' is a list of the baseline's parameters {path, unit, min, max, initial}");
     m.refit.id = "refit";
     m.refit.family = "the baseline's own free parameters";
     m.refit.meaning = "refitted with every candidate";
-    read_parameters(rf, m.refit);
+    ReadParameters(r, rf, m.refit);
   }
   return m;
 }
@@ -1338,6 +1346,9 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
     measured = diagnose::ReadMeasured(opt.measured);
     root = cli::LoadYaml(opt.case_path);
     if (!root.IsMap()) throw cli::SpecError(opt.case_path + ": not a case file");
+    if (const YAML::Node es = root["diagnose_effects"])
+      for (diagnose::Effect& e : diagnose::ReadUserEffects(opt.case_path, es, "diagnose_effects"))
+        measured.user_effects.push_back(std::move(e));
   } catch (const cli::SpecError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;

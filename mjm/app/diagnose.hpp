@@ -74,6 +74,11 @@ struct Measured {
   Effect refit;
 };
 
+// The user's own candidate effects: `effects:` of a measured file or `diagnose_effects:` of a
+// case, [{name, meaning, parameters: [{path, unit, min, max, initial}]}]. Throws cli::SpecError.
+std::vector<Effect> ReadUserEffects(const std::string& file, const YAML::Node& effects,
+                                    const std::string& key);
+
 // Reads the measured-data mapping (see README: mjm diagnose). Throws cli::SpecError.
 Measured ReadMeasured(const std::string& path);
 

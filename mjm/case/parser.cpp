@@ -1137,7 +1137,9 @@ CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::s
   r.RequireMap(root, "", "the case file");
   r.CheckKeys(root, "",
               {"mjm", "name", "description", "gravity", "settings", "output", "bodies", "tissues",
-               "loads", "poses", "contacts", "surrogate"});
+               "loads", "poses", "contacts", "surrogate", "diagnose_effects"});
+  // `diagnose_effects:` is the user's own candidate effects for mjm diagnose (read there), not
+  // part of the model
   if (root["mjm"]) {
     const double v = r.Quantity(root["mjm"], dim::kNone, "", "mjm");
     if (v != 1) r.Fail(root["mjm"], "", "unsupported case format version (this mjm reads 1)");

@@ -533,28 +533,31 @@ loads:
   - {name: decoy, type: force, body: block, direction: [0, 0, 1],
      magnitude: {type: smooth_step, start: 0.5 s, end: 0.52 s, from: 0 N, to: 0 N}}
 )";
-  const fs::path dir = Dir("decoy");
-  MakeMeasured(dir, Replace(base, "rest_length: 100 mm", "rest_length: 96 mm"),
-               {{"z", "block.z", 0.1e-3}}, true, 5);
-  {
-    std::ofstream m(dir / "measured.yaml", std::ios::app);
-    m << "effects:\n  - name: early_push\n    meaning: an upward push that lasts until 0.5 s\n"
-         "    parameters: [{path: loads.decoy.magnitude.from, unit: N, min: -10, max: 10, "
-         "initial: 0.5}]\n";
+  // the user's effect in the measured file (`effects:`) or in the case (`diagnose_effects:`)
+  const std::string effect =
+      "  - name: early_push\n    meaning: an upward push that lasts until 0.5 s\n"
+      "    parameters: [{path: loads.decoy.magnitude.from, unit: N, min: -10, max: 10, "
+      "initial: 0.5}]\n";
+  for (const bool in_case : {false, true}) {
+    SCOPED_TRACE(in_case ? "effect in the case" : "effect in the measured file");
+    const fs::path dir = Dir(in_case ? "decoy_case" : "decoy");
+    MakeMeasured(dir, Replace(base, "rest_length: 100 mm", "rest_length: 96 mm"),
+                 {{"z", "block.z", 0.1e-3}}, true, 5);
+    if (!in_case) std::ofstream(dir / "measured.yaml", std::ios::app) << "effects:\n" << effect;
+    const auto j = Diagnose(dir, in_case ? base + "diagnose_effects:\n" + effect : base);
+    ASSERT_GE(j["added"].size(), 1u) << j.dump(1);
+    EXPECT_EQ(j["added"][0]["id"], "slack:spring");
+    EXPECT_NEAR(Param(j["added"][0], "rest_length"), 0.096, 0.0002);
+    // the decoy fitted the first half as well (AICc) but lost on the held-out half
+    bool decoy_seen = false;
+    for (const auto& c : j["iterations"][0]["candidates"])
+      if (c["id"] == "user:early_push") {
+        decoy_seen = true;
+        EXPECT_LT(c["delta_aicc"].get<double>(), -10);
+        EXPECT_GT(c["heldout_rms_over_noise"].get<double>(), 5);
+      }
+    EXPECT_TRUE(decoy_seen);
   }
-  const auto j = Diagnose(dir, base);
-  ASSERT_GE(j["added"].size(), 1u) << j.dump(1);
-  EXPECT_EQ(j["added"][0]["id"], "slack:spring");
-  EXPECT_NEAR(Param(j["added"][0], "rest_length"), 0.096, 0.0002);
-  // the decoy fitted the first half as well (AICc) but lost on the held-out half
-  bool decoy_seen = false;
-  for (const auto& c : j["iterations"][0]["candidates"])
-    if (c["id"] == "user:early_push") {
-      decoy_seen = true;
-      EXPECT_LT(c["delta_aicc"].get<double>(), -10);
-      EXPECT_GT(c["heldout_rms_over_noise"].get<double>(), 5);
-    }
-  EXPECT_TRUE(decoy_seen);
 }
 
 #ifndef MJM_SANITIZED
