@@ -1238,6 +1238,7 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
                           {"heldout_rms_over_noise", f.heldout_rms},
                           {"all_rms_over_noise", f.all_rms},
                           {"simulations", f.evaluations},
+                          {"correlation", f.correlation},
                           {"verdict", verdict}});
         if (verdict == "accepted" && (!best || f.heldout_rms < best->heldout_rms)) best = &f;
       }
@@ -1268,7 +1269,9 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
         {"parameters", ParamsJson(final, final.theta.size() - own, final.theta.size())},
         {"refitted", ParamsJson(final, 0, final.theta.size() - own)},
         {"rms_over_noise_before", Rms(r_all)},
-        {"rms_over_noise_after", Rms(Residuals(measured, now, Part::kAll))}};
+        {"rms_over_noise_after", Rms(Residuals(measured, now, Part::kAll))},
+        // of all the fitted parameters (the refitted ones first), from s² (JᵀJ)⁻¹; null: free
+        {"correlation", final.correlation}};
     // why it beats the runners-up
     nlohmann::json runners = nlohmann::json::array();
     for (const Fit& f : fits)

@@ -358,6 +358,12 @@ loads:)";
   EXPECT_EQ(j["added"][0]["id"], "limit:hinge.rz");
   EXPECT_NEAR(Param(j["added"][0], "limit"), 20 * M_PI / 180, 1 * M_PI / 180);  // 1°
   EXPECT_NEAR(Param(j["added"][0], "log10_rate"), std::log10(20.0), 0.1);       // 26 %
+  // the two parameters' correlation matrix is reported: symmetric, unit diagonal
+  const auto& corr = j["added"][0]["correlation"];
+  ASSERT_EQ(corr.size(), 2u);
+  EXPECT_NEAR(corr[0][0].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(corr[0][1].get<double>(), corr[1][0].get<double>(), 1e-12);
+  EXPECT_LT(std::abs(corr[0][1].get<double>()), 0.99);
   ExpectGapClosed(j);
 }
 
