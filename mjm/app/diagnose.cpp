@@ -131,9 +131,9 @@ Series SurrogateSeries(const Problem& pb, const YAML::Node& root) {
                          : c == "classical_tilt" ? r.classical_tilt
                                                  : kNaN;
         if (std::isnan(x))
-          throw std::runtime_error("no surrogate output '" + c +
-                                   "' (phi_star, phi, s, theta, psi1, psi2, gap, wrist_tilt, "
-                                   "classical_tilt)");
+          throw std::runtime_error("no output channel '" + c +
+                                   "' (a surrogate case's: phi_star, phi, s, theta, psi1, psi2, "
+                                   "gap, wrist_tilt, classical_tilt)");
         v.push_back(x);
       }
       out.values.push_back(std::move(v));
@@ -610,11 +610,7 @@ Measured ReadMeasured(const std::string& path) {
     Channel ch;
     ch.name = r.Str(c, "name");
     ch.model_column = r.Str(c, "model");
-    auto place = [&](const YAML::Node& n) {
-      return path + ":" + std::to_string(n.Mark().line + 1) + ":" +
-             std::to_string(n.Mark().column + 1);
-    };
-    ch.model_place = place(c["model"]);
+    ch.model_place = r.Place(c["model"]);
     const std::string file = (fs::path(path).parent_path() / r.Str(c, "file")).string();
     CsvTable table;
     try {
@@ -633,7 +629,7 @@ Measured ReadMeasured(const std::string& path) {
       r.Keys(a, {"column", "unit", "model"});
       tc = r.Str(a, "column");
       ch.abscissa_model = r.Str(a, "model");
-      ch.abscissa_place = place(a["model"]);
+      ch.abscissa_place = r.Place(a["model"]);
       tu = r.Unit(a, "unit", 1.0);
       ch.abscissa_unit = a["unit"] ? a["unit"].as<std::string>() : "SI";
       ch.abscissa_scale = tu;
@@ -1115,12 +1111,12 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
   }
   const Prediction baseline = Predict(pb, current);
   if (baseline.status != "completed") {
-    // a column the case does not output: said at the measured file's line that asks for it
+    // a column the case does not output (ChannelPicker's and SurrogateSeries' message): said at
+    // the measured file's line that asks for it
     for (const Channel& c : measured.channels)
       for (const auto& [col, at] : {std::pair{c.model_column, c.model_place},
                                     std::pair{c.abscissa_model, c.abscissa_place}})
-        if (!col.empty() && (baseline.message.find("output '" + col + "'") != std::string::npos ||
-                             baseline.message.find("channel '" + col + "'") != std::string::npos))
+        if (!col.empty() && baseline.message.find("no output channel '" + col + "'") == 0)
           throw std::runtime_error(at + ": " + baseline.message);
     throw std::runtime_error(case_label + ": the case itself does not run: " + baseline.message);
   }
@@ -1425,12 +1421,15 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
   // plots and the report
   std::string report =
       "# mjm diagnose: " + opt.case_path + "\n\nMeasured: " + opt.measured + "\n\n";
+  // the measured channel of a name in diagnosis.json (every name there is one of them)
+  auto channel = [&](const std::string& name) -> const diagnose::Channel& {
+    return *std::find_if(measured.channels.begin(), measured.channels.end(),
+                         [&](const diagnose::Channel& c) { return c.name == name; });
+  };
   // a located lag or period in the unit its channel's abscissa is shown in
   auto shown = [&](const nlohmann::json& located, double v) {
-    for (const diagnose::Channel& ch : measured.channels)
-      if (ch.name == located["channel"])
-        return cli::ExactNumber(v / ch.abscissa_scale) + " " + ch.abscissa_unit;
-    return cli::ExactNumber(v);
+    const diagnose::Channel& ch = channel(located["channel"].get<std::string>());
+    return cli::ExactNumber(v / ch.abscissa_scale) + " " + ch.abscissa_unit;
   };
   for (const auto& it : j["iterations"]) {
     report += "## Iteration\n\nRMS of the residual over the noise: " +
@@ -1480,9 +1479,7 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
               std::to_string(g["after"]["within_2sd"].get<double>()) + " |\n";
     Plot p;
     p.title = name + ": measurement, baseline and diagnosed model";
-    const diagnose::Channel* ch = nullptr;
-    for (const diagnose::Channel& c : measured.channels)
-      if (c.name == name) ch = &c;
+    const diagnose::Channel* ch = &channel(name);
     p.x_label =
         ch->abscissa_model.empty() ? "t [s]" : ch->abscissa_model + " [" + ch->abscissa_unit + "]";
     p.y_label = name;

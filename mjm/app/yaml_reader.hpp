@@ -31,9 +31,13 @@ inline YAML::Node LoadSpecFile(const std::string& path, const std::string& what)
 class SpecReader {
  public:
   explicit SpecReader(std::string file) : file_(std::move(file)) {}
+  // FILE:LINE:COL of a node
+  std::string Place(const YAML::Node& n) const {
+    return file_ + ":" + std::to_string(n.Mark().line + 1) + ":" +
+           std::to_string(n.Mark().column + 1);
+  }
   [[noreturn]] void Fail(const YAML::Node& n, const std::string& msg) const {
-    throw SpecError(file_ + ":" + std::to_string(n.Mark().line + 1) + ":" +
-                    std::to_string(n.Mark().column + 1) + ": " + msg);
+    throw SpecError(Place(n) + ": " + msg);
   }
   std::string Str(const YAML::Node& n, const char* key) const {
     if (!n[key] || !n[key].IsScalar()) Fail(n, std::string("missing '") + key + "'");

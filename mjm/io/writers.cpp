@@ -209,7 +209,7 @@ ChannelPicker::ChannelPicker(const Model& model, const std::vector<std::string>&
     need_[file] = true;
     const std::string tail = name.size() > 3 ? name.substr(name.size() - 3) : "";
     si_factor_.push_back(file == 0 && (tail == ".rx" || tail == ".ry" || tail == ".rz")
-                             ? std::acos(-1.0) / 180
+                             ? kPi / 180  // BodyRow writes them × 180/π
                              : 1.0);
   }
 }
