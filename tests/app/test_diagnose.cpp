@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "app_test_util.hpp"
+#include "mjm/forearm/surrogate.hpp"
 
 namespace fs = std::filesystem;
 
@@ -468,8 +469,12 @@ loads:)");
   const auto& located = j["iterations"][0]["located"][0];
   EXPECT_EQ(located["abscissa"], "outer.rz");
   ASSERT_FALSE(located["windows"].empty());
-  // the inner bar turns more than the baseline says from where the limit bites (beyond ~15°)
-  EXPECT_GT(located["windows"][0]["from"].get<double>(), 15 * M_PI / 180);
+  // where the limit bites: quasi-statically (k₁ = k₂ = 2 N·m/rad) the truth's inner bar turns
+  // L(θ₂)/4 more than the baseline's at equal outer angle θ = 2θ₂ + L/2, L = e^{−20(15° − θ₂)};
+  // L/4 reaches 3 noise levels (0.9°) at θ = 15.9°, and a window needs 5 samples beyond it
+  const double from = located["windows"][0]["from"].get<double>() * 180 / M_PI;
+  EXPECT_GT(from, 15.9);
+  EXPECT_LT(from, 20.0);
   ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
   EXPECT_EQ(j["added"][0]["id"], "limit:hinge2.rz");
   EXPECT_NEAR(Param(j["added"][0], "limit"), 15 * M_PI / 180, 1 * M_PI / 180);  // 1°
@@ -658,9 +663,32 @@ TEST(Diagnose, SeedZeroTableOneMaximaNameTheSwayAndItsStiffness) {
   EXPECT_NEAR(c_theta, 11.75e-3, 0.02 * 11.75e-3);  // Table 1, within 2 %
   EXPECT_EQ(j["iterations"].back()["verdict"],
             "no significant disagreement: the residual is within the noise");
+  // held out, each maximum is predicted from the c_ϑ that fits the other exactly; the same by
+  // bisection on the closed-form equilibrium at φ = 90° (l₀ = −17.4 mm, σ 0.5° and 0.05 mm)
+  using namespace mjm::forearm;
+  const Geometry g;
+  auto at_pronation = [&](double c_th) {
+    Springs k;
+    k.c_theta = c_th;
+    return Equilibrium(g, k, M_PI / 2);
+  };
+  auto solve = [&](auto f) {  // c_ϑ in log space where f changes sign
+    double lo = std::log(1e-5), hi = std::log(1e-1);
+    for (int i = 0; i < 100; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (f(std::exp(mid)) > 0 ? lo : hi) = mid;
+    }
+    return std::exp(0.5 * (lo + hi));
+  };
+  const double th_max = 7.6 * M_PI / 180, gap_max = 0.6e-3, l0 = -17.4e-3;
+  const Pose by_sway =
+      at_pronation(solve([&](double c) { return std::abs(at_pronation(c).theta) - th_max; }));
+  const Pose by_gap =
+      at_pronation(solve([&](double c) { return Gap(at_pronation(c), l0, 0) - gap_max; }));
+  const double r_gap = (Gap(by_sway, l0, 0) - gap_max) / 0.05e-3;
+  const double r_sway = (std::abs(by_gap.theta) - th_max) / (0.5 * M_PI / 180);
   const double held = j["iterations"][0]["candidates"][0]["heldout_rms_over_noise"];
-  EXPECT_GT(held, 3.0);  // the two maxima do not ask for quite the same spring
-  EXPECT_LT(held, 10.0);
+  EXPECT_NEAR(held, std::sqrt(0.5 * (r_gap * r_gap + r_sway * r_sway)), 0.02 * held);
   EXPECT_NE(Slurp(dir / "surrogate_rigid_sway.diagnosed.yaml").find("c_theta"), std::string::npos);
 }
 
