@@ -74,7 +74,13 @@ HillMuscle::HillMuscle(std::string name, const Model& model, TissuePath path, co
                        TimeFunctionPtr excitation)
     : ForceElement(std::move(name)), path_(std::move(path)), p_(p), u_(std::move(excitation)) {
   if (!(p.max_force > 0)) throw std::invalid_argument("max_force must be positive");
-  if (!(p.optimal_length > 0)) throw std::invalid_argument("optimal_length must be positive");
+  if (p_.optimal_length_initial) {
+    p_.optimal_length = path_.InitialLength(model) - p_.tendon_slack;
+    if (!(p_.optimal_length > 0))
+      throw std::invalid_argument(
+          "optimal_length 'initial': the initial path length is not longer than tendon_slack");
+  }
+  if (!(p_.optimal_length > 0)) throw std::invalid_argument("optimal_length must be positive");
   if (!(p.tendon_slack >= 0)) throw std::invalid_argument("tendon_slack must be >= 0");
   if (p.elastic_tendon && !(p.tendon_slack > 0))
     throw std::invalid_argument("an elastic tendon needs tendon_slack > 0");

@@ -24,12 +24,13 @@
 namespace mjm {
 
 struct MuscleParams {
-  double max_force = 0;       // F_max = φ₀ [N]
-  double optimal_length = 0;  // l_opt = x₀ [m]
-  double tendon_slack = 0;    // l_ts [m]
-  double max_velocity = 10;   // v_max [l_opt/s]
-  double pe_area = 0;         // A, cross-section for the seed 003 parallel element [m²]; 0: none
-  double pe_k = 33400;        // k_PE [N/m²]
+  double max_force = 0;                 // F_max = φ₀ [N]
+  double optimal_length = 0;            // l_opt = x₀ [m]
+  bool optimal_length_initial = false;  // l_opt = path length at the initial pose − l_ts
+  double tendon_slack = 0;              // l_ts [m]
+  double max_velocity = 10;             // v_max [l_opt/s]
+  double pe_area = 0;   // A, cross-section for the seed 003 parallel element [m²]; 0: none
+  double pe_k = 33400;  // k_PE [N/m²]
   bool elastic_tendon = false;
   double tendon_strain_at_fmax = 0.04;        // ε0
   double tau_act = 0.010, tau_deact = 0.040;  // [s]
@@ -64,6 +65,7 @@ class HillMuscle final : public ForceElement {
   double TendonForce(double l_tendon) const;    // [N]
   double TendonEnergy(double l_tendon) const;   // [J]
   const MuscleParams& params() const { return p_; }
+  const TissuePath& path() const { return path_; }
 
  private:
   TissuePath path_;

@@ -177,6 +177,7 @@ struct CaseSpec {
   std::vector<PoseSpec> poses;
   std::vector<ContactSpec> contacts;
   SurrogateSpec surrogate;
+  bool cyclic = false;  // the case has a `cyclic:` protocol (mjm run tunes and runs it)
 };
 
 // Reads a case file. Throws InputError with file:line:col on any problem.

@@ -333,8 +333,32 @@ class Reader {
       }
       // table
       CheckKeys(n, path,
-                {"type", "file", "time_column", "value_column", "time_unit", "value_unit", "scale",
-                 "time_shift", "interpolation"});
+                {"type", "file", "points", "time_column", "value_column", "time_unit", "value_unit",
+                 "scale", "time_shift", "interpolation"});
+      Interpolation interp = Interpolation::kLinear;
+      if (n["interpolation"])
+        interp =
+            Choice(n["interpolation"], path, k + "interpolation", {"linear", "cubic"}) == "cubic"
+                ? Interpolation::kCubic
+                : Interpolation::kLinear;
+      if (const YAML::Node pn = n["points"]) {  // inline [[t, value], ...], each with its unit
+        if (n["file"] || n["time_column"] || n["value_column"] || n["time_unit"] || n["value_unit"])
+          Fail(pn, path, "'" + k + "points' replaces 'file' and its columns and units");
+        if (!pn.IsSequence() || pn.size() < 2)
+          Fail(pn, path, "'" + k + "points' must be a list of at least two [time, value] pairs");
+        const double scale = n["scale"] ? Quantity(n["scale"], dim::kNone, path, k + "scale") : 1.0;
+        const double shift =
+            n["time_shift"] ? Quantity(n["time_shift"], dim::kTime, path, k + "time_shift") : 0.0;
+        std::vector<double> t, y;
+        for (size_t i = 0; i < pn.size(); ++i) {
+          const std::string ki = k + "points[" + std::to_string(i) + "]";
+          if (!pn[i].IsSequence() || pn[i].size() != 2)
+            Fail(pn[i], path, "'" + ki + "' must be a [time, value] pair");
+          t.push_back(Quantity(pn[i][0], dim::kTime, path, ki + "[0]") + shift);
+          y.push_back(Quantity(pn[i][1], d, path, ki + "[1]") * scale);
+        }
+        return MakeTable(t, y, interp, "table(points)");
+      }
       const std::string rel = String(Required(n, "file", path), path, k + "file");
       const std::filesystem::path fp = std::filesystem::path(base_dir_) / rel;
       const std::string time_col =
@@ -346,12 +370,6 @@ class Reader {
       const double scale = n["scale"] ? Quantity(n["scale"], dim::kNone, path, k + "scale") : 1.0;
       const double shift =
           n["time_shift"] ? Quantity(n["time_shift"], dim::kTime, path, k + "time_shift") : 0.0;
-      Interpolation interp = Interpolation::kLinear;
-      if (n["interpolation"])
-        interp =
-            Choice(n["interpolation"], path, k + "interpolation", {"linear", "cubic"}) == "cubic"
-                ? Interpolation::kCubic
-                : Interpolation::kLinear;
       const CsvTable table = ReadCsv(fp.string(), rel);  // throws InputError with file:row
       auto column = [&](const std::string& name, const char* field) -> const std::vector<double>& {
         if (const std::vector<double>* col = table.Find(name)) return *col;
@@ -907,7 +925,12 @@ TissueSpec ParseTissue(const Reader& r, const YAML::Node& n, size_t i) {
       r.Required(n, "optimal_length", p);
     }
     if (n["max_force"]) m.max_force = r.Positive(n["max_force"], dim::kForce, p, "max_force");
-    if (n["optimal_length"])
+    // 'initial': the path length at the initial pose less the tendon slack (seed 003: the
+    // distance between the attachments in the neutral posture is the resting length)
+    if (n["optimal_length"] && n["optimal_length"].IsScalar() &&
+        n["optimal_length"].Scalar() == "initial")
+      m.optimal_length_initial = true;
+    else if (n["optimal_length"])
       m.optimal_length = r.Positive(n["optimal_length"], dim::kLength, p, "optimal_length");
     if (n["tendon_slack"])
       m.tendon_slack = r.Quantity(n["tendon_slack"], dim::kLength, p, "tendon_slack");
@@ -1137,8 +1160,9 @@ CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::s
   r.RequireMap(root, "", "the case file");
   r.CheckKeys(root, "",
               {"mjm", "name", "description", "gravity", "settings", "output", "bodies", "tissues",
-               "loads", "poses", "contacts", "surrogate", "diagnose_effects"});
-  // `diagnose_effects:` is the user's own candidate effects for mjm diagnose (read there), not
+               "loads", "poses", "contacts", "surrogate", "diagnose_effects", "cyclic"});
+  // `diagnose_effects:` is the user's own candidate effects for mjm diagnose (read there) and
+  // `cyclic:` the protocol of a cyclic-movement study (read by mjm run, cyclic.cpp); neither is
   // part of the model
   if (root["mjm"]) {
     const double v = r.Quantity(root["mjm"], dim::kNone, "", "mjm");
@@ -1147,6 +1171,7 @@ CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::s
   spec.name = root["name"] ? r.String(root["name"], "", "name") : "";
   if (root["description"]) spec.description = r.String(root["description"], "", "description");
   if (root["gravity"]) spec.gravity = r.Vector3(root["gravity"], dim::kAcceleration, "", "gravity");
+  spec.cyclic = root["cyclic"].IsDefined();
   if (const YAML::Node sn = root["surrogate"]) {  // a closed-form analysis, no multibody model
     for (const char* k : {"settings", "output", "bodies", "tissues", "loads", "poses", "contacts"})
       if (root[k]) r.Fail(root[k], "", std::string("'") + k + "' is not used by a surrogate case");

@@ -10,6 +10,7 @@
 #include "mjm/case/case_spec.hpp"
 #include "mjm/core/dynamics.hpp"
 #include "mjm/io/csv.hpp"
+#include "tissues/muscle.hpp"
 
 using namespace mjm;
 
@@ -538,4 +539,49 @@ TEST(CaseParser, TableLawFromACsvFileAndItsErrors) {
       ErrorIn(Replace(ok, "f_unit: N*m", "f_unit: N"), dir),
       "case.yaml:16:106: tissues[0] 'spring': 'axes.ry.f_unit' must be a torque or rotational "
       "stiffness (N*m, N*m/rad), got a force (N)");
+}
+
+// An inline table of [time, value] pairs, each with its unit, and its errors.
+TEST(CaseParser, InlineTablePoints) {
+  const std::string load =
+      "loads:\n"
+      "  - name: push\n"
+      "    type: force\n"
+      "    body: bob\n"
+      "    direction: [1, 0, 0]\n"
+      "    magnitude: {type: table, points: [[0 s, 0 N], [10 ms, 2 N], [30 ms, 0.5 kN]]}\n";
+  const CaseSpec spec = ParseCaseString(kBase + load, "case.yaml", ".");
+  const TimeFunction& f = *spec.loads.at(0).magnitude;
+  EXPECT_DOUBLE_EQ(f.Value(0.005), 1.0);             // halfway up the first segment
+  EXPECT_DOUBLE_EQ(f.Value(0.02), 0.5 * (2 + 500));  // halfway along the second
+  EXPECT_EQ(ErrorOf(kBase + Replace(load, "[10 ms, 2 N]", "[10 ms, 2 N*m]")),
+            "case.yaml:23:59: loads[0] 'push': 'magnitude.points[1][1]' expects a force (N), but "
+            "'2 N*m' is a torque or rotational stiffness (N*m, N*m/rad)");
+  EXPECT_EQ(ErrorOf(kBase + Replace(load, "[10 ms, 2 N]", "[10 ms]")),
+            "case.yaml:23:51: loads[0] 'push': 'magnitude.points[1]' must be a [time, value] pair");
+  EXPECT_EQ(ErrorOf(kBase + Replace(load, "points:", "file: f.csv, points:")),
+            "case.yaml:23:51: loads[0] 'push': 'magnitude.points' replaces 'file' and its columns "
+            "and units");
+}
+
+// optimal_length: initial — seed 003's resting length, the attachments' distance at the
+// initial pose less the tendon slack.
+TEST(CaseParser, MuscleOptimalLengthFromTheInitialPose) {
+  const std::string muscle =
+      "  - name: m\n"
+      "    type: muscle\n"
+      "    body1: ground\n"
+      "    point1: [0, 0.2 m, 0]\n"
+      "    body2: bob\n"
+      "    max_force: 100 N\n"
+      "    optimal_length: initial\n"
+      "    tendon_slack: 5 cm\n";
+  const Model m = Compile(ParseCaseString(kBase + muscle, "case.yaml", "."));
+  const auto* hm = dynamic_cast<const HillMuscle*>(m.elements.at(1).get());
+  ASSERT_NE(hm, nullptr);
+  // bob's origin at (1, 0, 0), the origin point at (0, 0.2, 0): L = √(1 + 0.04)
+  EXPECT_NEAR(hm->params().optimal_length, std::sqrt(1.04) - 0.05, 1e-12);
+  EXPECT_EQ(ErrorOf(kBase + Replace(muscle, "tendon_slack: 5 cm", "tendon_slack: 2 m")),
+            "case.yaml:18:5: tissues[1] 'm': optimal_length 'initial': the initial path length is "
+            "not longer than tendon_slack");
 }
