@@ -122,8 +122,10 @@ name: forearm_cyclic_seed003
 
 settings:
   t_end: 2 s                          # replaced per position by the protocol
-  integrator: rk4
+  integrator: dopri5                  # adaptive: the penalty joint is stiff, the motion slow
   dt: 50 us
+  rtol: 1e-7
+  atol: 1e-10
 
 output:
   dt: 0.5 ms

@@ -288,8 +288,8 @@ class Runner {
   Tuned Tune(const Position& q, double level) const {
     Tuned T;
     T.level = level;
-    double t0 = 0;  // start of movement k: its predecessor's reversal
-    const double span = 0.6;
+    double t0 = 0;            // start of movement k: its predecessor's reversal
+    const double span = 1.6;  // longest burst tried [s]
     for (int k = 0; k <= P_.movements; ++k) {
       const int d = Direction(q, k);
       const double target = d > 0 ? q.hi : q.lo;
@@ -302,11 +302,17 @@ class Runner {
         *t_rev = p.t_ext;
         return d * (p.theta_ext - target);
       };
-      double a = t0 + P_.ramp, b = t0 + span, ta = 0, tb = 0;
-      double fa = overshoot(a, &ta), fb = overshoot(b, &tb);
+      double a = t0 + P_.ramp, ta = 0, tb = 0;
+      double fa = overshoot(a, &ta);
       if (fa > 0)
         throw std::runtime_error(q.name + ": movement " + std::to_string(k) +
                                  " overshoots its end even when its burst stops at once");
+      // the bracket's late end: a burst of 0.1 s, doubled until the movement overshoots
+      double b = t0 + 0.1, fb = overshoot(b, &tb);
+      for (double len = 0.2; fb < 0 && len <= span; len *= 2) {
+        a = b, fa = fb, ta = tb;
+        b = t0 + len, fb = overshoot(b, &tb);
+      }
       if (fb < 0)
         throw TooWeak(q.name + ": movement " + std::to_string(k) + " cannot reach " +
                       FormatAngle(target) + " (the excitation is too weak)");
