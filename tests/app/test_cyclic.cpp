@@ -229,3 +229,33 @@ TEST(Cyclic, BadProtocolIsOneLineWithItsPlace) {
   EXPECT_NE(r2.err.find("'range': upper must exceed lower"), std::string::npos) << r2.err;
   fs::remove_all(root);
 }
+
+#ifndef MJM_SANITIZED  // the shipped protocol with its fit: ~11 s here
+// The shipped case end to end: the durations the README's table reports (regenerate both with
+// `mjm run cases/forearm/cyclic_seed003.yaml -o OUT` after a change to the model).
+TEST(Cyclic, ShippedCaseReproducesTheReadmeTable) {
+  const fs::path root = ScratchRoot("cyclic_shipped");
+  const auto r = RunMjm("run " + kShipped + " -o " + (root / "out").string(), root / "log");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  // table3.csv: position,model_supination_ms,model_pronation_ms,...
+  std::istringstream in(Slurp(root / "out" / "table3.csv"));
+  std::string line;
+  std::getline(in, line);
+  const char* names[3] = {"medial", "central", "lateral"};
+  const double readme[3][2] = {{113.8, 121.1}, {117.5, 116.5}, {103.2, 102.8}};
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(std::getline(in, line));
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    ASSERT_GE(f.size(), 3u);
+    EXPECT_EQ(f[0], names[i]);
+    EXPECT_NEAR(std::stod(f[1]), readme[i][0], 0.06) << names[i];
+    EXPECT_NEAR(std::stod(f[2]), readme[i][1], 0.06) << names[i];
+  }
+  EXPECT_NE(r.out.find("middle-is-faster: no"), std::string::npos) << r.out;
+  const nlohmann::json s = nlohmann::json::parse(Slurp(root / "out" / "summary.json"));
+  EXPECT_NEAR(s.at("excitation").get<double>(), 0.1247, 0.0005);
+  fs::remove_all(root);
+}
+#endif
