@@ -7,6 +7,7 @@
 
 #include "geometry/mass_properties.hpp"
 #include "geometry/mesh_io.hpp"
+#include "mjm/analysis/equilibrium.hpp"
 #include "mjm/analysis/relaxation.hpp"
 #include "mjm/core/dynamics.hpp"
 #include "mjm/core/simulator.hpp"
@@ -150,6 +151,50 @@ TEST(ForearmMultibody, RelaxationSweepAgreesWithTheClosedForm) {
     std::printf("phi* %6.1f phi %8.3f theta %8.4f (%8.4f) s %8.5f mm (%8.5f) steps %ld\n",
                 phi_star / kDeg, a.phi / kDeg, a.theta / kDeg, ref.theta / kDeg, a.s * 1e3,
                 ref.s * 1e3, rr.steps);
+    start = Solve(g, a.s, a.phi);
+  }
+  EXPECT_LT(worst_theta, 0.1 * kDeg);
+  EXPECT_LT(worst_s, 0.02e-3);
+}
+
+TEST(ForearmMultibody, NewtonEquilibriumSweepAgreesWithTheClosedFormAndTheRelaxation) {
+  // the same sweep by Newton's method on the bodies' net wrenches (equilibrium.hpp): the
+  // closed-form sway and axial displacement at the solved φ, as above; and at one φ* the same
+  // state as dynamic relaxation reaches (a second, independent solver)
+  const Geometry g;
+  const Springs k;
+  MultibodyOptions o;
+  Pose start = Solve(g, 0, -90 * kDeg);
+  double worst_theta = 0, worst_s = 0;
+  for (double phi_star = -90 * kDeg; phi_star <= 90 * kDeg + 1e-9; phi_star += 15 * kDeg) {
+    const Model m = BuildMultibody(g, k, o, phi_star, start);
+    Data d(m);
+    InitializeState(m, d);
+    EquilibriumOptions eo;
+    const EquilibriumResult er = SolveEquilibrium(m, d, eo);
+    ASSERT_TRUE(er.converged) << "phi* " << phi_star / kDeg << " residual " << er.residual_force
+                              << " N " << er.residual_torque << " N m";
+    const MultibodyAngles a = Measure(m, d);
+    const Pose ref = Equilibrium(g, k, a.phi);
+    worst_theta = std::max(worst_theta, std::abs(a.theta - ref.theta));
+    worst_s = std::max(worst_s, std::abs(a.s - ref.s));
+    std::printf(
+        "phi* %6.1f phi %8.3f theta %9.5f (%9.5f) s %9.6f mm (%9.6f) iterations %d, %ld "
+        "evaluations\n",
+        phi_star / kDeg, a.phi / kDeg, a.theta / kDeg, ref.theta / kDeg, a.s * 1e3, ref.s * 1e3,
+        er.iterations, er.evaluations);
+    if (std::abs(phi_star) < 1e-9) {  // against dynamic relaxation from the same start
+      Data dr(m);
+      InitializeState(m, dr);
+      RelaxOptions ro;
+      ro.force_tol = 1e-7;
+      ro.torque_tol = 1e-9;
+      ASSERT_TRUE(Relax(m, dr, ro).converged);
+      const MultibodyAngles b = Measure(m, dr);
+      EXPECT_NEAR(a.phi, b.phi, 1e-6);
+      EXPECT_NEAR(a.theta, b.theta, 1e-6);
+      EXPECT_NEAR(a.s, b.s, 1e-8);
+    }
     start = Solve(g, a.s, a.phi);
   }
   EXPECT_LT(worst_theta, 0.1 * kDeg);

@@ -1,0 +1,168 @@
+#include "mjm/analysis/equilibrium.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "mjm/core/dynamics.hpp"
+
+namespace mjm {
+
+namespace {
+struct Problem {
+  const Model& m;
+  Data& d;
+  const EquilibriumOptions& o;
+  std::vector<int> free;  // body indices
+  long evaluations = 0;
+
+  // Residual r = (F, T/L) per free body at state x.
+  Eigen::VectorXd Residual(const Eigen::VectorXd& x) {
+    ++evaluations;
+    Evaluate(m, d, o.time, x, d.xdot);
+    Eigen::VectorXd r(6 * free.size());
+    for (size_t k = 0; k < free.size(); ++k) {
+      const int i = free[k];
+      Vec3 F = m.gravity * m.bodies[i].mass, T = Vec3::Zero();
+      for (int c = 0; c < kNumCategories; ++c) {
+        F += d.wrench[i].f_W[c];
+        T += d.wrench[i].t_W[c];
+      }
+      r.segment<3>(6 * k) = F;
+      r.segment<3>(6 * k + 3) = T / o.length_scale;
+    }
+    return r;
+  }
+  // Largest force [N] and torque [N·m] of a residual.
+  void Largest(const Eigen::VectorXd& r, double& f, double& t) const {
+    f = t = 0;
+    for (size_t k = 0; k < free.size(); ++k) {
+      f = std::max(f, r.segment<3>(6 * k).norm());
+      t = std::max(t, r.segment<3>(6 * k + 3).norm() * o.length_scale);
+    }
+  }
+
+  // x moved by δ: δ_p [m] added to the centre of mass, δ_θ [rad] a rotation in world axes.
+  Eigen::VectorXd Moved(const Eigen::VectorXd& x, const Eigen::VectorXd& delta) const {
+    Eigen::VectorXd y = x;
+    for (size_t k = 0; k < free.size(); ++k) {
+      const int o = m.bodies[free[k]].state_offset;
+      y.segment<3>(o) += delta.segment<3>(6 * k);
+      Quat q(x[o + 3], x[o + 4], x[o + 5], x[o + 6]);
+      q = QuatFromRotationVector(delta.segment<3>(6 * k + 3)) * q;
+      q.normalize();
+      y[o + 3] = q.w(), y[o + 4] = q.x(), y[o + 5] = q.y(), y[o + 6] = q.z();
+    }
+    return y;
+  }
+
+  // Newton's method on G(x) = r(x) − shift from x, each step accepted only when it lowers
+  // ‖G‖²: the Newton step (QR: soft and stiff directions may differ by 10⁸, which normal
+  // equations would square), halved up to 7 times, then Levenberg–Marquardt steps
+  // [J; √μ s I] δ = [−G; 0] with growing μ. True when |F| < f_tol and |T| < t_tol.
+  bool Newton(Eigen::VectorXd& x, const Eigen::VectorXd& shift, double f_tol, double t_tol,
+              int max_iterations, int& iterations) {
+    const int n = static_cast<int>(shift.size());
+    Eigen::VectorXd G = Residual(x) - shift;
+    Eigen::MatrixXd J(n, n);
+    for (int it = 0;; ++it) {
+      double f, t;
+      Largest(G, f, t);
+      if (f < f_tol && t < t_tol) return true;
+      if (it == max_iterations) return false;
+      ++iterations;
+      for (int j = 0; j < n; ++j) {  // J = ∂G/∂δ by forward differences
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+        const double h = j % 6 < 3 ? o.h_translation : o.h_rotation;
+        e[j] = h;
+        J.col(j) = (Residual(Moved(x, e)) - shift - G) / h;
+      }
+      const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J);
+      const Eigen::VectorXd newton = -qr.solve(G);
+      const double scale = J.colwise().norm().maxCoeff();
+      bool accepted = false;
+      double mu = 1e-8;
+      for (int tries = 0; tries < 30 && !accepted; ++tries) {
+        Eigen::VectorXd delta;
+        if (tries < 8) {
+          delta = newton * std::ldexp(1.0, -tries);
+        } else {
+          Eigen::MatrixXd A(2 * n, n);
+          A << J, std::sqrt(mu) * scale * Eigen::MatrixXd::Identity(n, n);
+          Eigen::VectorXd b = Eigen::VectorXd::Zero(2 * n);
+          b.head(n) = -G;
+          delta = A.colPivHouseholderQr().solve(b);
+          mu *= 10;
+        }
+        double lim = 1;  // trust limits per body: the largest translation and rotation
+        for (size_t k = 0; k < free.size(); ++k) {
+          const double dp = delta.segment<3>(6 * k).norm(), dr = delta.segment<3>(6 * k + 3).norm();
+          if (dp > o.max_translation) lim = std::min(lim, o.max_translation / dp);
+          if (dr > o.max_rotation) lim = std::min(lim, o.max_rotation / dr);
+        }
+        Eigen::VectorXd y = Moved(x, lim * delta);
+        Eigen::VectorXd Gy = Residual(y) - shift;
+        if (tries < 8 && !(Gy.squaredNorm() < G.squaredNorm())) {
+          // second-order correction: remove what the linear model did not predict,
+          // G(y) − (1 − s) G for the step s·δ_Newton, with the same Jacobian — the stretch of
+          // the stiff joints from rotating along a tangent (~θ² r), which would otherwise
+          // stall the line search at rotations of micro-radians
+          const double s = lim * std::ldexp(1.0, -tries);
+          for (int c = 0; c < 2; ++c) {
+            const Eigen::VectorXd y2 = Moved(y, -qr.solve(Gy - (1 - s) * G));
+            const Eigen::VectorXd G2 = Residual(y2) - shift;
+            if (!(G2.squaredNorm() < Gy.squaredNorm())) break;
+            y = y2, Gy = G2;
+          }
+        }
+        if (Gy.squaredNorm() < G.squaredNorm()) {
+          x = y, G = Gy;
+          accepted = true;
+        }
+      }
+      if (!accepted) return false;
+    }
+  }
+};
+}  // namespace
+
+EquilibriumResult SolveEquilibrium(const Model& model, Data& data, const EquilibriumOptions& o) {
+  Problem P{model, data, o, {}};
+  for (size_t i = 0; i < model.bodies.size(); ++i)
+    if (model.bodies[i].kind == BodyKind::kFree) P.free.push_back(static_cast<int>(i));
+  EquilibriumResult res;
+  Eigen::VectorXd x = data.x;
+  for (int b : P.free) x.segment<6>(model.bodies[b].state_offset + 7).setZero();
+  // Load stepping (a Newton homotopy): solve r(x) = (1 − λ) r(x₀) for λ from 0 to 1, the
+  // increment doubled after a converged stage and quartered after a failed one, so that each
+  // stage starts near its solution — a long rotation taken in one Newton step would stretch
+  // the stiff joints by ~θ² r and stall the line search.
+  const Eigen::VectorXd r0 = P.Residual(x);
+  double lambda = 0, step = 1;
+  while (lambda < 1 && step > 1e-6) {
+    const double target = std::min(1.0, lambda + step);
+    const bool last = target == 1;
+    double f0, t0;
+    P.Largest(r0, f0, t0);
+    // intermediate stages to a share of the initial residual, the last one to the tolerance
+    const double f_tol = last ? o.force_tol : std::max(o.force_tol, 1e-3 * f0);
+    const double t_tol = last ? o.torque_tol : std::max(o.torque_tol, 1e-3 * t0);
+    Eigen::VectorXd y = x;
+    if (P.Newton(y, (1 - target) * r0, f_tol, t_tol, last ? o.max_iterations : 12,
+                 res.iterations)) {
+      x = y;
+      lambda = target;
+      step = std::min(1.0, 2 * step);
+    } else {
+      step *= 0.25;
+    }
+  }
+  data.x = x;
+  const Eigen::VectorXd r = P.Residual(x);  // leaves data evaluated at the solution
+  P.Largest(r, res.residual_force, res.residual_torque);
+  res.converged =
+      lambda == 1 && res.residual_force < o.force_tol && res.residual_torque < o.torque_tol;
+  res.evaluations = P.evaluations;
+  return res;
+}
+
+}  // namespace mjm

@@ -1,0 +1,39 @@
+// Static equilibrium of the free bodies by Newton's method: the unknowns are each free body's
+// position and a small rotation (6 per body), the residual its net force and torque (gravity,
+// elements, loads; velocities zero, time frozen). The Jacobian is formed by forward differences
+// of the residual, one evaluation per unknown — a dense 6n × 6n matrix, so this is for models
+// of a few bodies (the forearm's three) whose soft and stiff modes are too far apart for
+// dynamic relaxation (relaxation.hpp needs ~10⁶ steps there, this ~10 iterations). A step is
+// accepted only when it lowers ‖F‖² + ‖T/L‖²: the Newton step, halved up to 7 times, then
+// Levenberg–Marquardt steps of growing damping.
+#pragma once
+
+#include <functional>
+
+#include "mjm/core/model.hpp"
+
+namespace mjm {
+
+struct EquilibriumOptions {
+  double force_tol = 1e-7;   // [N]
+  double torque_tol = 1e-9;  // [N·m]
+  int max_iterations = 100;
+  double time = 0;              // drivers and loads are evaluated at this time [s]
+  double length_scale = 0.1;    // L of the merit ‖F‖² + ‖T/L‖² [m]
+  double h_translation = 1e-8;  // finite-difference steps [m]
+  double h_rotation = 1e-8;     // [rad]
+  double max_translation = 2e-3, max_rotation = 0.05;  // largest step per iteration [m], [rad]
+};
+
+struct EquilibriumResult {
+  bool converged = false;
+  int iterations = 0;
+  long evaluations = 0;
+  double residual_force = 0, residual_torque = 0;  // largest over the free bodies [N], [N·m]
+};
+
+// Moves data's free bodies (from their current state) to static equilibrium; velocities set to
+// zero.
+EquilibriumResult SolveEquilibrium(const Model& model, Data& data, const EquilibriumOptions& o);
+
+}  // namespace mjm
