@@ -7,5 +7,9 @@ find_package(assimp REQUIRED)
 add_library(mjm_geometry mass_properties.cpp mesh_io.cpp surface.cpp synthetic.cpp)
 target_include_directories(mjm_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mjm_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL CGAL::Eigen3_support assimp::assimp)
-# CGAL is heavy to compile: optimise its translation unit even in debug builds
-set_source_files_properties(surface.cpp PROPERTIES COMPILE_OPTIONS "-O2;-Wno-unused-parameter")
+# CGAL is heavy to compile: optimise its translation unit even in debug builds, and without
+# debug information (CGAL's templates' DWARF costs a quarter of the file's compile time: 181 s
+# of CPU with -g, 135 s without, at -O2). Splitting the file over five translation units was
+# measured too: 294 s of CPU in all (the CGAL headers parsed five times), the largest part
+# (Poisson) 100 s — no gain on two cores.
+set_source_files_properties(surface.cpp PROPERTIES COMPILE_OPTIONS "-O2;-g0;-Wno-unused-parameter")
