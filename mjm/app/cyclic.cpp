@@ -54,9 +54,9 @@ struct Protocol {
 
 Protocol ReadProtocol(const cli::SpecReader& r, const YAML::Node& c, const CaseSpec& spec) {
   Protocol P;
+  if (!c.IsMap()) r.Fail(c, "'cyclic' must be a map");
   r.Keys(c, {"angle", "supinators", "pronators", "excitation", "ramp", "movements", "positions",
              "reference"});
-  if (!c.IsMap()) r.Fail(c, "'cyclic' must be a map");
   auto body = [&](const YAML::Node& n, const char* key) {
     const std::string b = r.Str(n, key);
     for (const BodySpec& bs : spec.bodies)
@@ -116,6 +116,7 @@ Protocol ReadProtocol(const cli::SpecReader& r, const YAML::Node& c, const CaseS
   if (!ps || !ps.IsSequence() || ps.size() == 0)
     r.Fail(ps ? ps : c, "'positions' must be a list of {name, range, first}");
   for (const auto& p : ps) {
+    if (!p.IsMap()) r.Fail(p, "a position is {name, range: [lower, upper], first}");
     r.Keys(p, {"name", "range", "first"});
     Position q;
     q.name = r.Str(p, "name");
@@ -211,6 +212,32 @@ class AngleProbe final : public SampleSink {
   long best_ = -1;
   std::atomic<bool>* stop_ = nullptr;
 };
+
+// Root of f between a and b, f(a) < 0 < f(b), by the Illinois variant of regula falsi (Dowell
+// & Jarratt 1971): the retained end's value is halved when the same end is kept twice. Stops
+// when |f| < f_tol or the bracket is narrower than x_tol (a > b is allowed); returns the last
+// point and its f.
+template <class F>
+std::pair<double, double> Illinois(F&& f, double a, double fa, double b, double fb, double f_tol,
+                                   double x_tol, int max_iterations) {
+  double x = a, fx = fa;
+  int side = 0;
+  for (int it = 0; it < max_iterations && std::abs(b - a) > x_tol; ++it) {
+    x = (a * fb - b * fa) / (fb - fa);
+    fx = f(x);
+    if (std::abs(fx) < f_tol) break;
+    if (fx < 0) {
+      a = x, fa = fx;
+      if (side == -1) fb *= 0.5;
+      side = -1;
+    } else {
+      b = x, fb = fx;
+      if (side == 1) fa *= 0.5;
+      side = 1;
+    }
+  }
+  return {x, fx};
+}
 
 struct TooWeak : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -316,22 +343,14 @@ class Runner {
       if (fb < 0)
         throw TooWeak(q.name + ": movement " + std::to_string(k) + " cannot reach " +
                       FormatAngle(target) + " (the excitation is too weak)");
-      double s = a, fs = fa, ts = ta;
-      int side = 0;
-      for (int it = 0; it < 60 && b - a > 1e-5; ++it) {
-        s = (a * fb - b * fa) / (fb - fa);
-        fs = overshoot(s, &ts);
-        if (std::abs(fs) < 0.01 * kDeg) break;
-        if (fs < 0) {
-          a = s, fa = fs;
-          if (side == -1) fb *= 0.5;
-          side = -1;
-        } else {
-          b = s, fb = fs;
-          if (side == 1) fa *= 0.5;
-          side = 1;
-        }
-      }
+      double ts = ta, t_last = a;
+      const auto [s, fs] = Illinois(
+          [&](double x) {
+            t_last = x;
+            return overshoot(x, &ts);
+          },
+          a, fa, b, fb, 0.01 * kDeg, 1e-5, 60);
+      if (t_last != s) overshoot(s, &ts);  // the reversal time of the switch returned
       T.switches.push_back(s);
       T.reversals.push_back(ts);
       T.angles.push_back(target + d * fs);
@@ -419,23 +438,7 @@ int RunCyclic(const std::string& case_path, const std::string& out_dir) {
         level = 1;
       } else {
         if (fb < 0) throw std::runtime_error("even 2 % excitation is faster than the fit target");
-        double s = a;
-        int side = 0;
-        for (int it = 0; it < 40; ++it) {
-          s = (a * fb - b * fa) / (fb - fa);
-          const double fs = f(s);
-          if (std::abs(fs) < 0.05e-3) break;  // 0.05 ms
-          if (fs < 0) {
-            a = s, fa = fs;
-            if (side == -1) fb *= 0.5;
-            side = -1;
-          } else {
-            b = s, fb = fs;
-            if (side == 1) fa *= 0.5;
-            side = 1;
-          }
-        }
-        level = std::exp(s);
+        level = std::exp(Illinois(f, a, fa, b, fb, 0.05e-3, 0, 40).first);  // to 0.05 ms
       }
     }
     for (size_t i = 0; i < P.positions.size(); ++i) tuned[i] = runner.Tune(P.positions[i], level);

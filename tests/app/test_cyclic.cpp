@@ -36,6 +36,20 @@ const std::string kMuscles =
     "  supinators: [supinator_humeral, supinator_ulnar, biceps_long, biceps_short]\n"
     "  pronators: [pronator_teres_humeral, pronator_teres_ulnar, pronator_quadratus]\n";
 
+// `mjm run` on the shipped model with this protocol: the case in root/case.yaml, outputs in
+// root/out.
+mjm::test::CliResult RunProtocol(const fs::path& root, const std::string& protocol) {
+  const fs::path kase = WithProtocol(root, protocol);
+  return RunMjm("run " + kase.string() + " -o " + (root / "out").string(), root / "log");
+}
+
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream ss(line);
+  for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+  return f;
+}
+
 struct Row {
   std::string position, direction;
   double to_deg, end_s, duration_ms;
@@ -47,9 +61,7 @@ std::vector<Row> Durations(const fs::path& csv) {
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    const std::vector<std::string> f = SplitCsvLine(line);
     rows.push_back({f[0], f[2], std::stod(f[4]), std::stod(f[6]), std::stod(f[7])});
   }
   return rows;
@@ -59,17 +71,15 @@ std::vector<Row> Durations(const fs::path& csv) {
 
 TEST(Cyclic, ReversalsAtTheRangeEndsAndDurationsFromTheTrajectory) {
   const fs::path root = ScratchRoot("cyclic_shoot");
-  const fs::path kase =
-      WithProtocol(root, kMuscles +
-                             "  excitation: 0.3\n"
-                             "  movements: 2\n"
-                             "  positions:\n"
-                             "    - {name: central, range: [-15 deg, 15 deg], first: "
-                             "pronation}\n"
-                             "    - {name: lateral, range: [35 deg, 65 deg], first: "
-                             "supination}\n");
+  const auto r = RunProtocol(root, kMuscles +
+                                       "  excitation: 0.3\n"
+                                       "  movements: 2\n"
+                                       "  positions:\n"
+                                       "    - {name: central, range: [-15 deg, 15 deg], first: "
+                                       "pronation}\n"
+                                       "    - {name: lateral, range: [35 deg, 65 deg], first: "
+                                       "supination}\n");
   const fs::path out = root / "out";
-  const auto r = RunMjm("run " + kase.string() + " -o " + out.string(), root / "log");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const std::vector<Row> rows = Durations(out / "durations.csv");
   ASSERT_EQ(rows.size(), 6u);  // 3 movements per position
@@ -131,14 +141,13 @@ TEST(Cyclic, ReversalsAtTheRangeEndsAndDurationsFromTheTrajectory) {
 // torque a unit tension produces about the axis (virtual work: the path's own wrench).
 TEST(Cyclic, MomentArmsAgreeWithTheTorqueOfAUnitTension) {
   const fs::path root = ScratchRoot("cyclic_arms");
-  const fs::path kase =
-      WithProtocol(root, kMuscles +
-                             "  excitation: 0.3\n"
-                             "  movements: 1\n"
-                             "  positions:\n"
-                             "    - {name: central, range: [-15 deg, 15 deg], first: pronation}\n");
-  const fs::path out = root / "out";
-  const auto r = RunMjm("run " + kase.string() + " -o " + out.string(), root / "log");
+  const auto r =
+      RunProtocol(root, kMuscles +
+                            "  excitation: 0.3\n"
+                            "  movements: 1\n"
+                            "  positions:\n"
+                            "    - {name: central, range: [-15 deg, 15 deg], first: pronation}\n");
+  const fs::path out = root / "out", kase = root / "case.yaml";
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const mjm::CsvTable arms = mjm::ReadCsv((out / "moment_arms.csv").string(), "moment_arms.csv");
 
@@ -180,14 +189,13 @@ TEST(Cyclic, MomentArmsAgreeWithTheTorqueOfAUnitTension) {
 // The burst level is fitted so that the mean movement at a position takes the given time.
 TEST(Cyclic, BurstLevelFittedToADuration) {
   const fs::path root = ScratchRoot("cyclic_fit");
-  const fs::path kase =
-      WithProtocol(root, kMuscles +
-                             "  excitation: {fit: central, duration: 150 ms}\n"
-                             "  movements: 2\n"
-                             "  positions:\n"
-                             "    - {name: central, range: [-15 deg, 15 deg], first: pronation}\n");
+  const auto r =
+      RunProtocol(root, kMuscles +
+                            "  excitation: {fit: central, duration: 150 ms}\n"
+                            "  movements: 2\n"
+                            "  positions:\n"
+                            "    - {name: central, range: [-15 deg, 15 deg], first: pronation}\n");
   const fs::path out = root / "out";
-  const auto r = RunMjm("run " + kase.string() + " -o " + out.string(), root / "log");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   double sum = 0;
   int n = 0;
@@ -245,9 +253,7 @@ TEST(Cyclic, ShippedCaseReproducesTheReadmeTable) {
   const double readme[3][2] = {{113.8, 121.1}, {117.5, 116.5}, {103.2, 102.8}};
   for (int i = 0; i < 3; ++i) {
     ASSERT_TRUE(std::getline(in, line));
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    const std::vector<std::string> f = SplitCsvLine(line);
     ASSERT_GE(f.size(), 3u);
     EXPECT_EQ(f[0], names[i]);
     EXPECT_NEAR(std::stod(f[1]), readme[i][0], 0.06) << names[i];
