@@ -47,6 +47,7 @@ struct Protocol {
   std::string fit_position;  // non-empty: fit the level to fit_duration at this position
   double fit_duration = 0;   // [s]
   double ramp = 1e-3;        // [s]
+  bool balance = false;      // the stronger group's bursts scaled to the weaker's capacity
   int movements = 4;         // after the first
   std::vector<Position> positions;
   std::vector<Reference> reference;
@@ -55,8 +56,8 @@ struct Protocol {
 Protocol ReadProtocol(const cli::SpecReader& r, const YAML::Node& c, const CaseSpec& spec) {
   Protocol P;
   if (!c.IsMap()) r.Fail(c, "'cyclic' must be a map");
-  r.Keys(c, {"angle", "supinators", "pronators", "excitation", "ramp", "movements", "positions",
-             "reference"});
+  r.Keys(c, {"angle", "supinators", "pronators", "excitation", "balance", "ramp", "movements",
+             "positions", "reference"});
   auto body = [&](const YAML::Node& n, const char* key) {
     const std::string b = r.Str(n, key);
     for (const BodySpec& bs : spec.bodies)
@@ -101,6 +102,11 @@ Protocol ReadProtocol(const cli::SpecReader& r, const YAML::Node& c, const CaseS
       if (!(P.excitation > 0 && P.excitation <= 1))
         r.Fail(e, "'excitation' must be in (0, 1] or {fit: POSITION, duration: T}");
     }
+  }
+  if (const YAML::Node b = c["balance"]) {
+    if (!b.IsScalar() || (b.Scalar() != "true" && b.Scalar() != "false"))
+      r.Fail(b, "'balance' must be true or false");
+    P.balance = b.Scalar() == "true";
   }
   if (c["ramp"]) {
     P.ramp = r.Quantity(c["ramp"], "ramp");
@@ -244,12 +250,29 @@ struct TooWeak : std::runtime_error {
 };
 
 struct Tuned {
-  double level = 1;
-  std::vector<double> switches;   // burst switch times [s]
-  std::vector<double> reversals;  // times of the movements' ends [s]
-  std::vector<double> angles;     // angles there [rad]
-  std::vector<int> dirs;          // each movement's direction
+  double level_sup = 1, level_pro = 1;  // burst levels of the two groups
+  std::vector<double> switches;         // burst switch times [s]
+  std::vector<double> reversals;        // times of the movements' ends [s]
+  std::vector<double> angles;           // angles there [rad]
+  std::vector<int> dirs;                // each movement's direction
 };
+
+// Moment arm r = −dL/dφ [m] of a muscle about the axis (body 1's frame) through body 2's
+// origin, body 2 turned by φ from the initial pose (central differences of the path length).
+double MomentArm(const Model& model, const HillMuscle& m, int b1, int b2, const Vec3& axis,
+                 double phi) {
+  std::vector<Vec3> p0;
+  std::vector<Quat> q0;
+  for (const Body& b : model.bodies) p0.push_back(b.p_WBo0), q0.push_back(b.q_WB0);
+  const Vec3 a_W = q0[b1] * axis;
+  auto length = [&](double f) {
+    std::vector<Quat> q = q0;
+    q[b2] = Quat(Eigen::AngleAxisd(f, a_W)) * q0[b2];
+    return m.path().LengthAtPose(model, p0, q);
+  };
+  const double h = 1e-4;
+  return -(length(phi + h) - length(phi - h)) / (2 * h);
+}
 
 // Direction of movement k at a position.
 int Direction(const Position& q, int k) {
@@ -258,19 +281,50 @@ int Direction(const Position& q, int k) {
 
 class Runner {
  public:
-  Runner(const YAML::Node& base, const Protocol& P, std::string label, std::string base_dir, int b1,
-         int b2)
-      : base_(base), P_(P), label_(std::move(label)), dir_(std::move(base_dir)), b1_(b1), b2_(b2) {}
+  Runner(const YAML::Node& base, const Protocol& P, std::string label, std::string base_dir,
+         const Model& model, int b1, int b2)
+      : base_(base),
+        P_(P),
+        label_(std::move(label)),
+        dir_(std::move(base_dir)),
+        model_(model),
+        b1_(b1),
+        b2_(b2) {}
+
+  // Burst levels (supinators, pronators) at a position for the base level: with `balance`, the
+  // stronger group's level is scaled down so that both groups' capacities Σ F_max |r| at the
+  // middle of the range are equal (seed 003 after Winter & Kleweno 1993: harmonic movement
+  // needs equal torques both ways).
+  std::pair<double, double> Levels(const Position& q, double level) const {
+    if (!P_.balance) return {level, level};
+    const double mid = 0.5 * (q.lo + q.hi);
+    double cap_sup = 0, cap_pro = 0;
+    for (const auto& e : model_.elements) {
+      const auto* m = dynamic_cast<const HillMuscle*>(e.get());
+      if (!m) continue;
+      const double r = MomentArm(model_, *m, b1_, b2_, P_.axis, mid);
+      const auto in = [&](const std::vector<std::string>& g) {
+        return std::find(g.begin(), g.end(), m->name()) != g.end();
+      };
+      if (in(P_.supinators)) cap_sup += m->params().max_force * std::max(0.0, r);
+      if (in(P_.pronators)) cap_pro += m->params().max_force * std::max(0.0, -r);
+    }
+    if (!(cap_sup > 0 && cap_pro > 0))
+      throw std::runtime_error(q.name + ": 'balance': a group has no moment arm in its direction");
+    return cap_sup > cap_pro ? std::pair{level * cap_pro / cap_sup, level}
+                             : std::pair{level, level * cap_sup / cap_pro};
+  }
 
   // The case with the bursts of the given switch times and t_end.
-  YAML::Node Variant(double level, const std::vector<double>& sw, int first, double t_end,
-                     const std::string& name) const {
+  YAML::Node Variant(std::pair<double, double> levels, const std::vector<double>& sw, int first,
+                     double t_end, const std::string& name) const {
     YAML::Node root = YAML::Clone(base_);
     root.remove("cyclic");
     root["name"] = name;
     root["settings"]["t_end"] = cli::WithUnit(t_end, "s");
     // group g (+1 supinators, −1 pronators) is on during movement k when Direction(k) == g
     for (int g : {1, -1}) {
+      const double level = g > 0 ? levels.first : levels.second;
       YAML::Node pts(YAML::NodeType::Sequence);
       auto add = [&](double t, double u) {
         YAML::Node p(YAML::NodeType::Sequence);
@@ -314,7 +368,8 @@ class Runner {
   // (bracketed root of the overshoot by the Illinois method, to 0.01° or 10 µs).
   Tuned Tune(const Position& q, double level) const {
     Tuned T;
-    T.level = level;
+    const std::pair<double, double> levels = Levels(q, level);
+    T.level_sup = levels.first, T.level_pro = levels.second;
     double t0 = 0;            // start of movement k: its predecessor's reversal
     const double span = 1.6;  // longest burst tried [s]
     for (int k = 0; k <= P_.movements; ++k) {
@@ -323,7 +378,7 @@ class Runner {
       auto overshoot = [&](double s, double* t_rev) {
         std::vector<double> sw = T.switches;
         sw.push_back(s);
-        const AngleProbe p = Run(Variant(level, sw, q.first, s + 1.0, "tune"), t0, s, d);
+        const AngleProbe p = Run(Variant(levels, sw, q.first, s + 1.0, "tune"), t0, s, d);
         if (!p.found)  // no reversal: held at a limit
           return *t_rev = s + 1.0, 10.0;
         *t_rev = p.t_ext;
@@ -370,6 +425,7 @@ class Runner {
   YAML::Node base_;
   const Protocol& P_;
   std::string label_, dir_;
+  const Model& model_;
   int b1_, b2_;
 };
 
@@ -408,7 +464,7 @@ int RunCyclic(const std::string& case_path, const std::string& out_dir) {
     return kExitBadInput;
   }
   const int b1 = model.FindBody(P.body1), b2 = model.FindBody(P.body2);
-  Runner runner(root, P, case_path + " (cyclic variant)", base_dir, b1, b2);
+  Runner runner(root, P, case_path + " (cyclic variant)", base_dir, model, b1, b2);
 
   std::vector<Tuned> tuned(P.positions.size());
   double level = P.excitation;
@@ -458,8 +514,8 @@ int RunCyclic(const std::string& case_path, const std::string& out_dir) {
     const Position& q = P.positions[i];
     const Tuned& T = tuned[i];
     const double t_end = T.reversals.back() + 0.05;
-    const YAML::Node v =
-        runner.Variant(level, T.switches, q.first, t_end, spec.name + "_" + q.name);
+    const YAML::Node v = runner.Variant({T.level_sup, T.level_pro}, T.switches, q.first, t_end,
+                                        spec.name + "_" + q.name);
     const fs::path dir = fs::path(out_dir) / q.name;
     std::error_code ec;
     fs::create_directories(dir, ec);
@@ -524,6 +580,8 @@ int RunCyclic(const std::string& case_path, const std::string& out_dir) {
     positions.push_back(
         {{"name", q.name},
          {"range_deg", {q.lo / kDeg, q.hi / kDeg}},
+         {"supinator_level", T.level_sup},
+         {"pronator_level", T.level_pro},
          {"supination_ms", 1e3 * MeanDuration(T, 1)},
          {"pronation_ms", 1e3 * MeanDuration(T, -1)},
          {"movements", moves},
@@ -544,8 +602,9 @@ int RunCyclic(const std::string& case_path, const std::string& out_dir) {
       if (std::find(labels.begin(), labels.end(), k) == labels.end()) labels.push_back(k);
   for (const std::string& l : labels) table += "," + l + "_supination_ms," + l + "_pronation_ms";
   table += "\n";
-  std::printf("%s: cyclic pronation-supination, burst excitation %.4g%s\n", spec.name.c_str(),
-              level, P.fit_position.empty() ? "" : (" (fitted at " + P.fit_position + ")").c_str());
+  std::printf("%s: cyclic pronation-supination, burst excitation %.4g%s%s\n", spec.name.c_str(),
+              level, P.fit_position.empty() ? "" : (" (fitted at " + P.fit_position + ")").c_str(),
+              P.balance ? ", the stronger group balanced to the weaker at each position" : "");
   std::printf("  %-10s %18s", "position", "model sup/pro [ms]");
   for (const std::string& l : labels) std::printf(" %22s", (l + " sup/pro").c_str());
   std::printf("\n");
@@ -617,22 +676,12 @@ int RunCyclic(const std::string& case_path, const std::string& out_dir) {
     double lo = 0, hi = 0;
     for (const Position& q : P.positions) lo = std::min(lo, q.lo), hi = std::max(hi, q.hi);
     lo -= 10 * kDeg, hi += 10 * kDeg;
-    std::vector<Vec3> p0;
-    std::vector<Quat> q0;
-    for (const Body& b : model.bodies) p0.push_back(b.p_WBo0), q0.push_back(b.q_WB0);
-    const Vec3 a_W = q0[b1] * P.axis;
-    auto length = [&](const HillMuscle* m, double phi) {
-      std::vector<Quat> q = q0;
-      q[b2] = Quat(Eigen::AngleAxisd(phi, a_W)) * q0[b2];
-      return m->path().LengthAtPose(model, p0, q);
-    };
     std::vector<PlotSeries> series(ms.size());
     for (size_t j = 0; j < ms.size(); ++j) series[j] = {ms[j]->name(), {}, {}, colors[j % 5]};
     for (double deg = std::round(lo / kDeg); deg <= hi / kDeg + 1e-9; deg += 1) {
       arms_csv += Fixed(deg, 0);
       for (size_t j = 0; j < ms.size(); ++j) {
-        const double h = 1e-4;
-        const double r = -(length(ms[j], deg * kDeg + h) - length(ms[j], deg * kDeg - h)) / (2 * h);
+        const double r = MomentArm(model, *ms[j], b1, b2, P.axis, deg * kDeg);
         arms_csv += "," + Fixed(1e3 * r, 4);
         series[j].x.push_back(deg);
         series[j].y.push_back(1e3 * r);
@@ -649,6 +698,7 @@ int RunCyclic(const std::string& case_path, const std::string& out_dir) {
   j["name"] = spec.name;
   j["analysis"] = "cyclic";
   j["excitation"] = level;
+  j["balance"] = P.balance;
   if (!P.fit_position.empty())
     j["excitation_fit"] = {{"position", P.fit_position},
                            {"duration_ms", 1e3 * P.fit_duration},

@@ -265,3 +265,37 @@ TEST(Cyclic, ShippedCaseReproducesTheReadmeTable) {
   fs::remove_all(root);
 }
 #endif
+
+// balance: true — the stronger group's burst level is the weaker's times the ratio of their
+// capacities Σ F_max |r| at the middle of the range (from the reported moment arms here).
+TEST(Cyclic, BalanceScalesTheStrongerGroupByTheCapacityRatio) {
+  const fs::path root = ScratchRoot("cyclic_balance");
+  const auto r = RunProtocol(root, kMuscles +
+                                       "  excitation: 0.3\n"
+                                       "  balance: true\n"
+                                       "  movements: 1\n"
+                                       "  positions:\n"
+                                       "    - {name: lateral, range: [35 deg, 65 deg], first: "
+                                       "supination}\n");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const fs::path out = root / "out";
+  const mjm::CsvTable arms = mjm::ReadCsv((out / "moment_arms.csv").string(), "moment_arms.csv");
+  const std::vector<double>& deg = *arms.Find("angle_deg");
+  const size_t i50 = std::find(deg.begin(), deg.end(), 50.0) - deg.begin();
+  ASSERT_LT(i50, deg.size());
+  const mjm::Model model = mjm::Compile(mjm::ParseCaseFile((root / "case.yaml").string()));
+  double sup = 0, pro = 0;
+  for (const auto& e : model.elements)
+    if (const auto* m = dynamic_cast<const mjm::HillMuscle*>(e.get())) {
+      const double arm = (*arms.Find(m->name() + "_mm"))[i50];
+      (arm > 0 ? sup : pro) += m->params().max_force * std::abs(arm);
+    }
+  const nlohmann::json s = nlohmann::json::parse(Slurp(out / "summary.json"));
+  const nlohmann::json& p = s.at("positions").at(0);
+  const double weaker = std::min(sup, pro), stronger = std::max(sup, pro);
+  EXPECT_DOUBLE_EQ((sup > pro ? p.at("pronator_level") : p.at("supinator_level")).get<double>(),
+                   0.3);
+  EXPECT_NEAR((sup > pro ? p.at("supinator_level") : p.at("pronator_level")).get<double>(),
+              0.3 * weaker / stronger, 1e-4);  // moment arms to 1e-4 mm in the CSV
+  fs::remove_all(root);
+}
