@@ -81,7 +81,8 @@ Protocol ReadProtocol(const cli::SpecReader& r, const YAML::Node& c, const CaseS
     if (!l || !l.IsSequence() || l.size() == 0)
       r.Fail(l ? l : c, std::string("'") + key + "' must be a list of muscle names");
     for (const auto& m : l) {
-      const std::string name = m.as<std::string>();
+      if (!m.IsScalar()) r.Fail(m, std::string("'") + key + "': a muscle name, not a list or map");
+      const std::string name = m.Scalar();
       bool ok = false;
       for (const TissueSpec& t : spec.tissues) ok |= t.name == name && t.type == "muscle";
       if (!ok) r.Fail(m, std::string("'") + key + "': no muscle '" + name + "' in tissues");
@@ -461,6 +462,10 @@ int RunCyclic(const std::string& case_path, const std::string& out_dir) {
     return kExitBadInput;
   } catch (const cli::SpecError& e) {
     std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  } catch (const YAML::Exception& e) {  // a value of the wrong kind in the protocol
+    std::fprintf(stderr, "%s:%d:%d: cyclic: %s\n", case_path.c_str(), e.mark.line + 1,
+                 e.mark.column + 1, e.msg.c_str());
     return kExitBadInput;
   }
   const int b1 = model.FindBody(P.body1), b2 = model.FindBody(P.body2);

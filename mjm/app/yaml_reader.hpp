@@ -52,6 +52,7 @@ class SpecReader {
     return u->value;
   }
   double Quantity(const YAML::Node& n, const char* what) const {
+    if (!n.IsScalar()) Fail(n, std::string("'") + what + "' must be a number (with its unit)");
     std::string err;
     auto q = ParseQuantity(n.as<std::string>(), err);
     if (!q) Fail(n, std::string("'") + what + "': " + err);
