@@ -22,11 +22,8 @@ struct Problem {
     Eigen::VectorXd r(6 * free.size());
     for (size_t k = 0; k < free.size(); ++k) {
       const int i = free[k];
-      Vec3 F = m.gravity * m.bodies[i].mass, T = Vec3::Zero();
-      for (int c = 0; c < kNumCategories; ++c) {
-        F += d.wrench[i].f_W[c];
-        T += d.wrench[i].t_W[c];
-      }
+      Vec3 F, T;
+      NetWrench(m, d, i, F, T);
       r.segment<3>(6 * k) = F;
       r.segment<3>(6 * k + 3) = T / o.length_scale;
     }

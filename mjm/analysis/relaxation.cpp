@@ -16,11 +16,8 @@ void Residual(const Model& m, const Data& d, double& f, double& t) {
   for (size_t i = 0; i < m.bodies.size(); ++i) {
     const Body& b = m.bodies[i];
     if (b.kind != BodyKind::kFree) continue;
-    Vec3 F = m.gravity * b.mass, T = Vec3::Zero();
-    for (int c = 0; c < kNumCategories; ++c) {
-      F += d.wrench[i].f_W[c];
-      T += d.wrench[i].t_W[c];
-    }
+    Vec3 F, T;
+    NetWrench(m, d, static_cast<int>(i), F, T);
     f = std::max(f, F.norm());
     t = std::max(t, T.norm());
   }
@@ -54,11 +51,8 @@ RelaxResult Relax(const Model& model, Data& data, const RelaxOptions& opt) {
       const Body& b = model.bodies[i];
       if (b.kind != BodyKind::kFree) continue;
       const int o = b.state_offset;
-      Vec3 F = model.gravity * b.mass, T = Vec3::Zero();
-      for (int c = 0; c < kNumCategories; ++c) {
-        F += data.wrench[i].f_W[c];
-        T += data.wrench[i].t_W[c];
-      }
+      Vec3 F, T;
+      NetWrench(model, data, static_cast<int>(i), F, T);
       const Vec3 v = data.x.segment<3>(o + 7);
       const Vec3 w_W = data.kin[i].R_WB * Vec3(data.x.segment<3>(o + 10));
       power += F.dot(v) + T.dot(w_W);

@@ -195,11 +195,8 @@ void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x
       power_in -= F.dot(k.v_WBcm) + T.dot(k.w_WB);
       continue;
     }
-    Vec3 F = model.gravity * b.mass, T = Vec3::Zero();
-    for (int c = 0; c < kNumCategories; ++c) {
-      F += w.f_W[c];
-      T += w.t_W[c];
-    }
+    Vec3 F, T;
+    NetWrench(model, data, static_cast<int>(i), F, T);
     power_in += b.mass * model.gravity.dot(k.v_WBcm);
     const int o = b.state_offset;
     const Vec3 wB = x.segment<3>(o + 10);

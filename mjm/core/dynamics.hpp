@@ -19,6 +19,17 @@ void UpdateKinematics(const Model& model, Data& data, double t, const Eigen::Vec
 void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x,
               Eigen::VectorXd& xdot);
 
+// Net force [N] and torque about the centre of mass [N·m] on body i in world from the last
+// evaluation: gravity, then every wrench category (the sum Newton–Euler uses).
+inline void NetWrench(const Model& model, const Data& data, int i, Vec3& F, Vec3& T) {
+  F = model.gravity * model.bodies[i].mass;
+  T.setZero();
+  for (int c = 0; c < kNumCategories; ++c) {
+    F += data.wrench[i].f_W[c];
+    T += data.wrench[i].t_W[c];
+  }
+}
+
 // Energies of the last evaluation: kinetic of free bodies, potential of elements. [J]
 double KineticEnergy(const Model& model, const Data& data);
 double PotentialEnergy(const Model& model, const Data& data);
