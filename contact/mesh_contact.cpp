@@ -200,6 +200,10 @@ void MeshContact::Collect(const Model& m, const Data& d, int body, int other, co
     if (delta <= 0) continue;  // outside: the region ends here
     for (int nb : own.vertex_neighbours()[v])
       if (stamp[nb] != epoch_) stamp[nb] = epoch_, stack_.push_back({nb, c.face});
+    // outside the region: not an element, but the region may continue beyond it
+    if (law_.region.active &&
+        !law_.region.Contains(body == a_ ? mesh.vertices[v] : kt.R_WB.transpose() * (p_W - p_WTo)))
+      continue;
     const Vec3 n_W = kt.R_WB * c.normal;
     const Vec3 v_rel = ko.PointVelocityW(ko.R_WB.transpose() * (p_W - ko.p_WBcm)) -
                        kt.PointVelocityW(kt.R_WB.transpose() * (p_W - kt.p_WBcm));

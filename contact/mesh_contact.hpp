@@ -47,6 +47,18 @@ struct ContactLaw {
   };
   Layer layer_a, layer_b;       // of body a's and body b's surface
   Vec3 p_AoM_A = Vec3::Zero();  // point the moment is taken about, fixed in body a [m]
+  // Optional box in body a's frame [m]: only contact elements inside it count, so that one
+  // pair of bones with two articulations (radio-ulnar, tibiofemoral compartments) can be
+  // reported as two pairs.
+  struct Region {
+    bool active = false;
+    Vec3 lo_A = Vec3::Zero(), hi_A = Vec3::Zero();
+    bool Contains(const Vec3& p_A) const {
+      return !active ||
+             ((p_A.array() >= lo_A.array()).all() && (p_A.array() <= hi_A.array()).all());
+    }
+  };
+  Region region;
   // Pressure [Pa] (or force [N] for Hunt–Crossley) and its energy density [J/m²] (or energy
   // [J]) for penetration δ [m] of a layer of thickness h [m].
   double Elastic(double delta, double h) const;

@@ -28,6 +28,24 @@ double Ellipsoid(const Vec3& p, const Vec3& c, const Vec3& r) {
   return ((p - c).cwiseQuotient(r).norm() - 1) * r.minCoeff();
 }
 
+// smooth subtraction of solid g from solid f (blending radius k [m])
+double SmoothCut(double f, double g, double k) {
+  return -SmoothMin(-f, g, k);
+}
+
+// infinite cylinder along z through (cx, cy), radius r [m]: signed distance
+double CylinderZ(const Vec3& p, double cx, double cy, double r) {
+  return std::hypot(p.x() - cx, p.y() - cy) - r;
+}
+
+// cylinder along z centred at c, radius R, half-height H, edges rounded by rho [m] (exact
+// signed distance of the rounded solid)
+double RoundedDisc(const Vec3& p, const Vec3& c, double R, double H, double rho) {
+  const Vec3 q = p - c;
+  const double dr = std::hypot(q.x(), q.y()) - (R - rho), dz = std::abs(q.z()) - (H - rho);
+  return std::min(std::max(dr, dz), 0.0) + std::hypot(std::max(dr, 0.0), std::max(dz, 0.0)) - rho;
+}
+
 }  // namespace
 
 Implicit SphereShape(double r) {
@@ -42,24 +60,36 @@ Implicit CapsuleShape(double r, double L) {
 
 Implicit BoneShape(const std::string& name) {
   if (name == "ulna") {
-    // z from the distal head (0) to the olecranon (0.269 m); shaft 14 → 9 mm diameter
+    // z from the distal head (0) to the olecranon (0.269 m); shaft 14 → 9 mm diameter; the
+    // radius lies on the −x side
     return [](const Vec3& p) {
       double f = Tapered(p, Vec3(0, 0, 0.02), Vec3(0, 0, 0.24), 0.0045, 0.007);
       f = SmoothMin(f, Ellipsoid(p, Vec3(0, 0.004, 0.250), Vec3(0.012, 0.016, 0.022)),
                     0.006);  // olecranon
       f = SmoothMin(f, Ellipsoid(p, Vec3(0.0, 0.0, 0.012), Vec3(0.008, 0.008, 0.010)),
                     0.004);  // ulnar head
+      // coronoid's lateral face with the radial notch: a concave cylinder of radius 12 mm for
+      // a radial head of 11 mm centred 23.2 mm from the ulna's axis (on the pronation axis
+      // from the capitulum, 25 mm away, to the ulnar head), at the level the forearm case
+      // places it (z = 233 mm)
+      f = SmoothMin(f, Ellipsoid(p, Vec3(-0.008, 0.0, 0.233), Vec3(0.009, 0.009, 0.010)), 0.003);
+      f = SmoothCut(f, CylinderZ(p, -0.0242, 0.0, 0.012), 0.001);
       return f;
     };
   }
   if (name == "radius") {
-    // z from the distal end (0) to the radial head (0.25 m); shaft 9 → 12 mm diameter
+    // z from the distal end (0) to the radial head (0.248 m); shaft 9 → 12 mm diameter; the
+    // ulna lies on the +x side
     return [](const Vec3& p) {
       double f = Tapered(p, Vec3(0, 0, 0.03), Vec3(0, 0, 0.235), 0.006, 0.0045);
-      f = SmoothMin(f, Ellipsoid(p, Vec3(0, 0, 0.243), Vec3(0.011, 0.011, 0.006)),
-                    0.004);  // radial head
+      f = SmoothMin(f, RoundedDisc(p, Vec3(0, 0, 0.243), 0.011, 0.005, 0.002),
+                    0.003);  // radial head: a disc 22 mm across and 10 mm high
       f = SmoothMin(f, Ellipsoid(p, Vec3(0.004, 0, 0.014), Vec3(0.017, 0.011, 0.014)),
                     0.006);  // distal radius
+      // sigmoid notch on the ulnar (+x) side: concave, radius of curvature 18 mm against the
+      // ulnar head's 8 mm (Omokawa et al. 2017, J Wrist Surg 6:88), its bottom 17 mm from the
+      // radius' axis, where an ulnar head 25 mm away touches it
+      f = SmoothCut(f, CylinderZ(p, 0.035, 0.0, 0.018), 0.001);
       return f;
     };
   }

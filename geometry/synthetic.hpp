@@ -2,7 +2,9 @@
 // of an implicit function (a smooth union of primitives), deterministic for a given seed.
 //   sphere, ellipsoid, capsule: analytic surfaces (known volume and inertia)
 //   ulna, radius: tapered shafts with end bulges (olecranon / ulnar head; radial head /
-//     distal radius), lengths and diameters of an adult forearm (ulna 269 mm as in seed 000)
+//     distal radius), lengths and diameters of an adult forearm (ulna 269 mm as in seed 000),
+//     and the radio-ulnar articular notches (the ulna's radial notch, the radius' sigmoid
+//     notch) placed for bones 25 mm apart (seed 000's r2 = r4)
 #pragma once
 
 #include <functional>

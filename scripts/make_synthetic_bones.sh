@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates cases/geometry/{ulna,radius}.stl, the synthetic forearm bones: a 30 000-point
-# digitiser-like cloud per bone (implicit shaft + end bulges of geometry/synthetic.cpp,
+# digitiser-like cloud per bone (implicit shaft, end bulges and radio-ulnar notches of geometry/synthetic.cpp,
 # 0.05 mm Gaussian noise, 1 % outliers, fixed seeds, coordinates in mm) reconstructed by
-# `mjm mesh reconstruct` and remeshed at 2 mm edges. Needs a built ./build/bin/mjm.
+# `mjm mesh reconstruct` and remeshed at 1 mm edges (the radio-ulnar contact patches are a few mm
+# across). Needs a built ./build/bin/mjm.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mjm=./build/bin/mjm
@@ -10,7 +11,7 @@ tmp=$(mktemp -d)
 seed=11
 for bone in ulna radius; do
   "$mjm" mesh synth "$bone" -o "$tmp/$bone.xyz" --points 30000 --noise 0.05mm --outliers 1 --seed $seed --unit mm
-  "$mjm" mesh reconstruct "$tmp/$bone.xyz" --unit mm --edge 2mm -q -o "cases/geometry/$bone.stl"
+  "$mjm" mesh reconstruct "$tmp/$bone.xyz" --unit mm --edge 1mm -q -o "cases/geometry/$bone.stl"
   seed=$((seed + 1))
 done
 rm -rf "$tmp"

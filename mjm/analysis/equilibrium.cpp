@@ -14,6 +14,8 @@ struct Problem {
   const EquilibriumOptions& o;
   std::vector<int> free;  // body indices
   long evaluations = 0;
+  bool by_step = false;                            // the last Newton call ended on the step
+  double step_translation = 0, step_rotation = 0;  // its last full Newton step [m], [rad]
 
   // Residual r = (F, T/L) per free body at state x.
   Eigen::VectorXd Residual(const Eigen::VectorXd& x) {
@@ -59,6 +61,7 @@ struct Problem {
   bool Newton(Eigen::VectorXd& x, const Eigen::VectorXd& shift, double f_tol, double t_tol,
               int max_iterations, int& iterations) {
     const int n = static_cast<int>(shift.size());
+    by_step = false;
     Eigen::VectorXd G = Residual(x) - shift;
     Eigen::MatrixXd J(n, n);
     for (int it = 0;; ++it) {
@@ -75,6 +78,16 @@ struct Problem {
       }
       const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J);
       const Eigen::VectorXd newton = -qr.solve(G);
+      step_translation = step_rotation = 0;
+      for (size_t k = 0; k < free.size(); ++k) {
+        step_translation = std::max(step_translation, newton.segment<3>(6 * k).norm());
+        step_rotation = std::max(step_rotation, newton.segment<3>(6 * k + 3).norm());
+      }
+      if (step_translation < o.step_translation_tol && step_rotation < o.step_rotation_tol) {
+        x = Moved(x, newton);  // the linearised equilibrium, within the step tolerance
+        by_step = true;
+        return true;
+      }
       const double scale = J.colwise().norm().maxCoeff();
       bool accepted = false;
       double mu = 1e-8;
@@ -156,8 +169,13 @@ EquilibriumResult SolveEquilibrium(const Model& model, Data& data, const Equilib
   data.x = x;
   const Eigen::VectorXd r = P.Residual(x);  // leaves data evaluated at the solution
   P.Largest(r, res.residual_force, res.residual_torque);
+  res.by_step = lambda == 1 && P.by_step &&
+                !(res.residual_force < o.force_tol && res.residual_torque < o.torque_tol);
   res.converged =
-      lambda == 1 && res.residual_force < o.force_tol && res.residual_torque < o.torque_tol;
+      lambda == 1 &&
+      (P.by_step || (res.residual_force < o.force_tol && res.residual_torque < o.torque_tol));
+  res.step_translation = P.step_translation;
+  res.step_rotation = P.step_rotation;
   res.evaluations = P.evaluations;
   return res;
 }

@@ -23,6 +23,10 @@ struct EquilibriumOptions {
   double h_translation = 1e-8;  // finite-difference steps [m]
   double h_rotation = 1e-8;     // [rad]
   double max_translation = 2e-3, max_rotation = 0.05;  // largest step per iteration [m], [rad]
+  // Also converged when the Newton step moves no body by more than these (0: off) — for
+  // residuals with a floor, e.g. mesh contact, where a vertex changing its closest face
+  // changes the force by a small jump that no pose removes [m], [rad]
+  double step_translation_tol = 0, step_rotation_tol = 0;
 };
 
 struct EquilibriumResult {
@@ -30,6 +34,8 @@ struct EquilibriumResult {
   int iterations = 0;
   long evaluations = 0;
   double residual_force = 0, residual_torque = 0;  // largest over the free bodies [N], [N·m]
+  bool by_step = false;  // converged by the step criterion (the residual is above tolerance)
+  double step_translation = 0, step_rotation = 0;  // the last Newton step's largest [m], [rad]
 };
 
 // Moves data's free bodies (from their current state) to static equilibrium; velocities set to

@@ -110,7 +110,7 @@ int CmdRun(const RunOptions& opt) {
     spec = ParseCaseFile(opt.case_path);
     if (!spec.surrogate.present) {
       model = Compile(spec);
-      est = CheckStability(spec, model, warnings);
+      if (!spec.statics.present) est = CheckStability(spec, model, warnings);
     }
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
@@ -118,10 +118,10 @@ int CmdRun(const RunOptions& opt) {
   }
 
   // Output folder: never mix two runs' files.
-  const char* run_files[] = {"summary.json",      "bodies.csv", "tissues.csv",
-                             "contacts.csv",      "vtk",        "surrogate.csv",
-                             "displacements.svg", "angles.svg", "checkpoint.json",
-                             "durations.csv",     "table3.csv", "moment_arms.csv"};
+  const char* run_files[] = {
+      "summary.json",  "bodies.csv",        "tissues.csv", "contacts.csv",    "vtk",
+      "surrogate.csv", "displacements.svg", "angles.svg",  "checkpoint.json", "durations.csv",
+      "table3.csv",    "moment_arms.csv",   "static.csv",  "static.svg"};
   std::error_code ec;
   if (fs::exists(opt.out_dir, ec) && !fs::is_directory(opt.out_dir, ec)) {
     std::fprintf(stderr, "%s: exists and is not a folder\n", opt.out_dir.c_str());
@@ -147,6 +147,8 @@ int CmdRun(const RunOptions& opt) {
         throw std::runtime_error("a surrogate case is solved in closed form: nothing to resume");
       if (spec.cyclic)
         throw std::runtime_error("a cyclic protocol is tuned afresh each time: nothing to resume");
+      if (spec.statics.present)
+        throw std::runtime_error("a static analysis is solved afresh each time: nothing to resume");
       resume = ReadCheckpoint(checkpoint_path);
       if (resume.case_digest != digest || resume.num_states != model.num_states)
         throw std::runtime_error(checkpoint_path + " was written for another case, or " +
@@ -180,6 +182,7 @@ int CmdRun(const RunOptions& opt) {
 
   if (spec.surrogate.present) return RunSurrogate(spec, opt.out_dir);
   if (spec.cyclic) return RunCyclic(opt.case_path, opt.out_dir);
+  if (spec.statics.present) return RunStatic(spec, model, opt.out_dir, opt.quiet);
 
   const bool show_progress = !opt.quiet && isatty(STDERR_FILENO);
   const auto wall0 = std::chrono::steady_clock::now();

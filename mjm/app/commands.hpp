@@ -69,6 +69,9 @@ int CmdDiagnose(const DiagnoseOptions& opt);
 int CmdSweepGather(const SweepOptions& opt);
 // A surrogate case (closed-form analysis, `surrogate:` in the case file) into out_dir.
 int RunSurrogate(const CaseSpec& spec, const std::string& out_dir);
+// `mjm run` on a case with a `static:` section (static_command.cpp): equilibria along the
+// drivers' time functions.
+int RunStatic(const CaseSpec& spec, const Model& model, const std::string& out_dir, bool quiet);
 // `mjm run` on a case with a `cyclic:` protocol (cyclic.cpp).
 int RunCyclic(const std::string& case_path, const std::string& out_dir);
 

@@ -31,6 +31,10 @@ struct GeometrySpec {
   double unit = 1.0;              // [m per file unit]
   std::optional<double> density;  // [kg/m³]: mass properties from the geometry
   double edge = 0;                // remeshing edge for point clouds [m]; 0: default
+  // placement of the file's coordinates M in the body frame B: p_B = R_BM (scale ⊙ p_M) + p_BM
+  Vec3 scale = Vec3::Ones();            // per file axis, > 0 (seed 001 Appendix A scaling)
+  Vec3 position = Vec3::Zero();         // p_BM [m]
+  Quat orientation = Quat::Identity();  // R_BM
   Mark mark;
 };
 
@@ -164,6 +168,25 @@ struct SurrogateSpec {
   bool fit_gap0 = false;
 };
 
+// A quasi-static analysis instead of a time integration (`static:`): an equilibrium of the free
+// bodies at each t_k = k t_end / steps (k = 0 … steps), drivers, prescribed motions and loads
+// evaluated at t_k, each solved by Newton's method (mjm/analysis/equilibrium.hpp) from the last.
+struct StaticSpec {
+  bool present = false;
+  Mark mark;
+  int steps = 10;
+  double force_tol = 1e-6;   // [N]
+  double torque_tol = 1e-8;  // [N·m]
+  int max_iterations = 100;
+  // also converged when the Newton step is below both (0: off), see EquilibriumOptions
+  double translation_tol = 0;  // [m]
+  double rotation_tol = 0;     // [rad]
+  // the swept variable for plots and summary.json: x_k = from + (to − from) k / steps
+  std::string abscissa_label = "t [s]";
+  double abscissa_from = 0, abscissa_to = 0;
+  bool has_abscissa = false;
+};
+
 struct CaseSpec {
   std::string file;  // as given by the user
   std::string name, description;
@@ -178,6 +201,7 @@ struct CaseSpec {
   std::vector<ContactSpec> contacts;
   SurrogateSpec surrogate;
   bool cyclic = false;  // the case has a `cyclic:` protocol (mjm run tunes and runs it)
+  StaticSpec statics;   // `static:`: mjm run solves equilibria instead of integrating
 };
 
 // Reads a case file. Throws InputError with file:line:col on any problem.

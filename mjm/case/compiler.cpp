@@ -115,6 +115,8 @@ Model Compile(const CaseSpec& spec) {
           mesh = geometry::ReadMesh(g.path, g.unit);
         }
         mesh.source = g.file;
+        const Mat3 R_BM = g.orientation.toRotationMatrix();
+        for (Vec3& v : mesh.vertices) v = R_BM * g.scale.cwiseProduct(v) + g.position;
         // a bone is between a millimetre and a metre: anything else is a unit mistake
         Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
         for (const Vec3& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);

@@ -487,7 +487,8 @@ BodySpec ParseBody(const Reader& r, const YAML::Node& n, size_t i) {
                              : BodyKind::kPrescribed;
   if (const YAML::Node g = n["geometry"]) {
     r.RequireMap(g, p, "'geometry'");
-    r.CheckKeys(g, p, {"mesh", "points", "unit", "density", "edge"});
+    r.CheckKeys(g, p,
+                {"mesh", "points", "unit", "density", "edge", "scale", "position", "orientation"});
     GeometrySpec gs;
     gs.mark = MarkOf(g);
     if (g["mesh"] && g["points"]) r.Fail(g, p, "'geometry' takes either 'mesh' or 'points'");
@@ -506,6 +507,14 @@ BodySpec ParseBody(const Reader& r, const YAML::Node& n, size_t i) {
     }
     if (g["density"]) gs.density = r.Positive(g["density"], dim::kDensity, p, "geometry.density");
     if (g["edge"]) gs.edge = r.Positive(g["edge"], dim::kLength, p, "geometry.edge");
+    if (g["scale"]) {
+      gs.scale = r.Vector3(g["scale"], dim::kNone, p, "geometry.scale");
+      if (!(gs.scale.minCoeff() > 0))
+        r.Fail(g["scale"], p, "'geometry.scale' needs three positive factors");
+    }
+    if (g["position"]) gs.position = r.Vector3(g["position"], dim::kLength, p, "geometry.position");
+    if (g["orientation"])
+      gs.orientation = r.Orientation(g["orientation"], p, "geometry.orientation");
     if (gs.density && (n["mass"] || n["inertia"] || n["com"]))
       r.Fail(g, p,
              "mass, com and inertia come from the geometry when 'density' is given; remove them or "
@@ -1024,7 +1033,7 @@ ContactSpec ParseContact(const Reader& r, const YAML::Node& n, size_t i) {
   r.CheckKeys(n, p,
               {"name", "body1", "body2", "law", "stiffness", "youngs_modulus", "poisson",
                "thickness", "thickness1", "thickness2", "radius", "dissipation", "friction",
-               "slip_velocity", "moment_point"});
+               "slip_velocity", "moment_point", "region"});
   c.name = r.String(r.Required(n, "name", p), p, "name");
   c.body1 = Ref(r, n, "body1", p);
   c.body2 = Ref(r, n, "body2", p);
@@ -1053,6 +1062,15 @@ ContactSpec ParseContact(const Reader& r, const YAML::Node& n, size_t i) {
     if (!L.UsesThickness() && n[k])
       r.Fail(n[k], p, std::string("'") + k + "' is for the elastic-foundation laws");
   if (n["moment_point"]) L.p_AoM_A = r.Vector3(n["moment_point"], dim::kLength, p, "moment_point");
+  if (const YAML::Node g = n["region"]) {  // a box in body1's frame
+    r.RequireMap(g, p, "'region'");
+    r.CheckKeys(g, p, {"min", "max"});
+    L.region.active = true;
+    L.region.lo_A = r.Vector3(r.Required(g, "min", p), dim::kLength, p, "region.min");
+    L.region.hi_A = r.Vector3(r.Required(g, "max", p), dim::kLength, p, "region.max");
+    if (!(L.region.hi_A.array() > L.region.lo_A.array()).all())
+      r.Fail(g, p, "'region' needs max > min in every coordinate");
+  }
   if (L.kind == K::kElasticFoundation || L.kind == K::kElasticFoundationNonlinear) {
     L.youngs_modulus =
         r.Positive(r.Required(n, "youngs_modulus", p), Dimension{1, -1, -2}, p, "youngs_modulus");
@@ -1152,6 +1170,42 @@ void ParseSurrogate(const Reader& r, const YAML::Node& n, CaseSpec& spec) {
   }
 }
 
+void ParseStatic(const Reader& r, const YAML::Node& n, CaseSpec& spec) {
+  const std::string p = "static";
+  r.RequireMap(n, p, "'static'");
+  r.CheckKeys(n, p,
+              {"steps", "force_tol", "torque_tol", "translation_tol", "rotation_tol",
+               "max_iterations", "abscissa"});
+  if (spec.cyclic) r.Fail(n, p, "a case is either a cyclic protocol or a static analysis");
+  StaticSpec& S = spec.statics;
+  S.present = true;
+  S.mark = MarkOf(n);
+  auto count = [&](const char* key, int lo) {
+    const double v = r.Quantity(n[key], dim::kNone, p, key);
+    if (!(v >= lo && v <= 1e6 && v == std::floor(v)))
+      r.Fail(n[key], p,
+             std::string("'") + key + "' must be a whole number >= " + std::to_string(lo));
+    return static_cast<int>(v);
+  };
+  if (n["steps"]) S.steps = count("steps", 1);
+  if (n["max_iterations"]) S.max_iterations = count("max_iterations", 1);
+  if (n["force_tol"]) S.force_tol = r.Positive(n["force_tol"], dim::kForce, p, "force_tol");
+  if (n["torque_tol"]) S.torque_tol = r.Positive(n["torque_tol"], dim::kTorque, p, "torque_tol");
+  if (n["translation_tol"] || n["rotation_tol"]) {
+    S.translation_tol =
+        r.Positive(r.Required(n, "translation_tol", p), dim::kLength, p, "translation_tol");
+    S.rotation_tol = r.Positive(r.Required(n, "rotation_tol", p), dim::kNone, p, "rotation_tol");
+  }
+  if (const YAML::Node a = n["abscissa"]) {
+    r.RequireMap(a, p, "'abscissa'");
+    r.CheckKeys(a, p, {"label", "from", "to"});
+    S.has_abscissa = true;
+    S.abscissa_label = r.String(r.Required(a, "label", p), p, "abscissa.label");
+    S.abscissa_from = r.Quantity(r.Required(a, "from", p), dim::kNone, p, "abscissa.from");
+    S.abscissa_to = r.Quantity(r.Required(a, "to", p), dim::kNone, p, "abscissa.to");
+  }
+}
+
 CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
   Reader r(file, base_dir);
   CaseSpec spec;
@@ -1160,7 +1214,7 @@ CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::s
   r.RequireMap(root, "", "the case file");
   r.CheckKeys(root, "",
               {"mjm", "name", "description", "gravity", "settings", "output", "bodies", "tissues",
-               "loads", "poses", "contacts", "surrogate", "diagnose_effects", "cyclic"});
+               "loads", "poses", "contacts", "surrogate", "diagnose_effects", "cyclic", "static"});
   // `diagnose_effects:` is the user's own candidate effects for mjm diagnose (read there) and
   // `cyclic:` the protocol of a cyclic-movement study (read by mjm run, cyclic.cpp); neither is
   // part of the model
@@ -1184,6 +1238,7 @@ CaseSpec ParseRoot(const YAML::Node& root, const std::string& file, const std::s
   spec.tissues = ParseList<TissueSpec>(r, root["tissues"], "tissues", ParseTissue);
   spec.loads = ParseList<LoadSpec>(r, root["loads"], "loads", ParseLoad);
   spec.contacts = ParseList<ContactSpec>(r, root["contacts"], "contacts", ParseContact);
+  if (const YAML::Node sn = root["static"]) ParseStatic(r, sn, spec);
   if (const YAML::Node pn = root["poses"]) {
     r.RequireMap(pn, "poses", "'poses'");
     for (const auto& kv : pn) {

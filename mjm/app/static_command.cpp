@@ -1,0 +1,157 @@
+// `mjm run` on a case with a `static:` section: a quasi-static sweep. At each t_k = k t_end / N
+// the drivers, prescribed motions and loads are evaluated at t_k and the free bodies are moved
+// to equilibrium (Newton, mjm/analysis/equilibrium.hpp) from the previous one; every
+// equilibrium is one row of the standard bodies.csv / tissues.csv / contacts.csv (t = t_k).
+// Also static.csv (per step: abscissa, convergence, residuals), static.svg (each contact pair's
+// force, else each tissue's force, against the abscissa) and summary.json.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "mjm/analysis/equilibrium.hpp"
+#include "mjm/app/commands.hpp"
+#include "mjm/case/case_spec.hpp"
+#include "mjm/core/dynamics.hpp"
+#include "mjm/core/format.hpp"
+#include "mjm/io/svg_plot.hpp"
+#include "mjm/io/writers.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mjm {
+
+int RunStatic(const CaseSpec& spec, const Model& model, const std::string& out_dir, bool quiet) {
+  const StaticSpec& S = spec.statics;
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double t_end = model.settings.t_end;
+  auto abscissa = [&](int k) {
+    const double f = static_cast<double>(k) / S.steps;
+    return S.has_abscissa ? S.abscissa_from + f * (S.abscissa_to - S.abscissa_from) : f * t_end;
+  };
+  // the channels plotted: every contact pair's force, or without contacts every tissue's
+  std::vector<std::string> plotted;
+  for (const auto& e : model.elements)
+    if (e->type() == "contact") plotted.push_back(e->name() + ".f");
+  if (plotted.empty())
+    for (const auto& e : model.elements)
+      for (const std::string& c : e->OutputNames())
+        if (c == "force") plotted.push_back(e->name() + ".force");
+  nlohmann::json steps = nlohmann::json::array();
+  std::string csv = "step,t," + S.abscissa_label +
+                    ",converged,by_step,iterations,evaluations,residual_force,residual_torque,"
+                    "step_translation,step_rotation\n";
+  Plot plot;
+  plot.title = (model.name.empty() ? spec.file : model.name) + ": quasi-static sweep";
+  plot.x_label = S.abscissa_label;
+  plot.y_label = plotted.empty() || plotted[0].ends_with(".f") ? "contact force [N]" : "force [N]";
+  const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
+  for (size_t i = 0; i < plotted.size(); ++i) {
+    PlotSeries ps;
+    ps.label = plotted[i];
+    ps.color = colors[i % 6];
+    ps.markers = true;
+    plot.series.push_back(ps);
+  }
+  std::string status = "completed", message;
+  int solved = 0;
+  try {
+    ChannelPicker picker(model, plotted);
+    std::vector<double> values(plotted.size());
+    Data data(model);
+    InitializeState(model, data);
+    CsvRunWriter writer(model, out_dir);
+    for (int k = 0; k <= S.steps; ++k) {
+      const double t = t_end * k / S.steps;
+      EquilibriumOptions eo;
+      eo.time = t;
+      eo.force_tol = S.force_tol;
+      eo.torque_tol = S.torque_tol;
+      eo.max_iterations = S.max_iterations;
+      eo.step_translation_tol = S.translation_tol;
+      eo.step_rotation_tol = S.rotation_tol;
+      const EquilibriumResult er = SolveEquilibrium(model, data, eo);
+      data.t = t;
+      Evaluate(model, data, t, data.x, data.xdot);  // outputs of the state solved for
+      steps.push_back({{"step", k},
+                       {"t", t},
+                       {"abscissa", abscissa(k)},
+                       {"converged", er.converged},
+                       {"iterations", er.iterations},
+                       {"evaluations", er.evaluations},
+                       {"residual_force", er.residual_force},
+                       {"residual_torque", er.residual_torque},
+                       {"converged_by_step", er.by_step},
+                       {"step_translation", er.step_translation},
+                       {"step_rotation", er.step_rotation}});
+      csv += std::to_string(k) + "," + FormatNumber(t, 10) + "," + FormatNumber(abscissa(k), 10) +
+             "," + (er.converged ? "1" : "0") + "," + (er.by_step ? "1" : "0") + "," +
+             std::to_string(er.iterations) + "," + std::to_string(er.evaluations) + "," +
+             FormatNumber(er.residual_force, 4) + "," + FormatNumber(er.residual_torque, 4) + "," +
+             FormatNumber(er.step_translation, 4) + "," + FormatNumber(er.step_rotation, 4) + "\n";
+      if (!quiet)
+        std::fprintf(stderr, "  step %d/%d  %s = %.6g  %s in %d iterations, |F| %.2g N\n", k,
+                     S.steps, S.abscissa_label.c_str(), abscissa(k),
+                     er.converged ? "converged" : "NOT converged", er.iterations,
+                     er.residual_force);
+      if (!er.converged) {  // a row that is not an equilibrium is not written
+        status = "failed";
+        message = "no equilibrium at step " + std::to_string(k) + " (t = " + FormatNumber(t, 6) +
+                  " s): largest residual " + FormatNumber(er.residual_force, 4) + " N, " +
+                  FormatNumber(er.residual_torque, 4) + " N·m after " +
+                  std::to_string(er.iterations) + " iterations";
+        break;
+      }
+      ++solved;
+      writer.Sample(model, data);
+      picker.Pick(model, data, values);
+      for (size_t i = 0; i < values.size(); ++i) {
+        plot.series[i].x.push_back(abscissa(k));
+        plot.series[i].y.push_back(values[i]);
+      }
+    }
+    writer.Finish();
+    WriteFileAtomic((fs::path(out_dir) / "static.csv").string(), csv);
+    WriteFileAtomic((fs::path(out_dir) / "static.svg").string(), RenderSvg(plot));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", out_dir.c_str(), e.what());
+    return kExitBadInput;
+  }
+  if (status == "completed") message = std::to_string(solved) + " equilibria";
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  nlohmann::json j;
+  j["case"] = spec.file;
+  j["name"] = model.name;
+  j["analysis"] = "static";
+  j["status"] = status;
+  j["message"] = message;
+  j["abscissa"] = S.abscissa_label;
+  j["steps"] = steps;
+  j["wall_s"] = wall;
+  j["outputs"] = {"bodies.csv", "tissues.csv", "static.csv", "static.svg"};
+  for (const auto& e : model.elements)
+    if (e->type() == "contact") {
+      j["outputs"].push_back("contacts.csv");
+      break;
+    }
+  try {
+    WriteFileAtomic((fs::path(out_dir) / "summary.json").string(), j.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  }
+  std::printf("%s: %s — %s, wall %.3g s\n",
+              model.name.empty() ? spec.file.c_str() : model.name.c_str(), status.c_str(),
+              message.c_str(), wall);
+  std::printf("  outputs: %s/{summary.json, bodies.csv, tissues.csv, static.csv, static.svg%s}\n",
+              out_dir.c_str(),
+              plotted.size() && plotted[0].ends_with(".f") ? ", contacts.csv" : "");
+  if (status == "failed") {
+    std::fprintf(stderr, "%s: static analysis failed: %s\n", spec.file.c_str(), message.c_str());
+    return kExitRunFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace mjm
