@@ -41,7 +41,7 @@ mjm_test(test_case
   case/test_parser.cpp)
 target_compile_definitions(test_case PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mjm_test(test_app app/test_cli.cpp app/test_checkpoint.cpp app/test_sweep.cpp app/test_diagnose.cpp
-  app/test_calibrate.cpp app/test_cyclic.cpp)
+  app/test_calibrate.cpp app/test_cyclic.cpp app/test_static.cpp)
 target_compile_definitions(test_app PRIVATE MJM_EXE="$<TARGET_FILE:mjm>" MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_app PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_app mjm)

@@ -83,7 +83,11 @@ struct Problem {
         step_translation = std::max(step_translation, newton.segment<3>(6 * k).norm());
         step_rotation = std::max(step_rotation, newton.segment<3>(6 * k + 3).norm());
       }
-      if (step_translation < o.step_translation_tol && step_rotation < o.step_rotation_tol) {
+      // only a step that solves the linearised equations counts: with a singular Jacobian
+      // (a body nothing holds) the least-squares step is small but leaves the residual
+      const bool solves = (J * newton + G).norm() <= 1e-6 * G.norm();
+      if (solves && step_translation < o.step_translation_tol &&
+          step_rotation < o.step_rotation_tol) {
         x = Moved(x, newton);  // the linearised equilibrium, within the step tolerance
         by_step = true;
         return true;

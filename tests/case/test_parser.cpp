@@ -344,8 +344,9 @@ TEST(CaseParser, BodyMassPropertiesFromItsMesh) {
   const Body& b = m.bodies[0];
   ASSERT_TRUE(b.mesh);
   EXPECT_GT(b.mesh->faces.size(), 1000u);
-  // the shipped synthetic ulna: 42.37 cm³ (mjm mesh props), so about 78.4 g at 1850 kg/m³
-  EXPECT_NEAR(b.mass, 1850 * 42.368e-6, 1e-4);
+  // the shipped synthetic ulna: 44.02 cm³ (mjm mesh props cases/geometry/ulna.stl --unit mm),
+  // so about 81.4 g at 1850 kg/m³
+  EXPECT_NEAR(b.mass, 1850 * 44.0199e-6, 1e-4);
   EXPECT_NEAR(b.p_BoBcm_B.z(), 0.179, 0.002);  // the heavy olecranon end pulls the COM proximal
   EXPECT_GT(b.I_Bcm_B(0, 0), 50 * b.I_Bcm_B(2, 2));  // a long thin bone
   EXPECT_EQ(ErrorIn(kMeshBody + "    mass: 1 kg\n", std::string(MJM_SOURCE_DIR) + "/cases"),
@@ -485,6 +486,51 @@ TEST(CaseParser, PenaltyJointsAndTheirErrors) {
             "case.yaml:6:5: tissues[0] 'j': missing required key 'rotational_stiffness'");
 }
 
+// A mesh placed in its body frame (scale, then rotate, then shift); a contact region; a static
+// analysis: the keys land in the model, and their bad values are one line each.
+TEST(CaseParser, MeshPlacementContactRegionAndStaticSection) {
+  const std::string dir = std::string(MJM_SOURCE_DIR) + "/cases";
+  const std::string base =
+      "settings: {t_end: 1 s, integrator: rk4, dt: 1 ms}\n"                    // 1
+      "static: {steps: 4, translation_tol: 1 um, rotation_tol: 0.01 deg}\n"    // 2
+      "bodies:\n"                                                              // 3
+      "  - name: bone\n"                                                       // 4
+      "    mass: 1 kg\n"                                                       // 5
+      "    inertia: [1e-3, 1e-3, 1e-3]\n"                                      // 6
+      "    geometry: {mesh: geometry/ulna.stl, unit: mm, scale: [1, 1, 2],\n"  // 7
+      "               orientation: {axis: [1, 0, 0], angle: -90 deg}, position: [0, -1 m, 0]}\n"
+      "  - {name: other, type: fixed, geometry: {mesh: geometry/radius.stl, unit: mm}}\n"
+      "contacts:\n"                                                               // 10
+      "  - {name: c, body1: bone, body2: other, law: penalty, stiffness: 1e9,\n"  // 11
+      "     region: {min: [0, 0, 0], max: [1 mm, 1 mm, 1 mm]}}\n";                // 12
+  const CaseSpec spec = ParseCaseString(base, "case.yaml", dir);
+  EXPECT_TRUE(spec.statics.present);
+  EXPECT_EQ(spec.statics.steps, 4);
+  EXPECT_DOUBLE_EQ(spec.statics.translation_tol, 1e-6);
+  EXPECT_TRUE(spec.contacts[0].law.region.active);
+  const Model m = Compile(spec);
+  // against the file as it is: doubled along z, z turned onto y and y onto −z, 1 m down
+  const Model raw = Compile(ParseCaseString(
+      Replace(base,
+              "scale: [1, 1, 2],\n               orientation: {axis: [1, 0, 0], angle: -90 "
+              "deg}, position: [0, -1 m, 0]",
+              ""),
+      "case.yaml", dir));
+  const auto& v0 = raw.bodies[0].mesh->vertices;
+  const auto& v1 = m.bodies[0].mesh->vertices;
+  ASSERT_EQ(v0.size(), v1.size());
+  for (size_t i = 0; i < v0.size(); i += 97)
+    EXPECT_LT((v1[i] - Vec3(v0[i].x(), 2 * v0[i].z() - 1, -v0[i].y())).norm(), 1e-12);
+  EXPECT_EQ(ErrorIn(Replace(base, "scale: [1, 1, 2]", "scale: [1, 0, 2]"), dir),
+            "case.yaml:7:58: bodies[0] 'bone': 'geometry.scale' needs three positive factors");
+  EXPECT_EQ(ErrorIn(Replace(base, "max: [1 mm, 1 mm, 1 mm]", "max: [1 mm, 0, 1 mm]"), dir),
+            "case.yaml:12:14: contacts[0] 'c': 'region' needs max > min in every coordinate");
+  EXPECT_EQ(ErrorIn(Replace(base, "steps: 4", "steps: 2.5"), dir),
+            "case.yaml:2:17: static: 'steps' must be a whole number >= 1");
+  EXPECT_EQ(ErrorIn(Replace(base, "translation_tol: 1 um, ", ""), dir),
+            "case.yaml:2:9: static: missing required key 'translation_tol'");
+}
+
 TEST(CaseParser, MeshInWrongUnitsOrSelfIntersectingIsRefused) {
   const std::string dir = std::string(MJM_SOURCE_DIR) + "/cases";
   const std::string base =
@@ -493,7 +539,7 @@ TEST(CaseParser, MeshInWrongUnitsOrSelfIntersectingIsRefused) {
       "  - {name: bone, type: fixed, geometry: {mesh: MESH}}\n";    // 3
   // cases/geometry/ulna.stl is in mm: read as metres it is 269 m long
   EXPECT_EQ(ErrorIn(Replace(base, "MESH", "geometry/ulna.stl"), dir),
-            "case.yaml:3:41: bodies[0] 'bone': geometry: geometry/ulna.stl: is 269.9 m across in "
+            "case.yaml:3:41: bodies[0] 'bone': geometry: geometry/ulna.stl: is 270 m across in "
             "the case's units: is 'geometry.unit' right? (mm: unit: mm)");
   EXPECT_NO_THROW(Compile(
       ParseCaseString(Replace(base, "MESH", "geometry/ulna.stl, unit: mm"), "case.yaml", dir)));
