@@ -4,6 +4,7 @@
 // equilibrium is one row of the standard bodies.csv / tissues.csv / contacts.csv (t = t_k).
 // Also static.csv (per step: abscissa, convergence, residuals), static.svg (each contact pair's
 // force, else each tissue's force, against the abscissa) and summary.json.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -38,7 +39,9 @@ int RunStatic(const CaseSpec& spec, const Model& model, const std::string& out_d
       for (const std::string& c : e->OutputNames())
         if (c == "force") plotted.push_back(e->name() + ".force");
   nlohmann::json steps = nlohmann::json::array();
-  std::string csv = "step,t," + S.abscissa_label +
+  std::string header_label = S.abscissa_label;  // one CSV cell
+  std::replace(header_label.begin(), header_label.end(), ',', ';');
+  std::string csv = "step,t," + header_label +
                     ",converged,by_step,iterations,evaluations,residual_force,residual_torque,"
                     "step_translation,step_rotation\n";
   Plot plot;
