@@ -53,9 +53,8 @@ struct ContactLaw {
   struct Region {
     bool active = false;
     Vec3 lo_A = Vec3::Zero(), hi_A = Vec3::Zero();
-    bool Contains(const Vec3& p_A) const {
-      return !active ||
-             ((p_A.array() >= lo_A.array()).all() && (p_A.array() <= hi_A.array()).all());
+    bool Contains(const Vec3& p_A) const {  // inside the box (callers check `active`)
+      return (p_A.array() >= lo_A.array()).all() && (p_A.array() <= hi_A.array()).all();
     }
   };
   Region region;

@@ -34,7 +34,8 @@ int RunStatic(const CaseSpec& spec, const Model& model, const std::string& out_d
   std::vector<std::string> plotted;
   for (const auto& e : model.elements)
     if (e->type() == "contact") plotted.push_back(e->name() + ".f");
-  if (plotted.empty())
+  const bool has_contacts = !plotted.empty();
+  if (!has_contacts)
     for (const auto& e : model.elements)
       for (const std::string& c : e->OutputNames())
         if (c == "force") plotted.push_back(e->name() + ".force");
@@ -47,7 +48,7 @@ int RunStatic(const CaseSpec& spec, const Model& model, const std::string& out_d
   Plot plot;
   plot.title = (model.name.empty() ? spec.file : model.name) + ": quasi-static sweep";
   plot.x_label = S.abscissa_label;
-  plot.y_label = plotted.empty() || plotted[0].ends_with(".f") ? "contact force [N]" : "force [N]";
+  plot.y_label = has_contacts ? "contact force [N]" : "force [N]";
   const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
   for (size_t i = 0; i < plotted.size(); ++i) {
     PlotSeries ps;
@@ -73,9 +74,9 @@ int RunStatic(const CaseSpec& spec, const Model& model, const std::string& out_d
       eo.max_iterations = S.max_iterations;
       eo.step_translation_tol = S.translation_tol;
       eo.step_rotation_tol = S.rotation_tol;
+      // leaves data evaluated at the state it reached, at time t
       const EquilibriumResult er = SolveEquilibrium(model, data, eo);
       data.t = t;
-      Evaluate(model, data, t, data.x, data.xdot);  // outputs of the state solved for
       steps.push_back({{"step", k},
                        {"t", t},
                        {"abscissa", abscissa(k)},
@@ -133,11 +134,7 @@ int RunStatic(const CaseSpec& spec, const Model& model, const std::string& out_d
   j["steps"] = steps;
   j["wall_s"] = wall;
   j["outputs"] = {"bodies.csv", "tissues.csv", "static.csv", "static.svg"};
-  for (const auto& e : model.elements)
-    if (e->type() == "contact") {
-      j["outputs"].push_back("contacts.csv");
-      break;
-    }
+  if (has_contacts) j["outputs"].push_back("contacts.csv");
   try {
     WriteFileAtomic((fs::path(out_dir) / "summary.json").string(), j.dump(2) + "\n");
   } catch (const std::exception& e) {
@@ -148,8 +145,7 @@ int RunStatic(const CaseSpec& spec, const Model& model, const std::string& out_d
               model.name.empty() ? spec.file.c_str() : model.name.c_str(), status.c_str(),
               message.c_str(), wall);
   std::printf("  outputs: %s/{summary.json, bodies.csv, tissues.csv, static.csv, static.svg%s}\n",
-              out_dir.c_str(),
-              plotted.size() && plotted[0].ends_with(".f") ? ", contacts.csv" : "");
+              out_dir.c_str(), has_contacts ? ", contacts.csv" : "");
   if (status == "failed") {
     std::fprintf(stderr, "%s: static analysis failed: %s\n", spec.file.c_str(), message.c_str());
     return kExitRunFailed;
