@@ -447,6 +447,33 @@ TEST(Cli, HeadNeckValidationRunsAndCompares) {
   }
 }
 
+TEST(Cli, HeadNeckMuscleVariantStopsTheHeadWithinTheVolunteersCorridor) {
+  // The neck muscles (cases/headneck/nbdl_15g_neck_muscles.yaml) are what stops the head near
+  // the volunteers' 86°: with them the rotation's peak lies within the mean ± 2 SD and its
+  // history follows the mean closely (NRMSE 0.10; the passive case: 0.76), the angular
+  // acceleration's peak in value and time, the x deceleration's in value. Not met, and said in
+  // the README: the peak times of the rotation (190 against 167 ms) and of the x deceleration
+  // (110 against 98 ms).
+  const fs::path out = Scratch("headneck_muscles");
+  const std::string src = MJM_SOURCE_DIR;
+  Result r = Mjm("run " + src + "/cases/headneck/nbdl_15g_neck_muscles.yaml -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Mjm("compare " + out.string() + " --reference " + src +
+          "/cases/headneck/reference/nbdl_15g.yaml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(Slurp(out / "compare" / "compare.json"));
+  for (const char* ch : {"head_rotation", "head_x_accel", "head_ang_accel"}) {
+    const auto& c = j["channels"][ch];
+    EXPECT_NEAR(c["peak_sim"].get<double>(), c["peak_ref_mean"].get<double>(),
+                2 * c["peak_ref_sd"].get<double>())
+        << ch;
+  }
+  const auto& alpha = j["channels"]["head_ang_accel"];
+  EXPECT_NEAR(alpha["peak_sim_t_ms"].get<double>(), alpha["peak_ref_t_ms"].get<double>(), 10.0);
+  EXPECT_LT(j["channels"]["head_rotation"]["nrmse"].get<double>(), 0.15);
+  EXPECT_GT(j["channels"]["head_rotation"]["corridor_score"].get<double>(), 0.8);
+}
+
 namespace {
 // FNV-1a, 64 bit
 uint64_t Fnv1a(const std::string& s) {
