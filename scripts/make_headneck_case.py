@@ -319,6 +319,8 @@ def neck_muscles():
             out.append('    optimal_length: initial')
             out.append('    tendon_slack: 0 m')
             out.append('    pe_area: %.6g m^2' % (fmax / 35e4))
+            out.append('    min_activation: 0')
+            out.append('    initial_activation: 0')
             out.append('    excitation: 1')
     return out
 
@@ -462,10 +464,15 @@ def osim_neck_muscles(excitation, curved=True):
             for ob, q in zip(pts_b, ours):
                 bx, bz = body_pos[ob]
                 out.append('      - {body: %s, point: [%.1f mm, %.1f mm, %.1f mm]}' % (ob, q[0] - bx, q[1], q[2] - bz))
+            # no passive tension at the neutral pose (it is the case's equilibrium, no gravity):
+            # the tendon slack lengthened where the model's neutral fibre is longer than optimal
+            lts_ours = max(k * lts, 1e-3 * path_length(ours) - k * lopt)
             out.append('    max_force: %g N' % fmax)
             out.append('    optimal_length: %.2f mm' % (1e3 * k * lopt))
-            out.append('    tendon_slack: %.2f mm' % (1e3 * k * lts))
+            out.append('    tendon_slack: %.2f mm' % (1e3 * lts_ours))
             out.append('    pe_area: %.6g m^2' % (fmax / 35e4))
+            out.append('    min_activation: 0           # no tone before the pulse (no gravity to balance it)')
+            out.append('    initial_activation: 0')
             out.append('    excitation: %s' % excitation)
     return out
 

@@ -69,8 +69,9 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build build -j"$jobs"
 
 if [ "$mode" = run ]; then
-  # the head-neck validation: NBDL 15 g frontal, then the per-channel comparison
-  ./build/bin/mjm run cases/headneck/nbdl_15g.yaml -o out/headneck_nbdl_15g --overwrite
+  # the head-neck validation: NBDL 15 g frontal with the neck muscles, then the per-channel
+  # comparison with the volunteers
+  ./build/bin/mjm run cases/headneck/nbdl_15g_neck_muscles.yaml -o out/headneck_nbdl_15g --overwrite
   ./build/bin/mjm compare out/headneck_nbdl_15g --reference cases/headneck/reference/nbdl_15g.yaml
 else
   ctest --test-dir build --output-on-failure -j"$jobs"

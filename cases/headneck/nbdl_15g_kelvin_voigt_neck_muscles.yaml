@@ -583,6 +583,8 @@ tissues:
     optimal_length: initial
     tendon_slack: 0 m
     pe_area: 0.000583686 m^2
+    min_activation: 0
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: upper_trapezius_r
     type: muscle                    # seed 004 Table C: phi0 = 204.29 N
@@ -593,6 +595,8 @@ tissues:
     optimal_length: initial
     tendon_slack: 0 m
     pe_area: 0.000583686 m^2
+    min_activation: 0
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: levator_scapulae_l
     type: muscle                    # seed 004 Table C: phi0 = 80.64 N
@@ -603,6 +607,8 @@ tissues:
     optimal_length: initial
     tendon_slack: 0 m
     pe_area: 0.0002304 m^2
+    min_activation: 0
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: levator_scapulae_r
     type: muscle                    # seed 004 Table C: phi0 = 80.64 N
@@ -613,6 +619,8 @@ tissues:
     optimal_length: initial
     tendon_slack: 0 m
     pe_area: 0.0002304 m^2
+    min_activation: 0
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: semispinalis_capitis_thx_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -629,6 +637,8 @@ tissues:
     optimal_length: 69.08 mm
     tendon_slack: 69.99 mm
     pe_area: 0.0002562 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: semispinalis_capitis_thx_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -645,6 +655,8 @@ tissues:
     optimal_length: 69.08 mm
     tendon_slack: 69.99 mm
     pe_area: 0.0002562 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: semispinalis_capitis_c5_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -659,6 +671,8 @@ tissues:
     optimal_length: 64.26 mm
     tendon_slack: 44.00 mm
     pe_area: 0.0002562 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: semispinalis_capitis_c5_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -673,6 +687,8 @@ tissues:
     optimal_length: 64.26 mm
     tendon_slack: 44.00 mm
     pe_area: 0.0002562 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: semispinalis_cervicis_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -687,6 +703,8 @@ tissues:
     optimal_length: 70.26 mm
     tendon_slack: 28.28 mm
     pe_area: 0.0002562 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: semispinalis_cervicis_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -701,6 +719,8 @@ tissues:
     optimal_length: 70.26 mm
     tendon_slack: 28.28 mm
     pe_area: 0.0002562 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: splenius_capitis_thx_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -718,6 +738,8 @@ tissues:
     optimal_length: 90.69 mm
     tendon_slack: 78.14 mm
     pe_area: 0.00019804 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: splenius_capitis_thx_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -735,6 +757,8 @@ tissues:
     optimal_length: 90.69 mm
     tendon_slack: 78.14 mm
     pe_area: 0.00019804 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: splenius_capitis_c6_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -750,6 +774,8 @@ tissues:
     optimal_length: 92.68 mm
     tendon_slack: 25.38 mm
     pe_area: 0.00019804 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: splenius_capitis_c6_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -765,6 +791,8 @@ tissues:
     optimal_length: 92.68 mm
     tendon_slack: 25.38 mm
     pe_area: 0.00019804 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: splenius_cervicis_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -779,6 +807,8 @@ tissues:
     optimal_length: 86.95 mm
     tendon_slack: 99.24 mm
     pe_area: 0.00019804 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: splenius_cervicis_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -793,6 +823,8 @@ tissues:
     optimal_length: 86.95 mm
     tendon_slack: 99.24 mm
     pe_area: 0.00019804 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: sternocleidomastoid_sternal_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -808,8 +840,10 @@ tissues:
       - {body: head, point: [-24.4 mm, -56.1 mm, -29.0 mm]}
     max_force: 186.165 N
     optimal_length: 103.63 mm
-    tendon_slack: 53.85 mm
+    tendon_slack: 66.81 mm
     pe_area: 0.0005319 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: sternocleidomastoid_sternal_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -825,8 +859,10 @@ tissues:
       - {body: head, point: [-24.4 mm, 56.1 mm, -29.0 mm]}
     max_force: 186.165 N
     optimal_length: 103.63 mm
-    tendon_slack: 53.85 mm
+    tendon_slack: 66.81 mm
     pe_area: 0.0005319 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: sternocleidomastoid_cleidomastoid_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -842,8 +878,10 @@ tissues:
       - {body: head, point: [-24.4 mm, -56.1 mm, -29.0 mm]}
     max_force: 93.0825 N
     optimal_length: 105.99 mm
-    tendon_slack: 34.54 mm
+    tendon_slack: 46.32 mm
     pe_area: 0.00026595 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: sternocleidomastoid_cleidomastoid_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -859,8 +897,10 @@ tissues:
       - {body: head, point: [-24.4 mm, 56.1 mm, -29.0 mm]}
     max_force: 93.0825 N
     optimal_length: 105.99 mm
-    tendon_slack: 34.54 mm
+    tendon_slack: 46.32 mm
     pe_area: 0.00026595 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: sternocleidomastoid_cleido_occipital_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -876,8 +916,10 @@ tissues:
       - {body: head, point: [-50.5 mm, -57.9 mm, -14.9 mm]}
     max_force: 93.0825 N
     optimal_length: 104.37 mm
-    tendon_slack: 67.13 mm
+    tendon_slack: 69.07 mm
     pe_area: 0.00026595 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: sternocleidomastoid_cleido_occipital_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -893,8 +935,10 @@ tissues:
       - {body: head, point: [-50.5 mm, 57.9 mm, -14.9 mm]}
     max_force: 93.0825 N
     optimal_length: 104.37 mm
-    tendon_slack: 67.13 mm
+    tendon_slack: 69.07 mm
     pe_area: 0.00026595 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: longus_colli_c1thx_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -911,6 +955,8 @@ tissues:
     optimal_length: 83.77 mm
     tendon_slack: 82.26 mm
     pe_area: 9.234e-05 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: longus_colli_c1thx_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -927,6 +973,8 @@ tissues:
     optimal_length: 83.77 mm
     tendon_slack: 82.26 mm
     pe_area: 9.234e-05 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: scalenus_anterior_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -938,8 +986,10 @@ tissues:
       - {body: C4, point: [1.6 mm, -23.4 mm, 10.7 mm]}
     max_force: 138.915 N
     optimal_length: 41.49 mm
-    tendon_slack: 52.78 mm
+    tendon_slack: 58.71 mm
     pe_area: 0.0003969 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: scalenus_anterior_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -951,6 +1001,8 @@ tissues:
       - {body: C4, point: [1.6 mm, 23.4 mm, 10.7 mm]}
     max_force: 138.915 N
     optimal_length: 41.49 mm
-    tendon_slack: 52.78 mm
+    tendon_slack: 58.71 mm
     pe_area: 0.0003969 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}

@@ -535,6 +535,8 @@ tissues:
     optimal_length: initial
     tendon_slack: 0 m
     pe_area: 0.000583686 m^2
+    min_activation: 0
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: upper_trapezius_r
     type: muscle                    # seed 004 Table C: phi0 = 204.29 N
@@ -545,6 +547,8 @@ tissues:
     optimal_length: initial
     tendon_slack: 0 m
     pe_area: 0.000583686 m^2
+    min_activation: 0
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: levator_scapulae_l
     type: muscle                    # seed 004 Table C: phi0 = 80.64 N
@@ -555,6 +559,8 @@ tissues:
     optimal_length: initial
     tendon_slack: 0 m
     pe_area: 0.0002304 m^2
+    min_activation: 0
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: levator_scapulae_r
     type: muscle                    # seed 004 Table C: phi0 = 80.64 N
@@ -565,6 +571,8 @@ tissues:
     optimal_length: initial
     tendon_slack: 0 m
     pe_area: 0.0002304 m^2
+    min_activation: 0
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: semispinalis_capitis_thx_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -581,6 +589,8 @@ tissues:
     optimal_length: 69.08 mm
     tendon_slack: 69.99 mm
     pe_area: 0.0002562 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: semispinalis_capitis_thx_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -597,6 +607,8 @@ tissues:
     optimal_length: 69.08 mm
     tendon_slack: 69.99 mm
     pe_area: 0.0002562 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: semispinalis_capitis_c5_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -611,6 +623,8 @@ tissues:
     optimal_length: 64.26 mm
     tendon_slack: 44.00 mm
     pe_area: 0.0002562 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: semispinalis_capitis_c5_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -625,6 +639,8 @@ tissues:
     optimal_length: 64.26 mm
     tendon_slack: 44.00 mm
     pe_area: 0.0002562 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: semispinalis_cervicis_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -639,6 +655,8 @@ tissues:
     optimal_length: 70.26 mm
     tendon_slack: 28.28 mm
     pe_area: 0.0002562 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: semispinalis_cervicis_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -653,6 +671,8 @@ tissues:
     optimal_length: 70.26 mm
     tendon_slack: 28.28 mm
     pe_area: 0.0002562 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: splenius_capitis_thx_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -670,6 +690,8 @@ tissues:
     optimal_length: 90.69 mm
     tendon_slack: 78.14 mm
     pe_area: 0.00019804 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: splenius_capitis_thx_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -687,6 +709,8 @@ tissues:
     optimal_length: 90.69 mm
     tendon_slack: 78.14 mm
     pe_area: 0.00019804 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: splenius_capitis_c6_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -702,6 +726,8 @@ tissues:
     optimal_length: 92.68 mm
     tendon_slack: 25.38 mm
     pe_area: 0.00019804 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: splenius_capitis_c6_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -717,6 +743,8 @@ tissues:
     optimal_length: 92.68 mm
     tendon_slack: 25.38 mm
     pe_area: 0.00019804 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: splenius_cervicis_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -731,6 +759,8 @@ tissues:
     optimal_length: 86.95 mm
     tendon_slack: 99.24 mm
     pe_area: 0.00019804 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: splenius_cervicis_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -745,6 +775,8 @@ tissues:
     optimal_length: 86.95 mm
     tendon_slack: 99.24 mm
     pe_area: 0.00019804 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: sternocleidomastoid_sternal_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -760,8 +792,10 @@ tissues:
       - {body: head, point: [-24.4 mm, -56.1 mm, -29.0 mm]}
     max_force: 186.165 N
     optimal_length: 103.63 mm
-    tendon_slack: 53.85 mm
+    tendon_slack: 66.81 mm
     pe_area: 0.0005319 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: sternocleidomastoid_sternal_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -777,8 +811,10 @@ tissues:
       - {body: head, point: [-24.4 mm, 56.1 mm, -29.0 mm]}
     max_force: 186.165 N
     optimal_length: 103.63 mm
-    tendon_slack: 53.85 mm
+    tendon_slack: 66.81 mm
     pe_area: 0.0005319 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: sternocleidomastoid_cleidomastoid_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -794,8 +830,10 @@ tissues:
       - {body: head, point: [-24.4 mm, -56.1 mm, -29.0 mm]}
     max_force: 93.0825 N
     optimal_length: 105.99 mm
-    tendon_slack: 34.54 mm
+    tendon_slack: 46.32 mm
     pe_area: 0.00026595 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: sternocleidomastoid_cleidomastoid_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -811,8 +849,10 @@ tissues:
       - {body: head, point: [-24.4 mm, 56.1 mm, -29.0 mm]}
     max_force: 93.0825 N
     optimal_length: 105.99 mm
-    tendon_slack: 34.54 mm
+    tendon_slack: 46.32 mm
     pe_area: 0.00026595 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: sternocleidomastoid_cleido_occipital_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -828,8 +868,10 @@ tissues:
       - {body: head, point: [-50.5 mm, -57.9 mm, -14.9 mm]}
     max_force: 93.0825 N
     optimal_length: 104.37 mm
-    tendon_slack: 67.13 mm
+    tendon_slack: 69.07 mm
     pe_area: 0.00026595 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: sternocleidomastoid_cleido_occipital_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -845,8 +887,10 @@ tissues:
       - {body: head, point: [-50.5 mm, 57.9 mm, -14.9 mm]}
     max_force: 93.0825 N
     optimal_length: 104.37 mm
-    tendon_slack: 67.13 mm
+    tendon_slack: 69.07 mm
     pe_area: 0.00026595 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: longus_colli_c1thx_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -863,6 +907,8 @@ tissues:
     optimal_length: 83.77 mm
     tendon_slack: 82.26 mm
     pe_area: 9.234e-05 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: longus_colli_c1thx_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -879,6 +925,8 @@ tissues:
     optimal_length: 83.77 mm
     tendon_slack: 82.26 mm
     pe_area: 9.234e-05 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: scalenus_anterior_r
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -890,8 +938,10 @@ tissues:
       - {body: C4, point: [1.6 mm, -23.4 mm, 10.7 mm]}
     max_force: 138.915 N
     optimal_length: 41.49 mm
-    tendon_slack: 52.78 mm
+    tendon_slack: 58.71 mm
     pe_area: 0.0003969 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: scalenus_anterior_l
     type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998
@@ -903,6 +953,8 @@ tissues:
       - {body: C4, point: [1.6 mm, 23.4 mm, 10.7 mm]}
     max_force: 138.915 N
     optimal_length: 41.49 mm
-    tendon_slack: 52.78 mm
+    tendon_slack: 58.71 mm
     pe_area: 0.0003969 m^2
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
+    initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
