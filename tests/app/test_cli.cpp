@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -425,49 +426,52 @@ TEST(Cli, CompareReportsEveryChannelAndRefusesABadReference) {
   EXPECT_EQ(res.err, spec.string() + ":2:16: unknown key 'fil'\n");
 }
 
-TEST(Cli, HeadNeckValidationRunsAndCompares) {
-  const fs::path out = Scratch("headneck");
+namespace {
+// mjm run cases/headneck/KASE into OUT, then mjm compare it with the NBDL volunteers; the
+// compare command's result (compare.json in OUT/compare).
+Result RunAndCompareHeadNeck(const std::string& kase, const fs::path& out) {
   const std::string src = MJM_SOURCE_DIR;
-  Result r = Mjm("run " + src + "/cases/headneck/nbdl_15g.yaml -o " + out.string());
-  ASSERT_EQ(r.code, 0) << r.err;
-  r = Mjm("compare " + out.string() + " --reference " + src +
-          "/cases/headneck/reference/nbdl_15g.yaml");
-  ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* ch : {"head_rotation", "head_x_accel", "head_z_accel", "head_ang_accel",
-                         "head_x_disp", "head_z_disp"})
-    EXPECT_NE(r.out.find(ch), std::string::npos) << ch;
-  // the channels the volunteers' data pins best: the head's x deceleration peak lies within
-  // the mean ± 2 SD, and the angular acceleration's too (the rotation does not: see README)
-  const auto j = nlohmann::json::parse(Slurp(out / "compare" / "compare.json"));
-  for (const char* ch : {"head_x_accel", "head_ang_accel"}) {
+  Result r = Mjm("run " + src + "/cases/headneck/" + kase + " -o " + out.string());
+  if (r.code != 0) return r;
+  return Mjm("compare " + out.string() + " --reference " + src +
+             "/cases/headneck/reference/nbdl_15g.yaml");
+}
+
+void ExpectPeaksWithinTwoSd(const nlohmann::json& j, std::initializer_list<const char*> channels) {
+  for (const char* ch : channels) {
     const auto& c = j["channels"][ch];
     EXPECT_NEAR(c["peak_sim"].get<double>(), c["peak_ref_mean"].get<double>(),
                 2 * c["peak_ref_sd"].get<double>())
         << ch;
   }
 }
+}  // namespace
+
+TEST(Cli, HeadNeckValidationRunsAndCompares) {
+  const fs::path out = Scratch("headneck");
+  const Result r = RunAndCompareHeadNeck("nbdl_15g.yaml", out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* ch : {"head_rotation", "head_x_accel", "head_z_accel", "head_ang_accel",
+                         "head_x_disp", "head_z_disp"})
+    EXPECT_NE(r.out.find(ch), std::string::npos) << ch;
+  // the channels the volunteers' data pins best: the head's x deceleration peak lies within
+  // the mean ± 2 SD, and the angular acceleration's too (the rotation does not: see README)
+  ExpectPeaksWithinTwoSd(nlohmann::json::parse(Slurp(out / "compare" / "compare.json")),
+                         {"head_x_accel", "head_ang_accel"});
+}
 
 TEST(Cli, HeadNeckMuscleVariantStopsTheHeadWithinTheVolunteersCorridor) {
   // The neck muscles (cases/headneck/nbdl_15g_neck_muscles.yaml) are what stops the head near
   // the volunteers' 86°: with them the rotation's peak lies within the mean ± 2 SD and its
-  // history follows the mean closely (NRMSE 0.10; the passive case: 0.76), the angular
+  // history follows the mean closely (NRMSE 0.09; the passive case: 0.76), the angular
   // acceleration's peak in value and time, the x deceleration's in value. Not met, and said in
   // the README: the peak times of the rotation (190 against 167 ms) and of the x deceleration
   // (110 against 98 ms).
   const fs::path out = Scratch("headneck_muscles");
-  const std::string src = MJM_SOURCE_DIR;
-  Result r = Mjm("run " + src + "/cases/headneck/nbdl_15g_neck_muscles.yaml -o " + out.string());
-  ASSERT_EQ(r.code, 0) << r.err;
-  r = Mjm("compare " + out.string() + " --reference " + src +
-          "/cases/headneck/reference/nbdl_15g.yaml");
+  const Result r = RunAndCompareHeadNeck("nbdl_15g_neck_muscles.yaml", out);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(Slurp(out / "compare" / "compare.json"));
-  for (const char* ch : {"head_rotation", "head_x_accel", "head_ang_accel"}) {
-    const auto& c = j["channels"][ch];
-    EXPECT_NEAR(c["peak_sim"].get<double>(), c["peak_ref_mean"].get<double>(),
-                2 * c["peak_ref_sd"].get<double>())
-        << ch;
-  }
+  ExpectPeaksWithinTwoSd(j, {"head_rotation", "head_x_accel", "head_ang_accel"});
   const auto& alpha = j["channels"]["head_ang_accel"];
   EXPECT_NEAR(alpha["peak_sim_t_ms"].get<double>(), alpha["peak_ref_t_ms"].get<double>(), 10.0);
   EXPECT_LT(j["channels"]["head_rotation"]["nrmse"].get<double>(), 0.15);
