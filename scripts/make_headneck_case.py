@@ -1,8 +1,13 @@
 #!/usr/bin/env python3
 """Writes cases/headneck/nbdl_15g.yaml: head, C1..C7 and T1 with the intervertebral joints'
 flexion-extension laws taken from Panjabi et al. (2001) per level (loading branches to +-1 N m,
-the neutral zone as a soft segment through the origin). Rerun after changing the data or the
-parameters below:  python3 scripts/make_headneck_case.py"""
+the neutral zone as a soft segment through the origin); its Kelvin-Voigt variant, the two
+calibration files, seed 002's demonstration, and both cases with the neck muscles
+(nbdl_15g_neck_muscles.yaml, nbdl_15g_kelvin_voigt_neck_muscles.yaml). Rerun after changing the
+data or the parameters below:  python3 scripts/make_headneck_case.py
+  python3 scripts/make_headneck_case.py --muscles BASE.yaml OUT.yaml EXCITATION
+also writes a muscle variant of BASE with another excitation (a time function of the case
+format, e.g. '{type: smooth_step, start: 50 ms, end: 70 ms, to: 0.5}')."""
 import csv, math, os, re, sys
 
 root = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..')
