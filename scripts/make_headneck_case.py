@@ -332,8 +332,10 @@ def neck_muscles():
 
 # --- The neck muscles of seed 002's list (issue 7): semispinalis capitis and cervicis, splenius
 # capitis and cervicis, sternocleidomastoid, longus colli (+ scalenus anterior), from the OpenSim
-# head-neck model of Mortensen, Vasavada & Merryweather (2018, PLOS ONE 13(6):e0199912; its muscle
-# morphometry from Vasavada, Li & Delp 1998, Spine 23(4):412-422, and Kamibayashi & Richmond 1998):
+# head-neck model of Mortensen, Vasavada & Merryweather (2018, "The inclusion of hyoid muscles
+# improve moment generating capacity and dynamic simulations in musculoskeletal models of the
+# head and neck", PLOS ONE; its muscle morphometry after Vasavada, Li & Delp 1998, Spine
+# 23(4):412-422):
 # maximum isometric force, optimal fibre and tendon slack lengths and the attachment points,
 # right side (the left mirrored), in the model's body frames (x forward, y up, z right) [m] —
 # numbers as published with that model, read from its .osim file.
