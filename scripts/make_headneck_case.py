@@ -310,7 +310,14 @@ NECK_MUSCLES = [('upper_trapezius', 'T1', (10, 130, 0), 'head', (-60, 25, 150), 
                 ('levator_scapulae', 'T1', (-70, 70, -20), 'C1', (5, 40, 127), 80.64)]
 
 
-def neck_muscles():
+def activation_lines(excitation):
+    """The neck muscles' activation keys: no tone before the pulse (no gravity to balance it)."""
+    return ['    min_activation: 0           # no tone before the pulse (no gravity to balance it)',
+            '    initial_activation: 0',
+            '    excitation: %s' % excitation]
+
+
+def neck_muscles(excitation):
     out = []
     for name, b1, p1, b2, p2, fmax in NECK_MUSCLES:
         for side, sy in (('l', 1), ('r', -1)):
@@ -324,9 +331,7 @@ def neck_muscles():
             out.append('    optimal_length: initial')
             out.append('    tendon_slack: 0 m')
             out.append('    pe_area: %.6g m^2' % (fmax / 35e4))
-            out.append('    min_activation: 0')
-            out.append('    initial_activation: 0')
-            out.append('    excitation: 1')
+            out.extend(activation_lines(excitation))
     return out
 
 
@@ -399,14 +404,16 @@ def osim_frames():
     return origin, joint
 
 
+OSIM_ORIGIN, OSIM_JOINT = osim_frames()
+
+
 def osim_point(body, p):
     """A point of the OpenSim model in its spine frame, neutral pose (x forward, y up, z right)."""
-    origin, _ = osim_frames()
     if body == 'clavicle':
         c, s_ = math.cos(0.139626), math.sin(0.139626)
         x, y, z = p[0] * c + p[2] * s_, p[1], -p[0] * s_ + p[2] * c
         return (-0.010516 + x, 0.298824 + y, 0.019607 + z)
-    o = origin[body]
+    o = OSIM_ORIGIN[body]
     return (o[0] + p[0], o[1] + p[1], p[2])
 
 
@@ -414,17 +421,15 @@ def osim_point(body, p):
 OUR_JOINT = {upper: (x, z) for _, _, lower, upper, (x, z) in levels}
 OUR_JOINT['T1'] = levels[0][4]
 # one scale: the OpenSim neck's T1-C7 to C0-C1 distance onto ours
-_, _oj = osim_frames()
 OSIM_SCALE = (math.hypot(levels[-1][4][0] - levels[0][4][0], levels[-1][4][1] - levels[0][4][1]) /
-              (1e3 * math.hypot(_oj['skull'][0] - OSIM_J7[0], _oj['skull'][1] - OSIM_J7[1])))
+              (1e3 * math.hypot(OSIM_JOINT['skull'][0] - OSIM_J7[0], OSIM_JOINT['skull'][1] - OSIM_J7[1])))
 
 
 def mapped_point(body, p, side):
     """The OpenSim point in our model [mm, world at the neutral pose]: its offset from its body's
     lower joint, scaled by OSIM_SCALE, from our body's lower joint; y = -z (our y is left)."""
-    _, joint = osim_frames()
     q = osim_point(body, p)
-    jb = joint[body]
+    jb = OSIM_JOINT[body]
     jx, jz = OUR_JOINT[OSIM_BODY[body]]
     s_ = OSIM_SCALE * 1e3
     return (jx + s_ * (q[0] - jb[0]), -side * s_ * q[2], jz + s_ * (q[1] - jb[1]))
@@ -453,7 +458,7 @@ def curved_path(points, bodies):
     return out_p + [b], out_b + [bodies[1]]
 
 
-def osim_neck_muscles(excitation, curved=True):
+def osim_neck_muscles(excitation):
     """Tissues for OSIM_MUSCLES, both sides: l_opt and l_ts scaled by our neutral path length
     over the OpenSim one, so that the normalised fibre length at the neutral pose is the model's."""
     out = []
@@ -463,7 +468,7 @@ def osim_neck_muscles(excitation, curved=True):
             theirs = [osim_point(b, p) for b, p in pts]
             k = path_length(ours) / (1e3 * path_length(theirs))
             pts_b = [OSIM_BODY[b] for b, _ in pts]
-            if curved and len(pts) == 2:
+            if len(pts) == 2:
                 ours, pts_b = curved_path(ours, pts_b)
             out.append('  - name: %s_%s' % (name, tag))
             out.append('    type: muscle            # Mortensen et al. 2018 / Vasavada et al. 1998')
@@ -478,9 +483,7 @@ def osim_neck_muscles(excitation, curved=True):
             out.append('    optimal_length: %.2f mm' % (1e3 * k * lopt))
             out.append('    tendon_slack: %.2f mm' % (1e3 * lts_ours))
             out.append('    pe_area: %.6g m^2' % (fmax / 35e4))
-            out.append('    min_activation: 0           # no tone before the pulse (no gravity to balance it)')
-            out.append('    initial_activation: 0')
-            out.append('    excitation: %s' % excitation)
+            out.extend(activation_lines(excitation))
     return out
 
 
@@ -503,7 +506,7 @@ def muscle_variant(base_file, out_file, excitation=MUSCLE_EXCITATION):
             '# model of Mortensen et al. (2018) as curved muscles, and the trapezius and levator\n'
             '# scapulae of seed 004 Table C. Excitation: %s.\n' % (base_file, excitation) +
             re.sub(r'name: headneck_\w+\n', 'name: headneck_%s\n' % name, base, count=1).rstrip('\n') + '\n' +
-            '\n'.join(neck_muscles()).replace('excitation: 1', 'excitation: ' + excitation) + '\n' +
+            '\n'.join(neck_muscles(excitation)) + '\n' +
             '\n'.join(osim_neck_muscles(excitation)) + '\n')
     if not os.path.isabs(out_file):
         out_file = os.path.join('cases/headneck', out_file)

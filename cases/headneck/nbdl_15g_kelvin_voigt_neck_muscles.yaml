@@ -583,7 +583,7 @@ tissues:
     optimal_length: initial
     tendon_slack: 0 m
     pe_area: 0.000583686 m^2
-    min_activation: 0
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
     initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: upper_trapezius_r
@@ -595,7 +595,7 @@ tissues:
     optimal_length: initial
     tendon_slack: 0 m
     pe_area: 0.000583686 m^2
-    min_activation: 0
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
     initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: levator_scapulae_l
@@ -607,7 +607,7 @@ tissues:
     optimal_length: initial
     tendon_slack: 0 m
     pe_area: 0.0002304 m^2
-    min_activation: 0
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
     initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: levator_scapulae_r
@@ -619,7 +619,7 @@ tissues:
     optimal_length: initial
     tendon_slack: 0 m
     pe_area: 0.0002304 m^2
-    min_activation: 0
+    min_activation: 0           # no tone before the pulse (no gravity to balance it)
     initial_activation: 0
     excitation: {type: smooth_step, start: 70 ms, end: 90 ms, to: 1}
   - name: semispinalis_capitis_thx_r
