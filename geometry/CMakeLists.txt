@@ -12,4 +12,13 @@ target_link_libraries(mjm_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL CGAL:
 # of CPU with -g, 135 s without, at -O2). Splitting the file over five translation units was
 # measured too: 294 s of CPU in all (the CGAL headers parsed five times), the largest part
 # (Poisson) 100 s — no gain on two cores.
-set_source_files_properties(surface.cpp PROPERTIES COMPILE_OPTIONS "-O2;-g0;-Wno-unused-parameter")
+set(cgal_unit_options -O2 -g0 -Wno-unused-parameter)
+# Under the sanitizers the CGAL unit is built without them: its code is CGAL's templates (third
+# party) behind a thin layer of ours, and instrumenting them doubled its compile time and slowed
+# every reconstruction test severalfold. Sound for ASan and UBSan, which allow uninstrumented
+# code beside instrumented code (no container annotations are enabled); our callers of it, and
+# everything they pass in and get back, stay instrumented.
+if(MJM_SANITIZE)  # (the fuzz build keeps its coverage instrumentation there)
+  list(APPEND cgal_unit_options -fno-sanitize=all)
+endif()
+set_source_files_properties(surface.cpp PROPERTIES COMPILE_OPTIONS "${cgal_unit_options}")

@@ -29,23 +29,30 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc)
+timed() {  # timed WHAT COMMAND...: runs it and prints its wall time (the README's CI table)
+  local what=$1 t0=$SECONDS
+  shift
+  "$@"
+  echo "[setup.sh $mode] $what: $((SECONDS - t0)) s"
+}
 if [ "$mode" = sanitize ]; then
   # the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer, its own build
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMJM_SANITIZE=ON \
     -DMJM_BUILD_BENCHMARKS=OFF
-  cmake --build build-asan -j"$jobs"
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+  timed build cmake --build build-asan -j"$jobs"
+  # the timeout: 120 s of the optimised build times the sanitizers' slow-down (about 3)
+  timed tests env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
     UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$PWD/scripts/ubsan-suppressions.txt" \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 900
-  exit $?
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 360
+  exit 0
 fi
 if [ "$mode" = debug ]; then
   # The output hashes recorded in the tests must come out of a -O0 build too (the optimised one
   # checks them in `test`): same bytes whatever the optimisation. Only mjm and test_app are built.
   cmake -S . -B build-debug -G Ninja -DCMAKE_BUILD_TYPE=Debug -DMJM_BUILD_BENCHMARKS=OFF
-  cmake --build build-debug -j"$jobs" --target mjm test_app
-  ./build-debug/tests/test_app --gtest_filter='Cli.RunsAreBitIdentical*:Checkpoint.*'
-  exit $?
+  timed build cmake --build build-debug -j"$jobs" --target mjm test_app
+  timed tests ./build-debug/tests/test_app --gtest_filter='Cli.RunsAreBitIdentical*:Checkpoint.*'
+  exit 0
 fi
 if [ "$mode" = fuzz ]; then
   # libFuzzer on the case parser, the CSV reader and the mesh/point-cloud readers, seeded from
@@ -66,7 +73,7 @@ if [ "$mode" = fuzz ]; then
   exit 0
 fi
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
-cmake --build build -j"$jobs"
+timed build cmake --build build -j"$jobs"
 
 if [ "$mode" = run ]; then
   # the head-neck validation: NBDL 15 g frontal with the neck muscles, then the per-channel
@@ -74,5 +81,6 @@ if [ "$mode" = run ]; then
   ./build/bin/mjm run cases/headneck/nbdl_15g_neck_muscles.yaml -o out/headneck_nbdl_15g --overwrite
   ./build/bin/mjm compare out/headneck_nbdl_15g --reference cases/headneck/reference/nbdl_15g.yaml
 else
-  ctest --test-dir build --output-on-failure -j"$jobs"
+  # no test may take over 120 s (README "Tests"); ctest ends with the time per label
+  timed tests ctest --test-dir build --output-on-failure -j"$jobs" --timeout 120
 fi

@@ -1,15 +1,34 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-function(mjm_test name)
+# Every test has a ctest label (README "Tests"): `unit` (a function or a model in-process),
+# `scenario` (the mjm executable end to end), `regression` (golden files); those named in
+# slow_<binary> below are also `slow` (10 s or more in the optimised build on two cores,
+# measured). `ctest -L unit`, `ctest -LE slow`; ctest prints the time per label at the end.
+set(slow_test_app
+  Diagnose.HiddenLigamentDampingInTheHeadNeckModel
+  Diagnose.HiddenArticularContactIsNamedWithItsStiffness
+  Diagnose.HiddenSwayAndAxialSlideOfTheUlnaAreBothNamed
+  ForearmContact.RadiusTurnsAboutTheClassicalAxisWithBothJointsLoaded)
+set(slow_test_contact MeshContact.BlockOnAnInclineSticksBelowAtanMuAndSlidesAbove)
+
+function(mjm_test name label)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE mjm_all GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE MJM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(DEFINED slow_${name})  # discovered twice: the slow tests, then the others
+    list(JOIN slow_${name} ":" filter)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${filter}"
+      PROPERTIES LABELS "${label};slow")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${filter}"
+      PROPERTIES LABELS ${label})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+  endif()
 endfunction()
 
-mjm_test(test_core
+mjm_test(test_core unit
   core/test_time_function.cpp
   core/test_rigid_body.cpp
   core/test_oscillator.cpp
@@ -19,10 +38,10 @@ mjm_test(test_core
   core/test_divergence.cpp)
 # own binary: it replaces the global operator new (not under AddressSanitizer, which owns it)
 if(NOT MJM_SANITIZE)
-  mjm_test(test_no_allocation core/test_no_allocation.cpp)
+  mjm_test(test_no_allocation unit core/test_no_allocation.cpp)
   target_link_libraries(test_no_allocation PRIVATE mjm_contact mjm_geometry)
 endif()
-mjm_test(test_tissues
+mjm_test(test_tissues unit
   tissues/test_bushing.cpp
   tissues/test_energy_balance.cpp
   tissues/test_force_laws.cpp
@@ -30,18 +49,18 @@ mjm_test(test_tissues
   tissues/test_ligament.cpp
   tissues/test_penalty_joint.cpp
   tissues/test_joint_limit_muscle.cpp)
-mjm_test(test_geometry geometry/test_geometry.cpp)
+mjm_test(test_geometry unit geometry/test_geometry.cpp)
 target_link_libraries(test_geometry PRIVATE mjm_geometry)
-mjm_test(test_contact contact/test_contact.cpp)
+mjm_test(test_contact unit contact/test_contact.cpp)
 target_link_libraries(test_contact PRIVATE mjm_contact mjm_geometry)
-mjm_test(test_analysis analysis/test_joint_analysis.cpp analysis/test_compare.cpp)
+mjm_test(test_analysis unit analysis/test_joint_analysis.cpp analysis/test_compare.cpp)
 target_compile_definitions(test_analysis PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-mjm_test(test_case
+mjm_test(test_case unit
   case/test_units.cpp
   case/test_parser.cpp)
 target_compile_definitions(test_case PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-mjm_test(test_app app/test_cli.cpp app/test_checkpoint.cpp app/test_sweep.cpp app/test_diagnose.cpp
-  app/test_calibrate.cpp app/test_cyclic.cpp app/test_static.cpp)
+mjm_test(test_app scenario app/test_cli.cpp app/test_checkpoint.cpp app/test_sweep.cpp app/test_diagnose.cpp
+  app/test_calibrate.cpp app/test_cyclic.cpp app/test_static.cpp app/test_data.cpp)
 target_compile_definitions(test_app PRIVATE MJM_EXE="$<TARGET_FILE:mjm>" MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_app PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_app mjm)
@@ -57,9 +76,10 @@ foreach(kase ${regression_cases})
   get_filename_component(dir ${kase} DIRECTORY)
   if(EXISTS ${dir}/${stem}.golden)
     add_test(NAME regress.${stem} COMMAND mjm regress ${kase} --golden ${dir}/${stem}.golden)
+    set_tests_properties(regress.${stem} PROPERTIES LABELS regression)
   endif()
 endforeach()
 
-mjm_test(test_forearm forearm/test_surrogate.cpp)
+mjm_test(test_forearm unit forearm/test_surrogate.cpp)
 target_link_libraries(test_forearm PRIVATE mjm_forearm mjm_analysis)
 target_compile_definitions(test_forearm PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -131,7 +131,7 @@ Spec ReadCalibrationSpec(const std::string& path) {
   r.Keys(root, {"mjm_calibration", "description", "case", "joints", "checks"});
   Spec s;
   s.path = path;
-  s.case_path = (fs::path(path).parent_path() / r.Str(root, "case")).string();
+  s.case_path = r.DataFile(root, "case");
   if (!root["joints"] || !root["joints"].IsSequence())
     r.Fail(root, "expected 'joints:' with a list of joints");
   for (const YAML::Node& j : root["joints"]) {
@@ -570,7 +570,10 @@ std::string WriteLawFile(const YAML::Node& case_root, const std::string& case_di
       << xc << "," << fc << "\n";
   for (size_t i = 0; i < law.size(); ++i)
     out << cli::ExactNumber(j.theta[i] / xs) << "," << cli::ExactNumber(law[i] / fs) << "\n";
-  const fs::path p = fs::path(case_dir) / rel;
+  if (IsSharedPath(rel))  // the shared data are read in place, never written (README "Data")
+    throw cli::SpecError(spec_path + ": " + j.tissue + " " + j.axis_name + ": its law file '" + rel +
+                         "' is in the shared data folder, which mjm calibrate does not write");
+  const fs::path p = ResolveDataPath(rel, case_dir);
   fs::create_directories(p.parent_path());
   WriteFileAtomic(p.string(), out.str());
   return p.string();

@@ -63,7 +63,7 @@ ReferenceSpec ReadSpec(const std::string& path) {
                "subject_prefix", "unit", "window", "model"});
     ChannelSpec s;
     s.name = r.Str(c, "name");
-    s.file = (fs::path(path).parent_path() / r.Str(c, "file")).string();
+    s.file = r.DataFile(c, "file");
     if (c["time_column"]) s.time_column = c["time_column"].as<std::string>();
     s.time_unit = r.Unit(c, "time_unit", 1.0);
     if (c["mean_column"]) s.mean_column = c["mean_column"].as<std::string>();

@@ -611,7 +611,7 @@ Measured ReadMeasured(const std::string& path) {
     ch.name = r.Str(c, "name");
     ch.model_column = r.Str(c, "model");
     ch.model_place = r.Place(c["model"]);
-    const std::string file = (fs::path(path).parent_path() / r.Str(c, "file")).string();
+    const std::string file = r.DataFile(c, "file");
     CsvTable table;
     try {
       table = ReadCsv(file, r.Str(c, "file"));

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "mjm/app/commands.hpp"
+#include "mjm/io/data_path.hpp"
 #include "mjm/version.hpp"
 
 int main(int argc, char** argv) {
@@ -11,6 +12,11 @@ int main(int argc, char** argv) {
       "explicit dynamics, no global matrices"};
   app.set_version_flag("--version", std::string("mjm ") + MJM_VERSION);
   app.require_subcommand(1);
+  std::string data_dir;  // "shared:" in case paths (README "Data"); also MJM_DATA_DIR
+  app.add_option("--data-dir", data_dir,
+                 "The shared data folder that 'shared:' paths name (default: $MJM_DATA_DIR, "
+                 "else the 'shared' folder beside the project)");
+  app.fallthrough();  // --data-dir also after the subcommand
 
   mjm::RunOptions run;
   auto* cmd_run =
@@ -217,6 +223,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mjm: %s (see mjm --help)\n", e.what());
     return mjm::kExitBadInput;
   }
+  if (!data_dir.empty()) mjm::SetSharedDataDir(data_dir);
   if (*cmd_run) return mjm::CmdRun(run);
   if (*cmd_gather) return mjm::CmdSweepGather(sweep);
   if (*cmd_diag) return mjm::CmdDiagnose(diag);

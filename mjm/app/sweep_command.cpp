@@ -135,7 +135,7 @@ Spec ReadSpec(const std::string& path) {
   r.Keys(root, {"mjm_sweep", "description", "base", "sampling", "parameters", "outputs"});
   Spec s;
   s.file = path;
-  s.base_case = (fs::path(path).parent_path() / r.Str(root, "base")).string();
+  s.base_case = r.DataFile(root, "base");
   if (const YAML::Node smp = root["sampling"]) {
     if (!smp.IsMap()) r.Fail(smp, "'sampling' is {method: grid} or {method: latin_hypercube, …}");
     r.Keys(smp, {"method", "samples", "seed"});

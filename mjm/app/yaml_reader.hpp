@@ -4,11 +4,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
 
 #include "mjm/case/units.hpp"
+#include "mjm/io/data_path.hpp"
 
 namespace mjm::cli {
 
@@ -42,6 +44,15 @@ class SpecReader {
   std::string Str(const YAML::Node& n, const char* key) const {
     if (!n[key] || !n[key].IsScalar()) Fail(n, std::string("missing '") + key + "'");
     return n[key].as<std::string>();
+  }
+  // The data file named at n[key] (README "Data": relative to this file, or "shared:"): the
+  // path to open, or the one-line error with the path tried.
+  std::string DataFile(const YAML::Node& n, const char* key) const {
+    const std::string text = Str(n, key);
+    const std::string base = std::filesystem::path(file_).parent_path().string();
+    if (const std::string missing = MissingDataFile(text, base); !missing.empty())
+      Fail(n[key], std::string("'") + key + "': " + missing);
+    return ResolveDataPath(text, base);
   }
   // a unit's factor to SI
   double Unit(const YAML::Node& n, const char* key, double def) const {

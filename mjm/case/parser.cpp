@@ -13,6 +13,7 @@
 #include "mjm/case/case_spec.hpp"
 #include "mjm/case/units.hpp"
 #include "mjm/io/csv.hpp"
+#include "mjm/io/data_path.hpp"
 #include "tissues/force_law.hpp"
 
 namespace mjm {
@@ -115,6 +116,15 @@ class Reader {
   std::string String(const YAML::Node& n, const std::string& path, const std::string& key) const {
     if (!n.IsScalar()) Fail(n, path, "'" + key + "' must be a string");
     return n.as<std::string>();
+  }
+
+  // A data file named by the scalar n (README "Data": relative to the case, or "shared:"):
+  // the path to open, or the one-line error with the path tried.
+  std::string DataFile(const YAML::Node& n, const std::string& path, const std::string& key) const {
+    const std::string text = String(n, path, key);
+    if (const std::string missing = MissingDataFile(text, base_dir_); !missing.empty())
+      Fail(n, path, "'" + key + "': " + missing);
+    return ResolveDataPath(text, base_dir_);
   }
 
   bool Bool(const YAML::Node& n, const std::string& path, const std::string& key) const {
@@ -360,7 +370,7 @@ class Reader {
         return MakeTable(t, y, interp, "table(points)");
       }
       const std::string rel = String(Required(n, "file", path), path, k + "file");
-      const std::filesystem::path fp = std::filesystem::path(base_dir_) / rel;
+      const std::string fp = DataFile(n["file"], path, k + "file");
       const std::string time_col =
           n["time_column"] ? String(n["time_column"], path, k + "time_column") : "";
       const std::string value_col =
@@ -370,7 +380,7 @@ class Reader {
       const double scale = n["scale"] ? Quantity(n["scale"], dim::kNone, path, k + "scale") : 1.0;
       const double shift =
           n["time_shift"] ? Quantity(n["time_shift"], dim::kTime, path, k + "time_shift") : 0.0;
-      const CsvTable table = ReadCsv(fp.string(), rel);  // throws InputError with file:row
+      const CsvTable table = ReadCsv(fp, rel);  // throws InputError with file:row
       auto column = [&](const std::string& name, const char* field) -> const std::vector<double>& {
         if (const std::vector<double>* col = table.Find(name)) return *col;
         Fail(n[field], path,
@@ -496,7 +506,8 @@ BodySpec ParseBody(const Reader& r, const YAML::Node& n, size_t i) {
     gs.points = static_cast<bool>(g["points"]);
     gs.file = r.String(g[gs.points ? "points" : "mesh"], p,
                        gs.points ? "geometry.points" : "geometry.mesh");
-    gs.path = (std::filesystem::path(r.base_dir_) / gs.file).string();
+    gs.path = r.DataFile(g[gs.points ? "points" : "mesh"], p,
+                         gs.points ? "geometry.points" : "geometry.mesh");
     if (g["unit"]) {
       std::string err;
       auto u = ParseUnit(r.String(g["unit"], p, "geometry.unit"), err);
@@ -695,7 +706,7 @@ LawSpec ParseLaw(const Reader& r, const YAML::Node& n, const std::string& p, con
       read_variable();
       const Dimension xd = (rotational || strain) ? dim::kNone : dim::kLength;
       const std::string rel = r.String(n["file"], p, k + "file");
-      const CsvTable table = ReadCsv((std::filesystem::path(r.base_dir_) / rel).string(), rel);
+      const CsvTable table = ReadCsv(r.DataFile(n["file"], p, k + "file"), rel);
       auto column = [&](const char* field) -> const std::vector<double>& {
         const std::string name = r.String(r.Required(n, field, p), p, k + field);
         if (const std::vector<double>* col = table.Find(name)) return *col;
@@ -773,7 +784,7 @@ void LoadMuscleRow(const Reader& r, const YAML::Node& n, const std::string& p, M
   r.CheckKeys(n, p, {"file", "muscle"});
   const std::string rel = r.String(r.Required(n, "file", p), p, "parameters.file");
   const std::string want = r.String(r.Required(n, "muscle", p), p, "parameters.muscle");
-  const CsvText t = ReadCsvText((std::filesystem::path(r.base_dir_) / rel).string(), rel);
+  const CsvText t = ReadCsvText(r.DataFile(n["file"], p, "parameters.file"), rel);
   auto col = [&](const char* name) {
     for (size_t c = 0; c < t.names.size(); ++c)
       if (t.names[c] == name) return c;
@@ -1006,7 +1017,7 @@ contact::ContactLaw::Layer ParseLayer(const Reader& r, const YAML::Node& n, cons
     if (u->dimension != dim::kLength) r.Fail(n["unit"], p, "'" + key + ".unit' must be a length");
     unit = u->value;
   }
-  const CsvTable table = ReadCsv((std::filesystem::path(r.base_dir_) / rel).string(), rel);
+  const CsvTable table = ReadCsv(r.DataFile(n["file"], p, key + ".file"), rel);
   const std::vector<double>* col = &table.columns.at(0);
   if (n["column"]) {
     const std::string name = r.String(n["column"], p, key + ".column");
@@ -1141,7 +1152,7 @@ void ParseSurrogate(const Reader& r, const YAML::Node& n, CaseSpec& spec) {
                  "sigma_theta", "sigma_gap", "fit_gap0"});
     const std::string rel = r.String(r.Required(m, "file", p), p, "measured.file");
     S.measured_file = rel;
-    const CsvTable t = ReadCsv((std::filesystem::path(r.base_dir_) / rel).string(), rel);
+    const CsvTable t = ReadCsv(r.DataFile(m["file"], p, "measured.file"), rel);
     auto unit = [&](const char* key, const Dimension& d, double def) {
       if (!m[key]) return def;
       std::string err;

@@ -11,6 +11,7 @@
 #include "mjm/analysis/joint_analysis.hpp"
 #include "mjm/analysis/laxity.hpp"
 #include "mjm/io/csv.hpp"
+#include "mjm/io/data_path.hpp"
 #include "test_util.hpp"
 #include "tissues/linear_bushing.hpp"
 #include "tissues/muscle.hpp"
@@ -210,7 +211,7 @@ struct Curve {
 
 std::map<std::string, Curve> Nightingale(const std::string& segment) {
   const CsvText t = ReadCsvText(
-      std::string(MJM_SOURCE_DIR) + "/cases/reference/cervical/nightingale2007_moment_rotation.csv",
+      mjm::ResolveDataPath("shared:reference/cervical/nightingale2007_moment_rotation.csv", ""),
       "nightingale2007_moment_rotation.csv");
   std::map<std::string, Curve> out;  // key "flex/average" …
   for (const auto& r : t.rows) {

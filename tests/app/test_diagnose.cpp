@@ -574,12 +574,14 @@ loads:
 #ifndef MJM_SANITIZED
 TEST(Diagnose, HiddenLigamentDampingInTheHeadNeckModel) {
   // The NBDL 15 g case with every ligament damped (200 N s/m, Kelvin-Voigt) is the truth; the
-  // baseline is the purely elastic case, with all 15 candidates in play. (About a minute on two
-  // cores; left out of the sanitizer build, where it takes several, and where the pendulum
-  // scenarios exercise the same code.)
+  // baseline is the purely elastic case. In play: the true effect and the two candidates that
+  // came closest to it when all 31 were fitted (held-out residual 2.74 and 2.85 noise levels,
+  // against 1.03 for the damping, 2.7–3.9 for the rest; 349 s on two busy cores then): the
+  // choice against its nearest rivals, of two other families (joint friction, mass), at a
+  // sixth of the cost. (Left out of the sanitizer build, where the pendulum scenarios exercise
+  // the same code.)
   const std::string hn = std::string(MJM_SOURCE_DIR) + "/cases/headneck/";
   const fs::path dir = Dir("headneck");
-  fs::copy(hn + "reference", dir / "reference", fs::copy_options::recursive);
   fs::copy(hn + "calibrated", dir / "calibrated", fs::copy_options::recursive);
   std::string base = Slurp(hn + "nbdl_15g.yaml"), truth = base;
   int damped = 0;  // after each ligament's slack_length line
@@ -589,7 +591,9 @@ TEST(Diagnose, HiddenLigamentDampingInTheHeadNeckModel) {
   }
   ASSERT_EQ(damped, 48);  // 8 levels × 6 ligament groups
   MakeMeasured(dir, truth, {{"hx", "head.x", 1e-3}, {"hz", "head.z", 1e-3}}, true, 6);
-  const auto j = Diagnose(dir, base, "--max-effects 1");
+  const auto j = Diagnose(dir, base,
+                          "--max-effects 1 --effects damping:ligament,friction:C5C6.ry,mass:head");
+  ASSERT_EQ(j["candidates"].size(), 3u);
   ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
   EXPECT_EQ(j["added"][0]["id"], "damping:ligament");
   EXPECT_NEAR(Param(j["added"][0], "damping"), 200, 20);  // 10 %

@@ -6,7 +6,7 @@
 description: NBDL 15 g frontal, head response
 channels:
   - name: head_rotation
-    file: nbdl_15g_frontal/head_yrotdisp.csv
+    file: shared:reference/nbdl_15g_frontal/head_yrotdisp.csv
     time_column: time_ms
     time_unit: ms
     subject_prefix: subject_
@@ -14,7 +14,7 @@ channels:
     window: [0 ms, 250 ms]
     model: {column: head, twist: y}   # rotation about y from the quaternion, rad
   - name: head_x_accel
-    file: nbdl_15g_frontal/head_xaccel.csv
+    file: shared:reference/nbdl_15g_frontal/head_xaccel.csv
     time_column: time_ms
     time_unit: ms
     subject_prefix: subject_
@@ -22,7 +22,7 @@ channels:
     window: [0 ms, 250 ms]
     model: {column: head.ax}
   - name: head_z_accel
-    file: nbdl_15g_frontal/head_zaccel.csv
+    file: shared:reference/nbdl_15g_frontal/head_zaccel.csv
     time_column: time_ms
     time_unit: ms
     subject_prefix: subject_
@@ -30,7 +30,7 @@ channels:
     window: [0 ms, 250 ms]
     model: {column: head.az}
   - name: head_ang_accel
-    file: nbdl_15g_frontal/head_yrotaccel.csv
+    file: shared:reference/nbdl_15g_frontal/head_yrotaccel.csv
     time_column: time_ms
     time_unit: ms
     subject_prefix: subject_
@@ -38,7 +38,7 @@ channels:
     window: [0 ms, 250 ms]
     model: {column: head.alphay}
   - name: head_x_disp
-    file: nbdl_15g_frontal/head_xdisp.csv
+    file: shared:reference/nbdl_15g_frontal/head_xdisp.csv
     time_column: time_ms
     time_unit: ms
     subject_prefix: subject_
@@ -46,7 +46,7 @@ channels:
     window: [0 ms, 250 ms]
     model: {column: head.x, minus: T1.x, zero_start: true}
   - name: head_z_disp
-    file: nbdl_15g_frontal/head_zdisp.csv
+    file: shared:reference/nbdl_15g_frontal/head_zdisp.csv
     time_column: time_ms
     time_unit: ms
     subject_prefix: subject_
