@@ -17,6 +17,13 @@ option(MJM_FUZZ "Build the libFuzzer targets (clang; the libraries instrumented 
 
 add_compile_options(-Wall -Wextra)
 if(MJM_SANITIZE)
+  # -g1 (line tables, enough for the sanitizers' stack traces) and -O1, ASan's recommended
+  # level, except in the numerical libraries below (-O2): at -O2 -g, UBSan's checks in Eigen's
+  # instantiations made tissues/path.cpp take 67 s to compile, at -O2 -g1 39 s, at -O1 -g1 23 s
+  # (measured, one core each); but at -O1 Eigen is not inlined and the numerical tests ran
+  # 10-40 times slower than optimised (a relaxation sweep of 5 s took over 4 minutes).
+  string(REPLACE "-O2" "-O1" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
+  string(REPLACE "-g" "-g1" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -42,6 +49,12 @@ add_subdirectory(mjm/analysis)
 add_subdirectory(mjm/forearm)
 add_subdirectory(mjm/case)
 add_subdirectory(mjm/app)
+
+if(MJM_SANITIZE)  # the numerical libraries at -O2 (see above); the input and command layers at -O1
+  foreach(t mjm_core mjm_tissues mjm_geometry mjm_contact mjm_analysis mjm_forearm)
+    target_compile_options(${t} PRIVATE -O2)
+  endforeach()
+endif()
 
 # Umbrella target (Pinocchio style).
 add_library(mjm_all INTERFACE)

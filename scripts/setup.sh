@@ -48,10 +48,11 @@ if [ "$mode" = sanitize ]; then
 fi
 if [ "$mode" = debug ]; then
   # The output hashes recorded in the tests must come out of a -O0 build too (the optimised one
-  # checks them in `test`): same bytes whatever the optimisation. Only mjm and test_app are built.
+  # checks them in `test`): same bytes whatever the optimisation. Only mjm and test_determinism
+  # (the recorded hashes, checkpoint and resume) are built.
   cmake -S . -B build-debug -G Ninja -DCMAKE_BUILD_TYPE=Debug -DMJM_BUILD_BENCHMARKS=OFF
-  timed build cmake --build build-debug -j"$jobs" --target mjm test_app
-  timed tests ./build-debug/tests/test_app --gtest_filter='Cli.RunsAreBitIdentical*:Checkpoint.*'
+  timed build cmake --build build-debug -j"$jobs" --target mjm test_determinism
+  timed tests ./build-debug/tests/test_determinism
   exit 0
 fi
 if [ "$mode" = fuzz ]; then

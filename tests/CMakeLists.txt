@@ -59,14 +59,27 @@ mjm_test(test_case unit
   case/test_units.cpp
   case/test_parser.cpp)
 target_compile_definitions(test_case PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-mjm_test(test_app scenario app/test_cli.cpp app/test_checkpoint.cpp app/test_sweep.cpp app/test_diagnose.cpp
+# The scenarios: the mjm executable end to end. test_determinism (the recorded output hashes and
+# checkpoint/resume) is its own binary so that the Debug step of .ci/run builds only it and mjm.
+function(mjm_scenario_test name)
+  mjm_test(${name} scenario ${ARGN})
+  target_compile_definitions(${name} PRIVATE MJM_EXE="$<TARGET_FILE:mjm>"
+    MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
+  add_dependencies(${name} mjm)
+  if(MJM_SANITIZE)
+    target_compile_definitions(${name} PRIVATE MJM_SANITIZED)
+    # These scenarios run the mjm executable, which is instrumented in full; their own
+    # translation units are gtest and JSON instantiations around those calls, and instrumenting
+    # them cost 280 s of the sanitizer build's compile time (measured) for no code under test.
+    # They still link the sanitizer runtimes, so their in-process calls into the
+    # (instrumented) libraries stay checked.
+    target_compile_options(${name} PRIVATE -fno-sanitize=all)
+  endif()
+endfunction()
+mjm_scenario_test(test_app app/test_cli.cpp app/test_sweep.cpp app/test_diagnose.cpp
   app/test_calibrate.cpp app/test_cyclic.cpp app/test_static.cpp app/test_data.cpp)
-target_compile_definitions(test_app PRIVATE MJM_EXE="$<TARGET_FILE:mjm>" MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(test_app PRIVATE nlohmann_json::nlohmann_json)
-add_dependencies(test_app mjm)
-if(MJM_SANITIZE)
-  target_compile_definitions(test_app PRIVATE MJM_SANITIZED)
-endif()
+mjm_scenario_test(test_determinism app/test_determinism.cpp app/test_checkpoint.cpp)
 
 # Golden-file regressions (mjm regress): every case under cases/regression with a
 # <case>.golden folder beside it is run and compared column by column.

@@ -1,6 +1,6 @@
 # C4-C5 intervertebral joint as a nonlinear 6-DOF bushing. The flexion-extension axis (ry)
 # carries the measured average moment-rotation curve of Nightingale et al. (2007) for C4-C5
-# (cases/reference/cervical/nightingale2007_moment_rotation.csv, flexion and extension
+# (shared:reference/cervical/nightingale2007_moment_rotation.csv, flexion and extension
 # averages, moment as a monotone cubic of rotation); the other axes are linear. A flexion
 # moment pulse loads C4 on a fixed C5. Run the laxity test on it with
 #   mjm laxity cases/examples/disc_bushing.yaml --body C4 --direction "0 1 0" --max "3.5 N*m" --steps 7 -o out/disc

@@ -478,42 +478,6 @@ TEST(Cli, HeadNeckMuscleVariantStopsTheHeadWithinTheVolunteersCorridor) {
   EXPECT_GT(j["channels"]["head_rotation"]["corridor_score"].get<double>(), 0.8);
 }
 
-namespace {
-// FNV-1a, 64 bit
-uint64_t Fnv1a(const std::string& s) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-}  // namespace
-
-TEST(Cli, RunsAreBitIdenticalAndMatchTheirRecordedHash) {
-  // Two runs of the same case give the same bytes; and the bytes hash to the value recorded
-  // here, so this test also fails when another build (Release, the sanitizer build of
-  // .ci/run) computes different numbers. mjm steps on one thread: thread count plays no part.
-  // Regenerate a hash on purpose by printing Fnv1a of the file after a deliberate change.
-  const struct {
-    const char* kase;
-    const char* file;
-    uint64_t hash;
-  } cases[] = {{"spring_pendulum", "bodies.csv", 0x182bce6ec7c5b54cull},
-               {"elbow_tissues", "tissues.csv", 0x1057a83203b86a3dull},
-               {"ball_contact", "contacts.csv", 0x7ab0360026ab819bull}};
-  for (const auto& c : cases) {
-    std::string bytes[2];
-    for (int k = 0; k < 2; ++k) {
-      const fs::path out = Scratch(std::string("det_") + c.kase + std::to_string(k));
-      const Result r = Mjm("run " + kExamples + c.kase + ".yaml -o " + out.string());
-      ASSERT_EQ(r.code, 0) << r.err;
-      bytes[k] = Slurp(out / c.file);
-    }
-    EXPECT_EQ(bytes[0], bytes[1]) << c.kase;
-    std::printf("%s/%s: %016llx\n", c.kase, c.file,
-                static_cast<unsigned long long>(Fnv1a(bytes[0])));
-    EXPECT_EQ(Fnv1a(bytes[0]), c.hash) << c.kase;
-  }
-}
-
 TEST(Cli, SummaryProfilesTheRunByStage) {
   // The stages are measured apart (the integration is the remainder of the loop's wall time):
   // they must add up to the total, and put the time where the model has its work.

@@ -23,12 +23,10 @@ using mjm::test::Slurp;
 const fs::path kSource = MJM_SOURCE_DIR;
 const fs::path kShared = fs::path(MJM_SOURCE_DIR).parent_path() / "shared";
 
-// 64-bit FNV-1a of a file's bytes, with its size: the identity of a file's content.
+// a file's size and the FNV-1a hash of its bytes: the identity of its content
 std::pair<uintmax_t, uint64_t> ContentKey(const fs::path& p) {
   const std::string b = Slurp(p);
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
-  return {b.size(), h};
+  return {b.size(), mjm::test::Fnv1a(b)};
 }
 
 TEST(DataPath, SharedPrefixResolvesAgainstTheDataDirAndOtherPathsAgainstTheFile) {
