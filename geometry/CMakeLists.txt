@@ -13,12 +13,12 @@ target_link_libraries(mjm_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL CGAL:
 # measured too: 294 s of CPU in all (the CGAL headers parsed five times), the largest part
 # (Poisson) 100 s — no gain on two cores.
 set(cgal_unit_options -O2 -g0 -Wno-unused-parameter)
-# Under the sanitizers the CGAL unit is built without them: its code is CGAL's templates (third
-# party) behind a thin layer of ours, and instrumenting them doubled its compile time and slowed
-# every reconstruction test severalfold. Sound for ASan and UBSan, which allow uninstrumented
-# code beside instrumented code (no container annotations are enabled); our callers of it, and
-# everything they pass in and get back, stay instrumented.
+# Under the sanitizers the CGAL unit is built without UBSan: its code is CGAL's templates (third
+# party) behind a thin layer of ours, and UBSan's checks there doubled its compile time. ASan
+# stays on: Eigen allocates differently when __SANITIZE_ADDRESS__ is defined, so a unit without
+# it frees what an instrumented unit allocated the wrong way (a bad-free that the suite caught
+# when this unit was built with no sanitizer at all).
 if(MJM_SANITIZE)  # (the fuzz build keeps its coverage instrumentation there)
-  list(APPEND cgal_unit_options -fno-sanitize=all)
+  list(APPEND cgal_unit_options -fno-sanitize=undefined)
 endif()
 set_source_files_properties(surface.cpp PROPERTIES COMPILE_OPTIONS "${cgal_unit_options}")

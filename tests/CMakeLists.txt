@@ -2,9 +2,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Every test has a ctest label (README "Tests"): `unit` (a function or a model in-process),
-# `scenario` (the mjm executable end to end), `regression` (golden files); those named in
-# slow_<binary> below are also `slow` (10 s or more in the optimised build on two cores,
-# measured). `ctest -L unit`, `ctest -LE slow`; ctest prints the time per label at the end.
+# `scenario` (the mjm executable end to end), `regression` (golden files), or `slow` for those
+# named in slow_<binary> below (10 s or more in the optimised build on two cores, measured).
+# `ctest -L unit`, `ctest -LE slow`; ctest prints the time per label at the end.
 set(slow_test_app
   Diagnose.HiddenLigamentDampingInTheHeadNeckModel
   Diagnose.HiddenArticularContactIsNamedWithItsStiffness
@@ -20,7 +20,7 @@ function(mjm_test name label)
   if(DEFINED slow_${name})  # discovered twice: the slow tests, then the others
     list(JOIN slow_${name} ":" filter)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${filter}"
-      PROPERTIES LABELS "${label};slow")
+      PROPERTIES LABELS slow PROCESSORS 2)  # they fit on threads: ctest gives them both cores
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${filter}"
       PROPERTIES LABELS ${label})
   else()
@@ -70,11 +70,11 @@ function(mjm_scenario_test name)
   if(MJM_SANITIZE)
     target_compile_definitions(${name} PRIVATE MJM_SANITIZED)
     # These scenarios run the mjm executable, which is instrumented in full; their own
-    # translation units are gtest and JSON instantiations around those calls, and instrumenting
-    # them cost 280 s of the sanitizer build's compile time (measured) for no code under test.
-    # They still link the sanitizer runtimes, so their in-process calls into the
-    # (instrumented) libraries stay checked.
-    target_compile_options(${name} PRIVATE -fno-sanitize=all)
+    # translation units are gtest and JSON instantiations around those calls, and UBSan's
+    # checks there cost minutes of the sanitizer build (measured) for no code under test.
+    # ASan stays on (Eigen allocates differently under it: a unit without it frees an
+    # instrumented unit's Eigen storage the wrong way — a bad-free the suite caught).
+    target_compile_options(${name} PRIVATE -fno-sanitize=undefined)
   endif()
 endfunction()
 mjm_scenario_test(test_app app/test_cli.cpp app/test_sweep.cpp app/test_diagnose.cpp

@@ -146,4 +146,29 @@ TEST(DataPath, TheHeadNeckCasesReadTheVolunteersInPlace) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+TEST(DataPath, ABoneSurfaceOfTheSharedFolderIsReadInPlace) {
+  // the same rule for the bone surfaces (BodyParts3D radius, mm): the body's mass properties
+  // come from the shared mesh, which is nowhere in the project
+  const fs::path dir = mjm::test::ScratchRoot("data") / "bone";
+  fs::create_directories(dir);
+  const fs::path kase = dir / "bone.yaml";
+  std::ofstream(kase) << "mjm: 1\n"
+                         "name: shared_bone\n"
+                         "settings: {t_end: 0.01 s, integrator: rk4, dt: 1 ms}\n"
+                         "bodies:\n"
+                         "  - name: radius\n"
+                         "    geometry: {mesh: shared:bones/bodyparts3d_forearm_right/FMA23464.stl,\n"
+                         "               unit: mm, density: 1850 kg/m^3}\n";
+  auto r = RunMjm("validate " + kase.string(), dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("ok: 1 bodies"), std::string::npos) << r.out;
+  r = RunMjm("--data-dir " + dir.string() + " validate " + kase.string(), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(kase.string() + ":6:22: bodies[0] 'radius': 'geometry.mesh': no such file "
+                       "'shared:bones/bodyparts3d_forearm_right/FMA23464.stl' (tried " +
+                       dir.string() + "/bones/"),
+            std::string::npos)
+      << r.err;
+}
+
 }  // namespace

@@ -574,11 +574,15 @@ loads:
 #ifndef MJM_SANITIZED
 TEST(Diagnose, HiddenLigamentDampingInTheHeadNeckModel) {
   // The NBDL 15 g case with every ligament damped (200 N s/m, Kelvin-Voigt) is the truth; the
-  // baseline is the purely elastic case. In play: the true effect and the two candidates that
-  // came closest to it when all 31 were fitted (held-out residual 2.74 and 2.85 noise levels,
-  // against 1.03 for the damping, 2.7–3.9 for the rest; 349 s on two busy cores then): the
-  // choice against its nearest rivals, of two other families (joint friction, mass), at a
-  // sixth of the cost. (Left out of the sanitizer build, where the pendulum scenarios exercise
+  // baseline is the purely elastic case. In play: the true effect and the candidate that came
+  // closest to it when all 31 were fitted (dry friction in flexion at C5C6: held-out residual
+  // 2.74 noise levels, against 1.03 for the damping, 2.85–3.9 for the rest; 349 s on two busy
+  // cores). The simulations are the cost (the more damping a fit tries, the stiffer and slower
+  // the run), so the choice is tested against its nearest rival only; with the next one (mass
+  // of the head) it took 115 s alone on two cores, with this one 104 s (ctest gives it both
+  // cores). Tried and not kept: a shorter window (at 150 or 200 ms the damping is not yet
+  // distinguishable) and a looser integrator tolerance (rtol 1e-5: 402 s, the stiff damped runs
+  // rejecting steps). (Left out of the sanitizer build, where the pendulum scenarios exercise
   // the same code.)
   const std::string hn = std::string(MJM_SOURCE_DIR) + "/cases/headneck/";
   const fs::path dir = Dir("headneck");
@@ -592,8 +596,8 @@ TEST(Diagnose, HiddenLigamentDampingInTheHeadNeckModel) {
   ASSERT_EQ(damped, 48);  // 8 levels × 6 ligament groups
   MakeMeasured(dir, truth, {{"hx", "head.x", 1e-3}, {"hz", "head.z", 1e-3}}, true, 6);
   const auto j = Diagnose(dir, base,
-                          "--max-effects 1 --effects damping:ligament,friction:C5C6.ry,mass:head");
-  ASSERT_EQ(j["candidates"].size(), 3u);
+                          "--max-effects 1 --effects damping:ligament,friction:C5C6.ry");
+  ASSERT_EQ(j["candidates"].size(), 2u);
   ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
   EXPECT_EQ(j["added"][0]["id"], "damping:ligament");
   EXPECT_NEAR(Param(j["added"][0], "damping"), 200, 20);  // 10 %

@@ -192,7 +192,8 @@ TEST(CaseParser, TableErrorsPointAtTheCaseOrTheCsv) {
             "case.yaml:13:23: bodies[0] 'T1': 'motion.x.acceleration.value_unit' must be an "
             "acceleration (m/s^2, g), got a length (m, mm)");
   EXPECT_EQ(ErrorIn(kPrescribed, "/nonexistent"),
-            "pulse.csv: cannot open the CSV file '/nonexistent/pulse.csv'");
+            "case.yaml:9:17: bodies[0] 'T1': 'motion.x.acceleration.file': no such file "
+            "'pulse.csv' (tried /nonexistent/pulse.csv)");
   EXPECT_EQ(ErrorIn(Replace(kPrescribed, "      x:", "      q:"), MJM_TEST_DATA),
             "case.yaml:6:7: bodies[0] 'T1': unknown key 'q' (did you mean 'x'?)");
 }
@@ -355,8 +356,8 @@ TEST(CaseParser, BodyMassPropertiesFromItsMesh) {
             "given; remove them or the density");
   EXPECT_EQ(
       ErrorIn(Replace(kMeshBody, "ulna.stl", "ulnar.stl"), std::string(MJM_SOURCE_DIR) + "/cases"),
-      "case.yaml:5:7: bodies[0] 'ulna': geometry: " + std::string(MJM_SOURCE_DIR) +
-          "/cases/geometry/ulnar.stl: no such file");
+      "case.yaml:5:13: bodies[0] 'ulna': 'geometry.mesh': no such file 'geometry/ulnar.stl' "
+      "(tried " + std::string(MJM_SOURCE_DIR) + "/cases/geometry/ulnar.stl)");
   EXPECT_EQ(
       ErrorIn(Replace(kMeshBody, "unit: mm", "unit: kg"), std::string(MJM_SOURCE_DIR) + "/cases"),
       "case.yaml:6:13: bodies[0] 'ulna': 'geometry.unit' must be a length unit (m, mm, …)");
