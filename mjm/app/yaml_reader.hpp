@@ -48,11 +48,10 @@ class SpecReader {
   // The data file named at n[key] (README "Data": relative to this file, or "shared:"): the
   // path to open, or the one-line error with the path tried.
   std::string DataFile(const YAML::Node& n, const char* key) const {
-    const std::string text = Str(n, key);
-    const std::string base = std::filesystem::path(file_).parent_path().string();
-    if (const std::string missing = MissingDataFile(text, base); !missing.empty())
-      Fail(n[key], std::string("'") + key + "': " + missing);
-    return ResolveDataPath(text, base);
+    const DataFileLookup f =
+        LookUpDataFile(Str(n, key), std::filesystem::path(file_).parent_path().string());
+    if (!f.missing.empty()) Fail(n[key], std::string("'") + key + "': " + f.missing);
+    return f.path;
   }
   // a unit's factor to SI
   double Unit(const YAML::Node& n, const char* key, double def) const {

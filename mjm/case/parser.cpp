@@ -121,10 +121,9 @@ class Reader {
   // A data file named by the scalar n (README "Data": relative to the case, or "shared:"):
   // the path to open, or the one-line error with the path tried.
   std::string DataFile(const YAML::Node& n, const std::string& path, const std::string& key) const {
-    const std::string text = String(n, path, key);
-    if (const std::string missing = MissingDataFile(text, base_dir_); !missing.empty())
-      Fail(n, path, "'" + key + "': " + missing);
-    return ResolveDataPath(text, base_dir_);
+    const DataFileLookup f = LookUpDataFile(String(n, path, key), base_dir_);
+    if (!f.missing.empty()) Fail(n, path, "'" + key + "': " + f.missing);
+    return f.path;
   }
 
   bool Bool(const YAML::Node& n, const std::string& path, const std::string& key) const {

@@ -21,9 +21,13 @@ SharedDataDir SharedData() {
           "the default beside the project"};
 }
 
-void SetSharedDataDir(const std::string& dir) { DataDirOverride() = dir; }
+void SetSharedDataDir(const std::string& dir) {
+  DataDirOverride() = dir;
+}
 
-bool IsSharedPath(std::string_view text) { return text.substr(0, kSharedPrefix.size()) == kSharedPrefix; }
+bool IsSharedPath(std::string_view text) {
+  return text.substr(0, kSharedPrefix.size()) == kSharedPrefix;
+}
 
 std::string ResolveDataPath(const std::string& text, const std::string& base_dir) {
   if (IsSharedPath(text))
@@ -33,17 +37,18 @@ std::string ResolveDataPath(const std::string& text, const std::string& base_dir
   return (fs::path(base_dir) / p).string();
 }
 
-std::string MissingDataFile(const std::string& text, const std::string& base_dir) {
-  const std::string path = ResolveDataPath(text, base_dir);
+DataFileLookup LookUpDataFile(const std::string& text, const std::string& base_dir) {
+  DataFileLookup f{ResolveDataPath(text, base_dir), ""};
   std::error_code ec;
-  if (fs::is_regular_file(path, ec)) return "";
-  std::string msg = "no such file '" + text + "' (tried " + path;
+  if (fs::is_regular_file(f.path, ec)) return f;
+  f.missing = "no such file '" + text + "' (tried " + f.path;
   if (IsSharedPath(text)) {
     const SharedDataDir d = SharedData();
-    msg += "; 'shared:' is " + d.path + ", from " + d.origin +
-           (d.origin == "--data-dir" ? "" : "; set --data-dir or MJM_DATA_DIR to change it");
+    f.missing += "; 'shared:' is " + d.path + ", from " + d.origin +
+                 (d.origin == "--data-dir" ? "" : "; set --data-dir or MJM_DATA_DIR to change it");
   }
-  return msg + ")";
+  f.missing += ")";
+  return f;
 }
 
 }  // namespace mjm

@@ -28,9 +28,12 @@ bool IsSharedPath(std::string_view text);
 // The file to open for `text` as written in a file whose folder is base_dir.
 std::string ResolveDataPath(const std::string& text, const std::string& base_dir);
 
-// "" when the file `text` (written in a file in base_dir) exists; otherwise the message for
-// the one-line error: what was written, the path tried and, for "shared:" paths, the folder
-// the prefix stood for and why.
-std::string MissingDataFile(const std::string& text, const std::string& base_dir);
+// The file `text` (written in a file in base_dir): the path to open and, when there is no such
+// file, the message for the one-line error — what was written, the path tried and, for
+// "shared:" paths, the folder the prefix stood for and why ("" when the file exists).
+struct DataFileLookup {
+  std::string path, missing;
+};
+DataFileLookup LookUpDataFile(const std::string& text, const std::string& base_dir);
 
 }  // namespace mjm

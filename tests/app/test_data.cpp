@@ -44,12 +44,13 @@ TEST(DataPath, SharedPrefixResolvesAgainstTheDataDirAndOtherPathsAgainstTheFile)
   EXPECT_EQ(mjm::SharedData().origin, "MJM_DATA_DIR");
   mjm::SetSharedDataDir("/flag/data");  // the command line's --data-dir wins
   EXPECT_EQ(mjm::ResolveDataPath("shared:b.csv", "."), "/flag/data/b.csv");
-  EXPECT_EQ(mjm::MissingDataFile("shared:b.csv", "."),
+  EXPECT_EQ(mjm::LookUpDataFile("shared:b.csv", ".").missing,
             "no such file 'shared:b.csv' (tried /flag/data/b.csv; 'shared:' is /flag/data, from "
             "--data-dir)");
   mjm::SetSharedDataDir("");
   ::unsetenv("MJM_DATA_DIR");
-  EXPECT_EQ(mjm::MissingDataFile("shared:reference/nbdl_15g_frontal/t1_xaccel.csv", "."), "");
+  EXPECT_EQ(mjm::LookUpDataFile("shared:reference/nbdl_15g_frontal/t1_xaccel.csv", ".").missing,
+            "");
 }
 
 TEST(DataPath, NoFileOfTheProjectIsACopyOfASharedFile) {
@@ -62,8 +63,8 @@ TEST(DataPath, NoFileOfTheProjectIsACopyOfASharedFile) {
     if (e.is_regular_file() && e.file_size() >= 64) shared[ContentKey(e.path())] = e.path();
   ASSERT_GT(shared.size(), 50u);  // the NBDL, cervical, PMHS, bone and OpenSim files
   size_t seen = 0;
-  for (auto it = fs::recursive_directory_iterator(kSource); it != fs::recursive_directory_iterator();
-       ++it) {
+  for (auto it = fs::recursive_directory_iterator(kSource);
+       it != fs::recursive_directory_iterator(); ++it) {
     const std::string name = it->path().filename().string();
     if (it->is_directory() && it.depth() == 0 &&
         (name == ".git" || name == "out" || name.rfind("build", 0) == 0)) {
@@ -95,8 +96,9 @@ TEST(DataPath, AMissingSharedFileIsOneLineWithThePlaceThePathTriedAndTheFolder) 
   // default: the shared folder beside the project
   auto r = RunMjm("validate " + kase.string(), dir);
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, kase.string() + ":8:45: bodies[0] 'T1': 'motion.x.acceleration.file': no such "
-                   "file 'shared:reference/none.csv' (tried " +
+  EXPECT_EQ(r.err, kase.string() +
+                       ":8:45: bodies[0] 'T1': 'motion.x.acceleration.file': no such "
+                       "file 'shared:reference/none.csv' (tried " +
                        (kShared.lexically_normal() / "reference/none.csv").string() +
                        "; 'shared:' is " + kShared.lexically_normal().string() +
                        ", from the default beside the project; set --data-dir or MJM_DATA_DIR to "
@@ -152,19 +154,21 @@ TEST(DataPath, ABoneSurfaceOfTheSharedFolderIsReadInPlace) {
   const fs::path dir = mjm::test::ScratchRoot("data") / "bone";
   fs::create_directories(dir);
   const fs::path kase = dir / "bone.yaml";
-  std::ofstream(kase) << "mjm: 1\n"
-                         "name: shared_bone\n"
-                         "settings: {t_end: 0.01 s, integrator: rk4, dt: 1 ms}\n"
-                         "bodies:\n"
-                         "  - name: radius\n"
-                         "    geometry: {mesh: shared:bones/bodyparts3d_forearm_right/FMA23464.stl,\n"
-                         "               unit: mm, density: 1850 kg/m^3}\n";
+  std::ofstream(kase)
+      << "mjm: 1\n"
+         "name: shared_bone\n"
+         "settings: {t_end: 0.01 s, integrator: rk4, dt: 1 ms}\n"
+         "bodies:\n"
+         "  - name: radius\n"
+         "    geometry: {mesh: shared:bones/bodyparts3d_forearm_right/FMA23464.stl,\n"
+         "               unit: mm, density: 1850 kg/m^3}\n";
   auto r = RunMjm("validate " + kase.string(), dir);
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("ok: 1 bodies"), std::string::npos) << r.out;
   r = RunMjm("--data-dir " + dir.string() + " validate " + kase.string(), dir);
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find(kase.string() + ":6:22: bodies[0] 'radius': 'geometry.mesh': no such file "
+  EXPECT_NE(r.err.find(kase.string() +
+                       ":6:22: bodies[0] 'radius': 'geometry.mesh': no such file "
                        "'shared:bones/bodyparts3d_forearm_right/FMA23464.stl' (tried " +
                        dir.string() + "/bones/"),
             std::string::npos)

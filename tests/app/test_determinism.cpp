@@ -33,8 +33,8 @@ TEST(Cli, RunsAreBitIdenticalAndMatchTheirRecordedHash) {
     for (int k = 0; k < 2; ++k) {
       const fs::path out = root / (std::string(c.kase) + std::to_string(k));
       fs::remove_all(out);
-      const auto r = mjm::test::RunMjm("run " + examples + c.kase + ".yaml -o " + out.string(),
-                                       root / "log");
+      const auto r =
+          mjm::test::RunMjm("run " + examples + c.kase + ".yaml -o " + out.string(), root / "log");
       ASSERT_EQ(r.code, 0) << r.err;
       bytes[k] = mjm::test::Slurp(out / c.file);
     }
