@@ -35,6 +35,17 @@ timed() {  # timed WHAT COMMAND...: runs it and prints its wall time (the README
   "$@"
   echo "[setup.sh $mode] $what: $((SECONDS - t0)) s"
 }
+determinism_on_two_cores() {  # BINARY TEST: TEST in the background, the others meanwhile
+  local log rc=0
+  log=$(mktemp)
+  "$1" --gtest_filter="$2" >"$log" 2>&1 &
+  local pid=$!
+  "$1" --gtest_filter="-$2" || rc=1
+  wait "$pid" || rc=1
+  cat "$log"
+  rm -f "$log"
+  return "$rc"
+}
 if [ "$mode" = sanitize ]; then
   # the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer, its own build
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMJM_SANITIZE=ON \
@@ -53,7 +64,9 @@ if [ "$mode" = debug ]; then
   # (the recorded hashes, checkpoint and resume) are built.
   cmake -S . -B build-debug -G Ninja -DCMAKE_BUILD_TYPE=Debug -DMJM_BUILD_BENCHMARKS=OFF
   timed build cmake --build build-debug -j"$jobs" --target mjm test_determinism
-  timed tests ./build-debug/tests/test_determinism
+  # one binary, two processes: the killed-and-resumed checkpoint run (the longest) beside the rest
+  timed tests determinism_on_two_cores ./build-debug/tests/test_determinism \
+    Checkpoint.KilledRunResumesToTheUninterruptedResult
   exit 0
 fi
 if [ "$mode" = fuzz ]; then

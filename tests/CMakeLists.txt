@@ -3,24 +3,33 @@ include(GoogleTest)
 
 # Every test has a ctest label (README "Tests"): `unit` (a function or a model in-process),
 # `scenario` (the mjm executable end to end), `regression` (golden files), or `slow` for those
-# named in slow_<binary> below (10 s or more in the optimised build on two cores, measured).
+# named in slow_<binary> below (10 s or more in the optimised build on two cores, measured),
+# and in the sanitizer build also those in sanitize_slow_<binary> (a minute or more there).
 # `ctest -L unit`, `ctest -LE slow`; ctest prints the time per label at the end.
+# The slow tests carry a COST: on a clean clone ctest has no timings of its own yet and would
+# start them in the order they are listed; started first, the rest fill the other core.
 set(slow_test_app
   Diagnose.HiddenLigamentDampingInTheHeadNeckModel
   Diagnose.HiddenArticularContactIsNamedWithItsStiffness
   Diagnose.HiddenSwayAndAxialSlideOfTheUlnaAreBothNamed
   ForearmContact.RadiusTurnsAboutTheClassicalAxisWithBothJointsLoaded)
 set(slow_test_contact MeshContact.BlockOnAnInclineSticksBelowAtanMuAndSlidesAbove)
+set(sanitize_slow_test_forearm ForearmMultibody.RelaxationSweepAgreesWithTheClosedForm)
+set(sanitize_slow_test_app Diagnose.TheBaselinesOwnParametersAreRefittedWithTheCandidates)
 
 function(mjm_test name label)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE mjm_all GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE MJM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  if(DEFINED slow_${name})  # discovered twice: the slow tests, then the others
-    list(JOIN slow_${name} ":" filter)
+  set(slow ${slow_${name}})
+  if(MJM_SANITIZE)
+    list(APPEND slow ${sanitize_slow_${name}})
+  endif()
+  if(slow)  # discovered twice: the slow tests, then the others
+    list(JOIN slow ":" filter)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${filter}"
-      PROPERTIES LABELS slow PROCESSORS 2)  # they fit on threads: ctest gives them both cores
+      PROPERTIES LABELS slow COST 1000)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${filter}"
       PROPERTIES LABELS ${label})
   else()

@@ -574,16 +574,16 @@ loads:
 #ifndef MJM_SANITIZED
 TEST(Diagnose, HiddenLigamentDampingInTheHeadNeckModel) {
   // The NBDL 15 g case with every ligament damped (200 N s/m, Kelvin-Voigt) is the truth; the
-  // baseline is the purely elastic case. In play: the true effect and the candidate that came
-  // closest to it when all 31 were fitted (dry friction in flexion at C5C6: held-out residual
-  // 2.74 noise levels, against 1.03 for the damping, 2.85–3.9 for the rest; 349 s on two busy
-  // cores). The simulations are the cost (the more damping a fit tries, the stiffer and slower
-  // the run), so the choice is tested against its nearest rival only; with the next one (mass
-  // of the head) it took 115 s alone on two cores, with this one 104 s (ctest gives it both
-  // cores). Tried and not kept: a shorter window (at 150 or 200 ms the damping is not yet
-  // distinguishable) and a looser integrator tolerance (rtol 1e-5: 402 s, the stiff damped runs
-  // rejecting steps). (Left out of the sanitizer build, where the pendulum scenarios exercise
-  // the same code.)
+  // baseline is the purely elastic case. When all 31 candidates were fitted, the damping's
+  // held-out residual was 1.03 noise levels; the closest rivals were dry friction in flexion at
+  // C5C6 (2.74) and the mass of the head (2.85), the rest 2.9-3.9. The simulations are the
+  // cost, so two are in play: the true effect and the mass of the head (21 simulations, 0.6 s
+  // each). The friction is left out: its tanh law (slip rate 0.1 rad/s) makes the ODE stiff,
+  // and its 35 simulations took 180 s of one core (the test then timed out at 120 s in CI).
+  // With these two: 42 s of CPU, 56 s on two busy cores. Tried and not kept: a shorter window
+  // (at 150 or 200 ms the damping is not yet distinguishable) and a looser integrator
+  // tolerance (rtol 1e-5: slower, the stiff damped runs rejecting steps). (Left out of the
+  // sanitizer build, where the pendulum scenarios exercise the same code.)
   const std::string hn = std::string(MJM_SOURCE_DIR) + "/cases/headneck/";
   const fs::path dir = Dir("headneck");
   fs::copy(hn + "calibrated", dir / "calibrated", fs::copy_options::recursive);
@@ -595,13 +595,17 @@ TEST(Diagnose, HiddenLigamentDampingInTheHeadNeckModel) {
   }
   ASSERT_EQ(damped, 48);  // 8 levels × 6 ligament groups
   MakeMeasured(dir, truth, {{"hx", "head.x", 1e-3}, {"hz", "head.z", 1e-3}}, true, 6);
-  const auto j = Diagnose(dir, base,
-                          "--max-effects 1 --effects damping:ligament,friction:C5C6.ry");
+  const auto j = Diagnose(dir, base, "--max-effects 1 --effects damping:ligament,mass:head");
   ASSERT_EQ(j["candidates"].size(), 2u);
   ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
   EXPECT_EQ(j["added"][0]["id"], "damping:ligament");
   EXPECT_NEAR(Param(j["added"][0], "damping"), 200, 20);  // 10 %
   EXPECT_LT(j["added"][0]["rms_over_noise_after"].get<double>(), 1.2);
+  // the rival improved the fit too (accepted) but predicts the held-out half far worse
+  const auto& runners = j["added"][0]["runners_up"];
+  ASSERT_EQ(runners.size(), 1u) << j.dump(1);
+  EXPECT_EQ(runners[0]["id"], "mass:head");
+  EXPECT_GT(runners[0]["heldout_rms_over_noise"].get<double>(), 2.0);  // 2.85 measured
 }
 #endif
 
