@@ -40,6 +40,17 @@ find_package(nlohmann_json 3 REQUIRED)
 
 configure_file(mjm/version.hpp.in ${CMAKE_BINARY_DIR}/generated/mjm/version.hpp @ONLY)
 
+# Precompiled headers (per target): Eigen, GoogleTest, nlohmann/json and yaml-cpp are parsed once
+# per target instead of once per translation unit (measured in README "CI budget"). Not on the
+# CGAL unit, whose own headers are its cost.
+option(MJM_PCH "Precompile the third-party headers of each library and test target" ON)
+function(mjm_precompile target)
+  if(MJM_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
+set(mjm_pch_eigen <Eigen/Dense> <Eigen/Geometry> <algorithm> <cmath> <string> <vector>)
+
 add_subdirectory(mjm/core)
 add_subdirectory(tissues)
 add_subdirectory(geometry)

@@ -13,3 +13,4 @@ add_library(mjm_tissues
   muscle.cpp
   penalty_joint.cpp)
 target_link_libraries(mjm_tissues PUBLIC mjm_core)
+mjm_precompile(mjm_tissues ${mjm_pch_eigen})

@@ -9,3 +9,4 @@ add_library(mjm_core
   simulator.cpp)
 target_include_directories(mjm_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mjm_core PUBLIC Eigen3::Eigen)
+mjm_precompile(mjm_core ${mjm_pch_eigen})
