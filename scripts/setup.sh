@@ -29,7 +29,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc)
-timed() {  # timed WHAT COMMAND...: runs it and prints its wall time (the README's CI table)
+timed() {  # timed WHAT COMMAND...: runs it and prints its wall time (the CI table of docs/testing.md)
   local what=$1 t0=$SECONDS
   shift
   "$@"
@@ -62,7 +62,9 @@ if [ "$mode" = debug ]; then
   # The output hashes recorded in the tests must come out of a -O0 build too (the optimised one
   # checks them in `test`): same bytes whatever the optimisation. Only mjm and test_determinism
   # (the recorded hashes, checkpoint and resume) are built.
-  cmake -S . -B build-debug -G Ninja -DCMAKE_BUILD_TYPE=Debug -DMJM_BUILD_BENCHMARKS=OFF
+  # -O0 without -g: debug information does not change the code generated, and costs compile time
+  cmake -S . -B build-debug -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 \
+    -DMJM_BUILD_BENCHMARKS=OFF
   timed build cmake --build build-debug -j"$jobs" --target mjm test_determinism
   # one binary, two processes: the killed-and-resumed checkpoint run (the longest) beside the rest
   timed tests determinism_on_two_cores ./build-debug/tests/test_determinism \
@@ -96,6 +98,6 @@ if [ "$mode" = run ]; then
   ./build/bin/mjm run cases/headneck/nbdl_15g_neck_muscles.yaml -o out/headneck_nbdl_15g --overwrite
   ./build/bin/mjm compare out/headneck_nbdl_15g --reference cases/headneck/reference/nbdl_15g.yaml
 else
-  # no test may take over 120 s (README "Tests"); ctest ends with the time per label
+  # no test may take over 120 s (docs/testing.md); ctest ends with the time per label
   timed tests ctest --test-dir build --output-on-failure -j"$jobs" --timeout 120
 fi

@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Every test has a ctest label (README "Tests"): `unit` (a function or a model in-process),
+# Every test has a ctest label (docs/testing.md): `unit` (a function or a model in-process),
 # `scenario` (the mjm executable end to end), `regression` (golden files), or `slow` for those
 # named in slow_<binary> below (10 s or more in the optimised build on two cores, measured),
 # and in the sanitizer build also those in sanitize_slow_<binary> (a minute or more there).
@@ -96,9 +96,11 @@ function(mjm_scenario_test name)
     target_compile_options(${name} PRIVATE -fno-sanitize=undefined)
   endif()
 endfunction()
+# test_determinism first: it makes the scenarios' precompiled header, which test_app reuses (the
+# other way round, the Debug step would build test_app for its PCH)
+mjm_scenario_test(test_determinism app/test_determinism.cpp app/test_checkpoint.cpp)
 mjm_scenario_test(test_app app/test_cli.cpp app/test_sweep.cpp app/test_diagnose.cpp
   app/test_calibrate.cpp app/test_cyclic.cpp app/test_static.cpp app/test_data.cpp)
-mjm_scenario_test(test_determinism app/test_determinism.cpp app/test_checkpoint.cpp)
 
 # Golden-file regressions (mjm regress): every case under cases/regression with a
 # <case>.golden folder beside it is run and compared column by column.

@@ -79,7 +79,7 @@ struct Measured {
 std::vector<Effect> ReadUserEffects(const std::string& file, const YAML::Node& effects,
                                     const std::string& key);
 
-// Reads the measured-data mapping (see README: mjm diagnose). Throws cli::SpecError.
+// Reads the measured-data mapping (docs/diagnose.md). Throws cli::SpecError.
 Measured ReadMeasured(const std::string& path);
 
 // The built-in candidates that apply to this case (tissue damping per group, toe region per

@@ -455,7 +455,8 @@ TEST(Cli, HeadNeckValidationRunsAndCompares) {
                          "head_x_disp", "head_z_disp"})
     EXPECT_NE(r.out.find(ch), std::string::npos) << ch;
   // the channels the volunteers' data pins best: the head's x deceleration peak lies within
-  // the mean ± 2 SD, and the angular acceleration's too (the rotation does not: see README)
+  // the mean ± 2 SD, and the angular acceleration's too (the rotation does not: see
+  // docs/validation-headneck.md)
   ExpectPeaksWithinTwoSd(nlohmann::json::parse(Slurp(out / "compare" / "compare.json")),
                          {"head_x_accel", "head_ang_accel"});
 }
@@ -465,8 +466,8 @@ TEST(Cli, HeadNeckMuscleVariantStopsTheHeadWithinTheVolunteersCorridor) {
   // the volunteers' 86°: with them the rotation's peak lies within the mean ± 2 SD and its
   // history follows the mean closely (NRMSE 0.09; the passive case: 0.76), the angular
   // acceleration's peak in value and time, the x deceleration's in value. Not met, and said in
-  // the README: the peak times of the rotation (190 against 167 ms) and of the x deceleration
-  // (110 against 98 ms).
+  // docs/validation-headneck.md: the peak times of the rotation (190 against 167 ms) and of the
+  // x deceleration (110 against 98 ms).
   const fs::path out = Scratch("headneck_muscles");
   const Result r = RunAndCompareHeadNeck("nbdl_15g_neck_muscles.yaml", out);
   ASSERT_EQ(r.code, 0) << r.err;

@@ -239,8 +239,9 @@ TEST(Cyclic, BadProtocolIsOneLineWithItsPlace) {
 }
 
 #ifndef MJM_SANITIZED  // the shipped protocol with its fit: ~11 s here
-// The shipped case end to end: the durations the README's table reports (regenerate both with
-// `mjm run cases/forearm/cyclic_seed003.yaml -o OUT` after a change to the model).
+// The shipped case end to end: the durations the table of docs/validation-forearm.md reports
+// (regenerate both with `mjm run cases/forearm/cyclic_seed003.yaml -o OUT` after a change to the
+// model).
 TEST(Cyclic, ShippedCaseReproducesTheReadmeTable) {
   const fs::path root = ScratchRoot("cyclic_shipped");
   const auto r = RunMjm("run " + kShipped + " -o " + (root / "out").string(), root / "log");
