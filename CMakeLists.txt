@@ -41,8 +41,8 @@ find_package(nlohmann_json 3 REQUIRED)
 configure_file(mjm/version.hpp.in ${CMAKE_BINARY_DIR}/generated/mjm/version.hpp @ONLY)
 
 # Precompiled headers (per target): Eigen, GoogleTest, nlohmann/json and yaml-cpp are parsed once
-# per target instead of once per translation unit (measured in docs/testing.md "CI budget"). Not on the
-# CGAL unit, whose own headers are its cost.
+# per target instead of once per translation unit (measured: docs/testing.md "CI budget"). Not on
+# the CGAL unit, whose own headers are its cost.
 option(MJM_PCH "Precompile the third-party headers of each library and test target" ON)
 function(mjm_precompile target)
   if(MJM_PCH)
