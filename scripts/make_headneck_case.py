@@ -488,12 +488,13 @@ def osim_neck_muscles(excitation):
     return out
 
 
-# Excitation of every neck muscle in the muscle variants (assumed, see docs/validation-headneck.md "Results"): none
-# before the sled pulse (an unbalanced pre-tension would drift the head off its neutral pose, the
-# case has no gravity to balance it), a reflex-like rise from 70 to 90 ms — 18 ms after the
-# measured T1 x-acceleration first passes -1 g (51-53.5 ms) — to full excitation; activation then
-# follows with tau_act = 10 ms. Chosen among the onsets and levels of the table of docs/validation-headneck.md by the
-# corridor scores: it is fitted to the volunteers, not predicted.
+# Excitation of every neck muscle in the muscle variants (assumed, see "Results" in
+# docs/validation-headneck.md): none before the sled pulse (an unbalanced pre-tension would drift
+# the head off its neutral pose, the case has no gravity to balance it), a reflex-like rise from
+# 70 to 90 ms — 18 ms after the measured T1 x-acceleration first passes -1 g (51-53.5 ms) — to
+# full excitation; activation then follows with tau_act = 10 ms. Chosen among the onsets and
+# levels of that page's table by the corridor scores: it is fitted to the volunteers, not
+# predicted.
 MUSCLE_EXCITATION = '{type: smooth_step, start: 70 ms, end: 90 ms, to: 1}'
 
 
@@ -521,8 +522,8 @@ def muscle_variant(base_file, out_file, excitation=MUSCLE_EXCITATION):
 
 if len(sys.argv) > 1:
     # python3 scripts/make_headneck_case.py --muscles BASE.yaml OUT.yaml 'EXCITATION': one muscle
-    # variant with another excitation (the sensitivity table of docs/validation-headneck.md); the generated case files
-    # above are rewritten as always (unchanged)
+    # variant with another excitation (the sensitivity table of docs/validation-headneck.md); the
+    # generated case files above are rewritten as always (unchanged)
     if len(sys.argv) != 5 or sys.argv[1] != '--muscles':
         sys.exit('usage: make_headneck_case.py [--muscles BASE.yaml OUT.yaml EXCITATION]')
     muscle_variant(sys.argv[2], os.path.abspath(sys.argv[3]), sys.argv[4])

@@ -35,17 +35,6 @@ timed() {  # timed WHAT COMMAND...: runs it and prints its wall time (the CI tab
   "$@"
   echo "[setup.sh $mode] $what: $((SECONDS - t0)) s"
 }
-determinism_on_two_cores() {  # BINARY TEST: TEST in the background, the others meanwhile
-  local log rc=0
-  log=$(mktemp)
-  "$1" --gtest_filter="$2" >"$log" 2>&1 &
-  local pid=$!
-  "$1" --gtest_filter="-$2" || rc=1
-  wait "$pid" || rc=1
-  cat "$log"
-  rm -f "$log"
-  return "$rc"
-}
 if [ "$mode" = sanitize ]; then
   # the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer, its own build
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMJM_SANITIZE=ON \
@@ -59,6 +48,17 @@ if [ "$mode" = sanitize ]; then
   exit 0
 fi
 if [ "$mode" = debug ]; then
+  determinism_on_two_cores() {  # BINARY TEST: TEST in the background, the others meanwhile
+    local log rc=0
+    log=$(mktemp)
+    "$1" --gtest_filter="$2" >"$log" 2>&1 &
+    local pid=$!
+    "$1" --gtest_filter="-$2" || rc=1
+    wait "$pid" || rc=1
+    cat "$log"
+    rm -f "$log"
+    return "$rc"
+  }
   # The output hashes recorded in the tests must come out of a -O0 build too (the optimised one
   # checks them in `test`): same bytes whatever the optimisation. Only mjm and test_determinism
   # (the recorded hashes, checkpoint and resume) are built.
