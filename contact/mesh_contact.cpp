@@ -15,16 +15,72 @@
 
 namespace mjm::contact {
 
+using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
+
+// The two meshes' bounding-volume trees, built once per element. FCL's OBBRSS traversal reads
+// them only, so the evaluations of one Model in several threads share them.
 struct MeshContact::Fcl {
-  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> a, b;
-  // made once: constructing a CollisionObject recomputes the mesh's local AABB (a pass over
-  // every vertex); per evaluation only the pose and the world AABB change
+  std::shared_ptr<Bvh> a, b;
+  static std::shared_ptr<Bvh> Build(const TriMesh& m) {
+    auto bvh = std::make_shared<Bvh>();
+    std::vector<fcl::Vector3d> pts(m.vertices.begin(), m.vertices.end());
+    std::vector<fcl::Triangle> tris;
+    tris.reserve(m.faces.size());
+    for (const auto& f : m.faces) tris.emplace_back(f[0], f[1], f[2]);
+    bvh->beginModel();
+    bvh->addSubModel(pts, tris);
+    bvh->endModel();
+    return bvh;
+  }
+};
+
+struct MeshContact::Sample {
+  Vec3 p_W, n_W, v_t;           // point, normal out of the other surface, tangential slip velocity
+  double delta, rate, area, h;  // penetration [m], its rate [m/s], area [m²], layer [m]
+  int vertex;                   // index in its own mesh
+};
+
+// What an evaluation changes, sized once per Data: the pair's collision objects (their poses)
+// and broad phase, the search's stacks and stamps, the elements, and the per-vertex fields.
+struct MeshContact::Scratch final : ElementScratch {
+  Scratch(const Fcl& fcl, size_t na, size_t nb)
+      : trees(&fcl),
+        oa(std::make_unique<fcl::CollisionObjectd>(fcl.a)),
+        ob(std::make_unique<fcl::CollisionObjectd>(fcl.b)),
+        stamp_a(na, 0),
+        stamp_b(nb, 0),
+        pressure_a(na, 0.0),
+        pressure_b(nb, 0.0),
+        depth_a(na, 0.0),
+        depth_b(nb, 0.0) {
+    // made once: constructing a CollisionObject recomputes the mesh's local AABB (a pass over
+    // every vertex); per evaluation only the pose and the world AABB change
+    manager.registerObject(oa.get());
+    manager.registerObject(ob.get());
+    manager.setup();
+    stack.reserve(std::max(na, nb));
+    samples_a.reserve(na);
+    samples_b.reserve(nb);
+  }
+  // a copy: its own objects, fields and stamps (the broad phase is set up anew)
+  Scratch(const Scratch& o) : Scratch(*o.trees, o.stamp_a.size(), o.stamp_b.size()) {
+    pressure_a = o.pressure_a, pressure_b = o.pressure_b;
+    depth_a = o.depth_a, depth_b = o.depth_b;
+    samples_a = o.samples_a, samples_b = o.samples_b;
+    stamp_a = o.stamp_a, stamp_b = o.stamp_b;
+    epoch = o.epoch;
+  }
+  std::unique_ptr<ElementScratch> Clone() const override {
+    return std::make_unique<Scratch>(*this);
+  }
+
+  const Fcl* trees;  // the element's
   std::unique_ptr<fcl::CollisionObjectd> oa, ob;
   // broad phase over the pair's objects (a Model-wide manager would cull across pairs too)
   fcl::DynamicAABBTreeCollisionManagerd manager;
-  // kept across evaluations: the contact list keeps its capacity, so a step does not allocate
   // narrow phase for a pair the broad phase reports: all intersecting triangle pairs of a
-  // against b, whichever order the manager passes them in
+  // against b, whichever order the manager passes them in. Kept across evaluations: the
+  // contact list keeps its capacity, so a step does not allocate.
   struct Query {
     const fcl::CollisionObjectd *a, *b;
     fcl::CollisionRequestd request{1 << 20, false};  // no FCL contact geometry
@@ -38,17 +94,11 @@ struct MeshContact::Fcl {
     fcl::collide(q->a, q->b, q->request, q->result);
     return true;  // the only pair: done
   }
-  static std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> Build(const TriMesh& m) {
-    auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-    std::vector<fcl::Vector3d> pts(m.vertices.begin(), m.vertices.end());
-    std::vector<fcl::Triangle> tris;
-    tris.reserve(m.faces.size());
-    for (const auto& f : m.faces) tris.emplace_back(f[0], f[1], f[2]);
-    bvh->beginModel();
-    bvh->addSubModel(pts, tris);
-    bvh->endModel();
-    return bvh;
-  }
+  std::vector<int> stamp_a, stamp_b;  // vertex visited in evaluation `epoch`
+  int epoch = 0;
+  std::vector<std::pair<int, int>> stack, seeds_a, seeds_b;  // (vertex, a face near it)
+  std::vector<Sample> samples_a, samples_b;
+  std::vector<double> pressure_a, pressure_b, depth_a, depth_b;
 };
 
 double ContactLaw::Elastic(double d, double h) const {
@@ -119,11 +169,7 @@ void ContactLaw::Check() const {
 
 MeshContact::MeshContact(std::string name, const Model& model, int body_a, int body_b,
                          const ContactLaw& law)
-    : ForceElement(std::move(name)),
-      a_(body_a),
-      b_(body_b),
-      law_(law),
-      fcl_(std::make_unique<Fcl>()) {
+    : ForceElement(std::move(name)), a_(body_a), b_(body_b), law_(law) {
   law_.Check();
   if (body_a == body_b) throw std::invalid_argument("a contact pair needs two different bodies");
   mesh_a_ = model.bodies.at(body_a).mesh;
@@ -140,25 +186,23 @@ MeshContact::MeshContact(std::string name, const Model& model, int body_a, int b
                                   " vertices");
   query_a_ = std::make_unique<MeshQuery>(*mesh_a_);
   query_b_ = std::make_unique<MeshQuery>(*mesh_b_);
-  fcl_->a = Fcl::Build(*mesh_a_);
-  fcl_->b = Fcl::Build(*mesh_b_);
-  fcl_->oa = std::make_unique<fcl::CollisionObjectd>(fcl_->a);
-  fcl_->ob = std::make_unique<fcl::CollisionObjectd>(fcl_->b);
-  fcl_->manager.registerObject(fcl_->oa.get());
-  fcl_->manager.registerObject(fcl_->ob.get());
-  fcl_->manager.setup();
-  stamp_a_.assign(mesh_a_->vertices.size(), 0);
-  stamp_b_.assign(mesh_b_->vertices.size(), 0);
-  stack_.reserve(std::max(mesh_a_->vertices.size(), mesh_b_->vertices.size()));
-  samples_a_.reserve(mesh_a_->vertices.size());
-  samples_b_.reserve(mesh_b_->vertices.size());
-  pressure_a_.assign(mesh_a_->vertices.size(), 0.0);
-  depth_a_.assign(mesh_a_->vertices.size(), 0.0);
-  pressure_b_.assign(mesh_b_->vertices.size(), 0.0);
-  depth_b_.assign(mesh_b_->vertices.size(), 0.0);
+  fcl_ = std::make_unique<const Fcl>(Fcl{Fcl::Build(*mesh_a_), Fcl::Build(*mesh_b_)});
 }
 
 MeshContact::~MeshContact() = default;
+
+std::unique_ptr<ElementScratch> MeshContact::MakeScratch(const Model&) const {
+  return std::make_unique<Scratch>(*fcl_, mesh_a_->vertices.size(), mesh_b_->vertices.size());
+}
+
+const std::vector<double>& MeshContact::VertexPressure(const Data& data, int side) const {
+  const Scratch& s = data.Scratch<Scratch>(*this);
+  return side == 0 ? s.pressure_a : s.pressure_b;
+}
+const std::vector<double>& MeshContact::VertexPenetration(const Data& data, int side) const {
+  const Scratch& s = data.Scratch<Scratch>(*this);
+  return side == 0 ? s.depth_a : s.depth_b;
+}
 
 double MeshContact::LayerAt(const ContactLaw::Layer& l, int vertex) {
   return l.per_vertex.empty() ? l.thickness : l.per_vertex[vertex];
@@ -178,28 +222,29 @@ double MeshContact::LayerAt(const ContactLaw::Layer& l, const TriMesh& mesh, int
   return (1 - wb - wc) * l.per_vertex[f[0]] + wb * l.per_vertex[f[1]] + wc * l.per_vertex[f[2]];
 }
 
-void MeshContact::Collect(const Model& m, const Data& d, int body, int other, const MeshQuery& own,
-                          const MeshQuery& theirs, const std::vector<std::pair<int, int>>& seeds,
+void MeshContact::Collect(const Model& m, const Data& d, Scratch& s, int body, int other,
+                          const MeshQuery& own, const MeshQuery& theirs,
+                          const std::vector<std::pair<int, int>>& seeds,
                           std::vector<Sample>& out) const {
   out.clear();
   const BodyKinematics& ko = d.kin[body];
   const BodyKinematics& kt = d.kin[other];
   const Vec3 p_WOo = OriginPosition(m.bodies[body], ko),
              p_WTo = OriginPosition(m.bodies[other], kt);
-  std::vector<int>& stamp = body == a_ ? stamp_a_ : stamp_b_;
+  std::vector<int>& stamp = body == a_ ? s.stamp_a : s.stamp_b;
   const TriMesh& mesh = own.mesh();
-  stack_.clear();
+  s.stack.clear();
   for (const auto& [v, hint] : seeds)
-    if (stamp[v] != epoch_) stamp[v] = epoch_, stack_.push_back({v, hint});
-  while (!stack_.empty()) {
-    const auto [v, hint] = stack_.back();
-    stack_.pop_back();
+    if (stamp[v] != s.epoch) stamp[v] = s.epoch, s.stack.push_back({v, hint});
+  while (!s.stack.empty()) {
+    const auto [v, hint] = s.stack.back();
+    s.stack.pop_back();
     const Vec3 p_W = p_WOo + ko.R_WB * mesh.vertices[v];
     const MeshQuery::Closest c = theirs.Query(kt.R_WB.transpose() * (p_W - p_WTo), 1e300, hint);
     const double delta = -c.signed_distance;
     if (delta <= 0) continue;  // outside: the region ends here
     for (int nb : own.vertex_neighbours()[v])
-      if (stamp[nb] != epoch_) stamp[nb] = epoch_, stack_.push_back({nb, c.face});
+      if (stamp[nb] != s.epoch) stamp[nb] = s.epoch, s.stack.push_back({nb, c.face});
     // outside the region: not an element, but the region may continue beyond it
     if (law_.region.active &&
         !law_.region.Contains(body == a_ ? mesh.vertices[v] : kt.R_WB.transpose() * (p_W - p_WTo)))
@@ -266,7 +311,8 @@ double MeshContact::PeakDepth(const Model& m, const Data& d, int body, int other
 
 ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*,
                                  double* out) const {
-  ++epoch_;
+  Scratch& s = d.Scratch<Scratch>(*this);
+  ++s.epoch;
   const auto t_detect =
       d.profile.timing ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   const BodyKinematics& ka = d.kin[a_];
@@ -276,43 +322,43 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
   Xa.translation() = OriginPosition(m.bodies[a_], ka);
   Xb.linear() = kb.R_WB;
   Xb.translation() = OriginPosition(m.bodies[b_], kb);
-  fcl::CollisionObjectd &oa = *fcl_->oa, &ob = *fcl_->ob;
+  fcl::CollisionObjectd &oa = *s.oa, &ob = *s.ob;
   oa.setTransform(Xa);
   ob.setTransform(Xb);
   oa.computeAABB();
   ob.computeAABB();
   // broad phase: the FCL manager's AABB tree; apart, nothing can touch or enclose
-  fcl_->manager.update();
-  Fcl::Query& q = fcl_->query;
+  s.manager.update();
+  Scratch::Query& q = s.query;
   q.a = &oa;
   q.b = &ob;
   q.near = false;
   q.result.clear();
-  fcl_->manager.collide(&q, &Fcl::NarrowPhase);
+  s.manager.collide(&q, &Scratch::NarrowPhase);
   const bool near = q.near;
   const fcl::CollisionResultd& res = q.result;
   // clear the output fields of the previous evaluation's elements
-  for (const Sample& e : samples_a_) pressure_a_[e.vertex] = depth_a_[e.vertex] = 0;
-  for (const Sample& e : samples_b_) pressure_b_[e.vertex] = depth_b_[e.vertex] = 0;
-  seeds_a_.clear();
-  seeds_b_.clear();
+  for (const Sample& e : s.samples_a) s.pressure_a[e.vertex] = s.depth_a[e.vertex] = 0;
+  for (const Sample& e : s.samples_b) s.pressure_b[e.vertex] = s.depth_b[e.vertex] = 0;
+  s.seeds_a.clear();
+  s.seeds_b.clear();
   for (size_t i = 0; i < res.numContacts(); ++i) {
     const fcl::Contactd& c = res.getContact(i);
-    for (int v : mesh_a_->faces[c.b1]) seeds_a_.push_back({v, c.b2});
-    for (int v : mesh_b_->faces[c.b2]) seeds_b_.push_back({v, c.b1});
+    for (int v : mesh_a_->faces[c.b1]) s.seeds_a.push_back({v, c.b2});
+    for (int v : mesh_b_->faces[c.b2]) s.seeds_b.push_back({v, c.b1});
   }
   if (near && res.numContacts() == 0) {  // no crossing surfaces: one inside the other, or apart
     if (query_b_->Inside(kb.R_WB.transpose() * (Xa * mesh_a_->vertices[0] - Xb.translation())))
-      seeds_a_.push_back({0, -1});
+      s.seeds_a.push_back({0, -1});
     if (query_a_->Inside(ka.R_WB.transpose() * (Xb * mesh_b_->vertices[0] - Xa.translation())))
-      seeds_b_.push_back({0, -1});
+      s.seeds_b.push_back({0, -1});
   }
-  Collect(m, d, a_, b_, *query_a_, *query_b_, seeds_a_, samples_a_);
-  Collect(m, d, b_, a_, *query_b_, *query_a_, seeds_b_, samples_b_);
+  Collect(m, d, s, a_, b_, *query_a_, *query_b_, s.seeds_a, s.samples_a);
+  Collect(m, d, s, b_, a_, *query_b_, *query_a_, s.seeds_b, s.samples_b);
   if (d.profile.timing)  // detection = FCL phases + the penetration search; the rest is forces
     d.profile.pending_detection +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_detect).count();
-  const bool both = !samples_a_.empty() && !samples_b_.empty();
+  const bool both = !s.samples_a.empty() && !s.samples_b.empty();
   const double wa = both ? 0.5 : 1.0, wb = both ? 0.5 : 1.0;
 
   Vec3 F = Vec3::Zero(), M = Vec3::Zero(), cop = Vec3::Zero();
@@ -324,22 +370,22 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
   };
   const Vec3 p_WM = Xa * law_.p_AoM_A;  // the moment point
   // f: force on the body whose vertex the element is; s = +1 for a's vertices, −1 for b's
-  auto apply = [&](int own, int other, const Vec3& p, const Vec3& f, double s) {
+  auto apply = [&](int own, int other, const Vec3& p, const Vec3& f, double sign) {
     d.AddForce(own, kContact, f, p);
     d.AddForce(other, kContact, -f, p);
-    F += s * f;
-    M += s * (p - p_WM).cross(f);
+    F += sign * f;
+    M += sign * (p - p_WM).cross(f);
   };
   if (law_.kind == ContactLaw::Kind::kHuntCrossley) {
     // pair-level law on the deepest element (of either surface)
     const Sample* deepest = nullptr;
     bool on_a = true;
-    for (const Sample& e : samples_a_)
+    for (const Sample& e : s.samples_a)
       if (!deepest || e.delta > deepest->delta) deepest = &e, on_a = true;
-    for (const Sample& e : samples_b_)
+    for (const Sample& e : s.samples_b)
       if (!deepest || e.delta > deepest->delta) deepest = &e, on_a = false;
-    for (const Sample& e : samples_a_) area += wa * e.area, depth_a_[e.vertex] = e.delta;
-    for (const Sample& e : samples_b_) area += wb * e.area, depth_b_[e.vertex] = e.delta;
+    for (const Sample& e : s.samples_a) area += wa * e.area, s.depth_a[e.vertex] = e.delta;
+    for (const Sample& e : s.samples_b) area += wb * e.area, s.depth_b[e.vertex] = e.delta;
     if (deepest) {
       const double delta = on_a ? PeakDepth(m, d, a_, b_, *query_a_, *query_b_, *deepest)
                                 : PeakDepth(m, d, b_, a_, *query_b_, *query_a_, *deepest);
@@ -357,14 +403,14 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
     }
   } else {
     for (int side = 0; side < 2; ++side) {
-      const std::vector<Sample>& S = side == 0 ? samples_a_ : samples_b_;
+      const std::vector<Sample>& S = side == 0 ? s.samples_a : s.samples_b;
       const double w = side == 0 ? wa : wb;
       const int own = side == 0 ? a_ : b_, other = side == 0 ? b_ : a_;
       for (const Sample& e : S) {
         const double pe = law_.Elastic(e.delta, e.h);
         const double p = std::max(0.0, pe * (1 + law_.dissipation * e.rate));
-        (side == 0 ? pressure_a_ : pressure_b_)[e.vertex] = p;
-        (side == 0 ? depth_a_ : depth_b_)[e.vertex] = e.delta;
+        (side == 0 ? s.pressure_a : s.pressure_b)[e.vertex] = p;
+        (side == 0 ? s.depth_a : s.depth_b)[e.vertex] = e.delta;
         const double fn = w * p * e.area;
         const Vec3 ft = friction(fn, e.v_t);
         apply(own, other, e.p_W, fn * e.n_W + ft, side == 0 ? 1.0 : -1.0);
@@ -383,7 +429,7 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
   double* o = out;
   for (double v : {F.x(), F.y(), F.z(), F.norm(), M.x(), M.y(), M.z(), cop.x(), cop.y(), cop.z(),
                    area, p_max, area > 0 ? p_area / area : 0.0, pen,
-                   static_cast<double>(samples_a_.size() + samples_b_.size())})
+                   static_cast<double>(s.samples_a.size() + s.samples_b.size())})
     *o++ = v;
   return {V, diss, 0.0};
 }

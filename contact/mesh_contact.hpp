@@ -73,7 +73,7 @@ class MeshContact final : public ForceElement {
   MeshContact(std::string name, const Model& model, int body_a, int body_b, const ContactLaw& law);
   ~MeshContact() override;
 
-  std::string type() const override { return "contact"; }
+  ElementKind kind() const override { return ElementKind::kContact; }
   std::vector<std::string> OutputNames() const override {
     return {"fx",    "fy",    "fz",   "f",     "mx",     "my",          "mz",      "cop_x",
             "cop_y", "cop_z", "area", "p_max", "p_mean", "penetration", "elements"};
@@ -82,26 +82,21 @@ class MeshContact final : public ForceElement {
                       double* out) const override;
   void StiffnessLinks(const Model& model, std::vector<StiffnessLink>& links) const override;
 
+  std::unique_ptr<ElementScratch> MakeScratch(const Model& model) const override;
+
   int body_a() const { return a_; }
   int body_b() const { return b_; }
-  // Per-vertex pressure [Pa] and penetration [m] of the last evaluation, on body a's (side 0)
-  // or body b's (side 1) mesh; zero outside the contact. For output (VTK).
-  const std::vector<double>& VertexPressure(int side) const {
-    return side == 0 ? pressure_a_ : pressure_b_;
-  }
-  const std::vector<double>& VertexPenetration(int side) const {
-    return side == 0 ? depth_a_ : depth_b_;
-  }
+  // Per-vertex pressure [Pa] and penetration [m] of data's last evaluation, on body a's (side
+  // 0) or body b's (side 1) mesh; zero outside the contact. For output (VTK).
+  const std::vector<double>& VertexPressure(const Data& data, int side) const;
+  const std::vector<double>& VertexPenetration(const Data& data, int side) const;
 
  private:
-  struct Fcl;            // FCL objects, kept out of the header
-  struct Sample {        // one contact element
-    Vec3 p_W, n_W, v_t;  // point, normal out of the other surface, tangential slip velocity
-    double delta, rate, area, h;  // penetration [m], its rate [m/s], area [m²], layer [m]
-    int vertex;                   // index in its own mesh
-  };
+  struct Fcl;     // FCL's trees of the two meshes, built once and shared (read-only)
+  struct Sample;  // one contact element
+  struct Scratch;
   // Elements of `body`'s vertices inside `other`, grown from the seeds.
-  void Collect(const Model& m, const Data& d, int body, int other, const MeshQuery& own,
+  void Collect(const Model& m, const Data& d, Scratch& s, int body, int other, const MeshQuery& own,
                const MeshQuery& theirs, const std::vector<std::pair<int, int>>& seeds,
                std::vector<Sample>& out) const;
   // Peak of the penetration field near the deepest element e (a vertex of `body`): the
@@ -118,14 +113,7 @@ class MeshContact final : public ForceElement {
   ContactLaw law_;
   std::shared_ptr<const TriMesh> mesh_a_, mesh_b_;
   std::unique_ptr<MeshQuery> query_a_, query_b_;
-  std::unique_ptr<Fcl> fcl_;
-  // scratch, sized once (a contact element is evaluated by one thread at a time)
-  // (vertex, a face of the other mesh near it) pairs to visit
-  mutable std::vector<int> stamp_a_, stamp_b_;
-  mutable std::vector<std::pair<int, int>> stack_, seeds_a_, seeds_b_;
-  mutable std::vector<Sample> samples_a_, samples_b_;
-  mutable std::vector<double> pressure_a_, pressure_b_, depth_a_, depth_b_;
-  mutable int epoch_ = 0;
+  std::unique_ptr<const Fcl> fcl_;
 };
 
 }  // namespace mjm::contact

@@ -26,12 +26,15 @@ void VtkSeriesWriter::Sample(const Model& model, const Data& data) {
     const TriMesh& mesh = *body.mesh;
     std::vector<double> p(mesh.vertices.size(), 0.0), d(mesh.vertices.size(), 0.0);
     for (const auto& e : model.elements) {  // this body's side of every contact pair
-      const auto* c = dynamic_cast<const MeshContact*>(e.get());
-      if (!c || (c->body_a() != b && c->body_b() != b)) continue;
-      const int side = c->body_a() == b ? 0 : 1;
+      if (e->kind() != ElementKind::kContact) continue;
+      const auto& c = static_cast<const MeshContact&>(*e);
+      if (c.body_a() != b && c.body_b() != b) continue;
+      const int side = c.body_a() == b ? 0 : 1;
+      const std::vector<double>&pressure = c.VertexPressure(data, side),
+            &depth = c.VertexPenetration(data, side);
       for (size_t v = 0; v < p.size(); ++v) {
-        p[v] += c->VertexPressure(side)[v];
-        d[v] = std::max(d[v], c->VertexPenetration(side)[v]);
+        p[v] += pressure[v];
+        d[v] = std::max(d[v], depth[v]);
       }
     }
     const BodyKinematics& k = data.kin[b];

@@ -21,7 +21,7 @@ class JointFriction final : public ForceElement {
   JointFriction(std::string name, BushingFrames frames, const Vec3& axis_F,
                 const JointFrictionParams& p);
 
-  std::string type() const override { return "joint_friction"; }
+  ElementKind kind() const override { return ElementKind::kJointFriction; }
   std::vector<std::string> OutputNames() const override { return {"rate", "torque", "power"}; }
   ElementEnergy Apply(const Model& model, Data& data, const double* x, double* xdot,
                       double* out) const override;

@@ -21,7 +21,7 @@ class JointLimit final : public ForceElement {
  public:
   JointLimit(std::string name, BushingFrames frames, const Vec3& axis_F, const JointLimitParams& p);
 
-  std::string type() const override { return "joint_limit"; }
+  ElementKind kind() const override { return ElementKind::kJointLimit; }
   std::vector<std::string> OutputNames() const override { return {"angle", "torque", "power"}; }
   ElementEnergy Apply(const Model& model, Data& data, const double* x, double* xdot,
                       double* out) const override;

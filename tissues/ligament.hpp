@@ -21,7 +21,7 @@ class Ligament final : public ForceElement {
   Ligament(std::string name, TissuePath path, ForceLawPtr law, LawVariable variable,
            double slack_length, double damping, std::optional<double> fail_deflection);
 
-  std::string type() const override { return "ligament"; }
+  ElementKind kind() const override { return ElementKind::kLigament; }
   std::vector<std::string> OutputNames() const override {
     return {"length",        "slack_length",  "strain", "deflection", "force",
             "elastic_force", "damping_force", "power",  "failed",     "wrapped"};

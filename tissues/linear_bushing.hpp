@@ -17,7 +17,7 @@ class LinearBushing final : public ForceElement {
                 const Quat& q_AF, int body_b, const Vec3& p_BoMo_B, const Quat& q_BM,
                 const Mat6& stiffness, const Mat6& damping);
 
-  std::string type() const override { return "bushing"; }
+  ElementKind kind() const override { return ElementKind::kBushing; }
   std::vector<std::string> OutputNames() const override;
   ElementEnergy Apply(const Model& model, Data& data, const double* x, double* xdot,
                       double* out) const override;

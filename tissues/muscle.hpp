@@ -46,7 +46,7 @@ class HillMuscle final : public ForceElement {
   HillMuscle(std::string name, const Model& model, TissuePath path, const MuscleParams& p,
              TimeFunctionPtr excitation);
 
-  std::string type() const override { return "muscle"; }
+  ElementKind kind() const override { return ElementKind::kMuscle; }
   std::vector<std::string> OutputNames() const override {
     return {"length", "fiber_length", "fiber_velocity", "tendon_strain", "excitation", "activation",
             "force",  "active_force", "passive_force",  "srs_stiffness", "power"};

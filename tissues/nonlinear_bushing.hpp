@@ -17,7 +17,7 @@ class NonlinearBushing final : public ForceElement {
   NonlinearBushing(std::string name, BushingFrames frames, std::array<ForceLawPtr, 6> laws,
                    const Mat6& coupling_stiffness, const Mat6& damping);
 
-  std::string type() const override { return "nonlinear_bushing"; }
+  ElementKind kind() const override { return ElementKind::kNonlinearBushing; }
   std::vector<std::string> OutputNames() const override;
   ElementEnergy Apply(const Model& model, Data& data, const double* x, double* xdot,
                       double* out) const override;

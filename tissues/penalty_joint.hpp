@@ -25,7 +25,7 @@ class PenaltyJoint final : public ForceElement {
                const Vec3& a_A, int body_b, const Vec3& p_BoQ_B, const Vec3& b_B, double k_t,
                double k_r, double c_t, double c_r);
 
-  std::string type() const override { return "joint"; }
+  ElementKind kind() const override { return ElementKind::kJoint; }
   std::vector<std::string> OutputNames() const override {
     return {"gap", "misalignment", "force", "torque"};  // m, rad, N, N·m
   }

@@ -16,7 +16,7 @@ class SpringDashpot final : public ForceElement {
   SpringDashpot(std::string name, const Model& model, int body_a, const Vec3& p_AoP_A, int body_b,
                 const Vec3& p_BoQ_B, double stiffness, double damping, double rest_length);
 
-  std::string type() const override { return "spring_dashpot"; }
+  ElementKind kind() const override { return ElementKind::kSpringDashpot; }
   std::vector<std::string> OutputNames() const override {
     return {"length", "deflection", "force", "elastic_force", "damping_force", "power"};
   }

@@ -295,7 +295,7 @@ int CmdRun(const RunOptions& opt) {
   j["outputs"] = {"bodies.csv", "tissues.csv"};
   if (o.vtk) j["outputs"].push_back("vtk/series.pvd");
   for (const auto& e : model.elements)
-    if (e->type() == "contact") {
+    if (e->kind() == ElementKind::kContact) {
       j["outputs"].push_back("contacts.csv");
       break;
     }
@@ -339,8 +339,9 @@ int CmdRun(const RunOptions& opt) {
         pc(p.integration), pc(p.output));
   }
   for (const auto& w : res.warnings) std::printf("  warning: %s\n", w.c_str());
-  const bool has_contacts = std::any_of(model.elements.begin(), model.elements.end(),
-                                        [](const auto& e) { return e->type() == "contact"; });
+  const bool has_contacts =
+      std::any_of(model.elements.begin(), model.elements.end(),
+                  [](const auto& e) { return e->kind() == ElementKind::kContact; });
   std::printf("  outputs: %s/{summary.json, bodies.csv, tissues.csv%s%s}\n", opt.out_dir.c_str(),
               has_contacts ? ", contacts.csv" : "", o.vtk ? ", vtk/series.pvd" : "");
   if (res.status == "failed") {

@@ -33,7 +33,7 @@ int RunStatic(const CaseSpec& spec, const Model& model, const std::string& out_d
   // the channels plotted: every contact pair's force, or without contacts every tissue's
   std::vector<std::string> plotted;
   for (const auto& e : model.elements)
-    if (e->type() == "contact") plotted.push_back(e->name() + ".f");
+    if (e->kind() == ElementKind::kContact) plotted.push_back(e->name() + ".f");
   const bool has_contacts = !plotted.empty();
   if (!has_contacts)
     for (const auto& e : model.elements)

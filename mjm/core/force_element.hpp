@@ -4,6 +4,7 @@
 // energy-balance test covers every element type.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,32 @@ struct ElementEvent {
   std::string element, what;
 };
 
+// The kinds of element mjm's libraries define, for code that treats one kind apart (contact
+// pairs are profiled and written apart); kOther: an element defined elsewhere (tests, embedding
+// code). The name is the case file's `type:` of that kind.
+enum class ElementKind {
+  kSpringDashpot,
+  kLigament,
+  kBushing,
+  kNonlinearBushing,
+  kJoint,
+  kJointLimit,
+  kJointFriction,
+  kMuscle,
+  kContact,
+  kOther
+};
+const char* ElementKindName(ElementKind kind);
+
+// Per-evaluation working memory of an element (search stacks, broad-phase poses, the last
+// evaluation's per-vertex fields). It lives in Data, not in the element, so that the Model
+// stays const after compilation and one Model can be evaluated from several threads, each
+// with its own Data.
+struct ElementScratch {
+  virtual ~ElementScratch() = default;
+  virtual std::unique_ptr<ElementScratch> Clone() const = 0;
+};
+
 class ForceElement {
  public:
   explicit ForceElement(std::string name) : name_(std::move(name)) {}
@@ -43,7 +70,12 @@ class ForceElement {
   const std::string& name() const { return name_; }
   int index() const { return index_; }   // position in Model::elements
   void set_index(int i) { index_ = i; }  // by Model::Finalize
-  virtual std::string type() const = 0;
+  virtual ElementKind kind() const = 0;
+  std::string type() const { return ElementKindName(kind()); }
+  // The element's working memory in a new Data (null: it needs none).
+  virtual std::unique_ptr<ElementScratch> MakeScratch(const Model& /*model*/) const {
+    return nullptr;
+  }
 
   // Names of the per-sample output channels, e.g. "length", "force".
   virtual std::vector<std::string> OutputNames() const = 0;

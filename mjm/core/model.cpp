@@ -4,6 +4,32 @@
 
 namespace mjm {
 
+const char* ElementKindName(ElementKind kind) {
+  switch (kind) {
+    case ElementKind::kSpringDashpot:
+      return "spring_dashpot";
+    case ElementKind::kLigament:
+      return "ligament";
+    case ElementKind::kBushing:
+      return "bushing";
+    case ElementKind::kNonlinearBushing:
+      return "nonlinear_bushing";
+    case ElementKind::kJoint:
+      return "joint";
+    case ElementKind::kJointLimit:
+      return "joint_limit";
+    case ElementKind::kJointFriction:
+      return "joint_friction";
+    case ElementKind::kMuscle:
+      return "muscle";
+    case ElementKind::kContact:
+      return "contact";
+    case ElementKind::kOther:
+      break;
+  }
+  return "other";
+}
+
 int Model::FindBody(const std::string& body_name) const {
   for (size_t i = 0; i < bodies.size(); ++i)
     if (bodies[i].name == body_name) return static_cast<int>(i);
@@ -30,7 +56,7 @@ void Model::Finalize() {
   element_is_contact.clear();
   for (size_t i = 0; i < elements.size(); ++i) {
     auto& e = elements[i];
-    element_is_contact.push_back(e->type() == "contact");
+    element_is_contact.push_back(e->kind() == ElementKind::kContact);
     e->set_index(static_cast<int>(i));
     element_state_offset.push_back(num_element_states);
     element_output_offset.push_back(num_element_outputs);
@@ -54,11 +80,25 @@ Data::Data(const Model& model)
       element_discrete(model.num_element_discrete, 0.0),
       applied_f_W(model.bodies.size(), Vec3::Zero()),
       applied_t_W(model.bodies.size(), Vec3::Zero()),
+      element_scratch(model),
       stage(7, Eigen::VectorXd::Zero(model.num_states)),
       xtmp(Eigen::VectorXd::Zero(model.num_states)),
       xerr(Eigen::VectorXd::Zero(model.num_states)) {
   if (model.num_states == 0 && !model.bodies.empty())
     throw std::logic_error("Data built from a model that was not finalised");
+}
+
+ElementScratchSlots::ElementScratchSlots(const Model& model) {
+  slots_.reserve(model.elements.size());
+  for (const auto& e : model.elements) slots_.push_back(e->MakeScratch(model));
+}
+
+ElementScratchSlots& ElementScratchSlots::operator=(const ElementScratchSlots& o) {
+  if (this == &o) return *this;
+  slots_.clear();
+  slots_.reserve(o.slots_.size());
+  for (const auto& s : o.slots_) slots_.push_back(s ? s->Clone() : nullptr);
+  return *this;
 }
 
 double* Data::Discrete(const Model& model, const ForceElement& e) {

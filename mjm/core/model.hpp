@@ -101,7 +101,7 @@ struct Model {
   // system [J], dissipated energy [J].
   int work_state = 0, dissipation_state = 0;
   int num_states = 0;
-  std::vector<char> element_is_contact;  // per element: a contact pair (profiled apart)
+  std::vector<char> element_is_contact;  // per element: kind() == kContact (profiled apart)
 
   int FindBody(const std::string& body_name) const;
   // Computes the derived layout; call once after filling bodies and elements.
@@ -154,6 +154,22 @@ struct StageProfile {
   double pending_tissues = 0, pending_contact = 0, pending_detection = 0;
 };
 
+// The elements' working memory (ForceElement::MakeScratch), one slot per element, null where
+// an element needs none. A copy of Data gets its own copies (a copy is evaluated apart).
+class ElementScratchSlots {
+ public:
+  ElementScratchSlots() = default;
+  explicit ElementScratchSlots(const Model& model);
+  ElementScratchSlots(const ElementScratchSlots& o) { *this = o; }
+  ElementScratchSlots& operator=(const ElementScratchSlots& o);
+  ElementScratchSlots(ElementScratchSlots&&) = default;
+  ElementScratchSlots& operator=(ElementScratchSlots&&) = default;
+  ElementScratch* operator[](int element) const { return slots_[element].get(); }
+
+ private:
+  std::vector<std::unique_ptr<ElementScratch>> slots_;
+};
+
 struct Data {
   explicit Data(const Model& model);
 
@@ -172,6 +188,7 @@ struct Data {
   std::vector<Vec3> applied_f_W, applied_t_W;
   double power_in = 0;  // power of loads and prescribed bodies into the system [W]
   StageProfile profile;
+  ElementScratchSlots element_scratch;
   // Integrator scratch, sized once.
   std::vector<Eigen::VectorXd> stage;
   Eigen::VectorXd xtmp, xerr;
@@ -185,6 +202,11 @@ struct Data {
   // The discrete states of element e.
   double* Discrete(const Model& model, const ForceElement& e);
   const double* Discrete(const Model& model, const ForceElement& e) const;
+  // Element e's working memory, of the type its MakeScratch made.
+  template <class T>
+  T& Scratch(const ForceElement& e) const {
+    return static_cast<T&>(*element_scratch[e.index()]);
+  }
 };
 
 // Origin kinematics of the body frame from the centre-of-mass kinematics.

@@ -36,7 +36,7 @@ std::vector<std::string> BodyColumns(const Model& model) {
 std::vector<std::string> TissueColumns(const Model& model, bool contacts) {
   std::vector<std::string> c = {"t"};
   for (const auto& e : model.elements)
-    if ((e->type() == "contact") == contacts)
+    if ((e->kind() == ElementKind::kContact) == contacts)
       for (const auto& n : e->OutputNames()) c.push_back(e->name() + "." + n);
   return c;
 }
@@ -187,7 +187,7 @@ void TissueRow(const Model& model, const Data& data, bool contacts, std::vector<
   row.clear();
   row.push_back(data.t);
   for (size_t e = 0; e < model.elements.size(); ++e) {
-    if ((model.elements[e]->type() == "contact") != contacts) continue;
+    if ((model.elements[e]->kind() == ElementKind::kContact) != contacts) continue;
     const int o = model.element_output_offset[e];
     const int n = static_cast<int>(model.elements[e]->OutputNames().size());
     for (int k = 0; k < n; ++k) row.push_back(data.element_out[o + k]);

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <map>
+#include <thread>
 
 #include "contact/mesh_contact.hpp"
 #include "contact/mesh_query.hpp"
@@ -510,4 +511,90 @@ TEST(MeshContact, FullEnclosureIsFoundAndApartIsNothing) {
   // the small ball outside the big one: nothing
   EXPECT_EQ(run(0.05, &n_elements).norm(), 0.0);
   EXPECT_EQ(n_elements, 0);
+}
+
+// One const Model, several threads: the contact pair's working memory (broad phase poses,
+// search stacks, per-vertex fields) lives in each Data, so two runs of one Model in two threads
+// at once give, bit for bit, what each gives alone. The runs differ (a lateral push on the
+// ball in one of them) so that the threads' contact patches differ at every step.
+TEST(MeshContact, OneModelRunsInTwoThreadsAsInOne) {
+  ContactLaw law;
+  law.kind = ContactLaw::Kind::kElasticFoundation;
+  law.youngs_modulus = 5e6;
+  law.thickness = 3e-3;
+  law.friction = 0.3;
+  law.dissipation = 0.5;
+  const double R = 0.02;
+  Body ball =
+      Ball(std::make_shared<const TriMesh>(Icosphere(3, R)), 0.3, R, Vec3(0, 0, R + 0.2e-3));
+  ball.v_WBo0 = Vec3(0.05, 0, -0.3);
+  ball.w_WB0 = Vec3(0, 2, 0);
+  Model m = ContactPair(
+      ball,
+      MeshBody("slab", BodyKind::kFixed, std::make_shared<const TriMesh>(GridPlate(31, 2e-3, 0.01)),
+               Vec3::Zero()),
+      law);
+  m.gravity = Vec3(0, 0, -9.81);
+  Dopri(m, 1e-7, 1e-10, 1e-4, 0.02, 1e-3);
+  m.Finalize();
+  const Model& shared = m;
+  struct Run {
+    std::vector<std::vector<double>> rows;  // state and the summed vertex pressure, per sample
+    std::string status;
+  };
+  auto run = [&](double push) {
+    Data d(shared);
+    d.applied_f_W[0] = Vec3(push, 0, 0);
+    const auto& c = static_cast<const MeshContact&>(*shared.elements[0]);
+    mjm::test::Recorder rec([&](const Model&, const Data& dd) {
+      std::vector<double> row(dd.x.data(), dd.x.data() + dd.x.size());
+      double p = 0;
+      for (double v : c.VertexPressure(dd, 0)) p += v;
+      for (double v : c.VertexPressure(dd, 1)) p += v;
+      row.push_back(p);
+      return row;
+    });
+    const RunResult r = Simulate(shared, d, rec, {});
+    return Run{rec.rows, r.status};
+  };
+  const Run alone0 = run(0.0), alone1 = run(1.5);
+  ASSERT_EQ(alone0.status, "completed");
+  ASSERT_EQ(alone1.status, "completed");
+  ASSERT_NE(alone0.rows.back(), alone1.rows.back()) << "the two runs must differ";
+  double pressure_seen = 0;
+  for (const auto& row : alone0.rows) pressure_seen = std::max(pressure_seen, row.back());
+  ASSERT_GT(pressure_seen, 0) << "the ball must touch the slab";
+  Run both0, both1;
+  std::thread t0([&] { both0 = run(0.0); });
+  std::thread t1([&] { both1 = run(1.5); });
+  t0.join();
+  t1.join();
+  EXPECT_EQ(both0.rows, alone0.rows);  // exact: the same operations on the same numbers
+  EXPECT_EQ(both1.rows, alone1.rows);
+}
+
+// A copy of Data has its own contact working memory, holding what the original held.
+TEST(MeshContact, ACopyOfDataEvaluatesAlikeAndApart) {
+  ContactLaw law;
+  law.kind = ContactLaw::Kind::kElasticFoundation;
+  law.youngs_modulus = 1e6;
+  law.thickness = 2e-3;
+  const double R = 0.02;
+  Model m = ContactPair(
+      MeshBody("ball", BodyKind::kFree, std::make_shared<const TriMesh>(Icosphere(3, R)),
+               Vec3(0, 0, R - 1e-3)),
+      MeshBody("slab", BodyKind::kFixed, std::make_shared<const TriMesh>(GridPlate(31, 2e-3, 0.01)),
+               Vec3::Zero()),
+      law);
+  Data d = EvaluateAtStart(m);
+  const auto& c = static_cast<const MeshContact&>(*m.elements[0]);
+  Data copy = d;
+  EXPECT_EQ(c.VertexPressure(copy, 0), c.VertexPressure(d, 0));
+  // the copy pressed deeper: its fields change, the original's do not
+  const std::vector<double> before = c.VertexPressure(d, 0);
+  Eigen::VectorXd x = copy.x, xdot(x.size());
+  x[2] -= 0.5e-3;  // the ball's centre of mass z [m]
+  Evaluate(m, copy, 0.0, x, xdot);
+  EXPECT_EQ(c.VertexPressure(d, 0), before);
+  EXPECT_GT(copy.element_out[3], d.element_out[3]);  // |F|
 }

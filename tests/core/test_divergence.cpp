@@ -16,7 +16,7 @@ namespace {
 class PoisonElement final : public ForceElement {
  public:
   PoisonElement(int body, double t_bad) : ForceElement("poison"), body_(body), t_bad_(t_bad) {}
-  std::string type() const override { return "poison"; }
+  ElementKind kind() const override { return ElementKind::kOther; }
   std::vector<std::string> OutputNames() const override { return {}; }
   ElementEnergy Apply(const Model&, Data& data, const double*, double*, double*) const override {
     const double f = data.t_eval >= t_bad_ ? NAN : 0.0;
