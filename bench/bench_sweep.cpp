@@ -8,7 +8,7 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "mjm/app/sweep.hpp"
+#include "mjm/app/sweep_file.hpp"
 
 namespace {
 

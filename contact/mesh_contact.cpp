@@ -17,22 +17,24 @@ namespace mjm::contact {
 
 using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 
-// The two meshes' bounding-volume trees, built once per element. FCL's OBBRSS traversal reads
-// them only, so the evaluations of one Model in several threads share them.
-struct MeshContact::Fcl {
-  std::shared_ptr<Bvh> a, b;
-  static std::shared_ptr<Bvh> Build(const TriMesh& m) {
-    auto bvh = std::make_shared<Bvh>();
-    std::vector<fcl::Vector3d> pts(m.vertices.begin(), m.vertices.end());
-    std::vector<fcl::Triangle> tris;
-    tris.reserve(m.faces.size());
-    for (const auto& f : m.faces) tris.emplace_back(f[0], f[1], f[2]);
-    bvh->beginModel();
-    bvh->addSubModel(pts, tris);
-    bvh->endModel();
-    return bvh;
-  }
+struct ContactSurface::Tree {
+  std::shared_ptr<Bvh> bvh;
 };
+
+ContactSurface::ContactSurface(std::shared_ptr<const TriMesh> mesh)
+    : mesh_(std::move(mesh)), query_(*mesh_) {
+  auto bvh = std::make_shared<Bvh>();
+  std::vector<fcl::Vector3d> pts(mesh_->vertices.begin(), mesh_->vertices.end());
+  std::vector<fcl::Triangle> tris;
+  tris.reserve(mesh_->faces.size());
+  for (const auto& f : mesh_->faces) tris.emplace_back(f[0], f[1], f[2]);
+  bvh->beginModel();
+  bvh->addSubModel(pts, tris);
+  bvh->endModel();
+  tree_ = std::make_unique<const Tree>(Tree{std::move(bvh)});
+}
+
+ContactSurface::~ContactSurface() = default;
 
 struct MeshContact::Sample {
   Vec3 p_W, n_W, v_t;           // point, normal out of the other surface, tangential slip velocity
@@ -43,10 +45,12 @@ struct MeshContact::Sample {
 // What an evaluation changes, sized once per Data: the pair's collision objects (their poses)
 // and broad phase, the search's stacks and stamps, the elements, and the per-vertex fields.
 struct MeshContact::Scratch final : ElementScratch {
-  Scratch(const Fcl& fcl, size_t na, size_t nb)
-      : trees(&fcl),
-        oa(std::make_unique<fcl::CollisionObjectd>(fcl.a)),
-        ob(std::make_unique<fcl::CollisionObjectd>(fcl.b)),
+  // FCL's OBBRSS traversal only reads the trees, so the Datas of one Model share them.
+  Scratch(const ContactSurface& a, const ContactSurface& b, size_t na, size_t nb)
+      : surface_a(&a),
+        surface_b(&b),
+        oa(std::make_unique<fcl::CollisionObjectd>(a.tree().bvh)),
+        ob(std::make_unique<fcl::CollisionObjectd>(b.tree().bvh)),
         stamp_a(na, 0),
         stamp_b(nb, 0),
         pressure_a(na, 0.0),
@@ -63,7 +67,8 @@ struct MeshContact::Scratch final : ElementScratch {
     samples_b.reserve(nb);
   }
   // a copy: its own objects, fields and stamps (the broad phase is set up anew)
-  Scratch(const Scratch& o) : Scratch(*o.trees, o.stamp_a.size(), o.stamp_b.size()) {
+  Scratch(const Scratch& o)
+      : Scratch(*o.surface_a, *o.surface_b, o.stamp_a.size(), o.stamp_b.size()) {
     pressure_a = o.pressure_a, pressure_b = o.pressure_b;
     depth_a = o.depth_a, depth_b = o.depth_b;
     samples_a = o.samples_a, samples_b = o.samples_b;
@@ -74,7 +79,7 @@ struct MeshContact::Scratch final : ElementScratch {
     return std::make_unique<Scratch>(*this);
   }
 
-  const Fcl* trees;  // the element's
+  const ContactSurface *surface_a, *surface_b;  // the element's
   std::unique_ptr<fcl::CollisionObjectd> oa, ob;
   // broad phase over the pair's objects (a Model-wide manager would cull across pairs too)
   fcl::DynamicAABBTreeCollisionManagerd manager;
@@ -168,31 +173,38 @@ void ContactLaw::Check() const {
 }
 
 MeshContact::MeshContact(std::string name, const Model& model, int body_a, int body_b,
-                         const ContactLaw& law)
+                         const ContactLaw& law, std::shared_ptr<const ContactSurface> surface_a,
+                         std::shared_ptr<const ContactSurface> surface_b)
     : ForceElement(std::move(name)), a_(body_a), b_(body_b), law_(law) {
   law_.Check();
   if (body_a == body_b) throw std::invalid_argument("a contact pair needs two different bodies");
-  mesh_a_ = model.bodies.at(body_a).mesh;
-  mesh_b_ = model.bodies.at(body_b).mesh;
-  if (!mesh_a_ || !mesh_b_)
+  const std::shared_ptr<const TriMesh>&ma = model.bodies.at(body_a).mesh,
+                              &mb = model.bodies.at(body_b).mesh;
+  if (!ma || !mb)
     throw std::invalid_argument(
         "both bodies of a contact pair need a mesh (body geometry: {mesh: …})");
-  for (const auto& [l, mesh, which] : {std::tuple{&law_.layer_a, mesh_a_.get(), "body1"},
-                                       std::tuple{&law_.layer_b, mesh_b_.get(), "body2"}})
+  if ((surface_a && surface_a->mesh_ptr() != ma) || (surface_b && surface_b->mesh_ptr() != mb))
+    throw std::logic_error("a contact surface given for a body that has another mesh");
+  for (const auto& [l, mesh, which] :
+       {std::tuple{&law_.layer_a, ma.get(), "body1"}, std::tuple{&law_.layer_b, mb.get(), "body2"}})
     if (!l->per_vertex.empty() && l->per_vertex.size() != mesh->vertices.size())
       throw std::invalid_argument(std::string("the per-vertex layer thickness of ") + which +
                                   " has " + std::to_string(l->per_vertex.size()) +
                                   " values for a mesh of " + std::to_string(mesh->vertices.size()) +
                                   " vertices");
-  query_a_ = std::make_unique<MeshQuery>(*mesh_a_);
-  query_b_ = std::make_unique<MeshQuery>(*mesh_b_);
-  fcl_ = std::make_unique<const Fcl>(Fcl{Fcl::Build(*mesh_a_), Fcl::Build(*mesh_b_)});
+  surface_a_ = surface_a ? std::move(surface_a) : std::make_shared<const ContactSurface>(ma);
+  surface_b_ = surface_b ? std::move(surface_b) : std::make_shared<const ContactSurface>(mb);
+  mesh_a_ = &surface_a_->mesh();
+  mesh_b_ = &surface_b_->mesh();
+  query_a_ = &surface_a_->query();
+  query_b_ = &surface_b_->query();
 }
 
 MeshContact::~MeshContact() = default;
 
 std::unique_ptr<ElementScratch> MeshContact::MakeScratch(const Model&) const {
-  return std::make_unique<Scratch>(*fcl_, mesh_a_->vertices.size(), mesh_b_->vertices.size());
+  return std::make_unique<Scratch>(*surface_a_, *surface_b_, mesh_a_->vertices.size(),
+                                   mesh_b_->vertices.size());
 }
 
 const std::vector<double>& MeshContact::VertexPressure(const Data& data, int side) const {

@@ -68,9 +68,33 @@ struct ContactLaw {
   void Check() const;  // throws std::invalid_argument
 };
 
+// One body's surface made ready for contact: its proximity query (mesh_query.hpp) and FCL's
+// bounding-volume tree (OBBRSS), built once. Contact pairs only read it, so one surface is
+// shared by every pair and every Model that uses the mesh (a study's variants: case/
+// surface_cache.hpp), and by the threads that evaluate them.
+class ContactSurface {
+ public:
+  explicit ContactSurface(std::shared_ptr<const TriMesh> mesh);
+  ~ContactSurface();
+  const TriMesh& mesh() const { return *mesh_; }
+  const std::shared_ptr<const TriMesh>& mesh_ptr() const { return mesh_; }
+  const MeshQuery& query() const { return query_; }
+  struct Tree;  // FCL's, kept out of the header
+  const Tree& tree() const { return *tree_; }
+
+ private:
+  std::shared_ptr<const TriMesh> mesh_;
+  MeshQuery query_;
+  std::unique_ptr<const Tree> tree_;
+};
+
 class MeshContact final : public ForceElement {
  public:
-  MeshContact(std::string name, const Model& model, int body_a, int body_b, const ContactLaw& law);
+  // The bodies' surfaces are built here from their meshes, or taken as given (built from the
+  // same meshes, e.g. shared by a study's variants).
+  MeshContact(std::string name, const Model& model, int body_a, int body_b, const ContactLaw& law,
+              std::shared_ptr<const ContactSurface> surface_a = nullptr,
+              std::shared_ptr<const ContactSurface> surface_b = nullptr);
   ~MeshContact() override;
 
   ElementKind kind() const override { return ElementKind::kContact; }
@@ -92,7 +116,6 @@ class MeshContact final : public ForceElement {
   const std::vector<double>& VertexPenetration(const Data& data, int side) const;
 
  private:
-  struct Fcl;     // FCL's trees of the two meshes, built once and shared (read-only)
   struct Sample;  // one contact element
   struct Scratch;
   // Elements of `body`'s vertices inside `other`, grown from the seeds.
@@ -111,9 +134,9 @@ class MeshContact final : public ForceElement {
 
   int a_, b_;
   ContactLaw law_;
-  std::shared_ptr<const TriMesh> mesh_a_, mesh_b_;
-  std::unique_ptr<MeshQuery> query_a_, query_b_;
-  std::unique_ptr<const Fcl> fcl_;
+  std::shared_ptr<const ContactSurface> surface_a_, surface_b_;
+  const TriMesh *mesh_a_, *mesh_b_;      // theirs
+  const MeshQuery *query_a_, *query_b_;  // theirs
 };
 
 }  // namespace mjm::contact

@@ -124,3 +124,6 @@ endforeach()
 mjm_test(test_forearm unit forearm/test_surrogate.cpp)
 target_link_libraries(test_forearm PRIVATE mjm_forearm mjm_analysis)
 target_compile_definitions(test_forearm PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+mjm_test(test_studies unit studies/test_case_variants.cpp)
+target_compile_definitions(test_studies PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

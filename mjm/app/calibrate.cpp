@@ -23,13 +23,14 @@
 #include "mjm/analysis/laxity.hpp"
 #include "mjm/app/cli_util.hpp"
 #include "mjm/app/commands.hpp"
-#include "mjm/app/yaml_case.hpp"
 #include "mjm/app/yaml_reader.hpp"
 #include "mjm/case/case_spec.hpp"
+#include "mjm/case/surface_cache.hpp"
 #include "mjm/case/units.hpp"
 #include "mjm/io/csv.hpp"
 #include "mjm/io/svg_plot.hpp"
 #include "mjm/io/writers.hpp"
+#include "mjm/studies/case_variants.hpp"
 #include "tissues/ligament.hpp"
 
 namespace fs = std::filesystem;
@@ -264,20 +265,20 @@ YAML::Node SegmentCase(const YAML::Node& root, const Segment& s, const std::stri
 }
 
 YAML::Node TissueAxis(const YAML::Node& root, const std::string& tissue, const std::string& axis) {
-  return cli::FindPath(root, "tissues." + tissue + ".axes." + axis);
+  return studies::FindPath(root, "tissues." + tissue + ".axes." + axis);
 }
 
 // The law b(θ) as an inline table in the case tree.
 void SetTableLaw(YAML::Node root, const std::string& tissue, const std::string& axis,
                  const std::vector<double>& theta, const std::vector<double>& b) {
-  YAML::Node axes = cli::FindPath(root, "tissues." + tissue + ".axes");
+  YAML::Node axes = studies::FindPath(root, "tissues." + tissue + ".axes");
   YAML::Node law(YAML::NodeType::Map);
   law["type"] = "table";
   YAML::Node pts(YAML::NodeType::Sequence);
   for (size_t i = 0; i < theta.size(); ++i) {
     YAML::Node p(YAML::NodeType::Sequence);
-    p.push_back(cli::ExactNumber(theta[i]));
-    p.push_back(cli::WithUnit(b[i], "N*m"));
+    p.push_back(studies::ExactNumber(theta[i]));
+    p.push_back(studies::WithUnit(b[i], "N*m"));
     pts.push_back(p);
   }
   law["points"] = pts;
@@ -299,12 +300,19 @@ struct Curve {                        // the segment's moment–rotation, sorted
   bool monotone = true;
 };
 
+// The bone meshes and contact surfaces of the segment cases, read and built once for all the
+// fit's evaluations (one calibration per process; a changed file is a new key).
+SurfaceCache& SegmentSurfaces() {
+  static SurfaceCache cache;
+  return cache;
+}
+
 Curve SegmentCurve(const YAML::Node& seg_case, const Segment& s, double max_moment, int steps,
                    const std::string& label, const std::string& base_dir) {
   YAML::Emitter emit;
   emit << seg_case;
   const CaseSpec cs = ParseCaseString(emit.c_str(), label, base_dir);
-  const Model model = Compile(cs);
+  const Model model = Compile(cs, &SegmentSurfaces());
   LaxitySpec ls;
   ls.body = model.FindBody(s.loaded);
   ls.reference = model.FindBody(s.fixed);
@@ -357,7 +365,7 @@ struct JointResult {
 
 // slack_length of a ligament in the case [m]
 double SlackLength(const YAML::Node& root, const std::string& tissue, const std::string& where) {
-  const YAML::Node n = cli::FindPath(root, "tissues." + tissue + ".slack_length");
+  const YAML::Node n = studies::FindPath(root, "tissues." + tissue + ".slack_length");
   if (!n) throw SpecError(where + ": ligament '" + tissue + "' needs a slack_length in the case");
   std::string err;
   auto q = ParseQuantity(n.as<std::string>(), err);
@@ -372,14 +380,14 @@ std::vector<double> TautLengths(const YAML::Node& root, const JointSpec& j, cons
   YAML::Node seg = SegmentCase(root, j.seg, label);
   for (const std::string& t : g.tissues) {
     SlackLength(root, t, label);  // must be there: --update writes it
-    YAML::Node n = cli::FindPath(seg, "tissues." + t);
+    YAML::Node n = studies::FindPath(seg, "tissues." + t);
     if (!n) throw SpecError(label + ": ligament '" + t + "' does not span " + j.tissue);
     n.remove("slack_length");
     n["reference_strain"] = "0";
   }
   YAML::Emitter emit;
   emit << seg;
-  const Model model = Compile(ParseCaseString(emit.c_str(), label, base_dir));
+  const Model model = Compile(ParseCaseString(emit.c_str(), label, base_dir), &SegmentSurfaces());
   std::vector<double> out;
   for (const std::string& t : g.tissues) {
     const Ligament* lig = nullptr;
@@ -393,8 +401,8 @@ std::vector<double> TautLengths(const YAML::Node& root, const JointSpec& j, cons
 
 void AddSlack(YAML::Node root, const SlackGroup& g, const std::vector<double>& base, double d) {
   for (size_t i = 0; i < g.tissues.size(); ++i)
-    cli::SetPath(root, "tissues." + g.tissues[i] + ".slack_length",
-                 cli::WithUnit(base[i] + d, "m"));
+    studies::SetPath(root, "tissues." + g.tissues[i] + ".slack_length",
+                     studies::WithUnit(base[i] + d, "m"));
 }
 
 // The least slack δ ∈ [0, max] for which the group carries at most share × M_target at the
@@ -569,9 +577,11 @@ std::string WriteLawFile(const YAML::Node& case_root, const std::string& case_di
       << spec_path << "\n"
       << xc << "," << fc << "\n";
   for (size_t i = 0; i < law.size(); ++i)
-    out << cli::ExactNumber(j.theta[i] / xs) << "," << cli::ExactNumber(law[i] / fs) << "\n";
+    out << studies::ExactNumber(j.theta[i] / xs) << "," << studies::ExactNumber(law[i] / fs)
+        << "\n";
   if (IsSharedPath(rel))  // the shared data are read in place, never written (README "Data")
-    throw cli::SpecError(spec_path + ": " + j.tissue + " " + j.axis_name + ": its law file '" + rel +
+    throw cli::SpecError(spec_path + ": " + j.tissue + " " + j.axis_name + ": its law file '" +
+                         rel +
                          "' is in the shared data folder, which mjm calibrate does not write");
   const fs::path p = ResolveDataPath(rel, case_dir);
   fs::create_directories(p.parent_path());
@@ -590,7 +600,7 @@ std::string Fixed4(double v) {
 int CmdCalibrate(const CalibrateOptions& o) {
   return cli::Guard("", [&]() -> int {
     const Spec spec = ReadCalibrationSpec(o.spec);
-    const YAML::Node case_root = cli::LoadYaml(spec.case_path);
+    const YAML::Node case_root = cli::LoadSpecFile(spec.case_path, "the file");
     const std::string case_dir = fs::path(spec.case_path).parent_path().string();
     const std::string label = spec.case_path;
     const fs::path out = o.out_dir;
@@ -632,7 +642,8 @@ int CmdCalibrate(const CalibrateOptions& o) {
       std::ostringstream csv;
       csv << "rotation_deg,moment_Nm\n";
       for (size_t i = 0; i < j.theta.size() && !o.check; ++i)
-        csv << cli::ExactNumber(j.theta[i] * kDeg) << "," << cli::ExactNumber(r.law[i]) << "\n";
+        csv << studies::ExactNumber(j.theta[i] * kDeg) << "," << studies::ExactNumber(r.law[i])
+            << "\n";
       if (!o.check) WriteFileAtomic((out / (stem + ".csv")).string(), csv.str());
       std::string written;
       if (o.update && !o.check) written = WriteLawFile(case_root, case_dir, j, r.law, o.spec);
@@ -661,7 +672,7 @@ int CmdCalibrate(const CalibrateOptions& o) {
         jj["slack"].push_back(sg);
         for (const std::string& t : j.slack[g].tissues)
           slack_edits.push_back(
-              {cli::FindPath(case_root, "tissues." + t + ".slack_length").Mark().pos,
+              {studies::FindPath(case_root, "tissues." + t + ".slack_length").Mark().pos,
                Fixed4(1e3 * SlackLength(calibrated, t, label)) + " mm"});
       }
       report["joints"].push_back(jj);
@@ -711,7 +722,7 @@ int CmdCalibrate(const CalibrateOptions& o) {
       std::ifstream in(spec.case_path, std::ios::binary);
       std::ostringstream text;
       text << in.rdbuf();
-      WriteFileAtomic(spec.case_path, cli::ReplaceScalars(text.str(), slack_edits));
+      WriteFileAtomic(spec.case_path, studies::ReplaceScalars(text.str(), slack_edits));
       std::printf("  updated the ligament slack lengths in %s\n", spec.case_path.c_str());
     }
     report["ok"] = ok;

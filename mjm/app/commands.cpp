@@ -34,29 +34,7 @@ extern "C" void OnSignal(int) {
   g_stop.store(true);
 }
 
-bool FixedStep(const Settings& s) {
-  return s.integrator != IntegratorKind::kDormandPrince || !s.adaptive;
-}
-
 }  // namespace
-
-StabilityEstimate CheckStability(const CaseSpec& spec, const Model& model,
-                                 std::vector<std::string>& warnings) {
-  const Settings& s = model.settings;
-  const StabilityEstimate est = EstimateCriticalStep(model, s.integrator);
-  if (!FixedStep(s) || !(s.dt > est.dt_critical)) return est;
-  const std::string msg =
-      "dt = " + FormatNumber(s.dt, 4) + " s exceeds the critical step " +
-      FormatNumber(est.dt_critical, 4) + " s of " + IntegratorName(s.integrator) + " (body '" +
-      est.body + "', element '" + est.element + "', omega = " + FormatNumber(est.omega_max, 4) +
-      " rad/s, zeta = " + FormatNumber(est.zeta, 4) +
-      "): use dt <= " + FormatNumber(est.dt_critical, 4) + " s or integrator dopri5";
-  if (s.stability == StabilityPolicy::kRefuse)
-    throw InputError(spec.file, spec.settings_mark, "settings",
-                     msg + " (or set stability: warn to run anyway)");
-  warnings.push_back(msg);
-  return est;
-}
 
 namespace {
 

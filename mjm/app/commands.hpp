@@ -43,14 +43,6 @@ struct RegressOptions {
   bool update = false;
 };
 
-struct CaseSpec;
-struct Model;
-struct StabilityEstimate;
-// Refuses (throws InputError) or warns (appends to warnings) about a fixed step above the
-// critical one of the model's integrator; returns the estimate.
-StabilityEstimate CheckStability(const CaseSpec& spec, const Model& model,
-                                 std::vector<std::string>& warnings);
-
 struct SweepOptions {
   std::string sweep_file, out_dir;
   int threads = 0;    // 0: all cores
@@ -67,6 +59,8 @@ struct DiagnoseOptions {
 };
 int CmdDiagnose(const DiagnoseOptions& opt);
 int CmdSweepGather(const SweepOptions& opt);
+struct CaseSpec;
+struct Model;
 // A surrogate case (closed-form analysis, `surrogate:` in the case file) into out_dir.
 int RunSurrogate(const CaseSpec& spec, const std::string& out_dir);
 // `mjm run` on a case with a `static:` section (static_command.cpp): equilibria along the

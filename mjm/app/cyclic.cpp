@@ -14,11 +14,12 @@
 #include <stdexcept>
 
 #include "mjm/app/commands.hpp"
-#include "mjm/app/yaml_case.hpp"
 #include "mjm/app/yaml_reader.hpp"
 #include "mjm/case/case_spec.hpp"
+#include "mjm/case/surface_cache.hpp"
 #include "mjm/io/svg_plot.hpp"
 #include "mjm/io/writers.hpp"
+#include "mjm/studies/case_variants.hpp"
 #include "tissues/muscle.hpp"
 
 namespace fs = std::filesystem;
@@ -283,14 +284,15 @@ int Direction(const Position& q, int k) {
 class Runner {
  public:
   Runner(const YAML::Node& base, const Protocol& P, std::string label, std::string base_dir,
-         const Model& model, int b1, int b2)
+         const Model& model, int b1, int b2, SurfaceCache* surfaces)
       : base_(base),
         P_(P),
         label_(std::move(label)),
         dir_(std::move(base_dir)),
         model_(model),
         b1_(b1),
-        b2_(b2) {}
+        b2_(b2),
+        surfaces_(surfaces) {}
 
   // Burst levels (supinators, pronators) at a position for the base level: with `balance`, the
   // stronger group's level is scaled down so that both groups' capacities Σ F_max |r| at the
@@ -322,15 +324,15 @@ class Runner {
     YAML::Node root = YAML::Clone(base_);
     root.remove("cyclic");
     root["name"] = name;
-    root["settings"]["t_end"] = cli::WithUnit(t_end, "s");
+    root["settings"]["t_end"] = studies::WithUnit(t_end, "s");
     // group g (+1 supinators, −1 pronators) is on during movement k when Direction(k) == g
     for (int g : {1, -1}) {
       const double level = g > 0 ? levels.first : levels.second;
       YAML::Node pts(YAML::NodeType::Sequence);
       auto add = [&](double t, double u) {
         YAML::Node p(YAML::NodeType::Sequence);
-        p.push_back(cli::WithUnit(t, "s"));
-        p.push_back(cli::ExactNumber(u));
+        p.push_back(studies::WithUnit(t, "s"));
+        p.push_back(studies::ExactNumber(u));
         p.SetStyle(YAML::EmitterStyle::Flow);
         pts.push_back(p);
       };
@@ -346,7 +348,7 @@ class Runner {
       f["type"] = "table";
       f["points"] = pts;
       for (const std::string& m : g > 0 ? P_.supinators : P_.pronators)
-        cli::FindPath(root, "tissues." + m)["excitation"] = f;
+        studies::FindPath(root, "tissues." + m)["excitation"] = f;
     }
     return root;
   }
@@ -358,8 +360,8 @@ class Runner {
     AngleProbe probe(b1_, b2_, P_.axis);
     std::atomic<bool> stop{false};
     if (t_watch >= 0) probe.Watch(t_from, t_watch, dir, &stop);
-    const cli::YamlRun run = cli::RunYaml(
-        root, label_, dir_, [&](const Model&) -> SampleSink& { return probe; }, &stop);
+    const studies::YamlRun run = studies::RunVariant(
+        root, label_, dir_, [&](const Model&) -> SampleSink& { return probe; }, &stop, surfaces_);
     if (run.status == "refused" || run.status == "failed")
       throw std::runtime_error(run.status + ": " + run.message);
     return probe;
@@ -428,6 +430,7 @@ class Runner {
   std::string label_, dir_;
   const Model& model_;
   int b1_, b2_;
+  SurfaceCache* surfaces_;  // shared by every run of the tuning and the final runs
 };
 
 // Mean duration [s] of the supinations (s = +1) or pronations (−1) after the first movement.
@@ -455,7 +458,7 @@ int RunCyclic(const std::string& case_path, const std::string& out_dir) {
   try {
     spec = ParseCaseFile(case_path);
     model = Compile(spec);
-    root = cli::LoadYaml(case_path);
+    root = cli::LoadSpecFile(case_path, "the file");
     P = ReadProtocol(cli::SpecReader(case_path), root["cyclic"], spec);
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
@@ -469,7 +472,8 @@ int RunCyclic(const std::string& case_path, const std::string& out_dir) {
     return kExitBadInput;
   }
   const int b1 = model.FindBody(P.body1), b2 = model.FindBody(P.body2);
-  Runner runner(root, P, case_path + " (cyclic variant)", base_dir, model, b1, b2);
+  SurfaceCache surfaces;  // the bone meshes and contact surfaces of every run below
+  Runner runner(root, P, case_path + " (cyclic variant)", base_dir, model, b1, b2, &surfaces);
 
   std::vector<Tuned> tuned(P.positions.size());
   double level = P.excitation;
@@ -536,20 +540,22 @@ int RunCyclic(const std::string& case_path, const std::string& out_dir) {
         b->Sample(m, d);
       }
     } both;
-    cli::YamlRun run;
+    studies::YamlRun run;
     try {
       WriteFileAtomic((dir / "case.yaml").string(),
                       "# " + q.name + " position of " + case_path +
                           ", bursts tuned by mjm run (cyclic); relative paths as from " +
                           (base_dir.empty() ? std::string(".") : base_dir) + "\n" + em.c_str() +
                           "\n");
-      run = cli::RunYaml(v, (dir / "case.yaml").string(), base_dir,
-                         [&](const Model& m) -> SampleSink& {
-                           writer = std::make_unique<CsvRunWriter>(m, dir.string());
-                           both.a = writer.get();
-                           both.b = &probe;
-                           return both;
-                         });
+      run = studies::RunVariant(
+          v, (dir / "case.yaml").string(), base_dir,
+          [&](const Model& m) -> SampleSink& {
+            writer = std::make_unique<CsvRunWriter>(m, dir.string());
+            both.a = writer.get();
+            both.b = &probe;
+            return both;
+          },
+          nullptr, &surfaces);
       if (writer) writer->Finish();
       nlohmann::json js = ToJson(run.result);
       js["case"] = (dir / "case.yaml").string();

@@ -13,14 +13,15 @@
 #include <thread>
 
 #include "mjm/app/commands.hpp"
-#include "mjm/app/yaml_case.hpp"
 #include "mjm/app/yaml_reader.hpp"
 #include "mjm/case/case_spec.hpp"
+#include "mjm/case/surface_cache.hpp"
 #include "mjm/case/units.hpp"
 #include "mjm/forearm/surrogate.hpp"
 #include "mjm/io/csv.hpp"
 #include "mjm/io/svg_plot.hpp"
 #include "mjm/io/writers.hpp"
+#include "mjm/studies/case_variants.hpp"
 
 namespace fs = std::filesystem;
 
@@ -97,6 +98,7 @@ struct Problem {
   const Measured* measured;
   std::string label, base_dir;
   std::vector<std::string> columns;
+  SurfaceCache* surfaces;  // the meshes and contact surfaces every evaluation shares
 };
 
 // The model's output series: the abscissa of its samples (time, or φ* [rad] for a surrogate
@@ -150,11 +152,13 @@ Series SurrogateSeries(const Problem& pb, const YAML::Node& root) {
 Series RunSeries(const Problem& pb, const YAML::Node& root) {
   if (root["surrogate"]) return SurrogateSeries(pb, root);
   std::unique_ptr<SeriesSink> sink;
-  const cli::YamlRun run =
-      cli::RunYaml(root, pb.label, pb.base_dir, [&](const Model& model) -> SampleSink& {
+  const studies::YamlRun run = studies::RunVariant(
+      root, pb.label, pb.base_dir,
+      [&](const Model& model) -> SampleSink& {
         sink = std::make_unique<SeriesSink>(model, pb.columns);
         return *sink;
-      });
+      },
+      nullptr, pb.surfaces);
   Series out;
   out.status = run.status;
   out.message = run.message;
@@ -481,7 +485,7 @@ Fit FitEffect(const Problem& pb, const YAML::Node& base, const Effect& e, Part p
 }
 
 std::string Q(double v, const std::string& unit) {
-  return cli::WithUnit(v, unit);
+  return studies::WithUnit(v, unit);
 }
 
 // Reads a quantity scalar of the case ("0.2 N/mm", 200) in SI; NaN when it is not one.
@@ -536,7 +540,7 @@ Effect OneValue(std::string id, std::string family, std::string meaning, Paramet
   e.meaning = std::move(meaning);
   e.parameters.push_back(p);
   e.apply = [path, unit = p.unit](YAML::Node r, const std::vector<double>& th) {
-    return cli::SetPath(r, path, Q(th[0], unit));
+    return studies::SetPath(r, path, Q(th[0], unit));
   };
   return e;
 }
@@ -558,7 +562,7 @@ void ReadParameters(const cli::SpecReader& r, const YAML::Node& ps, Effect& ef) 
   const auto params = ef.parameters;
   ef.apply = [params](YAML::Node root, const std::vector<double>& th) {
     for (size_t i = 0; i < params.size(); ++i) {
-      const std::string err = cli::SetPath(root, params[i].name, Q(th[i], params[i].unit));
+      const std::string err = studies::SetPath(root, params[i].name, Q(th[i], params[i].unit));
       if (!err.empty()) return err;
     }
     return std::string();
@@ -590,7 +594,7 @@ std::vector<Effect> ReadUserEffects(const std::string& file, const YAML::Node& e
 
 Measured ReadMeasured(const std::string& path) {
   SpecReader r(path);
-  const YAML::Node root = cli::LoadYaml(path);
+  const YAML::Node root = cli::LoadSpecFile(path, "the file");
   if (!root.IsMap() || !root["channels"] || !root["channels"].IsSequence())
     r.Fail(root, "expected 'channels:' with a list of measured channels");
   r.Keys(root, {"description", "source", "channels", "effects", "split_blocks", "refit"});
@@ -730,7 +734,7 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       e.parameters.push_back(p);
       const std::string key = k.key, unit = k.unit;
       e.apply = [key, unit](YAML::Node r, const std::vector<double>& th) {
-        return cli::SetPath(r, "surrogate." + key, Q(std::pow(10.0, th[0]), unit));
+        return studies::SetPath(r, "surrogate." + key, Q(std::pow(10.0, th[0]), unit));
       };
       out.push_back(e);
     }
@@ -773,7 +777,8 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
           {"damping", "N*s/m", 0.0, std::max(c_max, 2 * c_now), std::max(c_now, 0.01 * c_max)});
       e.apply = [names](YAML::Node r, const std::vector<double>& th) {
         for (const std::string& n : names) {
-          const std::string err = cli::SetPath(r, "tissues." + n + ".damping", Q(th[0], "N*s/m"));
+          const std::string err =
+              studies::SetPath(r, "tissues." + n + ".damping", Q(th[0], "N*s/m"));
           if (!err.empty()) return err;
         }
         return std::string();
@@ -797,12 +802,12 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
                       "1991: k e^2/(4 e_l) up to 2 e_l), where the model has it linear from slack";
           e.parameters.push_back({"transition_strain", "", 0.002, 0.2, 0.03});
           e.apply = [name, k](YAML::Node r, const std::vector<double>& th) {
-            YAML::Node lig = cli::FindPath(r, "tissues." + name);
+            YAML::Node lig = studies::FindPath(r, "tissues." + name);
             if (!lig.IsDefined()) return std::string("no ligament '" + name + "'");
             YAML::Node nl(YAML::NodeType::Map);
             nl["type"] = "blankevoort";
             nl["stiffness"] = Q(k, "N");
-            nl["transition_strain"] = cli::ExactNumber(th[0]);
+            nl["transition_strain"] = studies::ExactNumber(th[0]);
             lig["law"] = nl;
             return std::string();
           };
@@ -850,8 +855,8 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
         e.parameters.push_back({"log10_stiffness", "", top - 7, top, top - 1, true});
         const std::string unit = rot ? "N*m/rad" : "N/m";
         e.apply = [name, i, unit](YAML::Node r, const std::vector<double>& th) {
-          return cli::SetPath(r, "tissues." + name + ".stiffness." + std::to_string(i),
-                              Q(std::pow(10.0, th[0]), unit));
+          return studies::SetPath(r, "tissues." + name + ".stiffness." + std::to_string(i),
+                                  Q(std::pow(10.0, th[0]), unit));
         };
         out.push_back(e);
       }
@@ -931,9 +936,9 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
         e.parameters.push_back({"log10_rate", "", 0.0, 2.5, 1.0, false});
         e.apply = [about_axis, name, a](YAML::Node r, const std::vector<double>& th) {
           YAML::Node lim = about_axis("limit_" + name + "_" + kRot[a], "joint_limit", a);
-          const std::string rate = cli::ExactNumber(std::pow(10.0, th[1]));
-          lim["lower"] = cli::ExactNumber(-th[0]);
-          lim["upper"] = cli::ExactNumber(th[0]);
+          const std::string rate = studies::ExactNumber(std::pow(10.0, th[1]));
+          lim["lower"] = studies::ExactNumber(-th[0]);
+          lim["upper"] = studies::ExactNumber(th[0]);
           lim["k_lower"] = "1 N*m";
           lim["rate_lower"] = rate;
           lim["k_upper"] = "1 N*m";
@@ -972,7 +977,7 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       const std::string key = lengths ? "slack_length" : "reference_strain";
       std::vector<double> e0;
       for (const std::string& n : names)
-        e0.push_back(CaseQuantity(cli::FindPath(root, "tissues." + n + "." + key)));
+        e0.push_back(CaseQuantity(studies::FindPath(root, "tissues." + n + "." + key)));
       Effect e;
       e.id = "slack:" + group;
       e.family = "slack length / pre-strain error";
@@ -990,8 +995,9 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       }
       e.apply = [names, e0, key, lengths](YAML::Node r, const std::vector<double>& th) {
         for (size_t i = 0; i < names.size(); ++i) {
-          const std::string v = lengths ? Q(e0[i] + th[0], "m") : cli::ExactNumber(e0[i] + th[0]);
-          const std::string err = cli::SetPath(r, "tissues." + names[i] + "." + key, v);
+          const std::string v =
+              lengths ? Q(e0[i] + th[0], "m") : studies::ExactNumber(e0[i] + th[0]);
+          const std::string err = studies::SetPath(r, "tissues." + names[i] + "." + key, v);
           if (!err.empty()) return err;
         }
         return std::string();
@@ -1081,7 +1087,8 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
 nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
                         const std::string& base_dir, const Measured& measured, const Options& opt,
                         YAML::Node* augmented, nlohmann::json* plots) {
-  Problem pb{&measured, case_label, base_dir, {}};
+  SurfaceCache surfaces;
+  Problem pb{&measured, case_label, base_dir, {}, &surfaces};
   for (const Channel& c : measured.channels) pb.columns.push_back(c.model_column);
   for (const Channel& c : measured.channels)
     if (!c.abscissa_model.empty()) pb.columns.push_back(c.abscissa_model);
@@ -1343,7 +1350,7 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
   YAML::Node root;
   try {
     measured = diagnose::ReadMeasured(opt.measured);
-    root = cli::LoadYaml(opt.case_path);
+    root = cli::LoadSpecFile(opt.case_path, "the file");
     if (!root.IsMap()) throw cli::SpecError(opt.case_path + ": not a case file");
     if (const YAML::Node es = root["diagnose_effects"])
       for (diagnose::Effect& e : diagnose::ReadUserEffects(opt.case_path, es, "diagnose_effects"))
@@ -1405,7 +1412,7 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
       head += "#   " + a["id"].get<std::string>() + ":";
       for (const auto& p : a["final_parameters"])
         head += " " + p["name"].get<std::string>() + " = " +
-                cli::WithUnit(p["value"].get<double>(), p["unit"].get<std::string>());
+                studies::WithUnit(p["value"].get<double>(), p["unit"].get<std::string>());
       head += "\n";
     }
     YAML::Emitter emit;
@@ -1429,11 +1436,11 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
   // a located lag or period in the unit its channel's abscissa is shown in
   auto shown = [&](const nlohmann::json& located, double v) {
     const diagnose::Channel& ch = channel(located["channel"].get<std::string>());
-    return cli::ExactNumber(v / ch.abscissa_scale) + " " + ch.abscissa_unit;
+    return studies::ExactNumber(v / ch.abscissa_scale) + " " + ch.abscissa_unit;
   };
   for (const auto& it : j["iterations"]) {
     report += "## Iteration\n\nRMS of the residual over the noise: " +
-              cli::ExactNumber(it["rms_over_noise"].get<double>()) + "\n\n";
+              studies::ExactNumber(it["rms_over_noise"].get<double>()) + "\n\n";
     for (const auto& l : it["located"]) {
       report +=
           "- " + l["channel"].get<std::string>() + ": " +
@@ -1454,7 +1461,7 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
         std::string ps;
         for (const auto& p : c["parameters"])
           ps += p["name"].get<std::string>() + " = " +
-                cli::WithUnit(p["value"].get<double>(), p["unit"].get<std::string>()) + " ";
+                studies::WithUnit(p["value"].get<double>(), p["unit"].get<std::string>()) + " ";
         report += "| " + c["id"].get<std::string>() + " | " + ps + " | " +
                   std::to_string(c["delta_aicc"].get<double>()) + " | " +
                   std::to_string(c["heldout_rms_over_noise"].get<double>()) + " | " +
@@ -1547,15 +1554,17 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
   if (j.contains("refit")) {
     std::printf("  refitted baseline parameters:");
     for (const auto& p : j["refit"]["final_parameters"])
-      std::printf(" %s = %s", p["name"].get<std::string>().c_str(),
-                  cli::WithUnit(p["value"].get<double>(), p["unit"].get<std::string>()).c_str());
+      std::printf(
+          " %s = %s", p["name"].get<std::string>().c_str(),
+          studies::WithUnit(p["value"].get<double>(), p["unit"].get<std::string>()).c_str());
     std::printf("\n");
   }
   for (const auto& a : j["added"]) {  // the final values, refitted together
     std::printf("  added %s:", a["id"].get<std::string>().c_str());
     for (const auto& p : a["final_parameters"])
-      std::printf(" %s = %s", p["name"].get<std::string>().c_str(),
-                  cli::WithUnit(p["value"].get<double>(), p["unit"].get<std::string>()).c_str());
+      std::printf(
+          " %s = %s", p["name"].get<std::string>().c_str(),
+          studies::WithUnit(p["value"].get<double>(), p["unit"].get<std::string>()).c_str());
     std::printf("\n");
   }
   if (!diagnosed.empty()) std::printf("  diagnosed case: %s\n", diagnosed.c_str());

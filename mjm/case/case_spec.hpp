@@ -209,7 +209,16 @@ CaseSpec ParseCaseFile(const std::string& path);
 CaseSpec ParseCaseString(const std::string& yaml_text, const std::string& file_label,
                          const std::string& base_dir);
 
-// Builds the model; throws InputError naming the element for physically invalid input.
-Model Compile(const CaseSpec& spec);
+class SurfaceCache;
+// Builds the model; throws InputError naming the element for physically invalid input. With a
+// cache, meshes and contact surfaces come from it (made there the first time): the variants
+// of a study share them (surface_cache.hpp).
+Model Compile(const CaseSpec& spec, SurfaceCache* surfaces = nullptr);
+
+struct StabilityEstimate;
+// Refuses (throws InputError) or warns (appends to warnings) about a fixed step above the
+// critical one of the model's integrator; returns the estimate.
+StabilityEstimate CheckStability(const CaseSpec& spec, const Model& model,
+                                 std::vector<std::string>& warnings);
 
 }  // namespace mjm

@@ -9,6 +9,7 @@
 #include "geometry/mass_properties.hpp"
 #include "geometry/surface.hpp"
 #include "mjm/case/case_spec.hpp"
+#include "mjm/case/surface_cache.hpp"
 #include "tissues/joint_friction.hpp"
 #include "tissues/joint_limit.hpp"
 #include "tissues/ligament.hpp"
@@ -19,6 +20,8 @@
 #include "tissues/spring_dashpot.hpp"
 
 #include "mjm/core/format.hpp"
+#include "mjm/core/integrator.hpp"
+#include "mjm/core/stability.hpp"
 
 namespace mjm {
 
@@ -68,7 +71,7 @@ FrameSpec CoincidentFrame(const Model& m, int a, const FrameSpec& f1, int b) {
 
 }  // namespace
 
-Model Compile(const CaseSpec& spec) {
+Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
   Model m;
   m.name = spec.name;
   m.gravity = spec.gravity;
@@ -106,32 +109,36 @@ Model Compile(const CaseSpec& spec) {
         throw InputError(spec.file, g.mark, bs.path, "geometry: " + what);
       };
       try {
-        TriMesh mesh;
-        if (g.points) {
-          geometry::ReconstructOptions ro;
-          ro.edge_length = g.edge;
-          mesh = geometry::Reconstruct(geometry::ReadPointCloud(g.path, g.unit), ro);
-        } else {
-          mesh = geometry::ReadMesh(g.path, g.unit);
-        }
-        mesh.source = g.file;
-        const Mat3 R_BM = g.orientation.toRotationMatrix();
-        for (Vec3& v : mesh.vertices) v = R_BM * g.scale.cwiseProduct(v) + g.position;
-        // a bone is between a millimetre and a metre: anything else is a unit mistake
-        Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
-        for (const Vec3& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-        const double size = mesh.vertices.empty() ? 0.0 : (hi - lo).maxCoeff();
-        if (size > 2.0 || size < 1e-3)
-          throw std::invalid_argument("is " + FormatNumber(size, 4) +
-                                      " m across in the case's units: is 'geometry.unit' "
-                                      "right? (mm: unit: mm)");
-        // a self-intersecting surface has no well-defined inside (mass, contact)
-        const geometry::QualityReport q = geometry::CheckQuality(mesh);
-        if (q.self_intersection_checked && q.self_intersections > 0)
-          throw std::invalid_argument("intersects itself (" + std::to_string(q.self_intersections) +
-                                      " face pairs): repair it, e.g. mjm mesh remesh");
-        if (g.density) from_geometry = geometry::ComputeMassProperties(mesh, *g.density);
-        b.mesh = std::make_shared<const TriMesh>(std::move(mesh));
+        auto load = [&] {
+          TriMesh mesh;
+          if (g.points) {
+            geometry::ReconstructOptions ro;
+            ro.edge_length = g.edge;
+            mesh = geometry::Reconstruct(geometry::ReadPointCloud(g.path, g.unit), ro);
+          } else {
+            mesh = geometry::ReadMesh(g.path, g.unit);
+          }
+          mesh.source = g.file;
+          const Mat3 R_BM = g.orientation.toRotationMatrix();
+          for (Vec3& v : mesh.vertices) v = R_BM * g.scale.cwiseProduct(v) + g.position;
+          // a bone is between a millimetre and a metre: anything else is a unit mistake
+          Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+          for (const Vec3& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+          const double size = mesh.vertices.empty() ? 0.0 : (hi - lo).maxCoeff();
+          if (size > 2.0 || size < 1e-3)
+            throw std::invalid_argument("is " + FormatNumber(size, 4) +
+                                        " m across in the case's units: is 'geometry.unit' "
+                                        "right? (mm: unit: mm)");
+          // a self-intersecting surface has no well-defined inside (mass, contact)
+          const geometry::QualityReport q = geometry::CheckQuality(mesh);
+          if (q.self_intersection_checked && q.self_intersections > 0)
+            throw std::invalid_argument("intersects itself (" +
+                                        std::to_string(q.self_intersections) +
+                                        " face pairs): repair it, e.g. mjm mesh remesh");
+          return mesh;
+        };
+        b.mesh = surfaces ? surfaces->Mesh(g, load) : std::make_shared<const TriMesh>(load());
+        if (g.density) from_geometry = geometry::ComputeMassProperties(*b.mesh, *g.density);
       } catch (const std::invalid_argument& e) {
         fail(g.file + ": " + e.what());
       } catch (const std::runtime_error& e) {
@@ -300,7 +307,10 @@ Model Compile(const CaseSpec& spec) {
             "body '" + ref->name +
                 "' has no mesh: a contact pair needs 'geometry: {mesh: …}' on both bodies");
     try {
-      m.elements.push_back(std::make_unique<contact::MeshContact>(c.name, m, a, b, c.law));
+      const std::shared_ptr<const TriMesh>&ma = m.bodies[a].mesh, &mb = m.bodies[b].mesh;
+      m.elements.push_back(std::make_unique<contact::MeshContact>(
+          c.name, m, a, b, c.law, surfaces ? surfaces->Contact(ma) : nullptr,
+          surfaces ? surfaces->Contact(mb) : nullptr));
     } catch (const std::invalid_argument& e) {
       throw InputError(spec.file, c.mark, c.path, e.what());
     }
@@ -326,6 +336,30 @@ Model Compile(const CaseSpec& spec) {
   }
   m.Finalize();
   return m;
+}
+
+namespace {
+bool FixedStep(const Settings& s) {
+  return s.integrator != IntegratorKind::kDormandPrince || !s.adaptive;
+}
+}  // namespace
+
+StabilityEstimate CheckStability(const CaseSpec& spec, const Model& model,
+                                 std::vector<std::string>& warnings) {
+  const Settings& s = model.settings;
+  const StabilityEstimate est = EstimateCriticalStep(model, s.integrator);
+  if (!FixedStep(s) || !(s.dt > est.dt_critical)) return est;
+  const std::string msg =
+      "dt = " + FormatNumber(s.dt, 4) + " s exceeds the critical step " +
+      FormatNumber(est.dt_critical, 4) + " s of " + IntegratorName(s.integrator) + " (body '" +
+      est.body + "', element '" + est.element + "', omega = " + FormatNumber(est.omega_max, 4) +
+      " rad/s, zeta = " + FormatNumber(est.zeta, 4) +
+      "): use dt <= " + FormatNumber(est.dt_critical, 4) + " s or integrator dopri5";
+  if (s.stability == StabilityPolicy::kRefuse)
+    throw InputError(spec.file, spec.settings_mark, "settings",
+                     msg + " (or set stability: warn to run anyway)");
+  warnings.push_back(msg);
+  return est;
 }
 
 }  // namespace mjm

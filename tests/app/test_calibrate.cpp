@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "app_test_util.hpp"
-#include "mjm/app/yaml_case.hpp"
 #include "mjm/io/csv.hpp"
+#include "mjm/studies/case_variants.hpp"
 
 namespace fs = std::filesystem;
 using mjm::test::RunMjm;
@@ -268,9 +268,9 @@ TEST(ReplaceScalars, EditsValuesAndKeepsCommentsAndLayout) {
       "b: [1, \"2 deg\", 3]\n"
       "c: {x: 4, y: 5}\n";
   const YAML::Node n = YAML::Load(text);
-  const std::string out = mjm::cli::ReplaceScalars(text, {{n["a"].Mark().pos, "12.5 mm"},
-                                                          {n["b"][1].Mark().pos, "\"7 deg\""},
-                                                          {n["c"]["y"].Mark().pos, "6"}});
+  const std::string out = mjm::studies::ReplaceScalars(text, {{n["a"].Mark().pos, "12.5 mm"},
+                                                              {n["b"][1].Mark().pos, "\"7 deg\""},
+                                                              {n["c"]["y"].Mark().pos, "6"}});
   EXPECT_EQ(out,
             "# a comment\n"
             "a: 12.5 mm   # keep me\n"

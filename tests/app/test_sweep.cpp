@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "app_test_util.hpp"
-#include "mjm/app/sweep.hpp"
+#include "mjm/app/sweep_file.hpp"
 #include "mjm/app/yaml_reader.hpp"
 
 namespace fs = std::filesystem;

@@ -1,5 +1,7 @@
-// Case variants made in memory (sweeps, diagnose): a case's YAML tree, values set at dotted
-// paths, and the variant parsed, compiled, stability-checked and run in process.
+// Case variants made in memory, the ground of every study (sweep, calibrate, cyclic, diagnose):
+// a case's YAML tree, values set at dotted paths, and the variant parsed, compiled, stability-
+// checked and run in process. The variants of one study share one SurfaceCache, so that bone
+// meshes are read and checked, and their contact trees built, once for all of them.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -12,7 +14,11 @@
 
 #include "mjm/core/simulator.hpp"
 
-namespace mjm::cli {
+namespace mjm {
+class SurfaceCache;
+}
+
+namespace mjm::studies {
 
 // The node a path token names below n: a map key, a list index, or the list item whose
 // 'name' is the token. Invalid (IsDefined() false) if there is none.
@@ -27,9 +33,6 @@ std::string SetPath(YAML::Node root, const std::string& path, const std::string&
 std::string ExactNumber(double v);
 std::string WithUnit(double v, const std::string& unit);
 
-// Reads a case file as YAML. Throws cli::SpecError (FILE:LINE:COL: message).
-YAML::Node LoadYaml(const std::string& path);
-
 // text with the scalar starting at each byte offset (a node's Mark().pos, from the same text)
 // replaced by its new text; comments and layout are kept. Plain scalars end at a comma, a
 // closing bracket, " #" or the line's end; quoted ones at their closing quote.
@@ -42,9 +45,10 @@ struct YamlRun {
   RunResult result;
 };
 // Runs the case tree root (label names it in messages; relative files resolve from base_dir).
-// sink(model) gives the sink for that model's samples; it lives with the caller.
-YamlRun RunYaml(const YAML::Node& root, const std::string& label, const std::string& base_dir,
-                const std::function<SampleSink&(const Model&)>& sink,
-                const std::atomic<bool>* stop = nullptr);
+// sink(model) gives the sink for that model's samples; it lives with the caller. Meshes and
+// contact surfaces come from `surfaces` when given (null: read and built for this run).
+YamlRun RunVariant(const YAML::Node& root, const std::string& label, const std::string& base_dir,
+                   const std::function<SampleSink&(const Model&)>& sink,
+                   const std::atomic<bool>* stop = nullptr, SurfaceCache* surfaces = nullptr);
 
-}  // namespace mjm::cli
+}  // namespace mjm::studies

@@ -2,6 +2,8 @@
 // grid of given values or a Latin hypercube sample (seeded), and scalar outputs gathered from
 // each variant's channels. Variants run in process on a pool of threads; each has its own
 // Model and Data, so the table does not depend on the thread count or the order of completion.
+// Their bone meshes and contact surfaces are read and built once and shared (SurfaceCache).
+// The sweep file is read by the command (mjm/app/sweep_file.hpp).
 #pragma once
 
 #include <cstdint>
@@ -37,8 +39,11 @@ struct Spec {
   std::string digest;  // FNV-1a of the sweep file and the base case: shards must agree
 };
 
-// Reads a sweep file. Throws cli::SpecError (FILE:LINE:COL: message).
-Spec ReadSpec(const std::string& path);
+// Asks a running sweep to stop (callable from a signal handler: one lock-free store): the
+// variants not begun are reported as interrupted, the running ones stop at their next step.
+void RequestStop();
+void ResetStop();
+bool StopRequested();
 
 // Every variant's parameter values, in table order: the grid's last parameter varies fastest.
 std::vector<std::vector<double>> Variants(const Spec& spec);

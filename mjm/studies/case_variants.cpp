@@ -1,4 +1,4 @@
-#include "mjm/app/yaml_case.hpp"
+#include "mjm/studies/case_variants.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -6,13 +6,12 @@
 #include <cstdlib>
 #include <vector>
 
-#include "mjm/app/commands.hpp"
-#include "mjm/app/yaml_reader.hpp"
 #include "mjm/case/case_spec.hpp"
+#include "mjm/case/surface_cache.hpp"
 #include "mjm/core/input_error.hpp"
 #include "mjm/core/stability.hpp"
 
-namespace mjm::cli {
+namespace mjm::studies {
 
 namespace {
 std::vector<std::string> Split(const std::string& s, char sep) {
@@ -88,17 +87,6 @@ std::string WithUnit(double v, const std::string& unit) {
   return unit.empty() ? ExactNumber(v) : ExactNumber(v) + " " + unit;
 }
 
-YAML::Node LoadYaml(const std::string& path) {
-  try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw SpecError(path + ": cannot read the file");
-  } catch (const YAML::Exception& e) {
-    throw SpecError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                    std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
-}
-
 std::string ReplaceScalars(const std::string& text,
                            std::vector<std::pair<size_t, std::string>> replacements) {
   std::sort(replacements.begin(), replacements.end());
@@ -126,16 +114,16 @@ std::string ReplaceScalars(const std::string& text,
   return out;
 }
 
-YamlRun RunYaml(const YAML::Node& root, const std::string& label, const std::string& base_dir,
-                const std::function<SampleSink&(const Model&)>& sink,
-                const std::atomic<bool>* stop) {
+YamlRun RunVariant(const YAML::Node& root, const std::string& label, const std::string& base_dir,
+                   const std::function<SampleSink&(const Model&)>& sink,
+                   const std::atomic<bool>* stop, SurfaceCache* surfaces) {
   YamlRun r;
   YAML::Emitter emit;
   emit << root;
   try {
     const CaseSpec cs = ParseCaseString(emit.c_str(), label, base_dir);
     if (cs.surrogate.present) return {"refused", "a surrogate case is not run in time", {}};
-    const Model model = Compile(cs);
+    const Model model = Compile(cs, surfaces);
     std::vector<std::string> warnings;
     CheckStability(cs, model, warnings);
     Data data(model);
@@ -151,4 +139,4 @@ YamlRun RunYaml(const YAML::Node& root, const std::string& label, const std::str
   return r;
 }
 
-}  // namespace mjm::cli
+}  // namespace mjm::studies

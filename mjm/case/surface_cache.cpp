@@ -1,0 +1,69 @@
+#include "mjm/case/surface_cache.hpp"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "mjm/case/case_spec.hpp"
+
+namespace mjm {
+
+namespace {
+
+// Every input of the surface, exactly (hex floats), and the file's identity on disk.
+std::string Key(const GeometrySpec& g) {
+  std::string k = g.path + '\n' + (g.points ? "points" : "mesh");
+  char buf[32];
+  auto add = [&](double v) {
+    std::snprintf(buf, sizeof buf, " %a", v);
+    k += buf;
+  };
+  add(g.unit);
+  add(g.edge);
+  for (int i = 0; i < 3; ++i) add(g.scale[i]), add(g.position[i]);
+  for (double c : {g.orientation.w(), g.orientation.x(), g.orientation.y(), g.orientation.z()})
+    add(c);
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(g.path, ec);
+  const auto time = std::filesystem::last_write_time(g.path, ec);
+  k += " " + std::to_string(ec ? 0 : size) + " " +
+       std::to_string(ec ? 0 : time.time_since_epoch().count());
+  return k;
+}
+
+}  // namespace
+
+std::shared_ptr<const TriMesh> SurfaceCache::Mesh(const GeometrySpec& g,
+                                                  const std::function<TriMesh()>& load) {
+  const std::string key = Key(g);
+  std::lock_guard<std::mutex> lock(mutex_);  // held while loading: one load per mesh
+  if (auto it = meshes_.find(key); it != meshes_.end()) return it->second;
+  auto mesh = std::make_shared<const TriMesh>(load());
+  ++meshes_loaded_;
+  meshes_.emplace(key, mesh);
+  return mesh;
+}
+
+std::shared_ptr<const contact::ContactSurface> SurfaceCache::Contact(
+    const std::shared_ptr<const TriMesh>& mesh) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  bool ours = false;
+  for (const auto& [key, m] : meshes_) ours |= m == mesh;
+  if (!ours) return std::make_shared<const contact::ContactSurface>(mesh);
+  auto& s = surfaces_[mesh.get()];
+  if (!s) {
+    s = std::make_shared<const contact::ContactSurface>(mesh);
+    ++surfaces_built_;
+  }
+  return s;
+}
+
+int SurfaceCache::meshes_loaded() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return meshes_loaded_;
+}
+int SurfaceCache::surfaces_built() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return surfaces_built_;
+}
+
+}  // namespace mjm
