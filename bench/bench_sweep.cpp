@@ -1,14 +1,21 @@
 // mjm sweep: speed-up with worker threads on the head-neck Monte Carlo
 // (cases/headneck/sweep_head_mass.yaml, 8 variants of the NBDL validation run), and the
 // overhead per variant (YAML clone and emit, parse, compile, stability check, thread hand-off)
-// on a sweep of 64 variants that each simulate a single 1 ms output interval.
+// on a sweep of 64 variants that each simulate a single 1 ms output interval; and what a
+// variant of a contact case costs with its meshes and contact surfaces shared by the study
+// (SurfaceCache, arg 1) against reading and building them anew (arg 0): the hip contact
+// regression case, one 10 ms step per variant.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
 
+#include <yaml-cpp/yaml.h>
+
 #include "mjm/app/sweep_file.hpp"
+#include "mjm/case/surface_cache.hpp"
+#include "mjm/studies/case_variants.hpp"
 
 namespace {
 
@@ -46,6 +53,25 @@ void BM_SweepOverheadPerVariant(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(all.size()));
 }
 BENCHMARK(BM_SweepOverheadPerVariant)->Unit(benchmark::kMillisecond);
+
+void BM_HipContactVariant(benchmark::State& state) {
+  const std::string hip = kSource + "/cases/regression/hip_contact.yaml";
+  const YAML::Node root = YAML::LoadFile(hip);
+  mjm::studies::SetPath(root, "settings.t_end", "10 ms");
+  mjm::SurfaceCache surfaces;
+  mjm::SurfaceCache* shared = state.range(0) ? &surfaces : nullptr;
+  struct Null final : mjm::SampleSink {
+    void Sample(const mjm::Model&, const mjm::Data&) override {}
+  } sink;
+  for (auto _ : state) {
+    const auto run = mjm::studies::RunVariant(
+        root, hip, kSource + "/cases/regression",
+        [&](const mjm::Model&) -> mjm::SampleSink& { return sink; }, nullptr, shared);
+    if (run.status != "completed") state.SkipWithError(run.message.c_str());
+  }
+  state.SetItemsProcessed(state.iterations());  // variants
+}
+BENCHMARK(BM_HipContactVariant)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
