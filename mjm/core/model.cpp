@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "mjm/core/body_state.hpp"
+
 namespace mjm {
 
 const char* ElementKindName(ElementKind kind) {
@@ -40,13 +42,13 @@ void Model::Finalize() {
   num_free = 0;
   for (auto& b : bodies) {
     if (b.kind == BodyKind::kFree) {
-      b.state_offset = 13 * num_free;
+      b.state_offset = FreeBodyState<Eigen::VectorXd>::kSize * num_free;
       ++num_free;
     } else {
       b.state_offset = -1;
     }
   }
-  num_body_states = 13 * num_free;
+  num_body_states = FreeBodyState<Eigen::VectorXd>::kSize * num_free;
   num_element_states = 0;
   num_element_outputs = 0;
   num_element_discrete = 0;

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "mjm/core/body_state.hpp"
 #include "mjm/core/dynamics.hpp"
 #include "mjm/core/integrator.hpp"
 
@@ -23,9 +24,9 @@ namespace {
 // Names what a non-finite state entry belongs to.
 std::string DescribeStateIndex(const Model& model, int i) {
   if (i < model.num_body_states) {
-    const int free_index = i / 13;
+    constexpr int n = FreeBodyState<Eigen::VectorXd>::kSize;
     for (const Body& b : model.bodies)
-      if (b.state_offset == 13 * free_index) return "body '" + b.name + "'";
+      if (b.state_offset == n * (i / n)) return "body '" + b.name + "'";
   }
   if (i < model.num_body_states + model.num_element_states) {
     const int j = i - model.num_body_states;
