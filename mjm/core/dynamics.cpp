@@ -119,12 +119,89 @@ void InitializeState(const Model& model, Data& data) {
   Evaluate(model, data, 0.0, data.x, data.xdot);
 }
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The profiler of one evaluation, outside the physics: it decides whether this evaluation is
+// timed (all that cost more than ~20 µs, of cheaper ones every `every`-th) and, at its end,
+// books the evaluation and its stages weighted by the evaluations it stands for.
+class EvaluationTimer {
+ public:
+  explicit EvaluationTimer(StageProfile& p) : p_(p) {
+    p_.timing = p_.every > 0 && (++p_.evaluations, --p_.countdown <= 0);
+    if (p_.timing) t_start_ = Clock::now();
+  }
+  ~EvaluationTimer() {
+    if (!p_.timing) return;
+    const double took = std::chrono::duration<double>(Clock::now() - t_start_).count();
+    // the reads inside this evaluation: start and end, and two per stage timed
+    const double net = std::max(0.0, took - p_.clock_cost * 2 * (1 + stages_));
+    // a sampled evaluation stands for `period` cheap ones; one that took longer than a cheap
+    // one can (preempted by the OS) would multiply the interruption: it counts at most as
+    // 20 µs, its parts scaled alike
+    const double w = p_.period * (p_.period > 1 && net > 20e-6 ? 20e-6 / net : 1.0);
+    p_.evaluate += w * net;
+    p_.tissues += w * p_.pending_tissues;
+    p_.contact += w * p_.pending_contact;
+    p_.contact_detection += w * p_.pending_detection;
+    p_.pending_tissues = p_.pending_contact = p_.pending_detection = 0;
+    ++p_.timed;
+    p_.timing = false;
+    p_.period = p_.countdown = took > 20e-6 ? 1 : p_.every;  // [s]: costly ones all timed
+  }
+  // Times the enclosing scope into *pending [s] when this evaluation is timed.
+  class Stage {
+   public:
+    Stage(EvaluationTimer& t, double* pending)
+        : p_(t.p_), pending_(t.p_.timing ? pending : nullptr) {
+      if (pending_) ++t.stages_, t0_ = Clock::now();
+    }
+    ~Stage() {
+      if (pending_)
+        *pending_ += std::max(
+            0.0, std::chrono::duration<double>(Clock::now() - t0_).count() - p_.clock_cost);
+    }
+
+   private:
+    const StageProfile& p_;
+    double* pending_;
+    Clock::time_point t0_;
+  };
+
+ private:
+  StageProfile& p_;
+  Clock::time_point t_start_;
+  int stages_ = 0;
+};
+
+// Stage 2: the force elements [begin, end) add their wrenches, write their outputs and state
+// rates; their dissipated and active powers are summed in element order.
+void ApplyElements(const Model& model, Data& data, const Model::ElementRun& run,
+                   const Eigen::VectorXd& x, Eigen::VectorXd& xdot, double& dissipation,
+                   double& active_power) {
+  const double* xe = x.data() + model.num_body_states;
+  double* xedot = xdot.data() + model.num_body_states;
+  for (int e = run.begin; e < run.end; ++e) {
+    const int so = model.element_state_offset[e];
+    data.element_energy[e] = model.elements[e]->Apply(
+        model, data, xe + so, xedot + so, data.element_out.data() + model.element_output_offset[e]);
+    dissipation += data.element_energy[e].dissipation;
+    active_power += data.element_energy[e].active_power;
+  }
+}
+
+}  // namespace
+
+// ẋ = f(t, x) as a script of named stages, the profiler outside them:
+//   1. kinematics of every body from x (free) or its motion (driven); accumulators cleared
+//   2. force elements, in runs of one kind (tissues, contact pairs), each run timed apart
+//   3. loads, gravity's power and the analyses' applied wrenches
+//   4. Newton–Euler per free body; the power the driven bodies put in
 void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x,
               Eigen::VectorXd& xdot) {
   StageProfile& prof = data.profile;
-  using Clock = std::chrono::steady_clock;
-  prof.timing = prof.every > 0 && (++prof.evaluations, --prof.countdown <= 0);
-  const Clock::time_point t_start = prof.timing ? Clock::now() : Clock::time_point{};
+  EvaluationTimer timer(prof);
   // 1. kinematics
   data.t_eval = t;
   UpdateKinematics(model, data, t, x);
@@ -132,23 +209,10 @@ void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x
 
   // 2. force elements
   double dissipation = 0, active_power = 0;
-  const double* xe = x.data() + model.num_body_states;
-  double* xedot = xdot.data() + model.num_body_states;
-  Clock::time_point t_prev = prof.timing ? Clock::now() : Clock::time_point{};
-  for (size_t e = 0; e < model.elements.size(); ++e) {
-    const int so = model.element_state_offset[e];
-    data.element_energy[e] = model.elements[e]->Apply(
-        model, data, xe + so, xedot + so, data.element_out.data() + model.element_output_offset[e]);
-    dissipation += data.element_energy[e].dissipation;
-    active_power += data.element_energy[e].active_power;
-    // timed evaluations: a clock read where the kind changes (tissue ↔ contact) and at the end
-    if (prof.timing && (e + 1 == model.elements.size() ||
-                        model.element_is_contact[e + 1] != model.element_is_contact[e])) {
-      const Clock::time_point now = Clock::now();
-      (model.element_is_contact[e] ? prof.pending_contact : prof.pending_tissues) +=
-          std::max(0.0, std::chrono::duration<double>(now - t_prev).count() - prof.clock_cost);
-      t_prev = now;
-    }
+  for (const Model::ElementRun& run : model.element_runs) {
+    const EvaluationTimer::Stage stage(timer,
+                                       run.contact ? &prof.pending_contact : &prof.pending_tissues);
+    ApplyElements(model, data, run, x, xdot, dissipation, active_power);
   }
 
   // 3. loads and gravity (gravity acts on free bodies only; others are driven)
@@ -214,23 +278,6 @@ void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x
   xdot[model.work_state] = power_in;
   xdot[model.dissipation_state] = dissipation;
   data.power_in = power_in;
-  if (prof.timing) {
-    const double took = std::chrono::duration<double>(Clock::now() - t_start).count();
-    // the reads inside this evaluation: start, one per group of elements, end
-    const double net = std::max(0.0, took - prof.clock_cost * 3);
-    // a sampled evaluation stands for `period` cheap ones; one that took longer than a cheap
-    // one can (preempted by the OS) would multiply the interruption: it counts at most as
-    // 20 µs, its parts scaled alike
-    const double w = prof.period * (prof.period > 1 && net > 20e-6 ? 20e-6 / net : 1.0);
-    prof.evaluate += w * net;
-    prof.tissues += w * prof.pending_tissues;
-    prof.contact += w * prof.pending_contact;
-    prof.contact_detection += w * prof.pending_detection;
-    prof.pending_tissues = prof.pending_contact = prof.pending_detection = 0;
-    ++prof.timed;
-    prof.timing = false;
-    prof.period = prof.countdown = took > 20e-6 ? 1 : prof.every;  // [s]: costly ones all timed
-  }
 }
 
 double KineticEnergy(const Model& model, const Data& data) {

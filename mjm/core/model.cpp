@@ -55,10 +55,13 @@ void Model::Finalize() {
   element_state_offset.clear();
   element_output_offset.clear();
   element_discrete_offset.clear();
-  element_is_contact.clear();
+  element_runs.clear();
   for (size_t i = 0; i < elements.size(); ++i) {
     auto& e = elements[i];
-    element_is_contact.push_back(e->kind() == ElementKind::kContact);
+    const bool contact = e->kind() == ElementKind::kContact;
+    if (element_runs.empty() || element_runs.back().contact != contact)
+      element_runs.push_back({static_cast<int>(i), static_cast<int>(i), contact});
+    ++element_runs.back().end;
     e->set_index(static_cast<int>(i));
     element_state_offset.push_back(num_element_states);
     element_output_offset.push_back(num_element_outputs);

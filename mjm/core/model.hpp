@@ -101,7 +101,12 @@ struct Model {
   // system [J], dissipated energy [J].
   int work_state = 0, dissipation_state = 0;
   int num_states = 0;
-  std::vector<char> element_is_contact;  // per element: kind() == kContact (profiled apart)
+  // Consecutive elements of one kind, contact pairs or not (Evaluate times them apart).
+  struct ElementRun {
+    int begin = 0, end = 0;  // [begin, end) in elements
+    bool contact = false;
+  };
+  std::vector<ElementRun> element_runs;
 
   int FindBody(const std::string& body_name) const;
   // Computes the derived layout; call once after filling bodies and elements.

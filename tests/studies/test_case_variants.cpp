@@ -73,7 +73,7 @@ TEST(SurfaceCache, AMeshIsKnownByEverythingThatMakesIt) {
     return m;
   };
   GeometrySpec g;
-  g.path = std::string(MJM_SOURCE_DIR) + "/cases/geometry/ball_r20.stl";
+  g.path = MJM_SOURCE_DIR "/cases/geometry/ball_r20.stl";  // (a literal: GCC 12 warns on the +)
   const auto first = cache.Mesh(g, load);
   EXPECT_EQ(cache.Mesh(g, load), first);  // the same pointer
   EXPECT_EQ(loads, 1);
