@@ -1,5 +1,6 @@
 #include "mjm/core/model.hpp"
 
+#include <iterator>
 #include <stdexcept>
 
 #include "mjm/core/body_state.hpp"
@@ -7,29 +8,12 @@
 namespace mjm {
 
 const char* ElementKindName(ElementKind kind) {
-  switch (kind) {
-    case ElementKind::kSpringDashpot:
-      return "spring_dashpot";
-    case ElementKind::kLigament:
-      return "ligament";
-    case ElementKind::kBushing:
-      return "bushing";
-    case ElementKind::kNonlinearBushing:
-      return "nonlinear_bushing";
-    case ElementKind::kJoint:
-      return "joint";
-    case ElementKind::kJointLimit:
-      return "joint_limit";
-    case ElementKind::kJointFriction:
-      return "joint_friction";
-    case ElementKind::kMuscle:
-      return "muscle";
-    case ElementKind::kContact:
-      return "contact";
-    case ElementKind::kOther:
-      break;
-  }
-  return "other";
+  // in the order of ElementKind
+  static constexpr const char* kNames[] = {
+      "spring_dashpot", "ligament",       "bushing", "nonlinear_bushing", "joint",
+      "joint_limit",    "joint_friction", "muscle",  "contact",           "other"};
+  static_assert(std::size(kNames) == static_cast<size_t>(ElementKind::kOther) + 1);
+  return kNames[static_cast<size_t>(kind)];
 }
 
 int Model::FindBody(const std::string& body_name) const {
