@@ -2,6 +2,7 @@
 // file position it came from. Compile() turns it into a Model and checks the physics.
 #pragma once
 
+#include <any>
 #include <array>
 #include <optional>
 #include <string>
@@ -91,39 +92,24 @@ struct LawSpec {
   Mark mark;
 };
 
+// One tissue element: what every type has, and its type's own spec (tissue_types.hpp: a
+// LigamentSpec for `type: ligament`, …). std::any is an open variant: a new type needs no edit
+// here, and Params<T>() is a typed access that throws std::bad_any_cast on the wrong type.
 struct TissueSpec {
   std::string name, type, path_text;  // path_text: "tissues[3] 'ALL_C4C5'"
   Mark mark;
-  BodyRef body1, body2;
-  // spring_dashpot
-  Vec3 point1 = Vec3::Zero(), point2 = Vec3::Zero();  // [m], body frames
-  double stiffness = 0, damping = 0;                  // [N/m], [N·s/m]
-  std::optional<double> rest_length;                  // [m]
-  // bushing
-  FrameSpec frame1;
-  std::optional<FrameSpec> frame2;
-  Mat6 stiffness6 = Mat6::Zero(), damping6 = Mat6::Zero();
-  // ligament, muscle
-  std::vector<PathPointSpec> path;
-  std::vector<WrapSpec> wraps;
-  LawSpec law;
-  std::optional<double> reference_strain, reference_force;  // slack-length calibration
-  std::string reference_pose;  // name in CaseSpec::poses; empty: the initial pose
-  Mark reference_pose_mark;
-  // nonlinear_bushing
-  std::array<ForceLawPtr, 6> axis_laws;
-  // joint_limit
-  Vec3 axis = Vec3::UnitZ();
-  JointLimitParams limit;
-  // joint_friction: axis above
-  JointFrictionParams friction;
-  // joint (penalty): kind, point1/point2, axis (axis1), axis2, stiffness/damping above
-  std::string joint_kind;
-  Vec3 axis2 = Vec3::UnitZ();
-  double rotational_stiffness = 0, rotational_damping = 0;  // [N·m/rad], [N·m·s/rad]
-  // muscle
-  MuscleParams muscle;
-  TimeFunctionPtr excitation;
+  BodyRef body1, body2;    // the ends (a path's first and last point)
+  bool may_close = false;  // a path of three or more points may start and end on one body
+  std::any params;
+
+  template <class T>
+  const T& Params() const {
+    return std::any_cast<const T&>(params);
+  }
+  template <class T>
+  T& Params() {
+    return std::any_cast<T&>(params);
+  }
 };
 
 struct LoadSpec {

@@ -10,14 +10,7 @@
 #include "geometry/surface.hpp"
 #include "mjm/case/case_spec.hpp"
 #include "mjm/case/surface_cache.hpp"
-#include "tissues/joint_friction.hpp"
-#include "tissues/joint_limit.hpp"
-#include "tissues/ligament.hpp"
-#include "tissues/linear_bushing.hpp"
-#include "tissues/muscle.hpp"
-#include "tissues/nonlinear_bushing.hpp"
-#include "tissues/penalty_joint.hpp"
-#include "tissues/spring_dashpot.hpp"
+#include "mjm/case/tissue_types.hpp"
 
 #include "mjm/core/format.hpp"
 #include "mjm/core/integrator.hpp"
@@ -44,8 +37,10 @@ void CheckInertia(const CaseSpec& spec, const BodySpec& b, const Mat3& I) {
          "body has this inertia");
 }
 
-int Lookup(const CaseSpec& spec, const Model& m, const BodyRef& ref, const std::string& path,
-           const std::string& key) {
+}  // namespace
+
+int LookupBody(const CaseSpec& spec, const Model& m, const BodyRef& ref, const std::string& path,
+               const std::string& key) {
   const int b = m.FindBody(ref.name);
   if (b < 0) {
     std::string known;
@@ -56,20 +51,6 @@ int Lookup(const CaseSpec& spec, const Model& m, const BodyRef& ref, const std::
   }
   return b;
 }
-
-// Frame on body b coinciding with frame1 on body a at the initial pose: X_BM = X_WB0⁻¹ X_WA0 X_AF.
-FrameSpec CoincidentFrame(const Model& m, int a, const FrameSpec& f1, int b) {
-  const Body& A = m.bodies[a];
-  const Body& B = m.bodies[b];
-  const Vec3 p_WFo = A.p_WBo0 + A.q_WB0 * f1.position;
-  const Quat q_WF = A.q_WB0 * f1.orientation;
-  FrameSpec f2;
-  f2.position = B.q_WB0.conjugate() * (p_WFo - B.p_WBo0);
-  f2.orientation = B.q_WB0.conjugate() * q_WF;
-  return f2;
-}
-
-}  // namespace
 
 Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
   Model m;
@@ -184,109 +165,13 @@ Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
       throw InputError(spec.file, t.mark, tp,
                        "duplicate tissue name '" + t.name + "' (first used by " + it->second + ")");
     names[t.name] = tp;
-    const int a = Lookup(spec, m, t.body1, tp, "body1");
-    const int b = Lookup(spec, m, t.body2, tp, "body2");
-    if (a == b && t.path.size() <= 2)
+    const int a = LookupBody(spec, m, t.body1, tp, "body1");
+    const int b = LookupBody(spec, m, t.body2, tp, "body2");
+    if (a == b && !t.may_close)
       throw InputError(spec.file, t.body2.mark, tp,
                        "body1 and body2 are both '" + t.body1.name + "'");
     try {
-      if (t.type == "joint") {
-        using K = PenaltyJoint::Kind;
-        const K kind = t.joint_kind == "spherical"  ? K::kSpherical
-                       : t.joint_kind == "revolute" ? K::kRevolute
-                                                    : K::kUniversal;
-        m.elements.push_back(std::make_unique<PenaltyJoint>(
-            t.name, m, kind, a, t.point1, t.axis, b, t.point2, t.axis2, t.stiffness,
-            t.rotational_stiffness, t.damping, t.rotational_damping));
-      } else if (t.type == "spring_dashpot") {
-        const double L0 =
-            t.rest_length ? *t.rest_length : InitialDistance(m, a, t.point1, b, t.point2);
-        m.elements.push_back(std::make_unique<SpringDashpot>(t.name, m, a, t.point1, b, t.point2,
-                                                             t.stiffness, t.damping, L0));
-      } else if (t.type == "bushing" || t.type == "nonlinear_bushing" || t.type == "joint_limit" ||
-                 t.type == "joint_friction") {
-        const FrameSpec f2 = t.frame2 ? *t.frame2 : CoincidentFrame(m, a, t.frame1, b);
-        if (t.type == "bushing") {
-          m.elements.push_back(std::make_unique<LinearBushing>(
-              t.name, m, a, t.frame1.position, t.frame1.orientation, b, f2.position, f2.orientation,
-              t.stiffness6, t.damping6));
-        } else {
-          BushingFrames frames(m, a, t.frame1.position, t.frame1.orientation, b, f2.position,
-                               f2.orientation);
-          if (t.type == "nonlinear_bushing")
-            m.elements.push_back(std::make_unique<NonlinearBushing>(t.name, frames, t.axis_laws,
-                                                                    t.stiffness6, t.damping6));
-          else if (t.type == "joint_limit")
-            m.elements.push_back(std::make_unique<JointLimit>(t.name, frames, t.axis, t.limit));
-          else
-            m.elements.push_back(
-                std::make_unique<JointFriction>(t.name, frames, t.axis, t.friction));
-        }
-      } else {  // ligament, muscle: a path
-        std::vector<PathPoint> pts;
-        for (size_t k = 0; k < t.path.size(); ++k)
-          pts.push_back(
-              {Lookup(spec, m, t.path[k].body, tp, "path[" + std::to_string(k) + "].body"),
-               t.path[k].point});
-        std::vector<WrapObstacle> wraps;
-        for (size_t k = 0; k < t.wraps.size(); ++k) {
-          const WrapSpec& w = t.wraps[k];
-          WrapObstacle o;
-          o.kind = w.kind;
-          o.body = Lookup(spec, m, w.body, tp, "wrap[" + std::to_string(k) + "].body");
-          o.p_BoC_B = w.center;
-          o.axis_B = w.axis;
-          o.radius = w.radius;
-          o.radii = w.radii;
-          o.q_BE = w.orientation;
-          o.segment = w.segment;
-          wraps.push_back(o);
-        }
-        TissuePath path(m, pts, wraps);
-        if (t.type == "muscle") {
-          m.elements.push_back(
-              std::make_unique<HillMuscle>(t.name, m, std::move(path), t.muscle, t.excitation));
-        } else {
-          double L_ref = path.InitialLength(m);
-          if (!t.reference_pose.empty()) {
-            const PoseSpec* pose = nullptr;
-            for (const PoseSpec& ps : spec.poses)
-              if (ps.name == t.reference_pose) pose = &ps;
-            if (!pose) {
-              std::string known;
-              for (const PoseSpec& ps : spec.poses) known += " " + ps.name;
-              throw InputError(spec.file, t.reference_pose_mark, tp,
-                               "'reference_pose' names pose '" + t.reference_pose +
-                                   "', which is not in 'poses' (poses:" +
-                                   (known.empty() ? " none" : known) + ")");
-            }
-            std::vector<Vec3> p_WBo;
-            std::vector<Quat> q_WB;
-            for (const Body& body : m.bodies)
-              p_WBo.push_back(body.p_WBo0), q_WB.push_back(body.q_WB0);
-            for (const auto& [ref, frame] : pose->bodies) {
-              const int bi = Lookup(spec, m, ref, "poses." + pose->name, "body");
-              p_WBo[bi] = frame.position;
-              q_WB[bi] = frame.orientation;
-            }
-            L_ref = path.LengthAtPose(m, p_WBo, q_WB);
-          }
-          double L0;
-          if (t.rest_length) {
-            L0 = *t.rest_length;
-          } else if (t.reference_strain) {
-            L0 = L_ref / (1 + *t.reference_strain);
-          } else if (t.reference_force) {
-            L0 =
-                SlackLengthForReferenceForce(*t.law.law, t.law.variable, L_ref, *t.reference_force);
-          } else {
-            L0 = L_ref;  // taut but unloaded at the initial pose
-          }
-          m.elements.push_back(std::make_unique<Ligament>(t.name, std::move(path), t.law.law,
-                                                          t.law.variable, L0, t.damping,
-                                                          t.law.fail_deflection));
-        }
-      }
+      m.elements.push_back(FindTissueType(t.type)->build({spec, m, t, a, b}));
     } catch (const std::invalid_argument& e) {
       throw InputError(spec.file, t.mark, tp, e.what());
     }
@@ -298,8 +183,8 @@ Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
           spec.file, c.mark, c.path,
           "duplicate element name '" + c.name + "' (first used by " + it->second + ")");
     names[c.name] = c.path;
-    const int a = Lookup(spec, m, c.body1, c.path, "body1");
-    const int b = Lookup(spec, m, c.body2, c.path, "body2");
+    const int a = LookupBody(spec, m, c.body1, c.path, "body1");
+    const int b = LookupBody(spec, m, c.body2, c.path, "body2");
     for (const BodyRef* ref : {&c.body1, &c.body2})
       if (!m.bodies[m.FindBody(ref->name)].mesh)
         throw InputError(
@@ -325,7 +210,7 @@ Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
     Load L;
     L.name = l.name;
     L.kind = l.type == "force" ? Load::Kind::kForce : Load::Kind::kTorque;
-    L.body = Lookup(spec, m, l.body, l.path, "body");
+    L.body = LookupBody(spec, m, l.body, l.path, "body");
     L.p_BoP_B = l.point;
     if (l.direction.norm() < 1e-12)
       throw InputError(spec.file, l.direction_mark, l.path, "direction must not be zero");
