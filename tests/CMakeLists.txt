@@ -92,7 +92,8 @@ mjm_test(test_analysis unit analysis/test_joint_analysis.cpp analysis/test_compa
 target_compile_definitions(test_analysis PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mjm_test(test_case unit
   case/test_units.cpp
-  case/test_parser.cpp)
+  case/test_parser.cpp
+  case/test_tissue_types.cpp)
 target_compile_definitions(test_case PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The scenarios: the mjm executable end to end. test_determinism (the recorded output hashes and
 # checkpoint/resume) is its own binary so that the Debug step of .ci/run builds only it and mjm.

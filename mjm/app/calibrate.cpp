@@ -39,7 +39,6 @@ namespace mjm {
 
 namespace {
 
-using cli::SpecError;
 using cli::SpecReader;
 
 constexpr double kDeg = 180 / kPi;
@@ -143,7 +142,7 @@ Spec ReadCalibrationSpec(const std::string& path) {
     js.tissue = r.Str(j, "tissue");
     js.axis_name = r.Str(j, "axis");
     js.seg = ReadSegment(r, j);
-    if (j["tolerance"]) js.tolerance = r.Quantity(j["tolerance"], "tolerance");
+    if (j["tolerance"]) js.tolerance = r.Quantity(j["tolerance"], "tolerance", dim::kNone);
     if (!(js.tolerance > 0)) r.Fail(j["tolerance"], "'tolerance' must be positive");
     if (const YAML::Node sl = j["slack"]) {
       if (!sl.IsSequence()) r.Fail(sl, "'slack' is a list of ligament groups");
@@ -158,9 +157,9 @@ Spec ReadCalibrationSpec(const std::string& path) {
         if (side != "positive" && side != "negative")
           r.Fail(g["side"], "'side' is positive or negative (the target's end that is checked)");
         sg.side = side == "positive" ? 1 : -1;
-        if (g["share"]) sg.share = r.Quantity(g["share"], "share");
+        if (g["share"]) sg.share = r.Quantity(g["share"], "share", dim::kNone);
         if (!(sg.share > 0 && sg.share < 1)) r.Fail(g["share"], "'share' must lie in (0, 1)");
-        if (g["max"]) sg.max = r.Quantity(g["max"], "max");
+        if (g["max"]) sg.max = r.Quantity(g["max"], "max", dim::kLength);
         if (!(sg.max > 0)) r.Fail(g["max"], "'max' must be a positive length");
         js.slack.push_back(sg);
       }
@@ -187,7 +186,7 @@ Spec ReadCalibrationSpec(const std::string& path) {
       CheckSpec cs;
       cs.name = r.Str(c, "name");
       cs.seg = ReadSegment(r, c);
-      if (c["tolerance"]) cs.tolerance = r.Quantity(c["tolerance"], "tolerance");
+      if (c["tolerance"]) cs.tolerance = r.Quantity(c["tolerance"], "tolerance", dim::kNone);
       if (!(cs.tolerance >= 0)) r.Fail(c["tolerance"], "'tolerance' must not be negative");
       if (c["required"]) {
         const std::string v = c["required"].as<std::string>();
@@ -239,13 +238,13 @@ YAML::Node SegmentCase(const YAML::Node& root, const Segment& s, const std::stri
       nb["type"] = "fixed";
       for (const char* k : {"motion", "velocity", "angular_velocity"}) nb.remove(k);
     } else if (nb["type"] && nb["type"].as<std::string>() != "free") {
-      throw SpecError(where + ": body '" + name +
-                      "' must be free in the case to be loaded or left free");
+      throw InputError(where + ": body '" + name +
+                       "' must be free in the case to be loaded or left free");
     }
     bodies.push_back(nb);
   }
   for (const std::string& k : kept)
-    if (!found.count(k)) throw SpecError(where + ": the case has no body '" + k + "'");
+    if (!found.count(k)) throw InputError(where + ": the case has no body '" + k + "'");
   out["bodies"] = bodies;
   YAML::Node tissues(YAML::NodeType::Sequence);
   for (const YAML::Node& t : root["tissues"]) {
@@ -366,10 +365,10 @@ struct JointResult {
 // slack_length of a ligament in the case [m]
 double SlackLength(const YAML::Node& root, const std::string& tissue, const std::string& where) {
   const YAML::Node n = studies::FindPath(root, "tissues." + tissue + ".slack_length");
-  if (!n) throw SpecError(where + ": ligament '" + tissue + "' needs a slack_length in the case");
+  if (!n) throw InputError(where + ": ligament '" + tissue + "' needs a slack_length in the case");
   std::string err;
   auto q = ParseQuantity(n.as<std::string>(), err);
-  if (!q) throw SpecError(where + ": '" + tissue + "' slack_length: " + err);
+  if (!q) throw InputError(where + ": '" + tissue + "' slack_length: " + err);
   return q->value;
 }
 
@@ -381,7 +380,7 @@ std::vector<double> TautLengths(const YAML::Node& root, const JointSpec& j, cons
   for (const std::string& t : g.tissues) {
     SlackLength(root, t, label);  // must be there: --update writes it
     YAML::Node n = studies::FindPath(seg, "tissues." + t);
-    if (!n) throw SpecError(label + ": ligament '" + t + "' does not span " + j.tissue);
+    if (!n) throw InputError(label + ": ligament '" + t + "' does not span " + j.tissue);
     n.remove("slack_length");
     n["reference_strain"] = "0";
   }
@@ -393,7 +392,7 @@ std::vector<double> TautLengths(const YAML::Node& root, const JointSpec& j, cons
     const Ligament* lig = nullptr;
     for (const auto& e : model.elements)
       if (e->name() == t) lig = dynamic_cast<const Ligament*>(e.get());
-    if (!lig) throw SpecError(label + ": '" + t + "' is not a ligament");
+    if (!lig) throw InputError(label + ": '" + t + "' is not a ligament");
     out.push_back(lig->slack_length());
   }
   return out;
@@ -580,9 +579,8 @@ std::string WriteLawFile(const YAML::Node& case_root, const std::string& case_di
     out << studies::ExactNumber(j.theta[i] / xs) << "," << studies::ExactNumber(law[i] / fs)
         << "\n";
   if (IsSharedPath(rel))  // the shared data are read in place, never written (README "Data")
-    throw cli::SpecError(spec_path + ": " + j.tissue + " " + j.axis_name + ": its law file '" +
-                         rel +
-                         "' is in the shared data folder, which mjm calibrate does not write");
+    throw InputError(spec_path + ": " + j.tissue + " " + j.axis_name + ": its law file '" + rel +
+                     "' is in the shared data folder, which mjm calibrate does not write");
   const fs::path p = ResolveDataPath(rel, case_dir);
   fs::create_directories(p.parent_path());
   WriteFileAtomic(p.string(), out.str());
@@ -608,8 +606,8 @@ int CmdCalibrate(const CalibrateOptions& o) {
     for (const JointSpec& j : spec.joints) {
       const YAML::Node law = TissueAxis(case_root, j.tissue, j.axis_name);
       if (!law)
-        throw SpecError(o.spec + ":" + std::to_string(j.line) + ": the case has no tissue '" +
-                        j.tissue + "' with an axis '" + j.axis_name + "'");
+        throw InputError(o.spec + ":" + std::to_string(j.line) + ": the case has no tissue '" +
+                         j.tissue + "' with an axis '" + j.axis_name + "'");
     }
     nlohmann::json report;
     report["spec"] = o.spec;

@@ -24,7 +24,6 @@ namespace mjm {
 
 namespace {
 
-using cli::SpecError;
 using cli::SpecReader;
 
 struct ChannelSpec {
@@ -65,16 +64,16 @@ ReferenceSpec ReadSpec(const std::string& path) {
     s.name = r.Str(c, "name");
     s.file = r.DataFile(c, "file");
     if (c["time_column"]) s.time_column = c["time_column"].as<std::string>();
-    s.time_unit = r.Unit(c, "time_unit", 1.0);
+    s.time_unit = r.Unit(c, "time_unit", 1.0, dim::kTime);
     if (c["mean_column"]) s.mean_column = c["mean_column"].as<std::string>();
     if (c["sd_column"]) s.sd_column = c["sd_column"].as<std::string>();
     if (c["subject_prefix"]) s.subject_prefix = c["subject_prefix"].as<std::string>();
     s.unit_text = c["unit"] ? c["unit"].as<std::string>() : "";
-    s.unit = r.Unit(c, "unit", 1.0);
+    s.unit = r.AnyUnit(c, "unit", 1.0);
     if (!c["window"] || !c["window"].IsSequence() || c["window"].size() != 2)
       r.Fail(c, "'window' must be [begin, end] with time units");
-    s.t0 = r.Quantity(c["window"][0], "window");
-    s.t1 = r.Quantity(c["window"][1], "window");
+    s.t0 = r.Quantity(c["window"][0], "window", dim::kTime);
+    s.t1 = r.Quantity(c["window"][1], "window", dim::kTime);
     if (!(s.t1 > s.t0)) r.Fail(c["window"], "'window' must end after it begins");
     const YAML::Node m = c["model"];
     if (!m || !m.IsMap()) r.Fail(c, "missing 'model: {column, …}'");
@@ -86,11 +85,11 @@ ReferenceSpec ReadSpec(const std::string& path) {
     }
     if (m["file"]) s.model_file = m["file"].as<std::string>();
     s.model_column = r.Str(m, "column");
-    s.model_unit = r.Unit(m, "unit", 1.0);
+    s.model_unit = r.AnyUnit(m, "unit", 1.0);
     if (m["minus"]) s.minus_column = m["minus"].as<std::string>();
     if (m["zero_start"]) s.zero_start = m["zero_start"].as<bool>();
-    if (m["scale"]) s.scale = r.Quantity(m["scale"], "scale");
-    if (m["time_shift"]) s.time_shift = r.Quantity(m["time_shift"], "time_shift");
+    if (m["scale"]) s.scale = r.Quantity(m["scale"], "scale", dim::kNone);
+    if (m["time_shift"]) s.time_shift = r.Quantity(m["time_shift"], "time_shift", dim::kTime);
     out.push_back(s);
   }
   if (const YAML::Node ps = root["paths"]) {
@@ -155,7 +154,7 @@ int CmdCompare(const CompareOptions& o) {
       auto col = [&](const CsvTable& t, const std::string& name,
                      const std::string& where) -> const std::vector<double>& {
         if (const std::vector<double>* c = t.Find(name)) return *c;
-        throw SpecError(where + " has no column '" + name + "' (channel " + s.name + ")");
+        throw InputError(where + " has no column '" + name + "' (channel " + s.name + ")");
       };
       ReferenceSignal rs;
       const std::vector<double>& tcol =
@@ -203,7 +202,7 @@ int CmdCompare(const CompareOptions& o) {
       try {
         m = CompareChannel(sim, rs, s.t0, s.t1);
       } catch (const std::invalid_argument& e) {
-        throw SpecError(s.name + ": " + e.what());
+        throw InputError(s.name + ": " + e.what());
       }
       // in the reference's own unit for people
       const double u = s.unit, ms = 1e3;
@@ -274,7 +273,7 @@ int CmdCompare(const CompareOptions& o) {
       try {
         m = ComparePath(lx.sim, ly.sim, lx.ref, ly.ref, t0, t1);
       } catch (const std::invalid_argument& e) {
-        throw SpecError(ps.name + ": " + e.what());
+        throw InputError(ps.name + ": " + e.what());
       }
       const double u = lx.spec->unit, ms = 1e3;
       const std::string& ut = lx.spec->unit_text;

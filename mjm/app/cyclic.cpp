@@ -73,7 +73,7 @@ Protocol ReadProtocol(const cli::SpecReader& r, const YAML::Node& c, const CaseS
   if (a["axis"]) {
     const YAML::Node ax = a["axis"];
     if (!ax.IsSequence() || ax.size() != 3) r.Fail(ax, "'axis' must be three numbers");
-    for (int i = 0; i < 3; ++i) P.axis[i] = r.Quantity(ax[i], "axis");
+    for (int i = 0; i < 3; ++i) P.axis[i] = r.Quantity(ax[i], "axis", dim::kNone);
     if (!(P.axis.norm() > 0)) r.Fail(ax, "'axis' must not be zero");
     P.axis.normalize();
   }
@@ -97,10 +97,10 @@ Protocol ReadProtocol(const cli::SpecReader& r, const YAML::Node& c, const CaseS
       r.Keys(e, {"fit", "duration"});
       P.fit_position = r.Str(e, "fit");
       if (!e["duration"]) r.Fail(e, "missing 'duration'");
-      P.fit_duration = r.Quantity(e["duration"], "duration");
+      P.fit_duration = r.Quantity(e["duration"], "duration", dim::kTime);
       if (!(P.fit_duration > 0)) r.Fail(e["duration"], "'duration' must be positive");
     } else {
-      P.excitation = r.Quantity(e, "excitation");
+      P.excitation = r.Quantity(e, "excitation", dim::kNone);
       if (!(P.excitation > 0 && P.excitation <= 1))
         r.Fail(e, "'excitation' must be in (0, 1] or {fit: POSITION, duration: T}");
     }
@@ -111,11 +111,11 @@ Protocol ReadProtocol(const cli::SpecReader& r, const YAML::Node& c, const CaseS
     P.balance = b.Scalar() == "true";
   }
   if (c["ramp"]) {
-    P.ramp = r.Quantity(c["ramp"], "ramp");
+    P.ramp = r.Quantity(c["ramp"], "ramp", dim::kTime);
     if (!(P.ramp > 0 && P.ramp < 0.05)) r.Fail(c["ramp"], "'ramp' must be in (0, 50 ms)");
   }
   if (c["movements"]) {
-    const double m = r.Quantity(c["movements"], "movements");
+    const double m = r.Quantity(c["movements"], "movements", dim::kNone);
     if (!(m >= 1 && m <= 20 && m == std::floor(m)))
       r.Fail(c["movements"], "'movements' must be a whole number from 1 to 20");
     P.movements = static_cast<int>(m);
@@ -131,8 +131,8 @@ Protocol ReadProtocol(const cli::SpecReader& r, const YAML::Node& c, const CaseS
     const YAML::Node rg = p["range"];
     if (!rg || !rg.IsSequence() || rg.size() != 2)
       r.Fail(rg ? rg : p, "'range' must be [lower, upper] angles");
-    q.lo = r.Quantity(rg[0], "range");
-    q.hi = r.Quantity(rg[1], "range");
+    q.lo = r.Quantity(rg[0], "range", dim::kNone);
+    q.hi = r.Quantity(rg[1], "range", dim::kNone);
     if (!(q.hi > q.lo)) r.Fail(rg, "'range': upper must exceed lower");
     const std::string f = r.Str(p, "first");
     if (f != "pronation" && f != "supination")
@@ -158,8 +158,9 @@ Protocol ReadProtocol(const cli::SpecReader& r, const YAML::Node& c, const CaseS
         if (k == "position") continue;
         if (!kv.second.IsSequence() || kv.second.size() != 2)
           r.Fail(kv.second, "'" + k + "' must be [supination, pronation] durations in ms");
-        ref.rows.push_back(
-            {k, {r.Quantity(kv.second[0], k.c_str()), r.Quantity(kv.second[1], k.c_str())}});
+        ref.rows.push_back({k,
+                            {r.Quantity(kv.second[0], k.c_str(), dim::kTime),
+                             r.Quantity(kv.second[1], k.c_str(), dim::kTime)}});
       }
       ref.rows.shrink_to_fit();
       P.reference.push_back(ref);
@@ -461,9 +462,6 @@ int RunCyclic(const std::string& case_path, const std::string& out_dir) {
     root = cli::LoadSpecFile(case_path, "the file");
     P = ReadProtocol(cli::SpecReader(case_path), root["cyclic"], spec);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return kExitBadInput;
-  } catch (const cli::SpecError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;
   } catch (const YAML::Exception& e) {  // a value of the wrong kind in the protocol

@@ -29,7 +29,6 @@ namespace mjm::diagnose {
 
 namespace {
 
-using cli::SpecError;
 using cli::SpecReader;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -602,7 +601,7 @@ Measured ReadMeasured(const std::string& path) {
   m.file = path;
   int blocks = 2;
   if (const YAML::Node b = root["split_blocks"]) {
-    const double v = r.Quantity(b, "split_blocks");
+    const double v = r.Quantity(b, "split_blocks", dim::kNone);
     if (!(v >= 2 && v <= 100 && v == std::floor(v)))
       r.Fail(b, "'split_blocks' is a whole number from 2 to 100");
     blocks = static_cast<int>(v);
@@ -623,7 +622,7 @@ Measured ReadMeasured(const std::string& path) {
       r.Fail(c["file"], e.what());
     }
     std::string tc = c["time_column"] ? c["time_column"].as<std::string>() : "t";
-    double tu = r.Unit(c, "time_unit", 1.0);
+    double tu = r.Unit(c, "time_unit", 1.0, dim::kTime);
     // a driving variable as the abscissa: {column, unit, model}
     if (const YAML::Node a = c["abscissa"]) {
       if (!a.IsMap() || !a["column"] || !a["model"])
@@ -634,7 +633,7 @@ Measured ReadMeasured(const std::string& path) {
       tc = r.Str(a, "column");
       ch.abscissa_model = r.Str(a, "model");
       ch.abscissa_place = r.Place(a["model"]);
-      tu = r.Unit(a, "unit", 1.0);
+      tu = r.AnyUnit(a, "unit", 1.0);
       ch.abscissa_unit = a["unit"] ? a["unit"].as<std::string>() : "SI";
       ch.abscissa_scale = tu;
     }
@@ -643,7 +642,7 @@ Measured ReadMeasured(const std::string& path) {
     const auto* vcol = table.Find(vc);
     if (!tcol) r.Fail(c, "'" + file + "' has no column '" + tc + "' (" + table.NameList() + ")");
     if (!vcol) r.Fail(c, "'" + file + "' has no column '" + vc + "' (" + table.NameList() + ")");
-    const double vu = r.Unit(c, "unit", 1.0);
+    const double vu = r.AnyUnit(c, "unit", 1.0);
     const std::vector<double>* sdcol = nullptr;
     if (c["sd_column"]) {
       sdcol = table.Find(c["sd_column"].as<std::string>());
@@ -653,8 +652,8 @@ Measured ReadMeasured(const std::string& path) {
     if (c["window"]) {
       if (!c["window"].IsSequence() || c["window"].size() != 2)
         r.Fail(c["window"], "'window' is [begin, end] in the abscissa's units (time by default)");
-      t0 = r.Quantity(c["window"][0], "window");
-      t1 = r.Quantity(c["window"][1], "window");
+      t0 = r.AnyQuantity(c["window"][0], "window");
+      t1 = r.AnyQuantity(c["window"][1], "window");
       if (!(t1 > t0)) r.Fail(c["window"], "'window' must end after it begins");
     }
     for (size_t i = 0; i < tcol->size(); ++i) {
@@ -678,7 +677,7 @@ Measured ReadMeasured(const std::string& path) {
     ch.t1 = ch.t.back();
     ch.split_blocks = blocks;
     if (c["sd"]) {
-      const double sd = r.Quantity(c["sd"], "sd");
+      const double sd = r.AnyQuantity(c["sd"], "sd");
       ch.sd.assign(ch.t.size(), sd);
     } else if (!sdcol) {
       ch.sd.assign(ch.t.size(), NoiseFromSecondDifferences(ch.y));
@@ -1351,11 +1350,11 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
   try {
     measured = diagnose::ReadMeasured(opt.measured);
     root = cli::LoadSpecFile(opt.case_path, "the file");
-    if (!root.IsMap()) throw cli::SpecError(opt.case_path + ": not a case file");
+    if (!root.IsMap()) throw InputError(opt.case_path + ": not a case file");
     if (const YAML::Node es = root["diagnose_effects"])
       for (diagnose::Effect& e : diagnose::ReadUserEffects(opt.case_path, es, "diagnose_effects"))
         measured.user_effects.push_back(std::move(e));
-  } catch (const cli::SpecError& e) {
+  } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;
   }

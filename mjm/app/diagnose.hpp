@@ -75,11 +75,11 @@ struct Measured {
 };
 
 // The user's own candidate effects: `effects:` of a measured file or `diagnose_effects:` of a
-// case, [{name, meaning, parameters: [{path, unit, min, max, initial}]}]. Throws cli::SpecError.
+// case, [{name, meaning, parameters: [{path, unit, min, max, initial}]}]. Throws InputError.
 std::vector<Effect> ReadUserEffects(const std::string& file, const YAML::Node& effects,
                                     const std::string& key);
 
-// Reads the measured-data mapping (docs/diagnose.md). Throws cli::SpecError.
+// Reads the measured-data mapping (docs/diagnose.md). Throws InputError.
 Measured ReadMeasured(const std::string& path);
 
 // The built-in candidates that apply to this case (tissue damping per group, toe region per

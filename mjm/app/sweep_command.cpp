@@ -30,7 +30,6 @@ namespace fs = std::filesystem;
 
 namespace mjm::sweep {
 
-using cli::SpecError;
 using cli::SpecReader;
 
 Spec ReadSpec(const std::string& path) {
@@ -121,8 +120,8 @@ Spec ReadSpec(const std::string& path) {
     std::vector<std::string> channels;
     for (const Output& o : s.outputs) channels.push_back(o.channel);
     const ChannelPicker check(model, channels);  // throws for a column the case has not
-  } catch (const InputError& e) {
-    throw SpecError(e.what());
+  } catch (const InputError&) {
+    throw;
   } catch (const std::runtime_error& e) {
     r.Fail(os, e.what());
   }
@@ -196,7 +195,7 @@ int CmdSweep(const SweepOptions& opt) {
           shard >= shards)
         throw std::invalid_argument("");
     }
-  } catch (const cli::SpecError& e) {
+  } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;
   } catch (const std::invalid_argument&) {

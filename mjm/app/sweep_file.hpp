@@ -8,7 +8,7 @@
 
 namespace mjm::sweep {
 
-// Reads a sweep file. Throws cli::SpecError (FILE:LINE:COL: message).
+// Reads a sweep file. Throws InputError (FILE:LINE:COL: message).
 Spec ReadSpec(const std::string& path);
 
 }  // namespace mjm::sweep

@@ -100,8 +100,9 @@ Dimension CoefficientDim(const Dimension& force, bool length_variable, int i) {
 // A force law. `force` is the dimension of the law's output (force or torque);
 // length_variable: x is a length (deflection) rather than a strain or angle.
 // two_sided: bushing axes (linear means f = k x for all x).
-LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p, const std::string& key,
-                 Dimension force, bool allow_strain, bool two_sided, bool rotational) {
+LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p,
+                 const std::string& key, Dimension force, bool allow_strain, bool two_sided,
+                 bool rotational) {
   LawSpec ls;
   ls.mark = MarkOf(n);
   r.RequireMap(n, p, "'" + key + "'");
@@ -218,7 +219,8 @@ void ParseAttachmentPoints(const YamlReader& r, const YAML::Node& n, TissueSpec&
 }
 
 // Table C of seed 004 (Yamaguchi et al. 1990) or any CSV with the same columns.
-void LoadMuscleRow(const YamlReader& r, const YAML::Node& n, const std::string& p, MuscleParams& m) {
+void LoadMuscleRow(const YamlReader& r, const YAML::Node& n, const std::string& p,
+                   MuscleParams& m) {
   r.RequireMap(n, p, "'parameters'");
   r.CheckKeys(n, p, {"file", "muscle"});
   const std::string rel = r.String(r.Required(n, "file", p), p, "parameters.file");
@@ -270,8 +272,8 @@ BushingFrames Frames(const TissueBuild& b, const BushingFramesSpec& f) {
 TissuePath BuildPath(const TissueBuild& b, const TissuePathSpec& s) {
   std::vector<PathPoint> pts;
   for (size_t k = 0; k < s.points.size(); ++k)
-    pts.push_back({b.Body(s.points[k].body, "path[" + std::to_string(k) + "].body"),
-                   s.points[k].point});
+    pts.push_back(
+        {b.Body(s.points[k].body, "path[" + std::to_string(k) + "].body"), s.points[k].point});
   std::vector<WrapObstacle> wraps;
   for (size_t k = 0; k < s.wraps.size(); ++k) {
     const WrapSpec& w = s.wraps[k];
@@ -316,11 +318,11 @@ void ParseLinearBushing(const YamlReader& r, const YAML::Node& n, TissueSpec& t)
   const std::string& p = t.path_text;
   LinearBushingSpec s;
   s.frames = ParseBushingFrames(r, n, t);
-  s.stiffness = r.Matrix6(r.Required(n, "stiffness", p), dim::kStiffness, dim::kForce,
-                          dim::kTorque, p, "stiffness");
+  s.stiffness = r.Matrix6(r.Required(n, "stiffness", p), dim::kStiffness, dim::kForce, dim::kTorque,
+                          p, "stiffness");
   if (n["damping"])
-    s.damping = r.Matrix6(n["damping"], dim::kDamping, Dimension{1, 1, -1}, dim::kRotDamping, p,
-                          "damping");
+    s.damping =
+        r.Matrix6(n["damping"], dim::kDamping, Dimension{1, 1, -1}, dim::kRotDamping, p, "damping");
   t.params = s;
 }
 
@@ -420,8 +422,8 @@ void ParseNonlinearBushing(const YamlReader& r, const YAML::Node& n, TissueSpec&
     s.coupling =
         r.Matrix6(n["coupling"], dim::kStiffness, dim::kForce, dim::kTorque, p, "coupling");
   if (n["damping"])
-    s.damping = r.Matrix6(n["damping"], dim::kDamping, Dimension{1, 1, -1}, dim::kRotDamping, p,
-                          "damping");
+    s.damping =
+        r.Matrix6(n["damping"], dim::kDamping, Dimension{1, 1, -1}, dim::kRotDamping, p, "damping");
   t.params = s;
 }
 
@@ -560,8 +562,10 @@ std::unique_ptr<ForceElement> BuildPenaltyJoint(const TissueBuild& b) {
 // Keys shared by several types.
 const TissueField kBody1{"body1", "body name", "required"};
 const TissueField kBody2{"body2", "body name", "required"};
-const TissueField kPoint1{"point1", "vector, length (m)", "attachment on body1, body frame (origin)"};
-const TissueField kPoint2{"point2", "vector, length (m)", "attachment on body2, body frame (origin)"};
+const TissueField kPoint1{"point1", "vector, length (m)",
+                          "attachment on body1, body frame (origin)"};
+const TissueField kPoint2{"point2", "vector, length (m)",
+                          "attachment on body2, body frame (origin)"};
 const TissueField kFrame1{"frame1", "{position, orientation}",
                           "the element's frame on body1, body frame (body1's frame)"};
 const TissueField kFrame2{"frame2", "{position, orientation}",
@@ -579,7 +583,10 @@ std::vector<TissueType> MakeTypes() {
   return {
       {"spring_dashpot",
        "T = k (L - L0) + c dL/dt along the line, in tension and compression",
-       {kBody1, kPoint1, kBody2, kPoint2,
+       {kBody1,
+        kPoint1,
+        kBody2,
+        kPoint2,
         {"stiffness", "stiffness (N/m)", "k, required"},
         {"damping", "damping (N*s/m)", "c (0)"},
         {"rest_length", "length (m)", "L0 (the initial distance)"}},
@@ -587,7 +594,10 @@ std::vector<TissueType> MakeTypes() {
        BuildSpringDashpot},
       {"bushing",
        "V = 1/2 u^T k u, f = k u + c du/dt, u = [d; theta] of frame2 in frame1 (seed 002 eq. 8)",
-       {kBody1, kFrame1, kBody2, kFrame2,
+       {kBody1,
+        kFrame1,
+        kBody2,
+        kFrame2,
         {"stiffness", "6 diagonal entries or {matrix}",
          "k: N/m, N/rad, N*m/rad blocks, symmetric positive semi-definite; required"},
         kDamping6},
@@ -595,7 +605,12 @@ std::vector<TissueType> MakeTypes() {
        BuildLinearBushing},
       {"ligament",
        "tension only: T = max(0, f(x) + c dL/dt) while x > 0, x the strain or deflection",
-       {kPath, kBody1, kPoint1, kBody2, kPoint2, kWrap,
+       {kPath,
+        kBody1,
+        kPoint1,
+        kBody2,
+        kPoint2,
+        kWrap,
         {"law", "force law", "f(x): linear, polynomial, table, blankevoort, mattucci; required"},
         {"slack_length", "length (m)", "L0"},
         {"reference_strain", "number", "L0 = L_ref / (1 + strain)"},
@@ -606,7 +621,10 @@ std::vector<TissueType> MakeTypes() {
        BuildLigament},
       {"nonlinear_bushing",
        "f_i = law_i(u_i) + (k_c u)_i + (c du/dt)_i, V = sum of the laws' integrals + 1/2 u^T k_c u",
-       {kBody1, kFrame1, kBody2, kFrame2,
+       {kBody1,
+        kFrame1,
+        kBody2,
+        kFrame2,
         {"axes", "{x, y, z, rx, ry, rz: force law}", "two-sided laws; a missing axis is free"},
         {"coupling", "6 diagonal entries or {matrix}", "k_c, as a bushing's stiffness (zero)"},
         kDamping6},
@@ -615,7 +633,11 @@ std::vector<TissueType> MakeTypes() {
       {"joint_limit",
        "tau = k_lower e^(-rate_lower (theta - lower)) - k_upper e^(-rate_upper (upper - theta)) - "
        "c dtheta/dt (Winters & Stark 1985, seed 003)",
-       {kBody1, kFrame1, kBody2, kFrame2, kAxis,
+       {kBody1,
+        kFrame1,
+        kBody2,
+        kFrame2,
+        kAxis,
         {"lower", "angle", "required"},
         {"upper", "angle", "required"},
         {"k_lower", "torque (N*m)", "required"},
@@ -627,7 +649,11 @@ std::vector<TissueType> MakeTypes() {
        BuildJointLimit},
       {"joint_friction",
        "regularised Coulomb friction: tau = -tau_c tanh(omega/omega_s) - c omega about the axis",
-       {kBody1, kFrame1, kBody2, kFrame2, kAxis,
+       {kBody1,
+        kFrame1,
+        kBody2,
+        kFrame2,
+        kAxis,
         {"torque", "torque (N*m)", "tau_c >= 0, required"},
         {"slip_rate", "angular velocity (rad/s)", "omega_s (0.1 rad/s)"},
         {"viscous", "rotational damping (N*m*s/rad)", "c >= 0 (0)"}},
@@ -636,7 +662,12 @@ std::vector<TissueType> MakeTypes() {
       {"muscle",
        "Hill type (seeds 003, 004): F_CE = F_max a f_L f_V, parallel elastic element, activation "
        "dynamics, rigid or elastic tendon",
-       {kPath, kBody1, kPoint1, kBody2, kPoint2, kWrap,
+       {kPath,
+        kBody1,
+        kPoint1,
+        kBody2,
+        kPoint2,
+        kWrap,
         {"parameters", "{file, muscle}", "a row of seed 004 Table C (or a CSV like it)"},
         {"max_force", "force (N)", "F_max; required without parameters"},
         {"optimal_length", "length (m) or initial",
@@ -660,9 +691,11 @@ std::vector<TissueType> MakeTypes() {
        "penalty joint: a stiff spring-damper on the points' separation and, for revolute and "
        "universal, on the axes' misalignment",
        {{"kind", "spherical, revolute or universal", "required"},
-        kBody1, kPoint1,
+        kBody1,
+        kPoint1,
         {"axis1", "vector", "joint axis on body1 (revolute, universal; required there)"},
-        kBody2, kPoint2,
+        kBody2,
+        kPoint2,
         {"axis2", "vector", "joint axis on body2 (revolute, universal; required there)"},
         {"stiffness", "stiffness (N/m)", "> 0, required"},
         {"rotational_stiffness", "rotational stiffness (N*m/rad)",

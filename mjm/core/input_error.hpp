@@ -16,6 +16,8 @@ class InputError : public std::runtime_error {
   InputError(const std::string& file, Mark mark, const std::string& element,
              const std::string& message)
       : std::runtime_error(Format(file, mark, element, message)) {}
+  // A message that already names its place ("sweep.yaml:4: the case has no tissue 'ACL'").
+  explicit InputError(const std::string& placed_message) : std::runtime_error(placed_message) {}
 
   static std::string Format(const std::string& file, Mark mark, const std::string& element,
                             const std::string& message) {

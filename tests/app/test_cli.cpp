@@ -423,7 +423,17 @@ TEST(Cli, CompareReportsEveryChannelAndRefusesABadReference) {
   EXPECT_NE(res.err.find("has no column 'head.y'"), std::string::npos) << res.err;
   std::ofstream(spec) << "channels:\n  - {name: hx, fil: ref.csv}\n";
   res = Mjm("compare " + run.string() + " --reference " + spec.string());
-  EXPECT_EQ(res.err, spec.string() + ":2:16: unknown key 'fil'\n");
+  // the case reader's key check: the closest allowed key suggested
+  EXPECT_EQ(res.err, spec.string() + ":2:16: unknown key 'fil' (did you mean 'file'?)\n");
+  // and its unit check: a window is in time units
+  std::ofstream(spec) << "channels:\n  - {name: hx, file: ref.csv, time_column: time_ms, "
+                         "time_unit: ms, unit: mm, window: [0 ms, 200 mm], model: {column: "
+                         "head.x}}\n";
+  res = Mjm("compare " + run.string() + " --reference " + spec.string());
+  EXPECT_EQ(res.code, 2);
+  EXPECT_EQ(res.err, spec.string() +
+                         ":2:93: 'window' expects a time (s, ms), but '200 mm' is a length (m, "
+                         "mm)\n");
 }
 
 namespace {
