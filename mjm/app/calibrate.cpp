@@ -23,8 +23,8 @@
 #include "mjm/analysis/laxity.hpp"
 #include "mjm/app/cli_util.hpp"
 #include "mjm/app/commands.hpp"
-#include "mjm/app/yaml_reader.hpp"
 #include "mjm/case/case_spec.hpp"
+#include "mjm/case/spec_reader.hpp"
 #include "mjm/case/surface_cache.hpp"
 #include "mjm/case/units.hpp"
 #include "mjm/io/csv.hpp"
@@ -38,8 +38,6 @@ namespace fs = std::filesystem;
 namespace mjm {
 
 namespace {
-
-using cli::SpecReader;
 
 constexpr double kDeg = 180 / kPi;
 
@@ -126,7 +124,7 @@ void ReadPairs(const SpecReader& r, const YAML::Node& list, const char* what,
 
 Spec ReadCalibrationSpec(const std::string& path) {
   SpecReader r(path);
-  const YAML::Node root = cli::LoadSpecFile(path, "the calibration file");
+  const YAML::Node root = LoadSpecFile(path, "the calibration file");
   if (!root.IsMap()) r.Fail(root, "a calibration file is a map");
   r.Keys(root, {"mjm_calibration", "description", "case", "joints", "checks"});
   Spec s;
@@ -598,7 +596,7 @@ std::string Fixed4(double v) {
 int CmdCalibrate(const CalibrateOptions& o) {
   return cli::Guard("", [&]() -> int {
     const Spec spec = ReadCalibrationSpec(o.spec);
-    const YAML::Node case_root = cli::LoadSpecFile(spec.case_path, "the file");
+    const YAML::Node case_root = LoadSpecFile(spec.case_path, "the file");
     const std::string case_dir = fs::path(spec.case_path).parent_path().string();
     const std::string label = spec.case_path;
     const fs::path out = o.out_dir;

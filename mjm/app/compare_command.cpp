@@ -12,7 +12,7 @@
 
 #include "mjm/analysis/compare.hpp"
 #include "mjm/app/commands.hpp"
-#include "mjm/app/yaml_reader.hpp"
+#include "mjm/case/spec_reader.hpp"
 #include "mjm/case/units.hpp"
 #include "mjm/io/csv.hpp"
 #include "mjm/io/svg_plot.hpp"
@@ -23,8 +23,6 @@ namespace fs = std::filesystem;
 namespace mjm {
 
 namespace {
-
-using cli::SpecReader;
 
 struct ChannelSpec {
   std::string name, file, time_column, mean_column = "mean", sd_column = "sd", subject_prefix;
@@ -50,7 +48,7 @@ struct ReferenceSpec {
 
 ReferenceSpec ReadSpec(const std::string& path) {
   SpecReader r(path);
-  const YAML::Node root = cli::LoadSpecFile(path, "the reference file");
+  const YAML::Node root = LoadSpecFile(path, "the reference file");
   if (!root.IsMap() || !root["channels"] || !root["channels"].IsSequence())
     r.Fail(root, "expected 'channels:' with a list of channels");
   r.Keys(root, {"description", "source", "channels", "paths"});

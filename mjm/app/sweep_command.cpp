@@ -17,8 +17,8 @@
 
 #include "mjm/app/commands.hpp"
 #include "mjm/app/sweep_file.hpp"
-#include "mjm/app/yaml_reader.hpp"
 #include "mjm/case/case_spec.hpp"
+#include "mjm/case/spec_reader.hpp"
 #include "mjm/core/simulator.hpp"
 #include "mjm/core/stability.hpp"
 #include "mjm/io/checkpoint.hpp"
@@ -30,11 +30,9 @@ namespace fs = std::filesystem;
 
 namespace mjm::sweep {
 
-using cli::SpecReader;
-
 Spec ReadSpec(const std::string& path) {
   SpecReader r(path);
-  const YAML::Node root = cli::LoadSpecFile(path, "the sweep file");
+  const YAML::Node root = LoadSpecFile(path, "the sweep file");
   if (!root.IsMap()) r.Fail(root, "a sweep file is a map (base, parameters, outputs)");
   r.Keys(root, {"mjm_sweep", "description", "base", "sampling", "parameters", "outputs"});
   Spec s;
@@ -110,7 +108,7 @@ Spec ReadSpec(const std::string& path) {
   }
   if (!fs::exists(s.base_case)) r.Fail(root["base"], "no base case '" + s.base_case + "'");
   // every path must name a value of the base case, every channel one of its columns
-  const YAML::Node base = cli::LoadSpecFile(s.base_case, "the file");
+  const YAML::Node base = LoadSpecFile(s.base_case, "the file");
   for (size_t i = 0; i < s.parameters.size(); ++i) {
     const std::string err = studies::SetPath(YAML::Clone(base), s.parameters[i].path, "0");
     if (!err.empty()) r.Fail(ps[i]["path"], err);

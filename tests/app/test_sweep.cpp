@@ -14,7 +14,7 @@
 
 #include "app_test_util.hpp"
 #include "mjm/app/sweep_file.hpp"
-#include "mjm/app/yaml_reader.hpp"
+#include "mjm/case/spec_reader.hpp"
 
 namespace fs = std::filesystem;
 

@@ -12,7 +12,7 @@
 
 #include "mjm/case/yaml_reader.hpp"
 
-namespace mjm::cli {
+namespace mjm {
 
 // A subcommand's YAML file; `what` names it when it cannot be read ("the sweep file").
 inline YAML::Node LoadSpecFile(const std::string& path, const std::string& what) {
@@ -83,4 +83,4 @@ class SpecReader : public YamlReader {
   }
 };
 
-}  // namespace mjm::cli
+}  // namespace mjm
