@@ -13,7 +13,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "mjm/app/sweep_file.hpp"
+#include "mjm/studies/sweep_file.hpp"
 #include "mjm/case/surface_cache.hpp"
 #include "mjm/studies/case_variants.hpp"
 

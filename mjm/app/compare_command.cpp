@@ -12,6 +12,7 @@
 
 #include "mjm/analysis/compare.hpp"
 #include "mjm/app/commands.hpp"
+#include "mjm/app/compare_reference.hpp"
 #include "mjm/case/spec_reader.hpp"
 #include "mjm/case/units.hpp"
 #include "mjm/io/csv.hpp"
@@ -24,89 +25,6 @@ namespace mjm {
 
 namespace {
 
-struct ChannelSpec {
-  std::string name, file, time_column, mean_column = "mean", sd_column = "sd", subject_prefix;
-  std::string unit_text;
-  double time_unit = 1, unit = 1;  // factors to SI
-  double t0 = 0, t1 = 0;           // window [s]
-  std::string model_file = "bodies.csv", model_column, minus_column;
-  double model_unit = 1, scale = 1, time_shift = 0;
-  bool zero_start = false;
-  char twist = 0;  // 'x' | 'y' | 'z': the body's rotation about that world axis from its
-                   // quaternion, 2 atan2(q_axis, q_w), unwrapped [rad] (no Cardan gimbal lock)
-};
-
-// A planar path made of two channels (the head's x and z displacement: its trajectory).
-struct PathSpec {
-  std::string name, x, y;
-};
-
-struct ReferenceSpec {
-  std::vector<ChannelSpec> channels;
-  std::vector<PathSpec> paths;
-};
-
-ReferenceSpec ReadSpec(const std::string& path) {
-  SpecReader r(path);
-  const YAML::Node root = LoadSpecFile(path, "the reference file");
-  if (!root.IsMap() || !root["channels"] || !root["channels"].IsSequence())
-    r.Fail(root, "expected 'channels:' with a list of channels");
-  r.Keys(root, {"description", "source", "channels", "paths"});
-  ReferenceSpec spec;
-  std::vector<ChannelSpec>& out = spec.channels;
-  for (const YAML::Node& c : root["channels"]) {
-    if (!c.IsMap()) r.Fail(c, "a channel is a map");
-    r.Keys(c, {"name", "file", "time_column", "time_unit", "mean_column", "sd_column",
-               "subject_prefix", "unit", "window", "model"});
-    ChannelSpec s;
-    s.name = r.Str(c, "name");
-    s.file = r.DataFile(c, "file");
-    if (c["time_column"]) s.time_column = c["time_column"].as<std::string>();
-    s.time_unit = r.Unit(c, "time_unit", 1.0, dim::kTime);
-    if (c["mean_column"]) s.mean_column = c["mean_column"].as<std::string>();
-    if (c["sd_column"]) s.sd_column = c["sd_column"].as<std::string>();
-    if (c["subject_prefix"]) s.subject_prefix = c["subject_prefix"].as<std::string>();
-    s.unit_text = c["unit"] ? c["unit"].as<std::string>() : "";
-    s.unit = r.AnyUnit(c, "unit", 1.0);
-    if (!c["window"] || !c["window"].IsSequence() || c["window"].size() != 2)
-      r.Fail(c, "'window' must be [begin, end] with time units");
-    s.t0 = r.Quantity(c["window"][0], "window", dim::kTime);
-    s.t1 = r.Quantity(c["window"][1], "window", dim::kTime);
-    if (!(s.t1 > s.t0)) r.Fail(c["window"], "'window' must end after it begins");
-    const YAML::Node m = c["model"];
-    if (!m || !m.IsMap()) r.Fail(c, "missing 'model: {column, …}'");
-    r.Keys(m, {"file", "column", "unit", "minus", "zero_start", "scale", "time_shift", "twist"});
-    if (m["twist"]) {
-      const std::string a = m["twist"].as<std::string>();
-      if (a != "x" && a != "y" && a != "z") r.Fail(m["twist"], "'twist' is x, y or z");
-      s.twist = a[0];
-    }
-    if (m["file"]) s.model_file = m["file"].as<std::string>();
-    s.model_column = r.Str(m, "column");
-    s.model_unit = r.AnyUnit(m, "unit", 1.0);
-    if (m["minus"]) s.minus_column = m["minus"].as<std::string>();
-    if (m["zero_start"]) s.zero_start = m["zero_start"].as<bool>();
-    if (m["scale"]) s.scale = r.Quantity(m["scale"], "scale", dim::kNone);
-    if (m["time_shift"]) s.time_shift = r.Quantity(m["time_shift"], "time_shift", dim::kTime);
-    out.push_back(s);
-  }
-  if (const YAML::Node ps = root["paths"]) {
-    if (!ps.IsSequence()) r.Fail(ps, "'paths' is a list of {name, x, y} (channel names)");
-    for (const YAML::Node& p : ps) {
-      if (!p.IsMap()) r.Fail(p, "a path is a map {name, x, y}");
-      r.Keys(p, {"name", "x", "y"});
-      PathSpec q{r.Str(p, "name"), r.Str(p, "x"), r.Str(p, "y")};
-      for (const std::string* c : {&q.x, &q.y}) {
-        bool found = false;
-        for (const ChannelSpec& ch : out) found |= ch.name == *c;
-        if (!found) r.Fail(p, "path '" + q.name + "': no channel named '" + *c + "'");
-      }
-      spec.paths.push_back(q);
-    }
-  }
-  return spec;
-}
-
 std::string Fmt(double v, int digits = 4) {
   char b[48];
   std::snprintf(b, sizeof b, "%.*g", digits, v);
@@ -118,7 +36,7 @@ std::string Fmt(double v, int digits = 4) {
 int CmdCompare(const CompareOptions& o) {
   ReferenceSpec spec;
   try {
-    spec = ReadSpec(o.reference);
+    spec = ReadReferenceSpec(o.reference);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;

@@ -3,7 +3,7 @@
 // each variant's channels. Variants run in process on a pool of threads; each has its own
 // Model and Data, so the table does not depend on the thread count or the order of completion.
 // Their bone meshes and contact surfaces are read and built once and shared (SurfaceCache).
-// The sweep file is read by the command (mjm/app/sweep_file.hpp).
+// The sweep file is read by sweep_file.hpp.
 #pragma once
 
 #include <cstdint>

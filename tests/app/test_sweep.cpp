@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "app_test_util.hpp"
-#include "mjm/app/sweep_file.hpp"
+#include "mjm/studies/sweep_file.hpp"
 #include "mjm/case/spec_reader.hpp"
 
 namespace fs = std::filesystem;

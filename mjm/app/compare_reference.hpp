@@ -1,0 +1,36 @@
+// The reference mapping of `mjm compare` (docs/user-guide.md): measured channels (mean and sd
+// columns, or one column per subject), each with its window and the model column it is compared
+// with, and planar paths made of two channels.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mjm {
+
+struct ChannelSpec {
+  std::string name, file, time_column, mean_column = "mean", sd_column = "sd", subject_prefix;
+  std::string unit_text;
+  double time_unit = 1, unit = 1;  // factors to SI
+  double t0 = 0, t1 = 0;           // window [s]
+  std::string model_file = "bodies.csv", model_column, minus_column;
+  double model_unit = 1, scale = 1, time_shift = 0;
+  bool zero_start = false;
+  char twist = 0;  // 'x' | 'y' | 'z': the body's rotation about that world axis from its
+                   // quaternion, 2 atan2(q_axis, q_w), unwrapped [rad] (no Cardan gimbal lock)
+};
+
+// A planar path made of two channels (the head's x and z displacement: its trajectory).
+struct PathSpec {
+  std::string name, x, y;
+};
+
+struct ReferenceSpec {
+  std::vector<ChannelSpec> channels;
+  std::vector<PathSpec> paths;
+};
+
+// Reads a reference mapping. Throws InputError (FILE:LINE:COL: message).
+ReferenceSpec ReadReferenceSpec(const std::string& path);
+
+}  // namespace mjm

@@ -1,0 +1,52 @@
+#include "mjm/app/run_summary.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "mjm/core/integrator.hpp"
+
+namespace mjm {
+
+void PrintRunSummary(const Model& model, const RunResult& res,
+                     const std::map<std::string, ColumnStats>& stats, double wall,
+                     const std::string& case_path, const std::string& out_dir, bool vtk) {
+  std::printf("%s: %s — %s\n", model.name.empty() ? case_path.c_str() : model.name.c_str(),
+              res.status.c_str(), res.message.c_str());
+  std::printf("  %s, %ld steps, %ld samples, wall %.3g s (%.3g x real time)\n",
+              IntegratorName(model.settings.integrator), res.steps, res.samples, wall,
+              res.t_reached > 0 ? wall / res.t_reached : 0.0);
+  std::printf(
+      "  energy [J]: initial %.6g, final %.6g, work in %.6g, dissipated %.6g, balance drift %.3g\n",
+      res.energy.initial, res.energy.final, res.energy.work_in, res.energy.dissipated,
+      res.energy.max_drift);
+  int shown = 0, hidden = 0;
+  for (const auto& e : model.elements) {
+    const auto it = stats.find(e->name() + ".force");
+    if (it == stats.end()) continue;
+    if (shown == 12) {  // a long list belongs in summary.json
+      ++hidden;
+      continue;
+    }
+    ++shown;
+    std::printf("  %s: force %.4g .. %.4g N\n", e->name().c_str(), it->second.min, it->second.max);
+  }
+  if (hidden) std::printf("  … and %d more elements (summary.json: channels)\n", hidden);
+  if (res.profile.total > 0) {
+    const StageTimes& p = res.profile;
+    const auto pc = [&](double v) { return 100 * v / p.total; };
+    std::printf(
+        "  time by stage: contact detection %.0f %%, contact forces %.0f %%, tissues %.0f %%, "
+        "kinematics and dynamics %.0f %%, integration %.0f %%, output %.0f %% (summary.json: "
+        "profile)\n",
+        pc(p.contact_detection), pc(p.contact_forces), pc(p.tissues), pc(p.kinematics_dynamics),
+        pc(p.integration), pc(p.output));
+  }
+  for (const auto& w : res.warnings) std::printf("  warning: %s\n", w.c_str());
+  const bool has_contacts =
+      std::any_of(model.elements.begin(), model.elements.end(),
+                  [](const auto& e) { return e->kind() == ElementKind::kContact; });
+  std::printf("  outputs: %s/{summary.json, bodies.csv, tissues.csv%s%s}\n", out_dir.c_str(),
+              has_contacts ? ", contacts.csv" : "", vtk ? ", vtk/series.pvd" : "");
+}
+
+}  // namespace mjm
