@@ -20,9 +20,28 @@
 
 namespace mjm {
 
+// A time function as read (SI), built by the compiler (BuildTimeFunction).
+struct TimeFunctionSpec {
+  enum class Kind { kNone, kConstant, kRamp, kSmoothStep, kSine, kHalfSine, kTable };
+  Kind kind = Kind::kNone;                      // none: not given
+  double value = 0;                             // constant
+  double start = 0, end = 0, from = 0, to = 0;  // ramp, smooth step [s], [s]; half-sine start
+  double amplitude = 0, frequency = 0, phase = 0, offset = 0;  // sine [Hz], [rad]; half-sine
+  double duration = 0;                                         // half-sine [s]
+  std::vector<double> t, y;                                    // table [s], values
+  Interpolation interpolation = Interpolation::kLinear;
+  std::string label;         // the table's name in messages
+  Mark mark;                 // where it was read, for the error of an invalid function
+  std::string element, key;  // "loads[0] 'push'", "magnitude"
+  bool given() const { return kind != Kind::kNone; }
+};
+
+// The runtime function of a spec (null when not given); throws InputError at its place in file.
+TimeFunctionPtr BuildTimeFunction(const TimeFunctionSpec& f, const std::string& file);
+
 struct MotionSpec {
   PrescribedKind kind = PrescribedKind::kPosition;
-  TimeFunctionPtr f;
+  TimeFunctionSpec f;
 };
 
 struct GeometrySpec {
@@ -85,8 +104,23 @@ struct WrapSpec {
   int segment = 0;
 };
 
+// A force law as read (SI): its kind and numbers, built into the runtime law by the compiler
+// (TissueBuild::Law), so that a study changes a law's parameters in the spec.
+struct ForceLawSpec {
+  enum class Kind { kNone, kLinearTension, kPolynomial, kTable, kBlankevoort, kMattucci };
+  Kind kind = Kind::kNone;           // none: no law (a free bushing axis)
+  std::vector<double> coefficients;  // polynomial f = Σ cᵢ xⁱ [N per xⁱ]
+  double stiffness = 0;              // linear tension [N per x]; Blankevoort [N]
+  double transition_strain = 0.03;   // Blankevoort ε_l
+  std::vector<double> x, f;          // table points: x [m, rad or 1], f [N or N·m]
+  std::string label;                 // the table's name in messages
+  MattucciParams mattucci;           // Mattucci & Cronin (2015) curve
+  Mark mark;                         // where it was read, for the error of an invalid law
+  std::string key;                   // its key in the element ("law", "axes.ry")
+};
+
 struct LawSpec {
-  ForceLawPtr law;
+  ForceLawSpec law;
   LawVariable variable = LawVariable::kDeflection;
   std::optional<double> fail_deflection;  // [m] (Mattucci with failure: true)
   Mark mark;
@@ -120,7 +154,7 @@ struct LoadSpec {
   Vec3 direction = Vec3::UnitX();
   Mark direction_mark;
   bool direction_in_body = false;
-  TimeFunctionPtr magnitude;  // [N] or [N m]
+  TimeFunctionSpec magnitude;  // [N] or [N m]
 };
 
 struct ContactSpec {

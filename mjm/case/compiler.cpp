@@ -52,6 +52,31 @@ int LookupBody(const CaseSpec& spec, const Model& m, const BodyRef& ref, const s
   return b;
 }
 
+TimeFunctionPtr BuildTimeFunction(const TimeFunctionSpec& f, const std::string& file) {
+  using K = TimeFunctionSpec::Kind;
+  try {
+    switch (f.kind) {
+      case K::kNone:
+        return nullptr;
+      case K::kConstant:
+        return MakeConstant(f.value);
+      case K::kRamp:
+        return MakeRamp(f.start, f.end, f.from, f.to);
+      case K::kSmoothStep:
+        return MakeSmoothStep(f.start, f.end, f.from, f.to);
+      case K::kSine:
+        return std::make_shared<Sine>(f.amplitude, f.frequency, f.phase, f.offset);
+      case K::kHalfSine:
+        return std::make_shared<HalfSinePulse>(f.amplitude, f.start, f.duration);
+      case K::kTable:
+        return MakeTable(f.t, f.y, f.interpolation, f.label);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file, f.mark, f.element, "'" + f.key + "': " + e.what());
+  }
+  return nullptr;
+}
+
 Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
   Model m;
   m.name = spec.name;
@@ -154,7 +179,8 @@ Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
     b.q_WB0 = bs.orientation;
     b.v_WBo0 = bs.velocity;
     b.w_WB0 = bs.angular_velocity;
-    for (int a = 0; a < 6; ++a) b.motion[a] = {bs.motion[a].kind, bs.motion[a].f};
+    for (int a = 0; a < 6; ++a)
+      b.motion[a] = {bs.motion[a].kind, BuildTimeFunction(bs.motion[a].f, spec.file)};
     m.bodies.push_back(std::move(b));
   }
 
@@ -216,7 +242,7 @@ Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
       throw InputError(spec.file, l.direction_mark, l.path, "direction must not be zero");
     L.direction = l.direction.normalized();
     L.direction_in_body = l.direction_in_body;
-    L.magnitude = l.magnitude;
+    L.magnitude = BuildTimeFunction(l.magnitude, spec.file);
     m.loads.push_back(std::move(L));
   }
   m.Finalize();

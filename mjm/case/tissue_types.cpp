@@ -105,6 +105,9 @@ LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p,
                  bool rotational) {
   LawSpec ls;
   ls.mark = MarkOf(n);
+  ls.law.mark = MarkOf(n);
+  ls.law.key = key;
+  using K = ForceLawSpec::Kind;
   r.RequireMap(n, p, "'" + key + "'");
   std::vector<std::string> types = {"linear", "polynomial", "table"};
   if (!two_sided) types.insert(types.end(), {"blankevoort", "mattucci"});
@@ -124,7 +127,13 @@ LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p,
       const bool len = !(rotational || strain);
       const double kk = r.Quantity(r.Required(n, "stiffness", p), CoefficientDim(force, len, 1), p,
                                    k + "stiffness");
-      ls.law = two_sided ? MakePolynomialLaw({kk}) : MakeLinearTensionLaw(kk);
+      if (two_sided) {
+        ls.law.kind = K::kPolynomial;
+        ls.law.coefficients = {kk};
+      } else {
+        ls.law.kind = K::kLinearTension;
+        ls.law.stiffness = kk;
+      }
     } else if (type == "polynomial") {
       r.CheckKeys(n, p, {"type", "coefficients", "variable"});
       read_variable();
@@ -136,7 +145,8 @@ LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p,
       for (size_t i = 0; i < cn.size(); ++i)
         c.push_back(r.Quantity(cn[i], CoefficientDim(force, len, static_cast<int>(i) + 1), p,
                                k + "coefficients[" + std::to_string(i) + "]"));
-      ls.law = MakePolynomialLaw(c);
+      ls.law.kind = K::kPolynomial;
+      ls.law.coefficients = c;
     } else if (type == "table" && n["file"]) {
       // the points from two columns of a CSV file (e.g. a calibrated law, `mjm calibrate`)
       r.CheckKeys(n, p, {"type", "file", "x_column", "f_column", "x_unit", "f_unit", "variable"});
@@ -159,7 +169,10 @@ LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p,
       std::vector<double> x(xc.size()), f(fc.size());
       for (size_t i = 0; i < x.size(); ++i) x[i] = xc[i] * xs;
       for (size_t i = 0; i < f.size(); ++i) f[i] = fc[i] * fs;
-      ls.law = MakeTabulatedLaw(x, f, p + " " + key + " (" + rel + ")");
+      ls.law.kind = K::kTable;
+      ls.law.x = x;
+      ls.law.f = f;
+      ls.law.label = p + " " + key + " (" + rel + ")";
     } else if (type == "table") {
       r.CheckKeys(n, p, {"type", "points", "variable"});
       read_variable();
@@ -174,20 +187,24 @@ LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p,
         xs.push_back(r.Quantity(pts[i][0], xd, p, k + "points[" + std::to_string(i) + "][0]"));
         fs.push_back(r.Quantity(pts[i][1], force, p, k + "points[" + std::to_string(i) + "][1]"));
       }
-      ls.law = MakeTabulatedLaw(xs, fs, p + " " + key);
+      ls.law.kind = K::kTable;
+      ls.law.x = xs;
+      ls.law.f = fs;
+      ls.law.label = p + " " + key;
     } else if (type == "blankevoort") {
       r.CheckKeys(n, p, {"type", "stiffness", "transition_strain"});
       strain = true;
-      ls.law = MakeBlankevoortLaw(
-          r.Quantity(r.Required(n, "stiffness", p), dim::kForce, p, k + "stiffness"),
-          n["transition_strain"]
-              ? r.Positive(n["transition_strain"], dim::kNone, p, k + "transition_strain")
-              : 0.03);
+      ls.law.kind = K::kBlankevoort;
+      ls.law.stiffness = r.Quantity(r.Required(n, "stiffness", p), dim::kForce, p, k + "stiffness");
+      if (n["transition_strain"])
+        ls.law.transition_strain =
+            r.Positive(n["transition_strain"], dim::kNone, p, k + "transition_strain");
     } else {  // mattucci
       r.CheckKeys(n, p, {"type", "ligament", "failure"});
       const MattucciParams mp = MattucciCervical(r.Choice(
           r.Required(n, "ligament", p), p, k + "ligament", {"ALL", "PLL", "LF", "CL", "ISL"}));
-      ls.law = MakeMattucciLaw(mp);
+      ls.law.kind = K::kMattucci;
+      ls.law.mattucci = mp;
       if (n["failure"] && r.Bool(n["failure"], p, k + "failure"))
         ls.fail_deflection = mp.d_fail * 1e-3;
     }
@@ -388,6 +405,7 @@ double ReferenceLength(const TissueBuild& b, const LigamentSpec& s, const Tissue
 std::unique_ptr<ForceElement> BuildLigament(const TissueBuild& b) {
   const auto& s = b.tissue.Params<LigamentSpec>();
   TissuePath path = BuildPath(b, s.path);
+  const ForceLawPtr law = b.Law(s.law.law);
   const double L_ref = ReferenceLength(b, s, path);
   double L0;
   if (s.slack_length) {
@@ -395,11 +413,11 @@ std::unique_ptr<ForceElement> BuildLigament(const TissueBuild& b) {
   } else if (s.reference_strain) {
     L0 = L_ref / (1 + *s.reference_strain);
   } else if (s.reference_force) {
-    L0 = SlackLengthForReferenceForce(*s.law.law, s.law.variable, L_ref, *s.reference_force);
+    L0 = SlackLengthForReferenceForce(*law, s.law.variable, L_ref, *s.reference_force);
   } else {
     L0 = L_ref;  // taut but unloaded at the initial pose
   }
-  return std::make_unique<Ligament>(b.tissue.name, std::move(path), s.law.law, s.law.variable, L0,
+  return std::make_unique<Ligament>(b.tissue.name, std::move(path), law, s.law.variable, L0,
                                     s.damping, s.law.fail_deflection);
 }
 
@@ -429,8 +447,11 @@ void ParseNonlinearBushing(const YamlReader& r, const YAML::Node& n, TissueSpec&
 
 std::unique_ptr<ForceElement> BuildNonlinearBushing(const TissueBuild& b) {
   const auto& s = b.tissue.Params<NonlinearBushingSpec>();
-  return std::make_unique<NonlinearBushing>(b.tissue.name, Frames(b, s.frames), s.axis_laws,
-                                            s.coupling, s.damping);
+  std::array<ForceLawPtr, 6> laws;
+  for (int a = 0; a < 6; ++a)
+    if (s.axis_laws[a].kind != ForceLawSpec::Kind::kNone) laws[a] = b.Law(s.axis_laws[a]);
+  return std::make_unique<NonlinearBushing>(b.tissue.name, Frames(b, s.frames), laws, s.coupling,
+                                            s.damping);
 }
 
 // ---- joint_limit: Winters & Stark (1985), seed 003 ----
@@ -522,7 +543,7 @@ void ParseMuscle(const YamlReader& r, const YAML::Node& n, TissueSpec& t) {
 std::unique_ptr<ForceElement> BuildMuscle(const TissueBuild& b) {
   const auto& s = b.tissue.Params<MuscleSpec>();
   return std::make_unique<HillMuscle>(b.tissue.name, b.model, BuildPath(b, s.path), s.muscle,
-                                      s.excitation);
+                                      BuildTimeFunction(s.excitation, b.spec.file));
 }
 
 // ---- joint: a penalty joint (spherical, revolute, universal) ----
@@ -724,6 +745,30 @@ const TissueType* FindTissueType(const std::string& name) {
   for (const TissueType& t : TissueTypes())
     if (t.name == name) return &t;
   return nullptr;
+}
+
+// ForceLawSpec → the runtime law (tissues/force_law.hpp).
+ForceLawPtr TissueBuild::Law(const ForceLawSpec& l) const {
+  using K = ForceLawSpec::Kind;
+  try {
+    switch (l.kind) {
+      case K::kLinearTension:
+        return MakeLinearTensionLaw(l.stiffness);
+      case K::kPolynomial:
+        return MakePolynomialLaw(l.coefficients);
+      case K::kTable:
+        return MakeTabulatedLaw(l.x, l.f, l.label);
+      case K::kBlankevoort:
+        return MakeBlankevoortLaw(l.stiffness, l.transition_strain);
+      case K::kMattucci:
+        return MakeMattucciLaw(l.mattucci);
+      case K::kNone:
+        break;
+    }
+    throw std::invalid_argument("no law");
+  } catch (const std::invalid_argument& e) {
+    throw InputError(spec.file, l.mark, tissue.path_text, "'" + l.key + "': " + e.what());
+  }
 }
 
 int TissueBuild::Body(const BodyRef& ref, const std::string& key) const {

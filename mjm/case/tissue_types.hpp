@@ -54,8 +54,8 @@ struct LinearBushingSpec {
 
 struct NonlinearBushingSpec {
   BushingFramesSpec frames;
-  std::array<ForceLawPtr, 6> axis_laws;  // x y z [N of m], rx ry rz [N·m of rad]; null: free
-  Mat6 coupling = Mat6::Zero();          // linear stiffness added to the axis laws
+  std::array<ForceLawSpec, 6> axis_laws;  // x y z [N of m], rx ry rz [N·m of rad]; none: free
+  Mat6 coupling = Mat6::Zero();           // linear stiffness added to the axis laws
   Mat6 damping = Mat6::Zero();
 };
 
@@ -92,7 +92,7 @@ struct LigamentSpec {
 struct MuscleSpec {
   TissuePathSpec path;
   MuscleParams muscle;
-  TimeFunctionPtr excitation;  // u(t) in [0, 1]; null: the muscle's default
+  TimeFunctionSpec excitation;  // u(t) in [0, 1]; not given: the muscle's default (0)
 };
 
 // ---- The table ----
@@ -112,6 +112,8 @@ struct TissueBuild {
   int body1 = 0, body2 = 0;
   // the index of the body `ref` names, or an InputError naming `key` ("path[1].body")
   int Body(const BodyRef& ref, const std::string& key) const;
+  // the runtime law of a law spec, or an InputError at the law's place
+  ForceLawPtr Law(const ForceLawSpec& law) const;
 };
 
 struct TissueType {

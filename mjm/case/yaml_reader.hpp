@@ -266,10 +266,19 @@ class YamlReader {
     return m;
   }
 
-  // A time function whose values have dimension d.
-  TimeFunctionPtr Function(const YAML::Node& n, const Dimension& d, const std::string& path,
-                           const std::string& key) const {
-    if (n.IsScalar()) return MakeConstant(Quantity(n, d, path, key));
+  // A time function whose values have dimension d (built by the compiler, BuildTimeFunction).
+  TimeFunctionSpec Function(const YAML::Node& n, const Dimension& d, const std::string& path,
+                            const std::string& key) const {
+    using K = TimeFunctionSpec::Kind;
+    TimeFunctionSpec f;
+    f.mark = MarkOf(n);
+    f.element = path;
+    f.key = key;
+    if (n.IsScalar()) {
+      f.kind = K::kConstant;
+      f.value = Quantity(n, d, path, key);
+      return f;
+    }
     RequireMap(n, path, "'" + key + "'");
     const std::string type =
         Choice(Required(n, "type", path), path, key + ".type",
@@ -278,38 +287,44 @@ class YamlReader {
     try {
       if (type == "constant") {
         CheckKeys(n, path, {"type", "value"});
-        return MakeConstant(Quantity(Required(n, "value", path), d, path, k + "value"));
+        f.kind = K::kConstant;
+        f.value = Quantity(Required(n, "value", path), d, path, k + "value");
+        return f;
       }
       if (type == "ramp" || type == "smooth_step") {
         CheckKeys(n, path, {"type", "start", "end", "from", "to"});
-        const double t0 = Quantity(Required(n, "start", path), dim::kTime, path, k + "start");
-        const double t1 = Quantity(Required(n, "end", path), dim::kTime, path, k + "end");
-        const double v0 = n["from"] ? Quantity(n["from"], d, path, k + "from") : 0.0;
-        const double v1 = Quantity(Required(n, "to", path), d, path, k + "to");
-        return type == "ramp" ? MakeRamp(t0, t1, v0, v1) : MakeSmoothStep(t0, t1, v0, v1);
+        f.kind = type == "ramp" ? K::kRamp : K::kSmoothStep;
+        f.start = Quantity(Required(n, "start", path), dim::kTime, path, k + "start");
+        f.end = Quantity(Required(n, "end", path), dim::kTime, path, k + "end");
+        f.from = n["from"] ? Quantity(n["from"], d, path, k + "from") : 0.0;
+        f.to = Quantity(Required(n, "to", path), d, path, k + "to");
+        return f;
       }
       if (type == "sine") {
         CheckKeys(n, path, {"type", "amplitude", "frequency", "phase", "offset"});
-        return std::make_shared<Sine>(
-            Quantity(Required(n, "amplitude", path), d, path, k + "amplitude"),
-            Positive(Required(n, "frequency", path), dim::kFrequency, path, k + "frequency"),
-            n["phase"] ? Quantity(n["phase"], dim::kNone, path, k + "phase") : 0.0,
-            n["offset"] ? Quantity(n["offset"], d, path, k + "offset") : 0.0);
+        f.kind = K::kSine;
+        f.amplitude = Quantity(Required(n, "amplitude", path), d, path, k + "amplitude");
+        f.frequency =
+            Positive(Required(n, "frequency", path), dim::kFrequency, path, k + "frequency");
+        f.phase = n["phase"] ? Quantity(n["phase"], dim::kNone, path, k + "phase") : 0.0;
+        f.offset = n["offset"] ? Quantity(n["offset"], d, path, k + "offset") : 0.0;
+        return f;
       }
       if (type == "half_sine") {
         CheckKeys(n, path, {"type", "amplitude", "start", "duration"});
-        return std::make_shared<HalfSinePulse>(
-            Quantity(Required(n, "amplitude", path), d, path, k + "amplitude"),
-            n["start"] ? Quantity(n["start"], dim::kTime, path, k + "start") : 0.0,
-            Positive(Required(n, "duration", path), dim::kTime, path, k + "duration"));
+        f.kind = K::kHalfSine;
+        f.amplitude = Quantity(Required(n, "amplitude", path), d, path, k + "amplitude");
+        f.start = n["start"] ? Quantity(n["start"], dim::kTime, path, k + "start") : 0.0;
+        f.duration = Positive(Required(n, "duration", path), dim::kTime, path, k + "duration");
+        return f;
       }
       // table
       CheckKeys(n, path,
                 {"type", "file", "points", "time_column", "value_column", "time_unit", "value_unit",
                  "scale", "time_shift", "interpolation"});
-      Interpolation interp = Interpolation::kLinear;
+      f.kind = K::kTable;
       if (n["interpolation"])
-        interp =
+        f.interpolation =
             Choice(n["interpolation"], path, k + "interpolation", {"linear", "cubic"}) == "cubic"
                 ? Interpolation::kCubic
                 : Interpolation::kLinear;
@@ -329,7 +344,10 @@ class YamlReader {
           t.push_back(Quantity(pn[i][0], dim::kTime, path, ki + "[0]") + shift);
           y.push_back(Quantity(pn[i][1], d, path, ki + "[1]") * scale);
         }
-        return MakeTable(t, y, interp, "table(points)");
+        f.t = t;
+        f.y = y;
+        f.label = "table(points)";
+        return f;
       }
       const std::string rel = String(Required(n, "file", path), path, k + "file");
       const std::string fp = DataFile(n["file"], path, k + "file");
@@ -355,7 +373,10 @@ class YamlReader {
       std::vector<double> t(tc.size()), y(vc.size());
       for (size_t i = 0; i < t.size(); ++i) t[i] = tc[i] * ts + shift;
       for (size_t i = 0; i < y.size(); ++i) y[i] = vc[i] * vs * scale;
-      return MakeTable(t, y, interp, "table(" + rel + ":" + value_col + ")");
+      f.t = t;
+      f.y = y;
+      f.label = "table(" + rel + ":" + value_col + ")";
+      return f;
     } catch (const std::invalid_argument& e) {
       Fail(n, path, "'" + key + "': " + e.what());
     }

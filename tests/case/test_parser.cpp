@@ -357,7 +357,8 @@ TEST(CaseParser, BodyMassPropertiesFromItsMesh) {
   EXPECT_EQ(
       ErrorIn(Replace(kMeshBody, "ulna.stl", "ulnar.stl"), std::string(MJM_SOURCE_DIR) + "/cases"),
       "case.yaml:5:13: bodies[0] 'ulna': 'geometry.mesh': no such file 'geometry/ulnar.stl' "
-      "(tried " + std::string(MJM_SOURCE_DIR) + "/cases/geometry/ulnar.stl)");
+      "(tried " +
+          std::string(MJM_SOURCE_DIR) + "/cases/geometry/ulnar.stl)");
   EXPECT_EQ(
       ErrorIn(Replace(kMeshBody, "unit: mm", "unit: kg"), std::string(MJM_SOURCE_DIR) + "/cases"),
       "case.yaml:6:13: bodies[0] 'ulna': 'geometry.unit' must be a length unit (m, mm, …)");
@@ -597,8 +598,8 @@ TEST(CaseParser, InlineTablePoints) {
       "    body: bob\n"
       "    direction: [1, 0, 0]\n"
       "    magnitude: {type: table, points: [[0 s, 0 N], [10 ms, 2 N], [30 ms, 0.5 kN]]}\n";
-  const CaseSpec spec = ParseCaseString(kBase + load, "case.yaml", ".");
-  const TimeFunction& f = *spec.loads.at(0).magnitude;
+  const Model m = Compile(ParseCaseString(kBase + load, "case.yaml", "."));
+  const TimeFunction& f = *m.loads.at(0).magnitude;
   EXPECT_DOUBLE_EQ(f.Value(0.005), 1.0);             // halfway up the first segment
   EXPECT_DOUBLE_EQ(f.Value(0.02), 0.5 * (2 + 500));  // halfway along the second
   EXPECT_EQ(ErrorOf(kBase + Replace(load, "[10 ms, 2 N]", "[10 ms, 2 N*m]")),

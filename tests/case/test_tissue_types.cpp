@@ -10,6 +10,8 @@
 
 #include "mjm/case/case_spec.hpp"
 #include "mjm/case/tissue_types.hpp"
+#include "mjm/core/simulator.hpp"
+#include "test_util.hpp"
 
 using namespace mjm;
 
@@ -119,4 +121,62 @@ TEST(TissueTypes, TheReaderAcceptsEveryListedKeyAndOnlyThose) {
   }
   EXPECT_EQ(FindTissueType("ligament")->name, "ligament");
   EXPECT_EQ(FindTissueType("tendon"), nullptr);
+}
+
+namespace {
+
+// bone2's trajectory (position, every sample) of a compiled case.
+std::vector<double> Trajectory(const CaseSpec& spec) {
+  const Model m = Compile(spec);
+  Data d(m);
+  mjm::test::Recorder rec([](const Model&, const Data& data) {
+    const Vec3 p = data.kin[1].p_WBcm;
+    return std::vector<double>{p.x(), p.y(), p.z()};
+  });
+  const RunResult r = Simulate(m, d, rec, {});
+  EXPECT_EQ(r.status, "completed") << r.message;
+  std::vector<double> out;
+  for (const auto& row : rec.rows) out.insert(out.end(), row.begin(), row.end());
+  return out;
+}
+
+const char* kLigamentAndPush =
+    "  - name: ALL\n"
+    "    type: ligament\n"
+    "    path: [{body: bone1, point: [10 mm, 0, 0]}, {body: bone2, point: [10 mm, 0, 0]}]\n"
+    "    law: {type: blankevoort, stiffness: 2000 N}\n"
+    "    reference_strain: 0.02\n"
+    "    damping: 5 N*s/m\n"
+    "loads:\n"
+    "  - {name: push, type: force, body: bone2, direction: [0, 0, 1],\n"
+    "     magnitude: {type: sine, amplitude: 3 N, frequency: 50 Hz}}\n";
+
+}  // namespace
+
+// A study edits typed parameters of the parsed spec — a law's stiffness, a tissue's damping, a
+// time function's amplitude — instead of YAML text: the run is, bit for bit, the run of the
+// edited file.
+TEST(TissueTypes, ATypedEditOfTheSpecRunsAsTheEditedFile) {
+  std::string text = TwoBodies(kLigamentAndPush);
+  text.replace(text.find("t_end: 0.01 s"), 13, "t_end: 50 ms");
+  CaseSpec edited = ParseCaseString(text, "example.yaml", MJM_SOURCE_DIR);
+  LigamentSpec& lig = edited.tissues.at(0).Params<LigamentSpec>();
+  EXPECT_EQ(lig.law.law.kind, ForceLawSpec::Kind::kBlankevoort);
+  lig.law.law.stiffness *= 2;                  // 4000 N
+  lig.damping = 8;                             // [N·s/m]
+  edited.loads.at(0).magnitude.amplitude = 5;  // [N]
+  EXPECT_THROW(edited.tissues.at(0).Params<MuscleSpec>(), std::bad_any_cast);
+
+  std::string by_hand = text;
+  by_hand.replace(by_hand.find("stiffness: 2000 N"), 17, "stiffness: 4000 N");
+  by_hand.replace(by_hand.find("damping: 5 N*s/m"), 16, "damping: 8 N*s/m");
+  by_hand.replace(by_hand.find("amplitude: 3 N"), 14, "amplitude: 5 N");
+  const std::vector<double> a = Trajectory(edited);
+  const std::vector<double> b =
+      Trajectory(ParseCaseString(by_hand, "example.yaml", MJM_SOURCE_DIR));
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 10u);
+  EXPECT_EQ(a, b);
+  // and the edit changed the run
+  EXPECT_NE(a, Trajectory(ParseCaseString(text, "example.yaml", MJM_SOURCE_DIR)));
 }

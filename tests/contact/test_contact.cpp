@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <thread>
 
@@ -40,6 +41,13 @@ Body MeshBody(const std::string& name, BodyKind kind, std::shared_ptr<const TriM
 }
 
 // The foundation's aggregate modulus K = (1−ν)E / ((1+ν)(1−2ν)) [Pa].
+// A measured agreement, printed and recorded in the test's XML: the numbers of
+// docs/validation-contact.md come from these lines (ctest -R MeshContact -V).
+void Measured(const std::string& what, double value) {
+  std::printf("[measured] %s = %.4g\n", what.c_str(), value);
+  ::testing::Test::RecordProperty(what, std::to_string(value));
+}
+
 double AggregateModulus(const ContactLaw& law) {
   return law.youngs_modulus * (1 - law.poisson) / ((1 + law.poisson) * (1 - 2 * law.poisson));
 }
@@ -134,6 +142,7 @@ TEST(MeshContact, SphereOnElasticFoundationMatchesTheOverlapVolume) {
       const double err = std::abs(F - exact) / exact;
       if (level == 5) {
         EXPECT_LT(err, 0.03) << "delta " << delta << " F " << F << " exact " << exact;
+        Measured("overlap-volume relative error at delta " + std::to_string(delta), err);
       }
       if (delta == 0.6e-3) {
         EXPECT_LT(err, prev + 1e-12) << "refinement must not make it worse";
@@ -166,6 +175,7 @@ TEST(MeshContact, HertzSphereOnPlaneWithinTwoPercentAndConvergent) {
     }
     EXPECT_LT(worst, prev) << "level " << level << ": refinement must make it better";
     prev = worst;
+    Measured("Hertz sphere-plane worst relative error, level " + std::to_string(level), worst);
   }
 }
 
@@ -267,6 +277,9 @@ TEST(MeshContact, PerVertexLayerThicknessMatchesTheFoundationIntegral) {
   Fx *= 2 * a / n / 3;
   const double Fz = d.wrench[0].f_W[kContact].z();
   EXPECT_NEAR(Fz, F, 0.03 * F);  // the uniform layer's tolerance at this resolution
+  Measured("graded layer force relative error", std::abs(Fz - F) / F);
+  Measured("graded layer centre-of-pressure relative error",
+           std::abs(d.element_out[7] - Fx / F) / (Fx / F));
   // the centre of pressure moves towards the thinner, stiffer side by the integral's amount
   EXPECT_NEAR(d.element_out[7], Fx / F, 0.05 * Fx / F);
   EXPECT_GT(Fx / F, 0.3e-3);  // and the shift (≈ 0.4 mm) is large enough to tell
@@ -305,6 +318,7 @@ TEST(MeshContact, SphereInAConcentricCupMatchesTheClosedFormFoundation) {
     EXPECT_LT(err, prev) << "refinement must make it better";
     prev = err;
     EXPECT_LT(std::hypot(f.x(), f.y()), 0.01 * f.z());  // concentric: no side force
+    Measured("concentric cup relative error, level " + std::to_string(level), err);
   }
 }
 
@@ -344,6 +358,9 @@ TEST(MeshContact, FrictionlessElasticImpactConservesEnergy) {
     const double v1 = ReboundSpeed(law, 0.5, &drift);
     EXPECT_NEAR(v1, 0.5, 0.005 * 0.5);  // e = 1 within 0.5 %
     EXPECT_LT(drift, 1e-3);             // E + D − W constant through the impact
+    const std::string law_name = kind == ContactLaw::Kind::kHuntCrossley ? "Hertz" : "foundation";
+    Measured("elastic impact " + law_name + " restitution - 1", v1 / 0.5 - 1);
+    Measured("elastic impact " + law_name + " energy drift / initial energy", drift);
   }
 }
 
@@ -367,6 +384,8 @@ TEST(MeshContact, HuntCrossleyRestitutionFollowsTheLaw) {
     const double e = ReboundSpeed(law, v0) / v0;
     const double e_law = restitution(1.5 * alpha * v0);
     EXPECT_NEAR(e, e_law, 0.005) << "alpha " << alpha;
+    Measured("Hunt-Crossley restitution minus the law's, alpha " + std::to_string(alpha),
+             e - e_law);
     EXPECT_NEAR(e, 1 - alpha * v0, std::pow(alpha * v0, 2)) << "first-order estimate";
   }
 }
@@ -424,6 +443,7 @@ TEST(MeshContact, BlockOnAnInclineSticksBelowAtanMuAndSlidesAbove) {
     const auto [v1, v2] = BlockOnIncline(theta, mu, 50, 0.1, 0.2);
     const double r = std::tan(theta) / mu, creep = vs * r / std::sqrt(1 - r * r);
     EXPECT_NEAR(v2, creep, 0.05 * creep);
+    Measured("incline below atan mu: creep speed relative error", v2 / creep - 1);
     EXPECT_NEAR(v1, v2, 0.02 * creep) << "steady: no acceleration";
   }
   {  // θ = 1.2 atan μ: slides with a = g (sin θ − μ cos θ). Light damping, α = 5 s/m: plate
@@ -433,6 +453,7 @@ TEST(MeshContact, BlockOnAnInclineSticksBelowAtanMuAndSlidesAbove) {
     const auto [v1, v2] = BlockOnIncline(theta, mu, 5, 0.1, 0.2);
     const double a = g * (std::sin(theta) - mu * std::cos(theta));
     EXPECT_NEAR((v2 - v1) / 0.1, a, 0.02 * a);
+    Measured("incline above atan mu: acceleration relative error", (v2 - v1) / 0.1 / a - 1);
   }
 }
 
@@ -470,6 +491,7 @@ TEST(MeshContact, HertzSphereOnSphereWithinTwoPercentAndConvergent) {
     }
     EXPECT_LT(worst, prev) << "level " << level << ": refinement must make it better";
     prev = worst;
+    Measured("Hertz sphere-sphere worst relative error, level " + std::to_string(level), worst);
   }
 }
 
@@ -506,6 +528,7 @@ TEST(MeshContact, FullEnclosureIsFoundAndApartIsNothing) {
                            },
                            0, kPi, 400);
   EXPECT_NEAR(F.z(), exact, 0.01 * exact);  // the inscribed polyhedra: ≤ 1 %
+  Measured("full enclosure force relative error", std::abs(F.z() - exact) / exact);
   EXPECT_LT(std::hypot(F.x(), F.y()), 1e-3 * F.z());
   EXPECT_EQ(n_elements, 2562);  // every vertex of the level-4 icosphere
   // the small ball outside the big one: nothing
