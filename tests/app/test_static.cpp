@@ -4,6 +4,8 @@
 // spherical–spherical model, which its contacts reduce to.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -162,9 +164,14 @@ TEST(ForearmContact, RadiusTurnsAboutTheClassicalAxisWithBothJointsLoaded) {
   }
   EXPECT_LT(worst, 0.5);
   EXPECT_LT(sway, 0.3);
+  // docs/validation-contact.md quotes these lines
+  std::printf("[measured] radius off the classical axis, worst = %.4g deg\n", worst);
+  std::printf("[measured] ulna sway, largest = %.4g deg\n", sway);
   // the wrist line (the radius' long axis y) at pronation against the ulna's
   const Eigen::Vector3d y_R = Orientation(b, "radius", n - 1) * Eigen::Vector3d::UnitY();
   EXPECT_NEAR(std::acos(y_R.y()) / kDeg, 2 * std::atan(25.0 / 269) / kDeg, 0.2);
+  std::printf("[measured] wrist-line angle at pronation = %.4g deg (closed form %.4g deg)\n",
+              std::acos(y_R.y()) / kDeg, 2 * std::atan(25.0 / 269) / kDeg);
   fs::remove_all(root);
 }
 
