@@ -308,6 +308,19 @@ TissuePath BuildPath(const TissueBuild& b, const TissuePathSpec& s) {
   return TissuePath(b.model, pts, wraps);
 }
 
+// A bushing's 6×6 stiffness at node: N/m, N (= N·m/m), N·m/rad blocks.
+Mat6 Stiffness6(const YamlReader& r, const YAML::Node& node, const std::string& p,
+                const std::string& key) {
+  return r.Matrix6(node, dim::kStiffness, dim::kForce, dim::kTorque, p, key);
+}
+
+// Its 6×6 `damping`: N·s/m, N·s, N·m·s/rad blocks; zero when not given.
+Mat6 Damping6(const YamlReader& r, const YAML::Node& n, const std::string& p) {
+  if (!n["damping"]) return Mat6::Zero();
+  return r.Matrix6(n["damping"], dim::kDamping, Dimension{1, 1, -1}, dim::kRotDamping, p,
+                   "damping");
+}
+
 // ---- spring_dashpot: T = k (L − L₀) + c L̇ along the line, tension and compression ----
 
 void ParseSpringDashpot(const YamlReader& r, const YAML::Node& n, TissueSpec& t) {
@@ -335,11 +348,8 @@ void ParseLinearBushing(const YamlReader& r, const YAML::Node& n, TissueSpec& t)
   const std::string& p = t.path_text;
   LinearBushingSpec s;
   s.frames = ParseBushingFrames(r, n, t);
-  s.stiffness = r.Matrix6(r.Required(n, "stiffness", p), dim::kStiffness, dim::kForce, dim::kTorque,
-                          p, "stiffness");
-  if (n["damping"])
-    s.damping =
-        r.Matrix6(n["damping"], dim::kDamping, Dimension{1, 1, -1}, dim::kRotDamping, p, "damping");
+  s.stiffness = Stiffness6(r, r.Required(n, "stiffness", p), p, "stiffness");
+  s.damping = Damping6(r, n, p);
   t.params = s;
 }
 
@@ -436,12 +446,8 @@ void ParseNonlinearBushing(const YamlReader& r, const YAML::Node& n, TissueSpec&
       s.axis_laws[a] = ParseLaw(r, an[axes[a]], p, "axes." + axes[a],
                                 a < 3 ? dim::kForce : dim::kTorque, false, true, a >= 3)
                            .law;
-  if (n["coupling"])
-    s.coupling =
-        r.Matrix6(n["coupling"], dim::kStiffness, dim::kForce, dim::kTorque, p, "coupling");
-  if (n["damping"])
-    s.damping =
-        r.Matrix6(n["damping"], dim::kDamping, Dimension{1, 1, -1}, dim::kRotDamping, p, "damping");
+  if (n["coupling"]) s.coupling = Stiffness6(r, n["coupling"], p, "coupling");
+  s.damping = Damping6(r, n, p);
   t.params = s;
 }
 
@@ -456,11 +462,25 @@ std::unique_ptr<ForceElement> BuildNonlinearBushing(const TissueBuild& b) {
 
 // ---- joint_limit: Winters & Stark (1985), seed 003 ----
 
+// The frames and the axis (in frame1) of an element acting about one axis.
+template <class Spec>
+Spec ParseAboutAxis(const YamlReader& r, const YAML::Node& n, TissueSpec& t) {
+  Spec s;
+  s.frames = ParseBushingFrames(r, n, t);
+  if (n["axis"]) s.axis = r.Vector3(n["axis"], dim::kNone, t.path_text, "axis");
+  return s;
+}
+
+// Element(name, frames, axis, its parameters) of an element acting about one axis.
+template <class Element, class Spec, auto kParameters>
+std::unique_ptr<ForceElement> BuildAboutAxis(const TissueBuild& b) {
+  const auto& s = b.tissue.Params<Spec>();
+  return std::make_unique<Element>(b.tissue.name, Frames(b, s.frames), s.axis, s.*kParameters);
+}
+
 void ParseJointLimit(const YamlReader& r, const YAML::Node& n, TissueSpec& t) {
   const std::string& p = t.path_text;
-  JointLimitSpec s;
-  s.frames = ParseBushingFrames(r, n, t);
-  if (n["axis"]) s.axis = r.Vector3(n["axis"], dim::kNone, p, "axis");
+  auto s = ParseAboutAxis<JointLimitSpec>(r, n, t);
   JointLimitParams& L = s.limit;
   L.theta_lo = r.Quantity(r.Required(n, "lower", p), dim::kNone, p, "lower");
   L.theta_hi = r.Quantity(r.Required(n, "upper", p), dim::kNone, p, "upper");
@@ -472,18 +492,11 @@ void ParseJointLimit(const YamlReader& r, const YAML::Node& n, TissueSpec& t) {
   t.params = s;
 }
 
-std::unique_ptr<ForceElement> BuildJointLimit(const TissueBuild& b) {
-  const auto& s = b.tissue.Params<JointLimitSpec>();
-  return std::make_unique<JointLimit>(b.tissue.name, Frames(b, s.frames), s.axis, s.limit);
-}
-
 // ---- joint_friction: τ = −τ_c tanh(θ̇/ω_s) − c θ̇ ----
 
 void ParseJointFriction(const YamlReader& r, const YAML::Node& n, TissueSpec& t) {
   const std::string& p = t.path_text;
-  JointFrictionSpec s;
-  s.frames = ParseBushingFrames(r, n, t);
-  if (n["axis"]) s.axis = r.Vector3(n["axis"], dim::kNone, p, "axis");
+  auto s = ParseAboutAxis<JointFrictionSpec>(r, n, t);
   JointFrictionParams& F = s.friction;
   F.torque = r.Quantity(r.Required(n, "torque", p), dim::kTorque, p, "torque");
   if (!(F.torque >= 0)) r.Fail(n["torque"], p, "'torque' must be >= 0");
@@ -492,11 +505,6 @@ void ParseJointFriction(const YamlReader& r, const YAML::Node& n, TissueSpec& t)
   if (n["viscous"]) F.viscous = r.Quantity(n["viscous"], dim::kRotDamping, p, "viscous");
   if (!(F.viscous >= 0)) r.Fail(n["viscous"], p, "'viscous' must be >= 0");
   t.params = s;
-}
-
-std::unique_ptr<ForceElement> BuildJointFriction(const TissueBuild& b) {
-  const auto& s = b.tissue.Params<JointFrictionSpec>();
-  return std::make_unique<JointFriction>(b.tissue.name, Frames(b, s.frames), s.axis, s.friction);
 }
 
 // ---- muscle: Hill type (seeds 003, 004) ----
@@ -580,143 +588,127 @@ std::unique_ptr<ForceElement> BuildPenaltyJoint(const TissueBuild& b) {
                                         s.rotational_stiffness, s.damping, s.rotational_damping);
 }
 
-// Keys shared by several types.
-const TissueField kBody1{"body1", "body name", "required"};
-const TissueField kBody2{"body2", "body name", "required"};
-const TissueField kPoint1{"point1", "vector, length (m)",
-                          "attachment on body1, body frame (origin)"};
-const TissueField kPoint2{"point2", "vector, length (m)",
-                          "attachment on body2, body frame (origin)"};
-const TissueField kFrame1{"frame1", "{position, orientation}",
-                          "the element's frame on body1, body frame (body1's frame)"};
-const TissueField kFrame2{"frame2", "{position, orientation}",
-                          "the element's frame on body2 (coincident with frame1 at the initial "
-                          "pose)"};
+std::vector<TissueField> With(std::vector<TissueField> head, std::vector<TissueField> rest) {
+  head.insert(head.end(), rest.begin(), rest.end());
+  return head;
+}
+
+// Keys shared by several types: body1/point1 … body2/point2, frames, paths, 6×6 damping.
+TissueField BodyKey(int i) {
+  return {"body" + std::to_string(i), "body name", "required"};
+}
+TissueField PointKey(int i) {
+  const std::string n = std::to_string(i);
+  return {"point" + n, "vector, length (m)", "attachment on body" + n + ", body frame (origin)"};
+}
+const std::vector<TissueField> kPoints = {BodyKey(1), PointKey(1), BodyKey(2), PointKey(2)};
+const std::vector<TissueField> kFrames = {
+    BodyKey(1),
+    {"frame1", "{position, orientation}",
+     "the element's frame on body1, body frame (body1's frame)"},
+    BodyKey(2),
+    {"frame2", "{position, orientation}",
+     "the element's frame on body2 (coincident with frame1 at the initial pose)"}};
+const std::vector<TissueField> kPathKeys =
+    With(With({{"path", "list of {body, point}",
+                "origin, via points, insertion (>= 2); or body1/point1/body2/point2"}},
+              kPoints),
+         {{"wrap", "list of obstacles",
+           "sphere, cylinder or ellipsoid wrapped by a segment (see Wrapping)"}});
 const TissueField kAxis{"axis", "vector", "the joint axis in frame1 (z)"};
-const TissueField kPath{"path", "list of {body, point}",
-                        "origin, via points, insertion (>= 2); or body1/point1/body2/point2"};
-const TissueField kWrap{"wrap", "list of obstacles",
-                        "sphere, cylinder or ellipsoid wrapped by a segment (see Wrapping)"};
 const TissueField kDamping6{"damping", "6 diagonal entries or {matrix}",
                             "N*s/m, N*s, N*m*s/rad blocks (zero)"};
 
 std::vector<TissueType> MakeTypes() {
-  return {
-      {"spring_dashpot",
-       "T = k (L - L0) + c dL/dt along the line, in tension and compression",
-       {kBody1,
-        kPoint1,
-        kBody2,
-        kPoint2,
-        {"stiffness", "stiffness (N/m)", "k, required"},
-        {"damping", "damping (N*s/m)", "c (0)"},
-        {"rest_length", "length (m)", "L0 (the initial distance)"}},
-       ParseSpringDashpot,
-       BuildSpringDashpot},
+  std::vector<TissueType> types;
+  types.push_back({"spring_dashpot",
+                   "T = k (L - L0) + c dL/dt along the line, in tension and compression",
+                   With(kPoints, {{"stiffness", "stiffness (N/m)", "k, required"},
+                                  {"damping", "damping (N*s/m)", "c (0)"},
+                                  {"rest_length", "length (m)", "L0 (the initial distance)"}}),
+                   ParseSpringDashpot, BuildSpringDashpot});
+  types.push_back(
       {"bushing",
        "V = 1/2 u^T k u, f = k u + c du/dt, u = [d; theta] of frame2 in frame1 (seed 002 eq. 8)",
-       {kBody1,
-        kFrame1,
-        kBody2,
-        kFrame2,
-        {"stiffness", "6 diagonal entries or {matrix}",
-         "k: N/m, N/rad, N*m/rad blocks, symmetric positive semi-definite; required"},
-        kDamping6},
-       ParseLinearBushing,
-       BuildLinearBushing},
+       With(kFrames, {{"stiffness", "6 diagonal entries or {matrix}",
+                       "k: N/m, N/rad, N*m/rad blocks, symmetric positive semi-definite; required"},
+                      kDamping6}),
+       ParseLinearBushing, BuildLinearBushing});
+  types.push_back(
       {"ligament",
        "tension only: T = max(0, f(x) + c dL/dt) while x > 0, x the strain or deflection",
-       {kPath,
-        kBody1,
-        kPoint1,
-        kBody2,
-        kPoint2,
-        kWrap,
-        {"law", "force law", "f(x): linear, polynomial, table, blankevoort, mattucci; required"},
-        {"slack_length", "length (m)", "L0"},
-        {"reference_strain", "number", "L0 = L_ref / (1 + strain)"},
-        {"reference_force", "force (N)", "L0 such that f = F at L_ref"},
-        {"reference_pose", "pose name", "where L_ref is taken (the initial pose)"},
-        {"damping", "damping (N*s/m)", "c (0)"}},
-       ParseLigament,
-       BuildLigament},
+       With(kPathKeys, {{"law", "force law",
+                         "f(x): linear, polynomial, table, blankevoort, mattucci; required"},
+                        {"slack_length", "length (m)", "L0"},
+                        {"reference_strain", "number", "L0 = L_ref / (1 + strain)"},
+                        {"reference_force", "force (N)", "L0 such that f = F at L_ref"},
+                        {"reference_pose", "pose name", "where L_ref is taken (the initial pose)"},
+                        {"damping", "damping (N*s/m)", "c (0)"}}),
+       ParseLigament, BuildLigament});
+  types.push_back(
       {"nonlinear_bushing",
        "f_i = law_i(u_i) + (k_c u)_i + (c du/dt)_i, V = sum of the laws' integrals + 1/2 u^T k_c u",
-       {kBody1,
-        kFrame1,
-        kBody2,
-        kFrame2,
-        {"axes", "{x, y, z, rx, ry, rz: force law}", "two-sided laws; a missing axis is free"},
-        {"coupling", "6 diagonal entries or {matrix}", "k_c, as a bushing's stiffness (zero)"},
-        kDamping6},
-       ParseNonlinearBushing,
-       BuildNonlinearBushing},
+       With(kFrames,
+            {{"axes", "{x, y, z, rx, ry, rz: force law}", "two-sided laws; a missing axis is free"},
+             {"coupling", "6 diagonal entries or {matrix}", "k_c, as a bushing's stiffness (zero)"},
+             kDamping6}),
+       ParseNonlinearBushing, BuildNonlinearBushing});
+  types.push_back(
       {"joint_limit",
        "tau = k_lower e^(-rate_lower (theta - lower)) - k_upper e^(-rate_upper (upper - theta)) - "
        "c dtheta/dt (Winters & Stark 1985, seed 003)",
-       {kBody1,
-        kFrame1,
-        kBody2,
-        kFrame2,
-        kAxis,
-        {"lower", "angle", "required"},
-        {"upper", "angle", "required"},
-        {"k_lower", "torque (N*m)", "required"},
-        {"rate_lower", "number (1/rad)", "required"},
-        {"k_upper", "torque (N*m)", "required"},
-        {"rate_upper", "number (1/rad)", "required"},
-        {"damping", "rotational damping (N*m*s/rad)", "c (0)"}},
-       ParseJointLimit,
-       BuildJointLimit},
+       With(kFrames, {kAxis,
+                      {"lower", "angle", "required"},
+                      {"upper", "angle", "required"},
+                      {"k_lower", "torque (N*m)", "required"},
+                      {"rate_lower", "number (1/rad)", "required"},
+                      {"k_upper", "torque (N*m)", "required"},
+                      {"rate_upper", "number (1/rad)", "required"},
+                      {"damping", "rotational damping (N*m*s/rad)", "c (0)"}}),
+       ParseJointLimit, BuildAboutAxis<JointLimit, JointLimitSpec, &JointLimitSpec::limit>});
+  types.push_back(
       {"joint_friction",
        "regularised Coulomb friction: tau = -tau_c tanh(omega/omega_s) - c omega about the axis",
-       {kBody1,
-        kFrame1,
-        kBody2,
-        kFrame2,
-        kAxis,
-        {"torque", "torque (N*m)", "tau_c >= 0, required"},
-        {"slip_rate", "angular velocity (rad/s)", "omega_s (0.1 rad/s)"},
-        {"viscous", "rotational damping (N*m*s/rad)", "c >= 0 (0)"}},
+       With(kFrames, {kAxis,
+                      {"torque", "torque (N*m)", "tau_c >= 0, required"},
+                      {"slip_rate", "angular velocity (rad/s)", "omega_s (0.1 rad/s)"},
+                      {"viscous", "rotational damping (N*m*s/rad)", "c >= 0 (0)"}}),
        ParseJointFriction,
-       BuildJointFriction},
+       BuildAboutAxis<JointFriction, JointFrictionSpec, &JointFrictionSpec::friction>});
+  types.push_back(
       {"muscle",
        "Hill type (seeds 003, 004): F_CE = F_max a f_L f_V, parallel elastic element, activation "
        "dynamics, rigid or elastic tendon",
-       {kPath,
-        kBody1,
-        kPoint1,
-        kBody2,
-        kPoint2,
-        kWrap,
-        {"parameters", "{file, muscle}", "a row of seed 004 Table C (or a CSV like it)"},
-        {"max_force", "force (N)", "F_max; required without parameters"},
-        {"optimal_length", "length (m) or initial",
-         "l_opt; initial: the initial path length less tendon_slack; required without "
-         "parameters"},
-        {"tendon_slack", "length (m)", "l_ts (0)"},
-        {"max_velocity", "number (l_opt/s)", "v_max (10)"},
-        {"pe_area", "area (m^2)", "cross-section of the seed 003 parallel element (0: none)"},
-        {"elastic_tendon", "true or false", "(false)"},
-        {"tendon_strain", "number", "tendon strain at F_max (0.04)"},
-        {"tau_act", "time (s)", "activation time constant (10 ms)"},
-        {"tau_deact", "time (s)", "deactivation time constant (40 ms)"},
-        {"min_activation", "number", "lower bound of the activation (0.01)"},
-        {"fiber_damping", "number", "beta, fibre damping of the elastic-tendon equilibrium (0.1)"},
-        {"srs_gamma", "number", "short-range stiffness factor (23.4)"},
-        {"initial_activation", "number", "a(0) (0.01)"},
-        {"excitation", "time function", "u(t), clamped to [0, 1] (0)"}},
-       ParseMuscle,
-       BuildMuscle},
+       With(kPathKeys,
+            {{"parameters", "{file, muscle}", "a row of seed 004 Table C (or a CSV like it)"},
+             {"max_force", "force (N)", "F_max; required without parameters"},
+             {"optimal_length", "length (m) or initial",
+              "l_opt; initial: the initial path length less tendon_slack; required without "
+              "parameters"},
+             {"tendon_slack", "length (m)", "l_ts (0)"},
+             {"max_velocity", "number (l_opt/s)", "v_max (10)"},
+             {"pe_area", "area (m^2)", "cross-section of the seed 003 parallel element (0: none)"},
+             {"elastic_tendon", "true or false", "(false)"},
+             {"tendon_strain", "number", "tendon strain at F_max (0.04)"},
+             {"tau_act", "time (s)", "activation time constant (10 ms)"},
+             {"tau_deact", "time (s)", "deactivation time constant (40 ms)"},
+             {"min_activation", "number", "lower bound of the activation (0.01)"},
+             {"fiber_damping", "number",
+              "beta, fibre damping of the elastic-tendon equilibrium (0.1)"},
+             {"srs_gamma", "number", "short-range stiffness factor (23.4)"},
+             {"initial_activation", "number", "a(0) (0.01)"},
+             {"excitation", "time function", "u(t), clamped to [0, 1] (0)"}}),
+       ParseMuscle, BuildMuscle});
+  types.push_back(
       {"joint",
        "penalty joint: a stiff spring-damper on the points' separation and, for revolute and "
        "universal, on the axes' misalignment",
        {{"kind", "spherical, revolute or universal", "required"},
-        kBody1,
-        kPoint1,
+        BodyKey(1),
+        PointKey(1),
         {"axis1", "vector", "joint axis on body1 (revolute, universal; required there)"},
-        kBody2,
-        kPoint2,
+        BodyKey(2),
+        PointKey(2),
         {"axis2", "vector", "joint axis on body2 (revolute, universal; required there)"},
         {"stiffness", "stiffness (N/m)", "> 0, required"},
         {"rotational_stiffness", "rotational stiffness (N*m/rad)",
@@ -724,8 +716,8 @@ std::vector<TissueType> MakeTypes() {
         {"damping", "damping (N*s/m)", "(0)"},
         {"rotational_damping", "rotational damping (N*m*s/rad)", "(0)"}},
        ParsePenaltyJoint,
-       BuildPenaltyJoint},
-  };
+       BuildPenaltyJoint});
+  return types;
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "mjm/core/lm_functor.hpp"
+
 namespace mjm::forearm {
 
 namespace {
@@ -138,12 +140,7 @@ double ClassicalWristTilt(const Geometry& g, double phi) {
 }
 
 namespace {
-struct FitFunctor {
-  using Scalar = double;
-  using InputType = Eigen::VectorXd;
-  using ValueType = Eigen::VectorXd;
-  using JacobianType = Eigen::MatrixXd;
-  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
+struct FitFunctor : DynamicSizeLmFunctor {
   const Geometry* g;
   const Measured* m;
   double l0, gap0, sigma_theta, sigma_gap;
@@ -171,7 +168,7 @@ Identified Identify(const Geometry& g, const Measured& m, double l0, double gap0
                     bool fit_gap0, double sigma_theta, double sigma_gap, double ratio_guess) {
   if (m.phi.empty() || m.phi.size() != m.theta.size() || m.phi.size() != m.gap.size())
     throw std::invalid_argument("identification needs as many sway and gap values as angles");
-  FitFunctor f{&g, &m, l0, gap0_guess, sigma_theta, sigma_gap, fit_gap0};
+  FitFunctor f{{}, &g, &m, l0, gap0_guess, sigma_theta, sigma_gap, fit_gap0};
   Eigen::NumericalDiff<FitFunctor> nd(f);
   Eigen::LevenbergMarquardt<Eigen::NumericalDiff<FitFunctor>> lm(nd);
   Eigen::VectorXd x(f.inputs());

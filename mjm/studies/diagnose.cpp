@@ -16,6 +16,7 @@
 #include "mjm/case/spec_reader.hpp"
 #include "mjm/case/surface_cache.hpp"
 #include "mjm/case/units.hpp"
+#include "mjm/core/lm_functor.hpp"
 #include "mjm/forearm/surrogate.hpp"
 #include "mjm/io/csv.hpp"
 #include "mjm/io/svg_plot.hpp"
@@ -366,12 +367,7 @@ struct Fit {
 // LM on the unbounded parameters; residuals of the chosen part; forward-difference Jacobian
 // (a step of 1e-4 in u: the simulations are smooth in their parameters, and a step far above
 // an adaptive integrator's tolerance keeps the difference quotient clean).
-struct FitFunctor {
-  using Scalar = double;
-  using InputType = Eigen::VectorXd;
-  using ValueType = Eigen::VectorXd;
-  using JacobianType = Eigen::MatrixXd;
-  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
+struct FitFunctor : DynamicSizeLmFunctor {
   const Problem* pb;
   const YAML::Node* base;
   const Effect* effect;
@@ -411,7 +407,7 @@ Fit FitEffect(const Problem& pb, const YAML::Node& base, const Effect& e, Part p
   Fit out;
   out.effect = &e;
   const int n_fit = static_cast<int>(Residuals(*pb.measured, Predict(pb, base), part, fold).size());
-  FitFunctor f{&pb, &base, &e, part, fold, n_fit};
+  FitFunctor f{{}, &pb, &base, &e, part, fold, n_fit};
   const int k = f.inputs();
   Eigen::VectorXd u(k);
   for (int i = 0; i < k; ++i)

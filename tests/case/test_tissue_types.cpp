@@ -180,3 +180,29 @@ TEST(TissueTypes, ATypedEditOfTheSpecRunsAsTheEditedFile) {
   // and the edit changed the run
   EXPECT_NE(a, Trajectory(ParseCaseString(text, "example.yaml", MJM_SOURCE_DIR)));
 }
+
+// The energy balance of every type, from its page's example: bone2 thrown (velocity and spin)
+// under gravity, adaptive Dormand–Prince at tight tolerances; kinetic + potential + dissipated
+// − work in (gravity, and the muscle's active work) stays constant. A new type is covered
+// without an edit here.
+TEST(TissueTypes, EveryTypeKeepsTheEnergyBalanceInItsExample) {
+  for (const TissueType& type : TissueTypes()) {
+    std::string text = TwoBodies(ExampleOnPage(ReadText(PagePath(type))));
+    text.replace(text.find("settings: {t_end: 0.01 s, integrator: rk4, dt: 0.1 ms}"), 54,
+                 "gravity: [0, 0, -9.81 m/s^2]\n"
+                 "settings: {t_end: 0.1 s, integrator: dopri5, dt: 0.1 ms, rtol: 1e-10, "
+                 "atol: 1e-12, dt_max: 1 ms}");
+    text.replace(text.find("position: [0, 0, 50 mm]}"), 24,
+                 "position: [0, 0, 50 mm], velocity: [0.1, -0.05, 0.2], "
+                 "angular_velocity: [1, 2, -0.5]}");
+    const Model m = Compile(ParseCaseString(text, "example.yaml", MJM_SOURCE_DIR));
+    Data d(m);
+    mjm::test::Recorder rec([](const Model&, const Data&) { return std::vector<double>{}; });
+    const RunResult r = Simulate(m, d, rec, {});
+    EXPECT_EQ(r.status, "completed") << type.name << ": " << r.message;
+    EXPECT_GT(r.energy.scale, 0) << type.name;
+    EXPECT_LT(r.energy.max_drift, 1e-7 * r.energy.scale)
+        << type.name << ": drift " << r.energy.max_drift << " J of " << r.energy.scale << " J";
+    EXPECT_GE(r.energy.dissipated, 0) << type.name;
+  }
+}
