@@ -77,9 +77,9 @@ if [ "$mode" = debug ]; then
   cmake -S . -B build-debug -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 \
     -DMJM_BUILD_BENCHMARKS=OFF -DMJM_CGAL_UNIT_FROM="$PWD/build"
   timed build cmake --build build-debug -j"$jobs" --target mjm test_determinism
-  # one binary, two processes: the killed-and-resumed checkpoint run (the longest) beside the rest
+  # one binary, two processes: the killed-and-resumed checkpoint runs (the longest) beside the rest
   timed tests determinism_on_two_cores ./build-debug/tests/test_determinism \
-    Checkpoint.KilledRunResumesToTheUninterruptedResult
+    'Checkpoint.*RunResumesToTheUninterruptedResult'
   exit 0
 fi
 if [ "$mode" = fuzz ]; then

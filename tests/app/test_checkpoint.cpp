@@ -179,12 +179,23 @@ bool KillAfterFirstCheckpoint(pid_t pid, const fs::path& out, int sig) {
 
 const std::string kBallContact = std::string(MJM_SOURCE_DIR) + "/cases/examples/ball_contact.yaml";
 
-TEST(Checkpoint, KilledRunResumesToTheUninterruptedResult) {
-  const fs::path ref = Scratch("ref"), out = Scratch("killed");
-  ASSERT_EQ(MjmRun({"run", "-q", kBallContact, "-o", ref.string()}), 0);
+// The uninterrupted run of the ball-contact case, made once for the two kill tests (each run
+// takes about 25 s in the -O0 build of the Debug step).
+const fs::path& ReferenceRun() {
+  static const fs::path ref = [] {
+    const fs::path r = Scratch("ref");
+    EXPECT_EQ(MjmRun({"run", "-q", kBallContact, "-o", r.string()}), 0);
+    return r;
+  }();
+  return ref;
+}
 
-  for (const int sig : {SIGKILL, SIGTERM}) {
-    SCOPED_TRACE(sig == SIGKILL ? "SIGKILL" : "SIGTERM");
+// Kills a checkpointing run with sig after its first checkpoint, resumes it and compares with
+// the uninterrupted run.
+void KillAndResume(int sig) {
+  const fs::path& ref = ReferenceRun();
+  const fs::path out = Scratch(sig == SIGKILL ? "killed" : "terminated");
+  {
     fs::remove_all(out);
     // a checkpoint every 10 ms of the 0.3 s run; the first comes after 1/30 of the work
     const pid_t pid =
@@ -222,6 +233,14 @@ TEST(Checkpoint, KilledRunResumesToTheUninterruptedResult) {
     EXPECT_LT(a["resumed_at"].get<double>(), 0.3);
     EXPECT_LT(rows_before.size(), Slurp(ref / "bodies.csv").size() + 1);
   }
+}
+
+TEST(Checkpoint, KilledRunResumesToTheUninterruptedResult) {
+  KillAndResume(SIGKILL);
+}
+
+TEST(Checkpoint, TerminatedRunResumesToTheUninterruptedResult) {
+  KillAndResume(SIGTERM);
 }
 
 TEST(Checkpoint, ResumeRefusesWhatItCannotContinue) {
