@@ -123,7 +123,6 @@ struct LawSpec {
   ForceLawSpec law;
   LawVariable variable = LawVariable::kDeflection;
   std::optional<double> fail_deflection;  // [m] (Mattucci with failure: true)
-  Mark mark;
 };
 
 // One tissue element: what every type has, and its type's own spec (tissue_types.hpp: a

@@ -2,12 +2,9 @@
 // file:line:col and the element path.
 #include <yaml-cpp/yaml.h>
 
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <set>
 #include <sstream>
 
 #include "mjm/case/case_spec.hpp"
@@ -16,7 +13,6 @@
 #include "mjm/case/yaml_reader.hpp"
 #include "mjm/io/csv.hpp"
 #include "mjm/io/data_path.hpp"
-#include "tissues/force_law.hpp"
 
 namespace mjm {
 

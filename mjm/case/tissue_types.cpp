@@ -104,7 +104,6 @@ LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p,
                  const std::string& key, Dimension force, bool allow_strain, bool two_sided,
                  bool rotational) {
   LawSpec ls;
-  ls.mark = MarkOf(n);
   ls.law.mark = MarkOf(n);
   ls.law.key = key;
   using K = ForceLawSpec::Kind;
@@ -120,96 +119,92 @@ LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p,
     if (!allow_strain) r.Fail(n["variable"], p, "'" + k + "variable' only applies to ligaments");
     strain = r.Choice(n["variable"], p, k + "variable", {"strain", "deflection"}) == "strain";
   };
-  try {
-    if (type == "linear") {
-      r.CheckKeys(n, p, {"type", "stiffness", "variable"});
-      read_variable();
-      const bool len = !(rotational || strain);
-      const double kk = r.Quantity(r.Required(n, "stiffness", p), CoefficientDim(force, len, 1), p,
-                                   k + "stiffness");
-      if (two_sided) {
-        ls.law.kind = K::kPolynomial;
-        ls.law.coefficients = {kk};
-      } else {
-        ls.law.kind = K::kLinearTension;
-        ls.law.stiffness = kk;
-      }
-    } else if (type == "polynomial") {
-      r.CheckKeys(n, p, {"type", "coefficients", "variable"});
-      read_variable();
-      const bool len = !(rotational || strain);
-      const YAML::Node cn = r.Required(n, "coefficients", p);
-      if (!cn.IsSequence() || cn.size() == 0)
-        r.Fail(cn, p, "'" + k + "coefficients' must be a list c1, c2, …");
-      std::vector<double> c;
-      for (size_t i = 0; i < cn.size(); ++i)
-        c.push_back(r.Quantity(cn[i], CoefficientDim(force, len, static_cast<int>(i) + 1), p,
-                               k + "coefficients[" + std::to_string(i) + "]"));
+  if (type == "linear") {
+    r.CheckKeys(n, p, {"type", "stiffness", "variable"});
+    read_variable();
+    const bool len = !(rotational || strain);
+    const double kk = r.Quantity(r.Required(n, "stiffness", p), CoefficientDim(force, len, 1), p,
+                                 k + "stiffness");
+    if (two_sided) {
       ls.law.kind = K::kPolynomial;
-      ls.law.coefficients = c;
-    } else if (type == "table" && n["file"]) {
-      // the points from two columns of a CSV file (e.g. a calibrated law, `mjm calibrate`)
-      r.CheckKeys(n, p, {"type", "file", "x_column", "f_column", "x_unit", "f_unit", "variable"});
-      read_variable();
-      const Dimension xd = (rotational || strain) ? dim::kNone : dim::kLength;
-      const std::string rel = r.String(n["file"], p, k + "file");
-      const CsvTable table = ReadCsv(r.DataFile(n["file"], p, k + "file"), rel);
-      auto column = [&](const char* field) -> const std::vector<double>& {
-        const std::string name = r.String(r.Required(n, field, p), p, k + field);
-        if (const std::vector<double>* col = table.Find(name)) return *col;
-        r.Fail(n[field], p,
-               "'" + k + field + "': " + rel + " has no column '" + name +
-                   "' (columns: " + table.NameList() + ")");
-      };
-      const std::vector<double>& xc = column("x_column");
-      const std::vector<double>& fc = column("f_column");
-      const double xs = r.UnitFactor(n, p, k, "x_unit", xd);
-      const double fs = r.UnitFactor(n, p, k, "f_unit", force);
-      if (xc.size() < 2) r.Fail(n["file"], p, "'" + k + "file': " + rel + " has fewer than 2 rows");
-      std::vector<double> x(xc.size()), f(fc.size());
-      for (size_t i = 0; i < x.size(); ++i) x[i] = xc[i] * xs;
-      for (size_t i = 0; i < f.size(); ++i) f[i] = fc[i] * fs;
-      ls.law.kind = K::kTable;
-      ls.law.x = x;
-      ls.law.f = f;
-      ls.law.label = p + " " + key + " (" + rel + ")";
-    } else if (type == "table") {
-      r.CheckKeys(n, p, {"type", "points", "variable"});
-      read_variable();
-      const Dimension xd = (rotational || strain) ? dim::kNone : dim::kLength;
-      const YAML::Node pts = r.Required(n, "points", p);
-      if (!pts.IsSequence() || pts.size() < 2)
-        r.Fail(pts, p, "'" + k + "points' must list at least 2 [x, f] pairs");
-      std::vector<double> xs, fs;
-      for (size_t i = 0; i < pts.size(); ++i) {
-        if (!pts[i].IsSequence() || pts[i].size() != 2)
-          r.Fail(pts[i], p, "'" + k + "points[" + std::to_string(i) + "]' must be [x, f]");
-        xs.push_back(r.Quantity(pts[i][0], xd, p, k + "points[" + std::to_string(i) + "][0]"));
-        fs.push_back(r.Quantity(pts[i][1], force, p, k + "points[" + std::to_string(i) + "][1]"));
-      }
-      ls.law.kind = K::kTable;
-      ls.law.x = xs;
-      ls.law.f = fs;
-      ls.law.label = p + " " + key;
-    } else if (type == "blankevoort") {
-      r.CheckKeys(n, p, {"type", "stiffness", "transition_strain"});
-      strain = true;
-      ls.law.kind = K::kBlankevoort;
-      ls.law.stiffness = r.Quantity(r.Required(n, "stiffness", p), dim::kForce, p, k + "stiffness");
-      if (n["transition_strain"])
-        ls.law.transition_strain =
-            r.Positive(n["transition_strain"], dim::kNone, p, k + "transition_strain");
-    } else {  // mattucci
-      r.CheckKeys(n, p, {"type", "ligament", "failure"});
-      const MattucciParams mp = MattucciCervical(r.Choice(
-          r.Required(n, "ligament", p), p, k + "ligament", {"ALL", "PLL", "LF", "CL", "ISL"}));
-      ls.law.kind = K::kMattucci;
-      ls.law.mattucci = mp;
-      if (n["failure"] && r.Bool(n["failure"], p, k + "failure"))
-        ls.fail_deflection = mp.d_fail * 1e-3;
+      ls.law.coefficients = {kk};
+    } else {
+      ls.law.kind = K::kLinearTension;
+      ls.law.stiffness = kk;
     }
-  } catch (const std::invalid_argument& e) {
-    r.Fail(n, p, "'" + key + "': " + e.what());
+  } else if (type == "polynomial") {
+    r.CheckKeys(n, p, {"type", "coefficients", "variable"});
+    read_variable();
+    const bool len = !(rotational || strain);
+    const YAML::Node cn = r.Required(n, "coefficients", p);
+    if (!cn.IsSequence() || cn.size() == 0)
+      r.Fail(cn, p, "'" + k + "coefficients' must be a list c1, c2, …");
+    std::vector<double> c;
+    for (size_t i = 0; i < cn.size(); ++i)
+      c.push_back(r.Quantity(cn[i], CoefficientDim(force, len, static_cast<int>(i) + 1), p,
+                             k + "coefficients[" + std::to_string(i) + "]"));
+    ls.law.kind = K::kPolynomial;
+    ls.law.coefficients = c;
+  } else if (type == "table" && n["file"]) {
+    // the points from two columns of a CSV file (e.g. a calibrated law, `mjm calibrate`)
+    r.CheckKeys(n, p, {"type", "file", "x_column", "f_column", "x_unit", "f_unit", "variable"});
+    read_variable();
+    const Dimension xd = (rotational || strain) ? dim::kNone : dim::kLength;
+    const std::string rel = r.String(n["file"], p, k + "file");
+    const CsvTable table = ReadCsv(r.DataFile(n["file"], p, k + "file"), rel);
+    auto column = [&](const char* field) -> const std::vector<double>& {
+      const std::string name = r.String(r.Required(n, field, p), p, k + field);
+      if (const std::vector<double>* col = table.Find(name)) return *col;
+      r.Fail(n[field], p,
+             "'" + k + field + "': " + rel + " has no column '" + name +
+                 "' (columns: " + table.NameList() + ")");
+    };
+    const std::vector<double>& xc = column("x_column");
+    const std::vector<double>& fc = column("f_column");
+    const double xs = r.UnitFactor(n, p, k, "x_unit", xd);
+    const double fs = r.UnitFactor(n, p, k, "f_unit", force);
+    if (xc.size() < 2) r.Fail(n["file"], p, "'" + k + "file': " + rel + " has fewer than 2 rows");
+    std::vector<double> x(xc.size()), f(fc.size());
+    for (size_t i = 0; i < x.size(); ++i) x[i] = xc[i] * xs;
+    for (size_t i = 0; i < f.size(); ++i) f[i] = fc[i] * fs;
+    ls.law.kind = K::kTable;
+    ls.law.x = x;
+    ls.law.f = f;
+    ls.law.label = p + " " + key + " (" + rel + ")";
+  } else if (type == "table") {
+    r.CheckKeys(n, p, {"type", "points", "variable"});
+    read_variable();
+    const Dimension xd = (rotational || strain) ? dim::kNone : dim::kLength;
+    const YAML::Node pts = r.Required(n, "points", p);
+    if (!pts.IsSequence() || pts.size() < 2)
+      r.Fail(pts, p, "'" + k + "points' must list at least 2 [x, f] pairs");
+    std::vector<double> xs, fs;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      if (!pts[i].IsSequence() || pts[i].size() != 2)
+        r.Fail(pts[i], p, "'" + k + "points[" + std::to_string(i) + "]' must be [x, f]");
+      xs.push_back(r.Quantity(pts[i][0], xd, p, k + "points[" + std::to_string(i) + "][0]"));
+      fs.push_back(r.Quantity(pts[i][1], force, p, k + "points[" + std::to_string(i) + "][1]"));
+    }
+    ls.law.kind = K::kTable;
+    ls.law.x = xs;
+    ls.law.f = fs;
+    ls.law.label = p + " " + key;
+  } else if (type == "blankevoort") {
+    r.CheckKeys(n, p, {"type", "stiffness", "transition_strain"});
+    strain = true;
+    ls.law.kind = K::kBlankevoort;
+    ls.law.stiffness = r.Quantity(r.Required(n, "stiffness", p), dim::kForce, p, k + "stiffness");
+    if (n["transition_strain"])
+      ls.law.transition_strain =
+          r.Positive(n["transition_strain"], dim::kNone, p, k + "transition_strain");
+  } else {  // mattucci
+    r.CheckKeys(n, p, {"type", "ligament", "failure"});
+    const MattucciParams mp = MattucciCervical(r.Choice(
+        r.Required(n, "ligament", p), p, k + "ligament", {"ALL", "PLL", "LF", "CL", "ISL"}));
+    ls.law.kind = K::kMattucci;
+    ls.law.mattucci = mp;
+    if (n["failure"] && r.Bool(n["failure"], p, k + "failure"))
+      ls.fail_deflection = mp.d_fail * 1e-3;
   }
   ls.variable = strain ? LawVariable::kStrain : LawVariable::kDeflection;
   return ls;
@@ -279,9 +274,14 @@ FrameSpec CoincidentFrame(const Model& m, int a, const FrameSpec& f1, int b) {
   return f2;
 }
 
-// The two frames of a bushing-like element, frame2 defaulting to frame1 at the initial pose.
+// frame2 of a bushing-like element: as given, or coincident with frame1 at the initial pose.
+FrameSpec Frame2(const TissueBuild& b, const BushingFramesSpec& f) {
+  return f.frame2 ? *f.frame2 : CoincidentFrame(b.model, b.body1, f.frame1, b.body2);
+}
+
+// The two frames of a bushing-like element.
 BushingFrames Frames(const TissueBuild& b, const BushingFramesSpec& f) {
-  const FrameSpec f2 = f.frame2 ? *f.frame2 : CoincidentFrame(b.model, b.body1, f.frame1, b.body2);
+  const FrameSpec f2 = Frame2(b, f);
   return BushingFrames(b.model, b.body1, f.frame1.position, f.frame1.orientation, b.body2,
                        f2.position, f2.orientation);
 }
@@ -356,8 +356,7 @@ void ParseLinearBushing(const YamlReader& r, const YAML::Node& n, TissueSpec& t)
 std::unique_ptr<ForceElement> BuildLinearBushing(const TissueBuild& b) {
   const auto& s = b.tissue.Params<LinearBushingSpec>();
   const FrameSpec& f1 = s.frames.frame1;
-  const FrameSpec f2 =
-      s.frames.frame2 ? *s.frames.frame2 : CoincidentFrame(b.model, b.body1, f1, b.body2);
+  const FrameSpec f2 = Frame2(b, s.frames);
   return std::make_unique<LinearBushing>(b.tissue.name, b.model, b.body1, f1.position,
                                          f1.orientation, b.body2, f2.position, f2.orientation,
                                          s.stiffness, s.damping);

@@ -284,102 +284,98 @@ class YamlReader {
         Choice(Required(n, "type", path), path, key + ".type",
                {"constant", "ramp", "sine", "half_sine", "smooth_step", "table"});
     const std::string k = key + ".";
-    try {
-      if (type == "constant") {
-        CheckKeys(n, path, {"type", "value"});
-        f.kind = K::kConstant;
-        f.value = Quantity(Required(n, "value", path), d, path, k + "value");
-        return f;
-      }
-      if (type == "ramp" || type == "smooth_step") {
-        CheckKeys(n, path, {"type", "start", "end", "from", "to"});
-        f.kind = type == "ramp" ? K::kRamp : K::kSmoothStep;
-        f.start = Quantity(Required(n, "start", path), dim::kTime, path, k + "start");
-        f.end = Quantity(Required(n, "end", path), dim::kTime, path, k + "end");
-        f.from = n["from"] ? Quantity(n["from"], d, path, k + "from") : 0.0;
-        f.to = Quantity(Required(n, "to", path), d, path, k + "to");
-        return f;
-      }
-      if (type == "sine") {
-        CheckKeys(n, path, {"type", "amplitude", "frequency", "phase", "offset"});
-        f.kind = K::kSine;
-        f.amplitude = Quantity(Required(n, "amplitude", path), d, path, k + "amplitude");
-        f.frequency =
-            Positive(Required(n, "frequency", path), dim::kFrequency, path, k + "frequency");
-        f.phase = n["phase"] ? Quantity(n["phase"], dim::kNone, path, k + "phase") : 0.0;
-        f.offset = n["offset"] ? Quantity(n["offset"], d, path, k + "offset") : 0.0;
-        return f;
-      }
-      if (type == "half_sine") {
-        CheckKeys(n, path, {"type", "amplitude", "start", "duration"});
-        f.kind = K::kHalfSine;
-        f.amplitude = Quantity(Required(n, "amplitude", path), d, path, k + "amplitude");
-        f.start = n["start"] ? Quantity(n["start"], dim::kTime, path, k + "start") : 0.0;
-        f.duration = Positive(Required(n, "duration", path), dim::kTime, path, k + "duration");
-        return f;
-      }
-      // table
-      CheckKeys(n, path,
-                {"type", "file", "points", "time_column", "value_column", "time_unit", "value_unit",
-                 "scale", "time_shift", "interpolation"});
-      f.kind = K::kTable;
-      if (n["interpolation"])
-        f.interpolation =
-            Choice(n["interpolation"], path, k + "interpolation", {"linear", "cubic"}) == "cubic"
-                ? Interpolation::kCubic
-                : Interpolation::kLinear;
-      if (const YAML::Node pn = n["points"]) {  // inline [[t, value], ...], each with its unit
-        if (n["file"] || n["time_column"] || n["value_column"] || n["time_unit"] || n["value_unit"])
-          Fail(pn, path, "'" + k + "points' replaces 'file' and its columns and units");
-        if (!pn.IsSequence() || pn.size() < 2)
-          Fail(pn, path, "'" + k + "points' must be a list of at least two [time, value] pairs");
-        const double scale = n["scale"] ? Quantity(n["scale"], dim::kNone, path, k + "scale") : 1.0;
-        const double shift =
-            n["time_shift"] ? Quantity(n["time_shift"], dim::kTime, path, k + "time_shift") : 0.0;
-        std::vector<double> t, y;
-        for (size_t i = 0; i < pn.size(); ++i) {
-          const std::string ki = k + "points[" + std::to_string(i) + "]";
-          if (!pn[i].IsSequence() || pn[i].size() != 2)
-            Fail(pn[i], path, "'" + ki + "' must be a [time, value] pair");
-          t.push_back(Quantity(pn[i][0], dim::kTime, path, ki + "[0]") + shift);
-          y.push_back(Quantity(pn[i][1], d, path, ki + "[1]") * scale);
-        }
-        f.t = t;
-        f.y = y;
-        f.label = "table(points)";
-        return f;
-      }
-      const std::string rel = String(Required(n, "file", path), path, k + "file");
-      const std::string fp = DataFile(n["file"], path, k + "file");
-      const std::string time_col =
-          n["time_column"] ? String(n["time_column"], path, k + "time_column") : "";
-      const std::string value_col =
-          String(Required(n, "value_column", path), path, k + "value_column");
-      const double ts = UnitFactor(n, path, k, "time_unit", dim::kTime);
-      const double vs = UnitFactor(n, path, k, "value_unit", d);
+    if (type == "constant") {
+      CheckKeys(n, path, {"type", "value"});
+      f.kind = K::kConstant;
+      f.value = Quantity(Required(n, "value", path), d, path, k + "value");
+      return f;
+    }
+    if (type == "ramp" || type == "smooth_step") {
+      CheckKeys(n, path, {"type", "start", "end", "from", "to"});
+      f.kind = type == "ramp" ? K::kRamp : K::kSmoothStep;
+      f.start = Quantity(Required(n, "start", path), dim::kTime, path, k + "start");
+      f.end = Quantity(Required(n, "end", path), dim::kTime, path, k + "end");
+      f.from = n["from"] ? Quantity(n["from"], d, path, k + "from") : 0.0;
+      f.to = Quantity(Required(n, "to", path), d, path, k + "to");
+      return f;
+    }
+    if (type == "sine") {
+      CheckKeys(n, path, {"type", "amplitude", "frequency", "phase", "offset"});
+      f.kind = K::kSine;
+      f.amplitude = Quantity(Required(n, "amplitude", path), d, path, k + "amplitude");
+      f.frequency =
+          Positive(Required(n, "frequency", path), dim::kFrequency, path, k + "frequency");
+      f.phase = n["phase"] ? Quantity(n["phase"], dim::kNone, path, k + "phase") : 0.0;
+      f.offset = n["offset"] ? Quantity(n["offset"], d, path, k + "offset") : 0.0;
+      return f;
+    }
+    if (type == "half_sine") {
+      CheckKeys(n, path, {"type", "amplitude", "start", "duration"});
+      f.kind = K::kHalfSine;
+      f.amplitude = Quantity(Required(n, "amplitude", path), d, path, k + "amplitude");
+      f.start = n["start"] ? Quantity(n["start"], dim::kTime, path, k + "start") : 0.0;
+      f.duration = Positive(Required(n, "duration", path), dim::kTime, path, k + "duration");
+      return f;
+    }
+    // table
+    CheckKeys(n, path,
+              {"type", "file", "points", "time_column", "value_column", "time_unit", "value_unit",
+               "scale", "time_shift", "interpolation"});
+    f.kind = K::kTable;
+    if (n["interpolation"])
+      f.interpolation =
+          Choice(n["interpolation"], path, k + "interpolation", {"linear", "cubic"}) == "cubic"
+              ? Interpolation::kCubic
+              : Interpolation::kLinear;
+    if (const YAML::Node pn = n["points"]) {  // inline [[t, value], ...], each with its unit
+      if (n["file"] || n["time_column"] || n["value_column"] || n["time_unit"] || n["value_unit"])
+        Fail(pn, path, "'" + k + "points' replaces 'file' and its columns and units");
+      if (!pn.IsSequence() || pn.size() < 2)
+        Fail(pn, path, "'" + k + "points' must be a list of at least two [time, value] pairs");
       const double scale = n["scale"] ? Quantity(n["scale"], dim::kNone, path, k + "scale") : 1.0;
       const double shift =
           n["time_shift"] ? Quantity(n["time_shift"], dim::kTime, path, k + "time_shift") : 0.0;
-      const CsvTable table = ReadCsv(fp, rel);  // throws InputError with file:row
-      auto column = [&](const std::string& name, const char* field) -> const std::vector<double>& {
-        if (const std::vector<double>* col = table.Find(name)) return *col;
-        Fail(n[field], path,
-             "'" + k + field + "': " + rel + " has no column '" + name +
-                 "' (columns: " + table.NameList() + ")");
-      };
-      const std::vector<double>& tc =
-          time_col.empty() ? table.columns.at(0) : column(time_col, "time_column");
-      const std::vector<double>& vc = column(value_col, "value_column");
-      std::vector<double> t(tc.size()), y(vc.size());
-      for (size_t i = 0; i < t.size(); ++i) t[i] = tc[i] * ts + shift;
-      for (size_t i = 0; i < y.size(); ++i) y[i] = vc[i] * vs * scale;
+      std::vector<double> t, y;
+      for (size_t i = 0; i < pn.size(); ++i) {
+        const std::string ki = k + "points[" + std::to_string(i) + "]";
+        if (!pn[i].IsSequence() || pn[i].size() != 2)
+          Fail(pn[i], path, "'" + ki + "' must be a [time, value] pair");
+        t.push_back(Quantity(pn[i][0], dim::kTime, path, ki + "[0]") + shift);
+        y.push_back(Quantity(pn[i][1], d, path, ki + "[1]") * scale);
+      }
       f.t = t;
       f.y = y;
-      f.label = "table(" + rel + ":" + value_col + ")";
+      f.label = "table(points)";
       return f;
-    } catch (const std::invalid_argument& e) {
-      Fail(n, path, "'" + key + "': " + e.what());
     }
+    const std::string rel = String(Required(n, "file", path), path, k + "file");
+    const std::string fp = DataFile(n["file"], path, k + "file");
+    const std::string time_col =
+        n["time_column"] ? String(n["time_column"], path, k + "time_column") : "";
+    const std::string value_col =
+        String(Required(n, "value_column", path), path, k + "value_column");
+    const double ts = UnitFactor(n, path, k, "time_unit", dim::kTime);
+    const double vs = UnitFactor(n, path, k, "value_unit", d);
+    const double scale = n["scale"] ? Quantity(n["scale"], dim::kNone, path, k + "scale") : 1.0;
+    const double shift =
+        n["time_shift"] ? Quantity(n["time_shift"], dim::kTime, path, k + "time_shift") : 0.0;
+    const CsvTable table = ReadCsv(fp, rel);  // throws InputError with file:row
+    auto column = [&](const std::string& name, const char* field) -> const std::vector<double>& {
+      if (const std::vector<double>* col = table.Find(name)) return *col;
+      Fail(n[field], path,
+           "'" + k + field + "': " + rel + " has no column '" + name +
+               "' (columns: " + table.NameList() + ")");
+    };
+    const std::vector<double>& tc =
+        time_col.empty() ? table.columns.at(0) : column(time_col, "time_column");
+    const std::vector<double>& vc = column(value_col, "value_column");
+    std::vector<double> t(tc.size()), y(vc.size());
+    for (size_t i = 0; i < t.size(); ++i) t[i] = tc[i] * ts + shift;
+    for (size_t i = 0; i < y.size(); ++i) y[i] = vc[i] * vs * scale;
+    f.t = t;
+    f.y = y;
+    f.label = "table(" + rel + ":" + value_col + ")";
+    return f;
   }
 
   // The SI factor of the unit at n[field] (1 when absent), which must have dimension want.

@@ -19,6 +19,8 @@ namespace fs = std::filesystem;
 
 namespace mjm::studies::calibrate {
 
+namespace {
+
 int AxisIndex(const SpecReader& r, const YAML::Node& n) {
   const std::string a = n.as<std::string>();
   if (a == "rx") return 0;
@@ -61,6 +63,8 @@ void ReadPairs(const SpecReader& r, const YAML::Node& list, const char* what,
     }
   }
 }
+
+}  // namespace
 
 Spec ReadCalibrationSpec(const std::string& path) {
   SpecReader r(path);
@@ -142,6 +146,8 @@ Spec ReadCalibrationSpec(const std::string& path) {
   return s;
 }
 
+namespace {
+
 // Every body a tissue names (keys body, body1, body2 at any depth).
 void BodiesNamed(const YAML::Node& n, std::set<std::string>& out) {
   if (n.IsMap()) {
@@ -156,6 +162,8 @@ void BodiesNamed(const YAML::Node& n, std::set<std::string>& out) {
     for (const YAML::Node& c : n) BodiesNamed(c, out);
   }
 }
+
+}  // namespace
 
 // The segment as a case of its own: the fixed body held, the loaded and free bodies free, the
 // tissues among them without their damping; loads, contacts, poses and gravity left out (a
@@ -222,6 +230,8 @@ void SetTableLaw(YAML::Node root, const std::string& tissue, const std::string& 
   axes[axis] = law;
 }
 
+namespace {
+
 // Piecewise-linear y(x) through sorted xs, clamped at the ends.
 double Interp(const std::vector<double>& xs, const std::vector<double>& ys, double x) {
   if (x <= xs.front()) return ys.front();
@@ -230,6 +240,8 @@ double Interp(const std::vector<double>& xs, const std::vector<double>& ys, doub
   const double w = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
   return ys[i - 1] + w * (ys[i] - ys[i - 1]);
 }
+
+}  // namespace
 
 Curve SegmentCurve(const YAML::Node& seg_case, const Segment& s, double max_moment, int steps,
                    const std::string& label, const std::string& base_dir, SurfaceCache& surfaces) {
@@ -288,6 +300,8 @@ double SlackLength(const YAML::Node& root, const std::string& tissue, const std:
   if (!q) throw InputError(where + ": '" + tissue + "' slack_length: " + err);
   return q->value;
 }
+
+namespace {
 
 // The group's path lengths at the initial pose [m] (taut: reference strain 0), so that the
 // calibrated slack does not depend on the slack the case had before.
@@ -351,6 +365,8 @@ double CalibrateSlack(YAML::Node root, const JointSpec& j, const SlackGroup& g,
   }
   return hi;
 }
+
+}  // namespace
 
 JointResult Calibrate(YAML::Node& root, const JointSpec& j, const std::string& label,
                       const std::string& base_dir, int max_iterations, SurfaceCache& surfaces) {

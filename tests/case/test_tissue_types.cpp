@@ -18,7 +18,7 @@ using namespace mjm;
 namespace {
 
 std::string PagePath(const TissueType& type) {
-  return std::string(MJM_SOURCE_DIR) + "/docs/case-format/tissues/" + type.name + ".md";
+  return std::string(MJM_SOURCE_DIR "/docs/case-format/tissues/") + type.name + ".md";
 }
 
 std::string ReadText(const std::string& path) {
