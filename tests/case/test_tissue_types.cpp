@@ -109,7 +109,7 @@ TEST(TissueTypes, TheReaderRefusesAKeyTheTypeDoesNotList) {
   }
 }
 
-TEST(TissueTypes, TheReaderAcceptsEveryListedKeyAndOnlyThose) {
+TEST(TissueTypes, KeysAreNameTypeAndTheFieldsEachOnce) {
   // Keys() is what the reader allows: name, type and the fields, each once
   for (const TissueType& type : TissueTypes()) {
     const std::vector<std::string> keys = type.Keys();
