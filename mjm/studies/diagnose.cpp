@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -188,6 +189,47 @@ Prediction Predict(const Problem& pb, const YAML::Node& root) {
     }
   }
   return p;
+}
+
+// The baseline's peak relative angular speed of every pair of bodies, from the bodies' world
+// angular velocities at the output samples; a body the model does not integrate (ground) is at
+// rest. An empty function when the case is a surrogate or does not run (the diagnosis then
+// reports the baseline's failure itself).
+JointRate BaselineJointRates(const Problem& pb, const YAML::Node& root) {
+  if (root["surrogate"]) return nullptr;
+  std::unique_ptr<SeriesSink> sink;
+  std::vector<std::string> names;
+  const studies::YamlRun run = studies::RunVariant(
+      root, pb.label, pb.base_dir,
+      [&](const Model& model) -> SampleSink& {
+        std::vector<std::string> columns;
+        for (const Body& b : model.bodies) {
+          names.push_back(b.name);
+          for (const char* w : {".wx", ".wy", ".wz"}) columns.push_back(b.name + w);
+        }
+        sink = std::make_unique<SeriesSink>(model, columns);
+        return *sink;
+      },
+      nullptr, pb.surfaces);
+  if (run.status != "completed" || !sink) return nullptr;
+  auto omega = std::make_shared<std::map<std::string, std::vector<Eigen::Vector3d>>>();
+  for (size_t b = 0; b < names.size(); ++b) {
+    std::vector<Eigen::Vector3d>& w = (*omega)[names[b]];
+    for (size_t i = 0; i < sink->t.size(); ++i)
+      w.emplace_back(sink->values[3 * b][i], sink->values[3 * b + 1][i],
+                     sink->values[3 * b + 2][i]);
+  }
+  const size_t n = sink->t.size();
+  return [omega, n](const std::string& body1, const std::string& body2) {
+    const auto w1 = omega->find(body1), w2 = omega->find(body2);
+    double peak = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d a = w1 == omega->end() ? Eigen::Vector3d::Zero() : w1->second[i];
+      const Eigen::Vector3d b = w2 == omega->end() ? Eigen::Vector3d::Zero() : w2->second[i];
+      peak = std::max(peak, (b - a).norm());
+    }
+    return peak;
+  };
 }
 
 enum class Part { kFit, kHeldOut, kAll };
@@ -374,16 +416,27 @@ struct FitFunctor : DynamicSizeLmFunctor {
   Part part;
   int fold;
   int n_values;
-  mutable int evaluations = 0;
+  mutable int evaluations = 0;  // simulations run (repeats of a point are not rerun)
+  // The last few points and their residuals: Eigen's LM evaluates f at a point and then asks
+  // for the Jacobian there, whose forward difference needs f at the same point again, and the
+  // final covariance asks for both once more. The simulation is deterministic, so a repeat is
+  // the same vector bit for bit.
+  mutable std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> recent;
   int inputs() const { return static_cast<int>(effect->parameters.size()); }
   int values() const { return n_values; }
   Eigen::VectorXd Eval(const Eigen::VectorXd& u) const {
+    for (const auto& [u_seen, f_seen] : recent)
+      if (u_seen.size() == u.size() && u_seen == u) return f_seen;
     ++evaluations;
     std::vector<double> th(u.size());
     for (Eigen::Index i = 0; i < u.size(); ++i) th[i] = ToTheta(effect->parameters[i], u[i]);
     const YAML::Node root = YAML::Clone(*base);
-    if (!effect->apply(root, th).empty()) return Eigen::VectorXd::Constant(n_values, 1e3);
-    return Residuals(*pb->measured, Predict(*pb, root), part, fold);
+    Eigen::VectorXd f = effect->apply(root, th).empty()
+                            ? Residuals(*pb->measured, Predict(*pb, root), part, fold)
+                            : Eigen::VectorXd::Constant(n_values, 1e3);
+    if (recent.size() == 4) recent.erase(recent.begin());
+    recent.emplace_back(u, f);
+    return f;
   }
   int operator()(const Eigen::VectorXd& u, Eigen::VectorXd& f) const {
     f = Eval(u);
@@ -407,17 +460,17 @@ Fit FitEffect(const Problem& pb, const YAML::Node& base, const Effect& e, Part p
   Fit out;
   out.effect = &e;
   const int n_fit = static_cast<int>(Residuals(*pb.measured, Predict(pb, base), part, fold).size());
-  FitFunctor f{{}, &pb, &base, &e, part, fold, n_fit};
+  FitFunctor f{{}, &pb, &base, &e, part, fold, n_fit, 0, {}};
   const int k = f.inputs();
   Eigen::VectorXd u(k);
   for (int i = 0; i < k; ++i)
     u[i] = ToU(e.parameters[i], start ? (*start)[i] : e.parameters[i].initial);
-  if (k == 1 && e.parameters[0].scan) {
+  if (k == 1 && e.parameters[0].scan > 0) {
     const ParameterSpec& p = e.parameters[0];
     double best = f.Eval(u).squaredNorm();
-    for (int i = 0; i < 15; ++i) {
+    for (int i = 0; i < p.scan; ++i) {
       Eigen::VectorXd v(1);
-      v[0] = ToU(p, p.lo + (p.hi - p.lo) * (i + 0.5) / 15);
+      v[0] = ToU(p, p.lo + (p.hi - p.lo) * (i + 0.5) / p.scan);
       const double ss = f.Eval(v).squaredNorm();
       if (ss < best) best = ss, u = v;
     }
@@ -425,8 +478,30 @@ Fit FitEffect(const Problem& pb, const YAML::Node& base, const Effect& e, Part p
   Eigen::LevenbergMarquardt<FitFunctor> lm(f);
   lm.parameters.maxfev = 60;  // Jacobian evaluations: each is k + 1 simulations
   lm.parameters.xtol = 1e-8;
-  lm.parameters.ftol = 1e-10;
-  lm.minimize(u);
+  // done when a step reduces the sum of squares by less than this, relative: AICc (n ln RSS)
+  // then moves by n·1e-6, under 0.01 for n ≤ 10⁴ samples, three decades below the selection's
+  // threshold of 10 (1e-10 before: in the NBDL head-mass fit the extra steps moved ‖r‖ by
+  // 3e-7, relative, and took 11 of its 23 simulations)
+  lm.parameters.ftol = 1e-6;
+  // A parameter within 1 % of the range of a bound it may not sit on (the verdict's margin,
+  // below) for two iterations in a row ends the fit: the candidate is rejected on that bound
+  // whatever the others do, and there, where the bounded transform flattens the residual, LM
+  // spends its evaluations on steps that change nothing.
+  auto on_bound = [&](const Eigen::VectorXd& x) {
+    for (int i = 0; i < k; ++i) {
+      const ParameterSpec& p = e.parameters[i];
+      const double th = ToTheta(p, x[i]), margin = 0.01 * (p.hi - p.lo);
+      if (th > p.hi - margin || (th < p.lo + margin && !p.free_below)) return true;
+    }
+    return false;
+  };
+  if (lm.minimizeInit(u) != Eigen::LevenbergMarquardtSpace::ImproperInputParameters) {
+    int at_bound_iterations = 0;
+    while (lm.minimizeOneStep(u) == Eigen::LevenbergMarquardtSpace::Running) {
+      at_bound_iterations = on_bound(u) ? at_bound_iterations + 1 : 0;
+      if (at_bound_iterations == 2) break;
+    }
+  }
   out.evaluations = f.evaluations;
   for (int i = 0; i < k; ++i) out.theta.push_back(ToTheta(e.parameters[i], u[i]));
   const Eigen::VectorXd r = f.Eval(u);
@@ -700,7 +775,8 @@ Measured ReadMeasured(const std::string& path) {
   return m;
 }
 
-std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>& user) {
+std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>& user,
+                               const JointRate& joint_rate) {
   std::vector<Effect> out;
   if (const YAML::Node S = root["surrogate"]) {
     // seed 000's mechanism: its two humero-ulnar springs are the joint's compliant degrees of
@@ -722,7 +798,7 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
                   "spring of 10^log10_stiffness " + k.unit + ", more than the model lets it";
       const double top = std::log10(v);
       ParameterSpec p{"log10_stiffness", "", top - 7, top, top - 1, false};
-      p.scan = true;  // the path is flat in c_ϑ/c_s far from its working range
+      p.scan = 15;  // the path is flat in c_ϑ/c_s far from its working range
       e.parameters.push_back(p);
       const std::string key = k.key, unit = k.unit;
       e.apply = [key, unit](YAML::Node r, const std::vector<double>& th) {
@@ -897,23 +973,36 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
         n["axis"] = axis;
         return n;
       };
+      // dry friction (tissues/joint_friction.hpp): τ = −τ_c tanh(θ̇/ω_s), fitted as log10 τ_c
+      // over 10 µN·m … 100 N·m; a fit at the lower end is "no friction", rejected on the bound.
+      // ω_s regularises Coulomb's law: 5 % of the joint's peak rate in the baseline, so that
+      // the torque is within 4 % of τ_c whenever the joint slides at more than a tenth of its
+      // peak rate. Smaller makes the ODE stiff for an explicit integrator (near θ̇ = 0 the law is
+      // a damper τ_c/ω_s: the stable step falls as 1/τ_c·ω_s); 0.1 rad/s when the rate is unknown.
+      const double peak_rate = joint_rate ? joint_rate(t["body1"].as<std::string>(),
+                                                       t["body2"].as<std::string>())
+                                          : 0.0;
+      const double omega_s = peak_rate > 0 ? 0.05 * peak_rate : 0.1;  // [rad/s]
+      char two_digits[32];
+      std::snprintf(two_digits, sizeof two_digits, "%.2g rad/s", omega_s);
+      const std::string slip = two_digits;
       for (int a = 0; a < 3; ++a) {
         if (!moves[a]) continue;
-        // dry friction (tissues/joint_friction.hpp): τ = −τ_c tanh(θ̇/ω_s), ω_s = 0.1 rad/s fixed
-        // (below the joints' working rates; smaller makes the ODE stiff), fitted as log10 τ_c
-        // over 10 µN·m … 100 N·m; a fit at the lower end is "no friction", rejected on the bound
         Effect f;
         f.id = "friction:" + name + "." + kRot[a];
         f.family = "joint friction";
         f.meaning = "joint '" + name + "' resists rotation about its " +
                     std::string(kRot[a]).substr(1) +
                     " axis with a dry (Coulomb) friction torque 10^log10_torque N*m, "
-                    "independent of the speed, where the model has none";
-        f.parameters.push_back({"log10_torque", "", -5.0, 2.0, -2.0, false});
-        f.apply = [about_axis, name, a](YAML::Node r, const std::vector<double>& th) {
+                    "independent of the speed (regularised at a slip rate of " +
+                    slip + "), where the model has none";
+        // one scan point per decade: a torque decades below the joint's moments does nothing,
+        // and from there LM does not see the way up
+        f.parameters.push_back({"log10_torque", "", -5.0, 2.0, -2.0, false, 7});
+        f.apply = [about_axis, name, a, slip](YAML::Node r, const std::vector<double>& th) {
           YAML::Node fr = about_axis("friction_" + name + "_" + kRot[a], "joint_friction", a);
           fr["torque"] = Q(std::pow(10.0, th[0]), "N*m");
-          fr["slip_rate"] = "0.1 rad/s";
+          fr["slip_rate"] = slip;
           r["tissues"].push_back(fr);
           return std::string();
         };
@@ -1085,7 +1174,8 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
   for (const Channel& c : measured.channels)
     if (!c.abscissa_model.empty()) pb.columns.push_back(c.abscissa_model);
   YAML::Node current = YAML::Clone(root);
-  std::vector<Effect> candidates = Candidates(root, measured.user_effects);
+  std::vector<Effect> candidates =
+      Candidates(root, measured.user_effects, BaselineJointRates(pb, root));
   if (!opt.only.empty()) {
     std::vector<Effect> kept;
     for (const Effect& e : candidates)

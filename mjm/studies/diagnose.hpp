@@ -45,10 +45,10 @@ struct ParameterSpec {
   // At its lower bound the element no longer acts on the motion (a stiffness decades below
   // what matters): a fit there means "free", reported as such, not a rejection on the bound.
   bool free_below = false;
-  // A one-parameter fit first scans the range (15 points) and starts from the best: for
-  // responses flat over part of the range (a stiffness far above what matters), where a local
-  // start would not see the way. For cheap models.
-  bool scan = false;
+  // A one-parameter fit first scans the range at this many evenly spaced points (0: none) and
+  // starts from the best: for responses flat over part of the range (a stiffness far above what
+  // matters, a friction torque far below), where a local start would not see the way.
+  int scan = 0;
 };
 
 struct Effect {
@@ -82,10 +82,16 @@ std::vector<Effect> ReadUserEffects(const std::string& file, const YAML::Node& e
 // Reads the measured-data mapping (docs/diagnose.md). Throws InputError.
 Measured ReadMeasured(const std::string& path);
 
+// Peak relative angular speed |ω₂ − ω₁| [rad/s] of two bodies (by name) in the baseline run: the
+// rate a joint between them works at (0 when it does not move or is not known).
+using JointRate = std::function<double(const std::string& body1, const std::string& body2)>;
+
 // The built-in candidates that apply to this case (tissue damping per group, toe region per
-// linear ligament, slack length / pre-strain per tissue, mass per free body, gravity) plus the
-// user's.
-std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>& user);
+// linear ligament, slack length / pre-strain per tissue, mass per free body, gravity, friction
+// and a limit per compliant joint axis) plus the user's. joint_rate sets the friction
+// candidates' slip rate (null: the fallback 0.1 rad/s).
+std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>& user,
+                               const JointRate& joint_rate = nullptr);
 
 struct Options {
   int threads = 1;

@@ -369,19 +369,55 @@ loads:)";
 }
 
 // The hinge of the joint-limit scenario, swung by the same sine torque; the truth's joint has dry
-// friction (0.03 N·m, regularised at 0.1 rad/s as the candidate is), the baseline's none. Viscous
-// damping of the bushing, a joint limit, a mass error and gravity are the other candidates.
+// friction (0.03 N·m), the baseline's none. Viscous damping of the bushing, a joint limit, a
+// mass error and gravity are the other candidates. The truth is regularised as the candidate
+// is, at 5 % of the joint's peak rate in the baseline, computed here from the baseline's
+// bodies.csv (0.56 rad/s): with the truth at 0.1 rad/s the candidate's fit left 18 % of
+// the samples outside 2 SD.
 TEST(Diagnose, HiddenJointFrictionIsNamedWithItsTorque) {
   const std::string& base = kHinge;
+  const fs::path dir = Dir("friction");
+  std::ofstream(dir / "baseline.yaml") << base;
+  ASSERT_EQ(Mjm("run -q " + (dir / "baseline.yaml").string() + " -o " +
+                    (dir / "baseline").string(),
+                dir / "baseline.log"),
+            0)
+      << Slurp(dir / "baseline.log");
+  std::istringstream csv(Slurp(dir / "baseline" / "bodies.csv"));
+  std::string line;
+  std::getline(csv, line);
+  size_t wz = 0;  // the bar's angular velocity about z (world; the ground does not move)
+  {
+    std::stringstream ls(line);
+    size_t i = 0;
+    for (std::string c; std::getline(ls, c, ','); ++i)
+      if (c == "bar.wz") wz = i;
+  }
+  ASSERT_GT(wz, 0u);
+  double peak = 0;
+  while (std::getline(csv, line)) {
+    std::stringstream ls(line);
+    std::string c;
+    for (size_t i = 0; i <= wz; ++i) std::getline(ls, c, ',');
+    peak = std::max(peak, std::abs(std::stod(c)));
+  }
+  char slip[32];
+  std::snprintf(slip, sizeof slip, "%.2g rad/s", 0.05 * peak);
   const std::string friction =
       R"(  - {name: rub, type: joint_friction, body1: ground, body2: bar, axis: [0, 0, 1],
-     torque: 0.03 N*m, slip_rate: 0.1 rad/s}
+     torque: 0.03 N*m, slip_rate: )" +
+      std::string(slip) + R"(}
 loads:)";
-  const fs::path dir = Dir("friction");
   MakeMeasured(dir, Replace(base, "loads:", friction), {{"angle", "bar.rz", 0.2}}, true, 13);
   const auto j = Diagnose(dir, base);
   ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
   EXPECT_EQ(j["added"][0]["id"], "friction:hinge.rz");
+  for (const auto& c : j["candidates"]) {
+    if (c["id"] != "friction:hinge.rz") continue;
+    EXPECT_NE(c["meaning"].get<std::string>().find(std::string("slip rate of ") + slip),
+              std::string::npos)
+        << c["meaning"];
+  }
   EXPECT_NEAR(Param(j["added"][0], "log10_torque"), std::log10(0.03), 0.02);  // 5 %
   ExpectGapClosed(j);
 }
@@ -571,17 +607,16 @@ loads:
 
 TEST(Diagnose, HiddenLigamentDampingInTheHeadNeckModel) {
   // The NBDL 15 g case with every ligament damped (200 N s/m, Kelvin-Voigt) is the truth; the
-  // baseline is the purely elastic case. When all 31 candidates were fitted, the damping's
-  // held-out residual was 1.03 noise levels; the closest rivals were dry friction in flexion at
-  // C5C6 (2.74) and the mass of the head (2.85), the rest 2.9-3.9. The simulations are the
-  // cost, so two are in play: the true effect and the mass of the head (21 simulations, 0.6 s
-  // each). The friction is left out: its tanh law (slip rate 0.1 rad/s) makes the ODE stiff,
-  // and its 35 simulations took 180 s of one core (the test then timed out at 120 s in CI).
-  // With these two: 42 s of CPU, 56 s on two busy cores. Tried and not kept: a shorter window
-  // (at 150 or 200 ms the damping is not yet distinguishable) and a looser integrator
-  // tolerance (rtol 1e-5: slower, the stiff damped runs rejecting steps). (Left out of the
-  // sanitizer build, 141 s there, where the pendulum scenarios exercise the same code:
-  // optimised_only_test_app in tests/CMakeLists.txt.)
+  // baseline is the purely elastic case. When all 31 candidates were fitted (session 10), the
+  // damping's held-out residual was 1.03 noise levels; the closest rivals were dry friction in
+  // flexion at C5C6 (2.74) and the mass of the head (2.85), the rest 2.9-3.9. The simulations
+  // are the cost, so three are in play: the true effect and its two closest rivals. With the
+  // friction's slip rate at 5 % of the joint's peak rate (0.46 rad/s here; 0.1 rad/s made its
+  // ODE stiff and its fit took 180 s of one core) the three fits take 34 s of CPU, 22 s on two
+  // cores (session 14). Tried and not kept: a shorter window (at 150 or 200 ms the damping is
+  // not yet distinguishable) and a looser integrator tolerance (rtol 1e-5: slower, the stiff
+  // damped runs rejecting steps). (Left out of the sanitizer build, 141 s there, where the
+  // pendulum scenarios exercise the same code: optimised_only_test_app in tests/CMakeLists.txt.)
   const std::string hn = std::string(MJM_SOURCE_DIR) + "/cases/headneck/";
   const fs::path dir = Dir("headneck");
   fs::copy(hn + "calibrated", dir / "calibrated", fs::copy_options::recursive);
@@ -593,17 +628,22 @@ TEST(Diagnose, HiddenLigamentDampingInTheHeadNeckModel) {
   }
   ASSERT_EQ(damped, 48);  // 8 levels × 6 ligament groups
   MakeMeasured(dir, truth, {{"hx", "head.x", 1e-3}, {"hz", "head.z", 1e-3}}, true, 6);
-  const auto j = Diagnose(dir, base, "--max-effects 1 --effects damping:ligament,mass:head");
-  ASSERT_EQ(j["candidates"].size(), 2u);
+  const auto j = Diagnose(dir, base,
+                          "--max-effects 1 --effects damping:ligament,mass:head,friction:C5C6.ry");
+  ASSERT_EQ(j["candidates"].size(), 3u);
   ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
   EXPECT_EQ(j["added"][0]["id"], "damping:ligament");
   EXPECT_NEAR(Param(j["added"][0], "damping"), 200, 20);  // 10 %
   EXPECT_LT(j["added"][0]["rms_over_noise_after"].get<double>(), 1.2);
-  // the rival improved the fit too (accepted) but predicts the held-out half far worse
+  // the rivals improved the fit too (accepted) but predict the held-out half far worse
   const auto& runners = j["added"][0]["runners_up"];
-  ASSERT_EQ(runners.size(), 1u) << j.dump(1);
-  EXPECT_EQ(runners[0]["id"], "mass:head");
-  EXPECT_GT(runners[0]["heldout_rms_over_noise"].get<double>(), 2.0);  // 2.85 measured
+  ASSERT_EQ(runners.size(), 2u) << j.dump(1);
+  std::set<std::string> rivals;
+  for (const auto& r : runners) {
+    rivals.insert(r["id"].get<std::string>());
+    EXPECT_GT(r["heldout_rms_over_noise"].get<double>(), 2.0);  // 2.72 and 2.85 measured
+  }
+  EXPECT_EQ(rivals, (std::set<std::string>{"friction:C5C6.ry", "mass:head"}));
 }
 
 // Seed 000's story in the seed's own terms: the surrogate mechanism with Table 1's springs is the
