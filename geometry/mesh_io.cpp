@@ -1,4 +1,5 @@
 #include "geometry/mesh_io.hpp"
+#include "geometry/iges.hpp"
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -294,6 +295,15 @@ PointCloud ReadPointCloud(const std::string& path, double unit) {
   PointCloud pc;
   if (ext == ".xyz" || ext == ".txt" || ext == ".csv" || ext == ".pts") {
     pc = ReadXyz(path, unit);
+  } else if (ext == ".igs" || ext == ".iges") {
+    const IgesPoints ig = ReadIgesPoints(path);
+    pc.source = path;
+    pc.points = ig.points;
+    pc.file_unit = ig.metres_per_unit;
+    pc.note = std::to_string(ig.points.size()) + " IGES points in " + ig.unit_name;
+    for (const auto& [type, n] : ig.skipped)
+      pc.note += "; skipped " + std::to_string(n) + " entit" + (n == 1 ? "y" : "ies") +
+                 " of type " + std::to_string(type);
   } else if (ext == ".off") {  // our own reader (see ReadOff); the vertices are the cloud
     pc.source = path;
     pc.points = ReadOff(path, unit).vertices;
@@ -319,7 +329,8 @@ PointCloud ReadPointCloud(const std::string& path, double unit) {
     }
     if (pc.normals.size() != pc.points.size()) pc.normals.clear();
   } else {
-    Fail(path, "unknown point-cloud format '" + ext + "' (use .xyz, .txt, .csv, .ply or .off)");
+    Fail(path, "unknown point-cloud format '" + ext +
+                   "' (use .xyz, .txt, .csv, .ply, .off or .igs)");
   }
   if (pc.points.empty()) Fail(path, "no points in the file");
   return pc;

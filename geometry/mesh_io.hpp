@@ -1,6 +1,6 @@
 // Mesh and point-cloud files. Meshes through assimp (STL ascii/binary, OBJ, PLY, OFF, …);
 // point clouds from .xyz/.txt/.csv (x y z [nx ny nz], blank-, comma- or tab-separated, '#'
-// comments, an optional header row) and .ply / .off (vertices, optional normals) through CGAL.
+// comments, an optional header row), .ply / .off (vertices, optional normals) and IGES.
 // Coordinates are multiplied by `unit` [m per file unit] (a digitiser's mm: 1e-3).
 // Errors: std::runtime_error whose what() is one line "file[:line]: what is wrong".
 #pragma once
@@ -20,7 +20,10 @@ struct PointCloud {
   std::vector<Vec3> points;   // [m]
   std::vector<Vec3> normals;  // empty or one per point
   std::string source;
+  std::string note;  // what the reader saw besides the points (an IGES file's unit, skipped types)
+  double file_unit = 0;  // [m per file unit] when the file names its unit (IGES); else 0
 };
+// .igs / .iges (IGES Point entities, geometry/iges.hpp) carry their unit: `unit` is not used.
 PointCloud ReadPointCloud(const std::string& path, double unit = 1.0);
 
 }  // namespace mjm::geometry

@@ -30,6 +30,7 @@
 #include <CGAL/wlop_simplify_and_regularize_point_set.h>
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace mjm::geometry {
@@ -305,6 +306,20 @@ TriMesh Remesh(const TriMesh& m, const RemeshOptions& o, ReconstructReport* rep)
   return FromCgal(mesh, m.source);
 }
 
+std::vector<double> DistancesToSurface(const TriMesh& m, const std::vector<Vec3>& points) {
+  std::vector<double> d;
+  if (m.faces.empty())
+    return std::vector<double>(points.size(), std::numeric_limits<double>::infinity());
+  const Mesh mesh = ToCgal(m);
+  using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+  Tree tree(faces(mesh).first, faces(mesh).second, mesh);
+  tree.accelerate_distance_queries();
+  d.reserve(points.size());
+  for (const Vec3& p : points) d.push_back(std::sqrt(tree.squared_distance(P(p))));
+  return d;
+}
+
 QualityReport CheckQuality(const TriMesh& m, const std::vector<Vec3>* points) {
   QualityReport q;
   q.topology = CheckTopology(m);
@@ -328,13 +343,7 @@ QualityReport CheckQuality(const TriMesh& m, const std::vector<Vec3>* points) {
   q.self_intersection_checked = true;
   q.self_intersections = static_cast<int>(pairs.size());
   if (points && !points->empty()) {
-    using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
-    using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
-    Tree tree(faces(mesh).first, faces(mesh).second, mesh);
-    tree.accelerate_distance_queries();
-    std::vector<double> d;
-    d.reserve(points->size());
-    for (const Vec3& p : *points) d.push_back(std::sqrt(tree.squared_distance(P(p))));
+    std::vector<double> d = DistancesToSurface(m, *points);
     std::sort(d.begin(), d.end());
     double s = 0;
     for (double x : d) s += x;

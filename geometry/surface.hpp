@@ -83,4 +83,8 @@ struct QualityReport {
 // points: optional (distance statistics).
 QualityReport CheckQuality(const TriMesh& mesh, const std::vector<Vec3>* points = nullptr);
 
+// The unsigned distance from each point to the surface [m] (CGAL AABB tree; infinite for a mesh
+// without faces).
+std::vector<double> DistancesToSurface(const TriMesh& mesh, const std::vector<Vec3>& points);
+
 }  // namespace mjm::geometry

@@ -84,7 +84,7 @@ mjm_test(test_tissues unit
   tissues/test_ligament.cpp
   tissues/test_penalty_joint.cpp
   tissues/test_joint_limit_muscle.cpp)
-mjm_test(test_geometry unit geometry/test_geometry.cpp)
+mjm_test(test_geometry unit geometry/test_geometry.cpp geometry/test_digitise.cpp)
 target_link_libraries(test_geometry PRIVATE mjm_geometry)
 mjm_test(test_contact unit contact/test_contact.cpp)
 target_link_libraries(test_contact PRIVATE mjm_contact mjm_geometry)

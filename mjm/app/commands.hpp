@@ -36,6 +36,9 @@ struct MeshOptions {
   unsigned seed = 1;
   bool no_smooth = false, json = false, quiet = false;
   bool exact_mesh = false;  // synth: write the tessellated shape, not a point cloud
+  // digitise: lengths with units; the share of outliers [%]
+  std::string stylus = "1.5 mm", outlier_distance = "3 mm", missed_patch;
+  double digitise_outliers_percent = 0.5;
 };
 
 struct RegressOptions {

@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
   };
   auto* m_rec = cmd_mesh->add_subcommand(
       "reconstruct",
-      "Point cloud (.xyz .txt .csv .ply .off) to a closed, outward, remeshed surface");
+      "Point cloud (.xyz .txt .csv .ply .off .igs) to a closed, outward, remeshed surface");
   m_rec->add_option("points", mesh.input, "Point cloud file")->required();
   m_rec->add_option("-o,--out", mesh.output, "Output mesh (.stl .obj .ply .off)")->required();
   m_rec->add_option("--method", mesh.method, "auto | advancing_front | scale_space | poisson")
@@ -211,6 +211,29 @@ int main(int argc, char** argv) {
   m_syn->add_option("--edge", mesh.edge, "With --mesh: edge length, with unit (default 1 mm)");
   unit_opt(m_syn);
 
+  auto* m_dig = cmd_mesh->add_subcommand(
+      "digitise",
+      "Simulated digitising arm: a noisy point cloud of a closed mesh where a "
+      "ball-tipped stylus reaches (.xyz .ply .igs)");
+  m_dig->add_option("mesh", mesh.input, "Closed mesh file")->required();
+  m_dig->add_option("-o,--out", mesh.output, "Output cloud (.xyz .ply .igs)")->required();
+  m_dig->add_option("--points", mesh.points, "Points kept")->capture_default_str();
+  m_dig->add_option("--noise", mesh.noise, "Gaussian noise per coordinate, with unit (0.05 mm)");
+  m_dig
+      ->add_option("--outliers", mesh.digitise_outliers_percent,
+                   "Outliers off the surface, percentage of the points")
+      ->capture_default_str();
+  m_dig
+      ->add_option("--outlier-distance", mesh.outlier_distance,
+                   "Largest distance of an outlier off the surface")
+      ->capture_default_str();
+  m_dig->add_option("--stylus", mesh.stylus, "Radius of the stylus ball (0: reaches everywhere)")
+      ->capture_default_str();
+  m_dig->add_option("--missed-patch", mesh.missed_patch,
+                    "Radius of a patch the operator missed, around a random point (default none)");
+  m_dig->add_option("--seed", mesh.seed, "Random seed")->capture_default_str();
+  unit_opt(m_dig);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -238,7 +261,7 @@ int main(int argc, char** argv) {
   if (*cmd_lax) return mjm::CmdLaxity(lax);
   if (*cmd_cal) return mjm::CmdCalibrate(cal);
   if (*cmd_mesh) {
-    for (auto* sub : {m_rec, m_rem, m_chk, m_prp, m_syn})
+    for (auto* sub : {m_rec, m_rem, m_chk, m_prp, m_syn, m_dig})
       if (*sub) mesh.action = sub->get_name();
     if (mesh.action == "synth" && !m_syn->count("--outliers")) mesh.outliers_percent = 0;
     return mjm::CmdMesh(mesh);

@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "geometry/digitise.hpp"
 #include "geometry/mass_properties.hpp"
 #include "geometry/surface.hpp"
 #include "geometry/synthetic.hpp"
@@ -26,6 +28,20 @@ double Unit(const std::string& text) {
   if (u->dimension != dim::kLength)
     throw InputError("command line", {}, "--unit", "'" + text + "' is not a length unit");
   return u->value;
+}
+
+// The attribution a data set asks for, when the file comes with one: the first quoted
+// "… Copyright …" line of a SOURCE.md beside it (the shared bones' BodyParts3D notice, CC BY-SA:
+// data derived from them carries it). Empty when there is none.
+std::string SourceAttribution(const std::string& file) {
+  std::ifstream in(std::filesystem::path(file).parent_path() / "SOURCE.md");
+  for (std::string line; std::getline(in, line);) {
+    const size_t c = line.find("Copyright");
+    if (c == std::string::npos) continue;
+    const size_t a = line.rfind('"', c), b = line.find('"', c);
+    if (a != std::string::npos && b != std::string::npos) return line.substr(a + 1, b - a - 1);
+  }
+  return "";
 }
 
 nlohmann::json QualityJson(const geometry::QualityReport& q) {
@@ -114,8 +130,50 @@ int CmdMesh(const MeshOptions& o) {
       std::printf("%s: %zu points\n", o.output.c_str(), pc.points.size());
       return kExitOk;
     }
+    if (o.action == "digitise") {
+      geometry::DigitiseOptions d;
+      d.points = o.points;
+      d.noise = o.noise.empty() ? 0.05e-3 : cli::Quantity("--noise", o.noise, dim::kLength);
+      d.outlier_percent = o.digitise_outliers_percent;
+      d.outlier_distance = cli::Quantity("--outlier-distance", o.outlier_distance, dim::kLength);
+      d.stylus_radius = cli::Quantity("--stylus", o.stylus, dim::kLength);
+      if (!o.missed_patch.empty())
+        d.missed_patch = cli::Quantity("--missed-patch", o.missed_patch, dim::kLength);
+      d.seed = o.seed;
+      if (!(d.points > 0) || d.noise < 0 || d.outlier_percent < 0 || d.outlier_percent > 100 ||
+          d.stylus_radius < 0 || d.missed_patch < 0)
+        throw InputError("command line", {}, "mjm mesh digitise",
+                         "--points must be positive; --noise, --stylus, --missed-patch not "
+                         "negative; --outliers a percentage");
+      geometry::DigitiseReport rep;
+      const geometry::PointCloud pc =
+          geometry::Digitise(geometry::ReadMesh(o.input, unit), d, &rep);
+      char header[320];
+      std::snprintf(header, sizeof header,
+                    "mjm mesh digitise %s: %d points, noise %.3g mm, %d outliers, stylus radius "
+                    "%.3g mm, seed %u; x y z in %s",
+                    std::filesystem::path(o.input).filename().string().c_str(), rep.kept,
+                    d.noise * 1e3, rep.outliers, d.stylus_radius * 1e3, o.seed,
+                    o.unit.empty() ? "m" : o.unit.c_str());
+      const std::string attribution = SourceAttribution(o.input);
+      const std::string full_header =
+          header + (attribution.empty() ? "" : "; geometry: " + attribution);
+      geometry::WritePointCloud(pc, o.output, unit, o.unit.empty() ? "m" : o.unit, full_header);
+      if (!attribution.empty()) std::printf("geometry: %s\n", attribution.c_str());
+      std::printf("%s: %d points (%d outliers); the stylus did not reach %.2f %% of the surface",
+                  o.output.c_str(), rep.kept, rep.outliers, 100 * rep.unreachable_area_share);
+      if (d.missed_patch > 0)
+        std::printf("; missed patch of radius %.3g mm at (%.4g, %.4g, %.4g) mm, %d samples",
+                    d.missed_patch * 1e3, rep.patch_centre.x() * 1e3, rep.patch_centre.y() * 1e3,
+                    rep.patch_centre.z() * 1e3, rep.in_patch);
+      std::printf("\n");
+      return kExitOk;
+    }
     if (o.action == "reconstruct") {
       const geometry::PointCloud pc = geometry::ReadPointCloud(o.input, unit);
+      if (!pc.note.empty() && !o.quiet) std::printf("%s: %s\n", o.input.c_str(), pc.note.c_str());
+      // a cloud that names its unit (IGES) gives the output's unit unless --unit says otherwise
+      const double out_unit = o.unit.empty() && pc.file_unit > 0 ? pc.file_unit : unit;
       geometry::ReconstructOptions ro;
       ro.method = geometry::ParseMethod(o.method);
       ro.outlier_percent = o.outliers_percent;
@@ -128,7 +186,7 @@ int CmdMesh(const MeshOptions& o) {
       geometry::ReconstructReport rep;
       const TriMesh m = geometry::Reconstruct(pc, ro, &rep);
       if (show) std::fprintf(stderr, "\n");
-      geometry::WriteMesh(m, o.output, unit);
+      geometry::WriteMesh(m, o.output, out_unit);
       const geometry::QualityReport q = geometry::CheckQuality(m, &pc.points);
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

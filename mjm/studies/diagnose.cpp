@@ -979,9 +979,8 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       // the torque is within 4 % of τ_c whenever the joint slides at more than a tenth of its
       // peak rate. Smaller makes the ODE stiff for an explicit integrator (near θ̇ = 0 the law is
       // a damper τ_c/ω_s: the stable step falls as 1/τ_c·ω_s); 0.1 rad/s when the rate is unknown.
-      const double peak_rate = joint_rate ? joint_rate(t["body1"].as<std::string>(),
-                                                       t["body2"].as<std::string>())
-                                          : 0.0;
+      const double peak_rate =
+          joint_rate ? joint_rate(t["body1"].as<std::string>(), t["body2"].as<std::string>()) : 0.0;
       const double omega_s = peak_rate > 0 ? 0.05 * peak_rate : 0.1;  // [rad/s]
       char two_digits[32];
       std::snprintf(two_digits, sizeof two_digits, "%.2g rad/s", omega_s);

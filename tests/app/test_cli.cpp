@@ -235,6 +235,45 @@ TEST(Cli, MeshSynthReconstructCheckProps) {
   EXPECT_EQ(Lines(o.err), 1);
 }
 
+// The digitiser and the IGES reader from the command line: a 20 mm sphere digitised into IGES
+// (mm, named in the file), reconstructed without --unit (the file's unit carries over to the
+// mesh), its volume against 4/3 π R³; a bad IGES file and an open mesh are one line and exit 2.
+TEST(Cli, MeshDigitiseWritesIgesThatReconstructReads) {
+  const fs::path sphere = Scratch("ball.stl"), cloud = Scratch("ball.igs"),
+                 mesh = Scratch("ball_rec.stl");
+  ASSERT_EQ(Mjm("mesh synth sphere:0.02 --mesh --edge 1mm --unit mm -o " + sphere.string()).code,
+            0);
+  const Result d =
+      Mjm("mesh digitise " + sphere.string() + " --unit mm --points 8000 -o " + cloud.string());
+  ASSERT_EQ(d.code, 0) << d.err;
+  EXPECT_NE(d.out.find("8000 points (40 outliers)"), std::string::npos) << d.out;
+  const Result r = Mjm("mesh reconstruct " + cloud.string() + " -o " + mesh.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("8000 IGES points in MM"), std::string::npos) << r.out;
+  const Result p = Mjm("mesh props " + mesh.string() + " --unit mm --density 1000kg/m^3 --json");
+  ASSERT_EQ(p.code, 0) << p.err;
+  const double V = 4.0 / 3 * M_PI * 0.02 * 0.02 * 0.02;
+  EXPECT_NEAR(nlohmann::json::parse(p.out)["volume_m3"].get<double>(), V, 0.01 * V);
+  // a cut-short file
+  std::string text = Slurp(cloud);
+  text.resize(text.size() / 2);
+  text.resize(text.rfind('\n') + 1);
+  const fs::path cut = Scratch("cut.igs");
+  std::ofstream(cut) << text;
+  const Result b = Mjm("mesh reconstruct " + cut.string() + " -o " + mesh.string());
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.err.find(cut.string() + ":" + std::to_string(Lines(text)) + ": no Terminate section"),
+            std::string::npos)
+      << b.err;
+  EXPECT_EQ(Lines(b.err), 1) << b.err;
+  const fs::path open = Scratch("open.off");
+  std::ofstream(open) << "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n";
+  const Result o = Mjm("mesh digitise " + open.string() + " -o " + cloud.string());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("the mesh is open"), std::string::npos) << o.err;
+  EXPECT_EQ(Lines(o.err), 1) << o.err;
+}
+
 TEST(Cli, VtkSeriesOfMeshesWithContactPressure) {
   const fs::path out = Scratch("vtk_run");
   const Result r = Mjm("run -q --vtk " + kExamples + "ball_contact.yaml -o " + out.string());

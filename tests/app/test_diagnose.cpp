@@ -322,7 +322,6 @@ TEST(Diagnose, HiddenSwayAndAxialSlideOfTheUlnaAreBothNamed) {
   ExpectGapClosed(j);
 }
 
-
 // A bar on a hinge-like bushing (soft about z) swung ±40° by a sine torque.
 const std::string kHinge = R"(mjm: 1
 name: hinge
@@ -378,8 +377,7 @@ TEST(Diagnose, HiddenJointFrictionIsNamedWithItsTorque) {
   const std::string& base = kHinge;
   const fs::path dir = Dir("friction");
   std::ofstream(dir / "baseline.yaml") << base;
-  ASSERT_EQ(Mjm("run -q " + (dir / "baseline.yaml").string() + " -o " +
-                    (dir / "baseline").string(),
+  ASSERT_EQ(Mjm("run -q " + (dir / "baseline.yaml").string() + " -o " + (dir / "baseline").string(),
                 dir / "baseline.log"),
             0)
       << Slurp(dir / "baseline.log");
@@ -628,8 +626,8 @@ TEST(Diagnose, HiddenLigamentDampingInTheHeadNeckModel) {
   }
   ASSERT_EQ(damped, 48);  // 8 levels × 6 ligament groups
   MakeMeasured(dir, truth, {{"hx", "head.x", 1e-3}, {"hz", "head.z", 1e-3}}, true, 6);
-  const auto j = Diagnose(dir, base,
-                          "--max-effects 1 --effects damping:ligament,mass:head,friction:C5C6.ry");
+  const auto j =
+      Diagnose(dir, base, "--max-effects 1 --effects damping:ligament,mass:head,friction:C5C6.ry");
   ASSERT_EQ(j["candidates"].size(), 3u);
   ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
   EXPECT_EQ(j["added"][0]["id"], "damping:ligament");

@@ -1,0 +1,284 @@
+// The simulated digitiser and the IGES point-cloud files (issue 22, part 1): each against a
+// closed form (a sphere's radius, a cup's areas) or against a file written by hand.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "geometry/digitise.hpp"
+#include "geometry/iges.hpp"
+#include "geometry/mesh_io.hpp"
+#include "geometry/synthetic.hpp"
+
+namespace fs = std::filesystem;
+using namespace mjm;
+using namespace mjm::geometry;
+
+namespace {
+
+fs::path Scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("mjm_digitise_" + std::to_string(getpid()));
+  fs::create_directories(d);
+  return d / name;
+}
+
+// An IGES line: body (≤ 72 or ≤ 64 + pointer columns) padded, section letter, sequence.
+std::string Line(const std::string& body, char section, int seq) {
+  std::string l = body;
+  l.resize(72, ' ');
+  char tail[16];
+  std::snprintf(tail, sizeof tail, "%c%7d", section, seq);
+  return l + tail + "\n";
+}
+
+// A parameter-data line: 64 columns of data, the entry's D line in 66–72.
+std::string PLine(const std::string& data, int de, int seq) {
+  std::string l = data;
+  l.resize(64, ' ');
+  char ptr[16];
+  std::snprintf(ptr, sizeof ptr, " %7d", de);
+  return Line(l + ptr, 'P', seq);
+}
+
+std::string DEntry(int type, int p, int transform, int count, int seq) {
+  char l1[80], l2[80];
+  std::snprintf(l1, sizeof l1, "%8d%8d%8d%8d%8d%8d%8d%8d%8s", type, p, 0, 0, 0, 0, transform, 0,
+                "00000000");
+  std::snprintf(l2, sizeof l2, "%8d%8d%8d%8d%8d", type, 0, 0, count, 0);
+  return Line(l1, 'D', seq) + Line(l2, 'D', seq + 1);
+}
+
+// By hand: two points in cm (unit flag 3, named) at model scale 2 (real = model / 2), the
+// second moved by a transformation matrix (a quarter turn about z and a shift), one line entity
+// (110) to skip, D exponents.
+std::string HandWrittenIges() {
+  std::string f = Line("written by hand for mjm's tests", 'S', 1);
+  f += Line("1H,,1H;,4Htest,8Hhand.igs,4Htest,4Htest,32,38,6,308,15,4Htest,2.,3,2HCM,", 'G', 1);
+  f += Line("1,1.,15H20261218.000000,1.E-06,100.,,,11,0;", 'G', 2);
+  f += DEntry(116, 1, 0, 1, 1);  // D1: point
+  f += DEntry(124, 2, 0, 2, 3);  // D3: transformation matrix
+  f += DEntry(116, 4, 3, 1, 5);  // D5: point, transformed by D3
+  f += DEntry(110, 5, 0, 1, 7);  // D7: a line, skipped
+  f += PLine("116,2.,4.D0,-6.0E0,0;", 1, 1);
+  f += PLine("124,0.,-1.,0.,10.,1.,0.,0.,20.,", 3, 2);
+  f += PLine("0.,0.,1.,30.;", 3, 3);
+  f += PLine("116,2.,0.,0.,0;", 5, 4);
+  f += PLine("110,0.,0.,0.,1.,1.,1.;", 7, 5);
+  f += Line("S      1G      2D      8P      5", 'T', 1);
+  return f;
+}
+
+std::string ReadError(const fs::path& p) {
+  try {
+    ReadIgesPoints(p.string());
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Iges, AHandWrittenFileGivesItsPointsInMetres) {
+  const fs::path p = Scratch("hand.igs");
+  std::ofstream(p) << HandWrittenIges();
+  const IgesPoints r = ReadIgesPoints(p.string());
+  EXPECT_EQ(r.unit_name, "CM");
+  EXPECT_DOUBLE_EQ(r.metres_per_unit, 0.01);
+  ASSERT_EQ(r.points.size(), 2u);
+  // (2, 4, −6) model cm / scale 2 → (1, 2, −3) cm
+  EXPECT_NEAR((r.points[0] - Vec3(0.01, 0.02, -0.03)).norm(), 0, 1e-17);
+  // (2, 0, 0) turned a quarter about z → (0, 2, 0), shifted by (10, 20, 30) → (10, 22, 30) model
+  // cm → (5, 11, 15) cm
+  EXPECT_NEAR((r.points[1] - Vec3(0.05, 0.11, 0.15)).norm(), 0, 1e-16);
+  ASSERT_EQ(r.skipped.size(), 1u);
+  EXPECT_EQ(r.skipped.at(110), 1);
+  // and as a point cloud, with the note the reconstruction prints
+  const PointCloud pc = ReadPointCloud(p.string(), 1.0);
+  EXPECT_EQ(pc.points.size(), 2u);
+  EXPECT_DOUBLE_EQ(pc.file_unit, 0.01);
+  EXPECT_EQ(pc.note, "2 IGES points in CM; skipped 1 entity of type 110");
+}
+
+TEST(Iges, WrittenPointsReadBackExactly) {
+  // coordinates of every magnitude and sign; each is written with 17 digits in mm and read
+  // back as the same double in mm, so the file holds the points exactly
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 200; ++i) {
+    const double a = std::sin(1.7 * i) * std::pow(10.0, i % 7 - 4);
+    pts.emplace_back(a, -0.3 * a + 1e-3 * i, std::cos(0.3 * i) * 0.25);
+  }
+  pts.emplace_back(0, 0, 0);
+  const fs::path p = Scratch("round.igs");
+  WriteIgesPoints(pts, p.string(), "MM", std::string(150, 'x'));  // a Start section of 3 lines
+  std::ifstream in(p);
+  int lines = 0;
+  for (std::string l; std::getline(in, l); ++lines) ASSERT_EQ(l.size(), 80u) << l;
+  const IgesPoints r = ReadIgesPoints(p.string());
+  EXPECT_EQ(r.unit_name, "MM");
+  ASSERT_EQ(r.points.size(), pts.size());
+  for (size_t i = 0; i < pts.size(); ++i)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(r.points[i][k], (pts[i][k] / 1e-3) * 1e-3) << i;
+  EXPECT_TRUE(r.skipped.empty());
+}
+
+TEST(Iges, BadFilesAreOneLineWithTheirLineNumber) {
+  const std::string good = HandWrittenIges();
+  struct Case {
+    std::string name, text, expect;
+  };
+  auto replace = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    const size_t at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  };
+  // the file's lines: S 1, G 2–3, D 4–11, P 12–16, T 17
+  const std::string s_line = Line("written by hand for mjm's tests", 'S', 1);
+  const std::string g2 = Line("1,1.,15H20261218.000000,1.E-06,100.,,,11,0;", 'G', 2);
+  std::string moved = good;  // the second G line after the D section: line 11
+  moved.erase(moved.find(g2), g2.size());
+  moved.insert(moved.find(PLine("116,2.,4.D0,-6.0E0,0;", 1, 1)), g2);
+  const std::vector<Case> cases = {
+      {"short", replace(s_line, "short line\n"),
+       ":1: the line has 10 characters; IGES lines have 80"},
+      {"letter", replace(s_line, Line("written by hand for mjm's tests", 'X', 1)),
+       ":1: column 73 is 'X'"},
+      {"order", moved, ":11: a 'G' line after the 'D' section"},
+      {"sequence", replace(g2, Line("1,1.,15H20261218.000000,1.E-06,100.,,,11,0;", 'G', 3)),
+       ":3: sequence number '      3', expected 2"},
+      {"number", replace(PLine("116,2.,0.,0.,0;", 5, 4), PLine("116,2.,zero,0.,0;", 5, 4)),
+       ":15: entity 116: 'zero' is not a number"},
+      {"pointer", replace(PLine("0.,0.,1.,30.;", 3, 3), PLine("0.,0.,1.,30.;", 5, 3)),
+       ":14: the parameter line points to entry"},
+      {"terminate", replace("S      1G      2D      8P      5", "S      1G      2D      8P      6"),
+       ":17: the Terminate section counts P lines as 'P      6'; the file has 5"},
+      {"cut", good.substr(0, good.rfind("S      1G")), ":16: no Terminate section"},
+      {"units", replace("3,2HCM,", "3,2HXX,"),
+       ":2: Global section: unit flag 3 names the unit 'XX'"},
+      {"matrix", replace(DEntry(116, 4, 3, 1, 5), DEntry(116, 4, 1, 1, 5)),
+       ":8: the transformation matrix pointer 1 is not a Transformation Matrix entity"},
+      {"binary", std::string(72, ' ') + "B      1\n", ":1: binary or compressed IGES"},
+      {"empty", "", ": the file is empty"},
+  };
+  for (const Case& c : cases) {
+    const fs::path p = Scratch("bad_" + c.name + ".igs");
+    std::ofstream(p) << c.text;
+    const std::string e = ReadError(p);
+    EXPECT_NE(e.find(p.string() + c.expect), std::string::npos) << c.name << ": " << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << c.name << ": " << e;
+  }
+}
+
+// An icosphere of 20 mm: every point within reach of the stylus (convex), the noise's spread
+// against the radius as σ, the outliers off the surface by their range.
+TEST(Digitise, ASphereGivesTheNoiseTheOutliersAndEveryPoint) {
+  const double R = 0.02, sigma = 0.05e-3;
+  const TriMesh sphere = Icosphere(5, R);  // 20480 faces: facet sag 0.0016 mm
+  DigitiseOptions o;
+  o.points = 20000;
+  o.noise = sigma;
+  o.outlier_percent = 1;
+  o.outlier_distance = 3e-3;
+  DigitiseReport rep;
+  const PointCloud pc = Digitise(sphere, o, &rep);
+  ASSERT_EQ(pc.points.size(), 20000u);
+  EXPECT_EQ(rep.kept, 20000);
+  EXPECT_EQ(rep.outliers, 200);
+  EXPECT_EQ(rep.unreachable, 0);
+  int lifted = 0;
+  double ss = 0;
+  int n = 0;
+  for (const Vec3& p : pc.points) {
+    const double d = p.norm() - R;
+    if (d > 0.4e-3) {  // an outlier: 0.6 … 3 mm out (plus the noise)
+      ++lifted;
+      EXPECT_LT(d, 3e-3 + 5 * sigma);
+      EXPECT_GT(d, 0.6e-3 - 5 * sigma);
+    } else {
+      ss += d * d, ++n;
+    }
+  }
+  EXPECT_EQ(lifted, 200);
+  // the radial part of isotropic noise has the per-coordinate σ (a facet's sag is 3 % of it):
+  // its estimate from 19 800 samples is within 1.5 %  (3 standard errors: 3/√(2n))
+  EXPECT_NEAR(std::sqrt(ss / n), sigma, 0.03 * sigma);
+  // the same seed, the same cloud; another seed, another
+  EXPECT_EQ(Digitise(sphere, o).points, pc.points);
+  o.seed = 2;
+  EXPECT_NE(Digitise(sphere, o).points, pc.points);
+}
+
+// A hemispherical cup (inner radius 10 mm, outer 15 mm, a flat rim): a ball of 12 mm cannot
+// touch the concave inside, one of 5 mm can. The share left out is the inside's area,
+// 2π r_i² / (2π r_i² + 2π r_o² + π (r_o² − r_i²)) = 200 / 775 = 25.8 %.
+TEST(Digitise, TheStylusLeavesOutWhatItsBallCannotReach) {
+  const TriMesh cup = HemisphericalCup(0.010, 0.015, 24);
+  DigitiseOptions o;
+  o.points = 10000;
+  o.noise = 0;
+  o.outlier_percent = 0;
+  o.stylus_radius = 0.012;
+  DigitiseReport big;
+  const PointCloud pc = Digitise(cup, o, &big);
+  EXPECT_NEAR(big.unreachable_area_share, 200.0 / 775.0, 0.012);  // 3 standard errors
+  for (const Vec3& p : pc.points)  // none on the inside (r = 10 mm, below the rim)
+    EXPECT_FALSE(p.z() < -1e-6 && p.norm() < 0.0105) << p.transpose();
+  o.stylus_radius = 0.005;
+  DigitiseReport small;
+  Digitise(cup, o, &small);
+  EXPECT_LT(small.unreachable_area_share, 0.005);
+}
+
+TEST(Digitise, AMissedPatchHasNoPoints) {
+  DigitiseOptions o;
+  o.points = 10000;
+  o.noise = 0;
+  o.outlier_percent = 0;
+  o.missed_patch = 0.006;
+  DigitiseReport rep;
+  const PointCloud pc = Digitise(Icosphere(4, 0.02), o, &rep);
+  EXPECT_NEAR(rep.patch_centre.norm(), 0.02, 1e-4);  // on the surface
+  // a cap of the sphere of chord 6 mm: area 2π R h, h = c²/(2R) → 4.5 % of the sphere
+  const double share = 0.006 * 0.006 / (2 * 0.02) / (2 * 0.02);
+  EXPECT_NEAR(rep.in_patch / static_cast<double>(rep.in_patch + rep.kept), share, 0.01);
+  for (const Vec3& p : pc.points) EXPECT_GE((p - rep.patch_centre).norm(), 0.006);
+}
+
+TEST(Digitise, AnOpenMeshIsRefused) {
+  TriMesh open = Icosphere(2, 0.02);
+  open.faces.pop_back();
+  open.source = "open.stl";
+  try {
+    Digitise(open, DigitiseOptions{});
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("open.stl: the mesh is open (3 border edges)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// The three formats hold the same cloud: to the 9 digits of .xyz (0.05 nm at 20 mm) and to the
+// single precision in which assimp keeps a .ply's vertices (2.4 nm at 20 mm: 2⁻²³ × 20 mm).
+TEST(Digitise, TheCloudFilesReadBackAsWritten) {
+  DigitiseOptions o;
+  o.points = 500;
+  const PointCloud pc = Digitise(Icosphere(3, 0.02), o);
+  for (const char* ext : {".xyz", ".ply", ".igs"}) {
+    const fs::path p = Scratch(std::string("cloud") + ext);
+    WritePointCloud(pc, p.string(), 1e-3, "mm", "test cloud");
+    const PointCloud back = ReadPointCloud(p.string(), 1e-3);
+    ASSERT_EQ(back.points.size(), pc.points.size()) << ext;
+    for (size_t i = 0; i < pc.points.size(); ++i)
+      EXPECT_LT((back.points[i] - pc.points[i]).norm(), std::string(ext) == ".ply" ? 4e-9 : 1e-10)
+          << ext << " " << i;
+  }
+  EXPECT_THROW(WritePointCloud(pc, Scratch("c.igs").string(), 0.0254 / 12, "hand", ""),
+               std::invalid_argument);
+}
