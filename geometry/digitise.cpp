@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <numeric>
 #include <random>
@@ -130,7 +131,8 @@ PointCloud Digitise(const TriMesh& mesh, const DigitiseOptions& o, DigitiseRepor
 
 void WritePointCloud(const PointCloud& cloud, const std::string& path, double unit,
                      const std::string& unit_name, const std::string& header) {
-  std::string ext = path.size() >= 4 ? path.substr(path.find_last_of('.') + 1) : "";
+  std::string ext = std::filesystem::path(path).extension().string();
+  if (!ext.empty()) ext.erase(0, 1);
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext == "igs" || ext == "iges") {
     std::string iges_unit = unit_name;

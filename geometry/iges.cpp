@@ -56,6 +56,7 @@ std::vector<Param> Params(const std::string& s, size_t i, char pd, char rd,
     size_t j = i;
     while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;
     if (j > i && j < s.size() && s[j] == 'H') {
+      if (j - i > 6) fail(i, "a string's length (" + s.substr(i, j - i) + "H) is too long");
       const size_t n = std::stoul(s.substr(i, j - i));
       if (j + 1 + n > s.size()) fail(i, "a string (" + std::to_string(n) + "H) runs past the end");
       p.text = s.substr(j + 1, n);

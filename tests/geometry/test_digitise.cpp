@@ -161,6 +161,8 @@ TEST(Iges, BadFilesAreOneLineWithTheirLineNumber) {
       {"cut", good.substr(0, good.rfind("S      1G")), ":16: no Terminate section"},
       {"units", replace("3,2HCM,", "3,2HXX,"),
        ":2: Global section: unit flag 3 names the unit 'XX'"},
+      {"string", replace("1H,,1H;,4Htest,8H", "1H,,1H;,44444444H"),
+       ":2: Global section: a string's length (44444444H) is too long"},
       {"matrix", replace(DEntry(116, 4, 3, 1, 5), DEntry(116, 4, 1, 1, 5)),
        ":8: the transformation matrix pointer 1 is not a Transformation Matrix entity"},
       {"binary", std::string(72, ' ') + "B      1\n", ":1: binary or compressed IGES"},
