@@ -476,7 +476,7 @@ Fit FitEffect(const Problem& pb, const YAML::Node& base, const Effect& e, Part p
     }
   }
   Eigen::LevenbergMarquardt<FitFunctor> lm(f);
-  lm.parameters.maxfev = 60;  // Jacobian evaluations: each is k + 1 simulations
+  lm.parameters.maxfev = 60;  // Jacobian evaluations: k simulations each besides the point
   lm.parameters.xtol = 1e-8;
   // done when a step reduces the sum of squares by less than this, relative: AICc (n ln RSS)
   // then moves by n·1e-6, under 0.01 for n ≤ 10⁴ samples, three decades below the selection's

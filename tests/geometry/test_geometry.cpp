@@ -273,7 +273,7 @@ TEST(MeshIo, BadInputSaysWhatIsWrong) {
             (dir / "cloud.las").string() + ": no such file");
   const std::string las = write("cloud.las", "x");
   EXPECT_EQ(err([&] { ReadPointCloud(las); }),
-            las + ": unknown point-cloud format '.las' (use .xyz, .txt, .csv, .ply or .off)");
+            las + ": unknown point-cloud format '.las' (use .xyz, .txt, .csv, .ply, .off or .igs)");
   // OFF is read by mjm itself (assimp aborted the process on a malformed OFF found by fuzzing)
   const std::string tri = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n";
   const std::string bad_index = write("bad_index.off", tri + "3 0 1 7\n");
