@@ -58,26 +58,46 @@ struct Abscissa {
   double factor = 1;
 };
 
-void MakeMeasured(const fs::path& dir, const std::string& truth, const std::vector<Noisy>& ch,
-                  bool give_sd, unsigned seed, const Abscissa* abscissa = nullptr) {
-  std::ofstream(dir / "truth.yaml") << truth;
-  ASSERT_EQ(Mjm("run -q " + (dir / "truth.yaml").string() + " -o " + (dir / "truth").string(),
-                dir / "truth.log"),
+// bodies.csv of a run: its column names and its rows.
+struct BodiesCsv {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  size_t Column(const std::string& name) const {
+    return std::find(names.begin(), names.end(), name) - names.begin();
+  }
+};
+
+// Runs the case text as dir/NAME.yaml into dir/NAME/ and reads its bodies.csv.
+BodiesCsv RunBodies(const fs::path& dir, const std::string& name, const std::string& text) {
+  std::ofstream(dir / (name + ".yaml")) << text;
+  BodiesCsv csv;
+  EXPECT_EQ(Mjm("run -q " + (dir / (name + ".yaml")).string() + " -o " + (dir / name).string(),
+                dir / (name + ".log")),
             0)
-      << Slurp(dir / "truth.log");
-  std::istringstream in(Slurp(dir / "truth" / "bodies.csv"));
+      << Slurp(dir / (name + ".log"));
+  std::istringstream in(Slurp(dir / name / "bodies.csv"));
   std::string line;
   std::getline(in, line);
-  std::vector<std::string> names;
   {
     std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) names.push_back(c);
+    for (std::string c; std::getline(ls, c, ',');) csv.names.push_back(c);
   }
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) v.push_back(std::stod(c));
+    csv.rows.push_back(std::move(v));
+  }
+  return csv;
+}
+
+void MakeMeasured(const fs::path& dir, const std::string& truth, const std::vector<Noisy>& ch,
+                  bool give_sd, unsigned seed, const Abscissa* abscissa = nullptr) {
+  const BodiesCsv run = RunBodies(dir, "truth", truth);
+  ASSERT_FALSE(run.rows.empty());
   std::vector<size_t> idx;
-  for (const auto& c : ch)
-    idx.push_back(std::find(names.begin(), names.end(), c.column) - names.begin());
-  const size_t ia =
-      abscissa ? std::find(names.begin(), names.end(), abscissa->model) - names.begin() : 0;
+  for (const auto& c : ch) idx.push_back(run.Column(c.column));
+  const size_t ia = abscissa ? run.Column(abscissa->model) : 0;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::ofstream out(dir / "measured.csv");
@@ -85,10 +105,7 @@ void MakeMeasured(const fs::path& dir, const std::string& truth, const std::vect
   out << (abscissa ? abscissa->column : "t");
   for (const auto& c : ch) out << "," << c.name;
   out << "\n";
-  while (std::getline(in, line)) {
-    std::vector<double> v;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) v.push_back(std::stod(c));
+  for (const std::vector<double>& v : run.rows) {
     out << (abscissa ? v[ia] / abscissa->factor : v[0]);
     for (size_t k = 0; k < ch.size(); ++k) out << "," << v[idx[k]] + ch[k].sd * gauss(rng);
     out << "\n";
@@ -376,29 +393,12 @@ loads:)";
 TEST(Diagnose, HiddenJointFrictionIsNamedWithItsTorque) {
   const std::string& base = kHinge;
   const fs::path dir = Dir("friction");
-  std::ofstream(dir / "baseline.yaml") << base;
-  ASSERT_EQ(Mjm("run -q " + (dir / "baseline.yaml").string() + " -o " + (dir / "baseline").string(),
-                dir / "baseline.log"),
-            0)
-      << Slurp(dir / "baseline.log");
-  std::istringstream csv(Slurp(dir / "baseline" / "bodies.csv"));
-  std::string line;
-  std::getline(csv, line);
-  size_t wz = 0;  // the bar's angular velocity about z (world; the ground does not move)
-  {
-    std::stringstream ls(line);
-    size_t i = 0;
-    for (std::string c; std::getline(ls, c, ','); ++i)
-      if (c == "bar.wz") wz = i;
-  }
-  ASSERT_GT(wz, 0u);
+  const BodiesCsv baseline = RunBodies(dir, "baseline", base);
+  const size_t wz = baseline.Column("bar.wz");  // about z (world; the ground does not move)
+  ASSERT_LT(wz, baseline.names.size());
+  ASSERT_FALSE(baseline.rows.empty());
   double peak = 0;
-  while (std::getline(csv, line)) {
-    std::stringstream ls(line);
-    std::string c;
-    for (size_t i = 0; i <= wz; ++i) std::getline(ls, c, ',');
-    peak = std::max(peak, std::abs(std::stod(c)));
-  }
+  for (const std::vector<double>& v : baseline.rows) peak = std::max(peak, std::abs(v[wz]));
   char slip[32];
   std::snprintf(slip, sizeof slip, "%.2g rad/s", 0.05 * peak);
   const std::string friction =
