@@ -17,8 +17,14 @@ namespace mjm::contact {
 
 using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 
+// The tree, and a collision object holding it that every Data's objects are copied from. FCL's
+// CollisionObject constructor recomputes the geometry's local AABB in place (BVHModel::
+// computeLocalAABB accumulates aabb_radius in the member itself), so constructing one per Data
+// would write the shared tree while other threads' computeAABB read that radius: a broad phase
+// with a wrong box, found as two threads' runs that differ. Copying the prototype writes nothing.
 struct ContactSurface::Tree {
   std::shared_ptr<Bvh> bvh;
+  fcl::CollisionObjectd prototype;
 };
 
 ContactSurface::ContactSurface(std::shared_ptr<const TriMesh> mesh)
@@ -31,7 +37,8 @@ ContactSurface::ContactSurface(std::shared_ptr<const TriMesh> mesh)
   bvh->beginModel();
   bvh->addSubModel(pts, tris);
   bvh->endModel();
-  tree_ = std::make_unique<const Tree>(Tree{std::move(bvh)});
+  fcl::CollisionObjectd prototype(bvh);  // the one computeLocalAABB of this tree
+  tree_ = std::make_unique<const Tree>(Tree{std::move(bvh), std::move(prototype)});
 }
 
 ContactSurface::~ContactSurface() = default;
@@ -45,20 +52,20 @@ struct MeshContact::Sample {
 // What an evaluation changes, sized once per Data: the pair's collision objects (their poses)
 // and broad phase, the search's stacks and stamps, the elements, and the per-vertex fields.
 struct MeshContact::Scratch final : ElementScratch {
-  // FCL's OBBRSS traversal only reads the trees, so the Datas of one Model share them.
+  // FCL's OBBRSS traversal only reads the trees, so the Datas of one Model share them; the
+  // objects are copies of the surfaces' prototypes (see ContactSurface::Tree).
   Scratch(const ContactSurface& a, const ContactSurface& b, size_t na, size_t nb)
       : surface_a(&a),
         surface_b(&b),
-        oa(std::make_unique<fcl::CollisionObjectd>(a.tree().bvh)),
-        ob(std::make_unique<fcl::CollisionObjectd>(b.tree().bvh)),
+        oa(std::make_unique<fcl::CollisionObjectd>(a.tree().prototype)),
+        ob(std::make_unique<fcl::CollisionObjectd>(b.tree().prototype)),
         stamp_a(na, 0),
         stamp_b(nb, 0),
         pressure_a(na, 0.0),
         pressure_b(nb, 0.0),
         depth_a(na, 0.0),
         depth_b(nb, 0.0) {
-    // made once: constructing a CollisionObject recomputes the mesh's local AABB (a pass over
-    // every vertex); per evaluation only the pose and the world AABB change
+    // made once per Data; per evaluation only the pose and the world AABB change
     manager.registerObject(oa.get());
     manager.registerObject(ob.get());
     manager.setup();

@@ -6,6 +6,7 @@
 // a = g(sin θ − μ cos θ)); the result independent of the order of the pair.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -587,11 +588,25 @@ TEST(MeshContact, OneModelRunsInTwoThreadsAsInOne) {
   double pressure_seen = 0;
   for (const auto& row : alone0.rows) pressure_seen = std::max(pressure_seen, row.back());
   ASSERT_GT(pressure_seen, 0) << "the ball must touch the slab";
+  // A third thread makes Datas of the Model all the while, as a study's workers do when they
+  // start: making one must not write anything the running ones read (FCL's CollisionObject
+  // constructor rewrote the shared tree's bounding radius in place; ContactSurface::Tree).
+  std::atomic<bool> running{true};
+  int made = 0;
+  std::thread maker([&] {
+    while (running.load()) {
+      Data d(shared);
+      ++made;
+    }
+  });
   Run both0, both1;
   std::thread t0([&] { both0 = run(0.0); });
   std::thread t1([&] { both1 = run(1.5); });
   t0.join();
   t1.join();
+  running = false;
+  maker.join();
+  EXPECT_GT(made, 10) << "the Datas must be made while the runs go";
   EXPECT_EQ(both0.rows, alone0.rows);  // exact: the same operations on the same numbers
   EXPECT_EQ(both1.rows, alone1.rows);
 }
