@@ -3,6 +3,9 @@
 // others) into its spec; its build makes the force element from the spec and the bodies.
 #include "mjm/case/tissue_types.hpp"
 
+#include <algorithm>
+#include <cctype>
+
 #include "mjm/case/units.hpp"
 #include "mjm/case/yaml_reader.hpp"
 #include "mjm/io/csv.hpp"
@@ -95,6 +98,61 @@ TissuePathSpec ParsePath(const YamlReader& r, const YAML::Node& n, TissueSpec& t
 // Dimension of the i-th polynomial coefficient (i ≥ 1): force per xⁱ.
 Dimension CoefficientDim(const Dimension& force, bool length_variable, int i) {
   return length_variable ? Dimension{force.M, force.L - i, force.T} : force;
+}
+
+// ---- The types' values for studies (spec_value.hpp), beside each parse: the key as the case
+// file gives it, the dimension and sign rule the parse reads it with, its place in the spec. ----
+
+using Keys = std::vector<std::string>;
+using Rule = SpecValue::Rule;
+
+// One key of keys naming one number: {key, dimension, rule, place}; the first that matches.
+struct Scalar {
+  const char* key;
+  Dimension dim;
+  Rule rule;
+  double* at;  // null: the spec does not hold it (an optional key not given)
+};
+SpecValue Match(const Keys& keys, std::initializer_list<Scalar> scalars) {
+  if (keys.size() != 1) return {};
+  for (const Scalar& c : scalars)
+    if (keys[0] == c.key && c.at) return {c.at, c.dim, c.rule};
+  return {};
+}
+double* Opt(std::optional<double>& v) {
+  return v ? &*v : nullptr;
+}
+
+// Entry i of a 6×6 matrix given as six diagonal values ("stiffness.4"), with the block's
+// dimension (translation, rotation); the matrix form {matrix: …} is not typed.
+SpecValue Diagonal(const Keys& keys, const char* key, Mat6& m, Dimension translation,
+                   Dimension rotation) {
+  if (keys.size() != 2 || keys[0] != key || keys[1].size() != 1 || keys[1][0] < '0' ||
+      keys[1][0] > '5')
+    return {};
+  const int i = keys[1][0] - '0';
+  return {&m(i, i), i < 3 ? translation : rotation, Rule::kAny};
+}
+
+// A law's numbers (ParseLaw): linear stiffness (one- or two-sided), polynomial coefficients,
+// Blankevoort's stiffness and transition strain; tables and Mattucci's curve are not typed.
+SpecValue LawValue(ForceLawSpec& l, const Keys& keys, Dimension force, bool length_variable) {
+  using K = ForceLawSpec::Kind;
+  if (keys.size() == 2 && keys[0] == "coefficients" && l.kind == K::kPolynomial &&
+      std::all_of(keys[1].begin(), keys[1].end(), ::isdigit) && !keys[1].empty()) {
+    const size_t i = std::stoul(keys[1]);
+    if (i >= l.coefficients.size()) return {};
+    return {&l.coefficients[i], CoefficientDim(force, length_variable, static_cast<int>(i) + 1)};
+  }
+  const bool linear2 = l.kind == K::kPolynomial && l.coefficients.size() == 1;  // two-sided
+  return Match(keys, {{"stiffness", CoefficientDim(force, length_variable, 1), Rule::kAny,
+                       l.kind == K::kLinearTension ? &l.stiffness
+                       : linear2                   ? &l.coefficients[0]
+                                                   : nullptr},
+                      {"stiffness", dim::kForce, Rule::kAny,
+                       l.kind == K::kBlankevoort ? &l.stiffness : nullptr},
+                      {"transition_strain", dim::kNone, Rule::kPositive,
+                       l.kind == K::kBlankevoort ? &l.transition_strain : nullptr}});
 }
 
 // A force law. `force` is the dimension of the law's output (force or torque);
@@ -334,6 +392,13 @@ void ParseSpringDashpot(const YamlReader& r, const YAML::Node& n, TissueSpec& t)
   t.params = s;
 }
 
+SpecValue SpringDashpotValue(TissueSpec& t, const Keys& k) {
+  auto& s = t.Params<SpringDashpotSpec>();
+  return Match(k, {{"stiffness", dim::kStiffness, Rule::kAny, &s.stiffness},
+                   {"damping", dim::kDamping, Rule::kAny, &s.damping},
+                   {"rest_length", dim::kLength, Rule::kAny, Opt(s.rest_length)}});
+}
+
 std::unique_ptr<ForceElement> BuildSpringDashpot(const TissueBuild& b) {
   const auto& s = b.tissue.Params<SpringDashpotSpec>();
   const double L0 = s.rest_length ? *s.rest_length
@@ -351,6 +416,12 @@ void ParseLinearBushing(const YamlReader& r, const YAML::Node& n, TissueSpec& t)
   s.stiffness = Stiffness6(r, r.Required(n, "stiffness", p), p, "stiffness");
   s.damping = Damping6(r, n, p);
   t.params = s;
+}
+
+SpecValue LinearBushingValue(TissueSpec& t, const Keys& k) {
+  auto& s = t.Params<LinearBushingSpec>();
+  if (SpecValue v = Diagonal(k, "stiffness", s.stiffness, dim::kStiffness, dim::kTorque)) return v;
+  return Diagonal(k, "damping", s.damping, dim::kDamping, dim::kRotDamping);
 }
 
 std::unique_ptr<ForceElement> BuildLinearBushing(const TissueBuild& b) {
@@ -384,6 +455,17 @@ void ParseLigament(const YamlReader& r, const YAML::Node& n, TissueSpec& t) {
     s.reference_pose_mark = MarkOf(n["reference_pose"]);
   }
   t.params = s;
+}
+
+SpecValue LigamentValue(TissueSpec& t, const Keys& k) {
+  auto& s = t.Params<LigamentSpec>();
+  if (!k.empty() && k[0] == "law")
+    return LawValue(s.law.law, Keys(k.begin() + 1, k.end()), dim::kForce,
+                    s.law.variable != LawVariable::kStrain);
+  return Match(k, {{"slack_length", dim::kLength, Rule::kPositive, Opt(s.slack_length)},
+                   {"reference_strain", dim::kNone, Rule::kAny, Opt(s.reference_strain)},
+                   {"reference_force", dim::kForce, Rule::kPositive, Opt(s.reference_force)},
+                   {"damping", dim::kDamping, Rule::kAny, &s.damping}});
 }
 
 // The path length at the ligament's reference pose (the initial pose if none is named).
@@ -450,6 +532,18 @@ void ParseNonlinearBushing(const YamlReader& r, const YAML::Node& n, TissueSpec&
   t.params = s;
 }
 
+SpecValue NonlinearBushingValue(TissueSpec& t, const Keys& k) {
+  auto& s = t.Params<NonlinearBushingSpec>();
+  static const char* kAxes[6] = {"x", "y", "z", "rx", "ry", "rz"};
+  if (k.size() >= 3 && k[0] == "axes")
+    for (int a = 0; a < 6; ++a)
+      if (k[1] == kAxes[a])
+        return LawValue(s.axis_laws[a], Keys(k.begin() + 2, k.end()),
+                        a < 3 ? dim::kForce : dim::kTorque, a < 3);
+  if (SpecValue v = Diagonal(k, "coupling", s.coupling, dim::kStiffness, dim::kTorque)) return v;
+  return Diagonal(k, "damping", s.damping, dim::kDamping, dim::kRotDamping);
+}
+
 std::unique_ptr<ForceElement> BuildNonlinearBushing(const TissueBuild& b) {
   const auto& s = b.tissue.Params<NonlinearBushingSpec>();
   std::array<ForceLawPtr, 6> laws;
@@ -491,6 +585,17 @@ void ParseJointLimit(const YamlReader& r, const YAML::Node& n, TissueSpec& t) {
   t.params = s;
 }
 
+SpecValue JointLimitValue(TissueSpec& t, const Keys& k) {
+  JointLimitParams& L = t.Params<JointLimitSpec>().limit;
+  return Match(k, {{"lower", dim::kNone, Rule::kAny, &L.theta_lo},
+                   {"upper", dim::kNone, Rule::kAny, &L.theta_hi},
+                   {"k_lower", dim::kTorque, Rule::kAny, &L.k1},
+                   {"rate_lower", dim::kNone, Rule::kAny, &L.k2},
+                   {"k_upper", dim::kTorque, Rule::kAny, &L.k3},
+                   {"rate_upper", dim::kNone, Rule::kAny, &L.k4},
+                   {"damping", dim::kRotDamping, Rule::kAny, &L.damping}});
+}
+
 // ---- joint_friction: τ = −τ_c tanh(θ̇/ω_s) − c θ̇ ----
 
 void ParseJointFriction(const YamlReader& r, const YAML::Node& n, TissueSpec& t) {
@@ -504,6 +609,13 @@ void ParseJointFriction(const YamlReader& r, const YAML::Node& n, TissueSpec& t)
   if (n["viscous"]) F.viscous = r.Quantity(n["viscous"], dim::kRotDamping, p, "viscous");
   if (!(F.viscous >= 0)) r.Fail(n["viscous"], p, "'viscous' must be >= 0");
   t.params = s;
+}
+
+SpecValue JointFrictionValue(TissueSpec& t, const Keys& k) {
+  JointFrictionParams& F = t.Params<JointFrictionSpec>().friction;
+  return Match(k, {{"torque", dim::kTorque, Rule::kNonNegative, &F.torque},
+                   {"slip_rate", dim::kAngularVelocity, Rule::kPositive, &F.slip_rate},
+                   {"viscous", dim::kRotDamping, Rule::kNonNegative, &F.viscous}});
 }
 
 // ---- muscle: Hill type (seeds 003, 004) ----
@@ -547,6 +659,23 @@ void ParseMuscle(const YamlReader& r, const YAML::Node& n, TissueSpec& t) {
   t.params = s;
 }
 
+SpecValue MuscleValue(TissueSpec& t, const Keys& k) {
+  MuscleParams& m = t.Params<MuscleSpec>().muscle;
+  return Match(k, {{"max_force", dim::kForce, Rule::kPositive, &m.max_force},
+                   {"optimal_length", dim::kLength, Rule::kPositive,
+                    m.optimal_length_initial ? nullptr : &m.optimal_length},
+                   {"tendon_slack", dim::kLength, Rule::kAny, &m.tendon_slack},
+                   {"max_velocity", dim::kNone, Rule::kPositive, &m.max_velocity},
+                   {"pe_area", Dimension{0, 2, 0}, Rule::kAny, &m.pe_area},
+                   {"tendon_strain", dim::kNone, Rule::kPositive, &m.tendon_strain_at_fmax},
+                   {"tau_act", dim::kTime, Rule::kPositive, &m.tau_act},
+                   {"tau_deact", dim::kTime, Rule::kPositive, &m.tau_deact},
+                   {"min_activation", dim::kNone, Rule::kAny, &m.min_activation},
+                   {"fiber_damping", dim::kNone, Rule::kPositive, &m.fiber_damping},
+                   {"srs_gamma", dim::kNone, Rule::kPositive, &m.srs_gamma},
+                   {"initial_activation", dim::kNone, Rule::kAny, &m.initial_activation}});
+}
+
 std::unique_ptr<ForceElement> BuildMuscle(const TissueBuild& b) {
   const auto& s = b.tissue.Params<MuscleSpec>();
   return std::make_unique<HillMuscle>(b.tissue.name, b.model, BuildPath(b, s.path), s.muscle,
@@ -578,6 +707,17 @@ void ParsePenaltyJoint(const YamlReader& r, const YAML::Node& n, TissueSpec& t) 
       if (n[k]) r.Fail(n[k], p, std::string("'") + k + "' is not used by a spherical joint");
   }
   t.params = s;
+}
+
+SpecValue PenaltyJointValue(TissueSpec& t, const Keys& k) {
+  auto& s = t.Params<PenaltyJointSpec>();
+  const bool axes = s.kind != PenaltyJoint::Kind::kSpherical;
+  return Match(k, {{"stiffness", dim::kStiffness, Rule::kPositive, &s.stiffness},
+                   {"damping", dim::kDamping, Rule::kAny, &s.damping},
+                   {"rotational_stiffness", dim::kTorque, Rule::kAny,
+                    axes ? &s.rotational_stiffness : nullptr},
+                   {"rotational_damping", dim::kRotDamping, Rule::kAny,
+                    axes ? &s.rotational_damping : nullptr}});
 }
 
 std::unique_ptr<ForceElement> BuildPenaltyJoint(const TissueBuild& b) {
@@ -625,14 +765,14 @@ std::vector<TissueType> MakeTypes() {
                    With(kPoints, {{"stiffness", "stiffness (N/m)", "k, required"},
                                   {"damping", "damping (N*s/m)", "c (0)"},
                                   {"rest_length", "length (m)", "L0 (the initial distance)"}}),
-                   ParseSpringDashpot, BuildSpringDashpot});
+                   ParseSpringDashpot, BuildSpringDashpot, SpringDashpotValue});
   types.push_back(
       {"bushing",
        "V = 1/2 u^T k u, f = k u + c du/dt, u = [d; theta] of frame2 in frame1 (seed 002 eq. 8)",
        With(kFrames, {{"stiffness", "6 diagonal entries or {matrix}",
                        "k: N/m, N/rad, N*m/rad blocks, symmetric positive semi-definite; required"},
                       kDamping6}),
-       ParseLinearBushing, BuildLinearBushing});
+       ParseLinearBushing, BuildLinearBushing, LinearBushingValue});
   types.push_back(
       {"ligament",
        "tension only: T = max(0, f(x) + c dL/dt) while x > 0, x the strain or deflection",
@@ -643,7 +783,7 @@ std::vector<TissueType> MakeTypes() {
                         {"reference_force", "force (N)", "L0 such that f = F at L_ref"},
                         {"reference_pose", "pose name", "where L_ref is taken (the initial pose)"},
                         {"damping", "damping (N*s/m)", "c (0)"}}),
-       ParseLigament, BuildLigament});
+       ParseLigament, BuildLigament, LigamentValue});
   types.push_back(
       {"nonlinear_bushing",
        "f_i = law_i(u_i) + (k_c u)_i + (c du/dt)_i, V = sum of the laws' integrals + 1/2 u^T k_c u",
@@ -651,7 +791,7 @@ std::vector<TissueType> MakeTypes() {
             {{"axes", "{x, y, z, rx, ry, rz: force law}", "two-sided laws; a missing axis is free"},
              {"coupling", "6 diagonal entries or {matrix}", "k_c, as a bushing's stiffness (zero)"},
              kDamping6}),
-       ParseNonlinearBushing, BuildNonlinearBushing});
+       ParseNonlinearBushing, BuildNonlinearBushing, NonlinearBushingValue});
   types.push_back(
       {"joint_limit",
        "tau = k_lower e^(-rate_lower (theta - lower)) - k_upper e^(-rate_upper (upper - theta)) - "
@@ -664,7 +804,8 @@ std::vector<TissueType> MakeTypes() {
                       {"k_upper", "torque (N*m)", "required"},
                       {"rate_upper", "number (1/rad)", "required"},
                       {"damping", "rotational damping (N*m*s/rad)", "c (0)"}}),
-       ParseJointLimit, BuildAboutAxis<JointLimit, JointLimitSpec, &JointLimitSpec::limit>});
+       ParseJointLimit, BuildAboutAxis<JointLimit, JointLimitSpec, &JointLimitSpec::limit>,
+       JointLimitValue});
   types.push_back(
       {"joint_friction",
        "regularised Coulomb friction: tau = -tau_c tanh(omega/omega_s) - c omega about the axis",
@@ -673,7 +814,8 @@ std::vector<TissueType> MakeTypes() {
                       {"slip_rate", "angular velocity (rad/s)", "omega_s (0.1 rad/s)"},
                       {"viscous", "rotational damping (N*m*s/rad)", "c >= 0 (0)"}}),
        ParseJointFriction,
-       BuildAboutAxis<JointFriction, JointFrictionSpec, &JointFrictionSpec::friction>});
+       BuildAboutAxis<JointFriction, JointFrictionSpec, &JointFrictionSpec::friction>,
+       JointFrictionValue});
   types.push_back(
       {"muscle",
        "Hill type (seeds 003, 004): F_CE = F_max a f_L f_V, parallel elastic element, activation "
@@ -697,7 +839,7 @@ std::vector<TissueType> MakeTypes() {
              {"srs_gamma", "number", "short-range stiffness factor (23.4)"},
              {"initial_activation", "number", "a(0) (0.01)"},
              {"excitation", "time function", "u(t), clamped to [0, 1] (0)"}}),
-       ParseMuscle, BuildMuscle});
+       ParseMuscle, BuildMuscle, MuscleValue});
   types.push_back(
       {"joint",
        "penalty joint: a stiff spring-damper on the points' separation and, for revolute and "
@@ -715,7 +857,8 @@ std::vector<TissueType> MakeTypes() {
         {"damping", "damping (N*s/m)", "(0)"},
         {"rotational_damping", "rotational damping (N*m*s/rad)", "(0)"}},
        ParsePenaltyJoint,
-       BuildPenaltyJoint});
+       BuildPenaltyJoint,
+       PenaltyJointValue});
   return types;
 }
 

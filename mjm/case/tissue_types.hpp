@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mjm/case/case_spec.hpp"
+#include "mjm/case/spec_value.hpp"
 #include "tissues/penalty_joint.hpp"
 
 namespace YAML {
@@ -125,6 +126,10 @@ struct TissueType {
   void (*parse)(const YamlReader& r, const YAML::Node& n, TissueSpec& t);
   // Throws std::invalid_argument (the compiler adds the element's place) or InputError.
   std::unique_ptr<ForceElement> (*build)(const TissueBuild& b);
+  // The spec's number at keys below the element ("damping", "stiffness.4", "law.stiffness"),
+  // with the dimension and sign rule `parse` reads it with, for a study to set (spec_value.hpp);
+  // empty when the keys name no number the spec holds as given. Null: the type has none.
+  SpecValue (*value)(TissueSpec& t, const std::vector<std::string>& keys) = nullptr;
 
   std::vector<std::string> Keys() const;  // name, type, then the fields' keys
 };

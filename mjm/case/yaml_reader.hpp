@@ -121,14 +121,19 @@ class YamlReader {
 
   double QuantityText(const YAML::Node& n, const std::string& text, const Dimension& expected,
                       const std::string& path, const std::string& key) const {
+    return QuantityText(MarkOf(n), text, expected, path, key);
+  }
+  // The same for a text placed at mark (a value a study sets: spec_value.hpp).
+  double QuantityText(Mark mark, const std::string& text, const Dimension& expected,
+                      const std::string& path, const std::string& key) const {
     std::string err;
     auto q = ParseQuantity(text, err);
-    if (!q) Fail(n, path, "'" + key + "': " + err);
+    if (!q) throw InputError(file_, mark, path, "'" + key + "': " + err);
     if (q->has_unit && q->dimension != expected) {
       // a bare number is SI; a unit of the wrong kind is an error naming both
-      Fail(n, path,
-           "'" + key + "' expects " + DimensionName(expected) + ", but '" + text + "' is " +
-               DimensionName(q->dimension));
+      throw InputError(file_, mark, path,
+                       "'" + key + "' expects " + DimensionName(expected) + ", but '" + text +
+                           "' is " + DimensionName(q->dimension));
     }
     return q->value;
   }
@@ -136,9 +141,11 @@ class YamlReader {
   double Positive(const YAML::Node& n, const Dimension& d, const std::string& path,
                   const std::string& key) const {
     const double v = Quantity(n, d, path, key);
-    if (!(v > 0))
-      Fail(n, path, "'" + key + "' must be positive, got '" + n.as<std::string>() + "'");
+    if (!(v > 0)) Fail(n, path, PositiveMessage(key, n.as<std::string>()));
     return v;
+  }
+  static std::string PositiveMessage(const std::string& key, const std::string& text) {
+    return "'" + key + "' must be positive, got '" + text + "'";
   }
 
   // [x, y, z] with a unit per entry, or "x y z unit".

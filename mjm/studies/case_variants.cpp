@@ -4,10 +4,14 @@
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
+#include <optional>
 #include <vector>
 
 #include "mjm/case/case_spec.hpp"
+#include "mjm/case/spec_value.hpp"
 #include "mjm/case/surface_cache.hpp"
+#include "mjm/case/yaml_reader.hpp"
 #include "mjm/core/input_error.hpp"
 #include "mjm/core/stability.hpp"
 
@@ -114,29 +118,113 @@ std::string ReplaceScalars(const std::string& text,
   return out;
 }
 
+namespace {
+// A parsed variant compiled, stability-checked and run (throws InputError and the sinks' errors).
+YamlRun RunSpec(const CaseSpec& cs, const std::function<SampleSink&(const Model&)>& sink,
+                const std::atomic<bool>* stop, SurfaceCache* surfaces) {
+  YamlRun r;
+  if (cs.surrogate.present) return {"refused", "a surrogate case is not run in time", {}};
+  const Model model = Compile(cs, surfaces);
+  std::vector<std::string> warnings;
+  CheckStability(cs, model, warnings);
+  Data data(model);
+  RunControl control;
+  control.stop = stop;
+  r.result = Simulate(model, data, sink(model), control);
+  r.status = r.result.status;
+  r.message = r.result.message;
+  return r;
+}
+
+std::string Emit(const YAML::Node& root) {
+  YAML::Emitter emit;
+  emit << root;
+  return emit.c_str();
+}
+}  // namespace
+
 YamlRun RunVariant(const YAML::Node& root, const std::string& label, const std::string& base_dir,
                    const std::function<SampleSink&(const Model&)>& sink,
                    const std::atomic<bool>* stop, SurfaceCache* surfaces) {
-  YamlRun r;
-  YAML::Emitter emit;
-  emit << root;
   try {
-    const CaseSpec cs = ParseCaseString(emit.c_str(), label, base_dir);
-    if (cs.surrogate.present) return {"refused", "a surrogate case is not run in time", {}};
-    const Model model = Compile(cs, surfaces);
-    std::vector<std::string> warnings;
-    CheckStability(cs, model, warnings);
-    Data data(model);
-    RunControl control;
-    control.stop = stop;
-    r.result = Simulate(model, data, sink(model), control);
-    r.status = r.result.status;
-    r.message = r.result.message;
+    return RunSpec(ParseCaseString(Emit(root), label, base_dir), sink, stop, surfaces);
   } catch (const std::exception& e) {  // InputError and the sinks' own errors
-    r.status = "refused";
-    r.message = e.what();
+    return {"refused", e.what(), {}};
   }
-  return r;
+}
+
+struct BaseCase::Impl {
+  YAML::Node root;
+  std::optional<CaseSpec> spec;  // none: the base does not parse (the tree route says why)
+  // yaml-cpp's reads of one tree are not safe from several threads: every use of `root` by Run
+  // and Tree holds this
+  mutable std::mutex mutex;
+  // the typed value of each edit in spec, or false when one is not typed
+  bool Resolve(CaseSpec& spec, const std::vector<ValueEdit>& edits, std::vector<SpecValue>& values,
+               std::vector<Mark>& marks) const {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const ValueEdit& e : edits) {
+      const YAML::Node n = FindPath(root, e.path);
+      if (!n.IsDefined() || !n.IsScalar()) return false;
+      const SpecValue v = FindSpecValue(spec, e.path);
+      if (!v) return false;
+      values.push_back(v);
+      marks.push_back(MarkOf(n));
+    }
+    return true;
+  }
+};
+
+BaseCase::BaseCase(const YAML::Node& root, std::string base_dir)
+    : impl_(std::make_unique<Impl>()), base_dir_(std::move(base_dir)) {
+  impl_->root = YAML::Clone(root);
+  try {
+    impl_->spec = ParseCaseString(Emit(impl_->root), "base case", base_dir_);
+    if (impl_->spec->surrogate.present) impl_->spec.reset();  // the surrogate has its own runner
+  } catch (const std::exception&) {
+    impl_->spec.reset();
+  }
+}
+
+BaseCase::~BaseCase() = default;
+
+bool BaseCase::Typed(const std::vector<ValueEdit>& edits) const {
+  if (!impl_->spec) return false;
+  CaseSpec cs = *impl_->spec;
+  std::vector<SpecValue> values;
+  std::vector<Mark> marks;
+  return impl_->Resolve(cs, edits, values, marks);
+}
+
+std::string BaseCase::Tree(const std::vector<ValueEdit>& edits, YAML::Node& out) const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  out = YAML::Clone(impl_->root);
+  for (const ValueEdit& e : edits)
+    if (std::string err = SetPath(out, e.path, e.value); !err.empty()) return err;
+  return "";
+}
+
+YamlRun BaseCase::Run(const std::vector<ValueEdit>& edits, const std::string& label,
+                      const std::function<SampleSink&(const Model&)>& sink,
+                      const std::atomic<bool>* stop, SurfaceCache* surfaces) const {
+  try {
+    if (impl_->spec) {
+      CaseSpec cs = *impl_->spec;
+      std::vector<SpecValue> values;
+      std::vector<Mark> marks;
+      if (impl_->Resolve(cs, edits, values, marks)) {
+        cs.file = label;
+        for (size_t i = 0; i < edits.size(); ++i)
+          SetSpecValue(values[i], edits[i].value, label, marks[i], edits[i].path);
+        return RunSpec(cs, sink, stop, surfaces);
+      }
+    }
+    YAML::Node root;
+    if (std::string err = Tree(edits, root); !err.empty()) return {"refused", err, {}};
+    return RunVariant(root, label, base_dir_, sink, stop, surfaces);
+  } catch (const std::exception& e) {  // InputError and the sinks' own errors
+    return {"refused", e.what(), {}};
+  }
 }
 
 }  // namespace mjm::studies

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -39,6 +40,11 @@ std::string WithUnit(double v, const std::string& unit);
 std::string ReplaceScalars(const std::string& text,
                            std::vector<std::pair<size_t, std::string>> replacements);
 
+// A value a study sets at a dotted path of its case: "number [unit]".
+struct ValueEdit {
+  std::string path, value;
+};
+
 struct YamlRun {
   std::string status;  // completed | failed | interrupted | refused (parser, compiler, stability)
   std::string message;
@@ -50,5 +56,33 @@ struct YamlRun {
 YamlRun RunVariant(const YAML::Node& root, const std::string& label, const std::string& base_dir,
                    const std::function<SampleSink&(const Model&)>& sink,
                    const std::atomic<bool>* stop = nullptr, SurfaceCache* surfaces = nullptr);
+
+// A study's base case: its tree, and its spec parsed once from the tree. A variant is the base
+// with values set at dotted paths. When every path names a value the base case gives and the
+// spec holds typed (mjm/case/spec_value.hpp), they are set in a copy of the spec, which is
+// compiled; otherwise in a copy of the tree, which is parsed again (a key the base does not give,
+// a value the spec keeps in another form, a surrogate case). Both routes read the same text
+// with the same rules, so they make the same model bit for bit (tests/case/test_spec_value.cpp);
+// a refused value's message is placed at the base file's line on the typed route. One BaseCase
+// serves a study's threads.
+class BaseCase {
+ public:
+  BaseCase(const YAML::Node& root, std::string base_dir);
+  ~BaseCase();
+  // the variant run (label names it in messages), as RunVariant
+  YamlRun Run(const std::vector<ValueEdit>& edits, const std::string& label,
+              const std::function<SampleSink&(const Model&)>& sink,
+              const std::atomic<bool>* stop = nullptr, SurfaceCache* surfaces = nullptr) const;
+  // whether Run sets these edits in the spec (else in the tree)
+  bool Typed(const std::vector<ValueEdit>& edits) const;
+  // the variant's tree, a copy (for output): "" or what is wrong with an edit's path
+  std::string Tree(const std::vector<ValueEdit>& edits, YAML::Node& out) const;
+  const std::string& base_dir() const { return base_dir_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string base_dir_;
+};
 
 }  // namespace mjm::studies

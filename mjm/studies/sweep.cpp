@@ -82,11 +82,12 @@ double Statistic(const ColumnStats& s, const std::string& stat) {
   return s.last;  // final
 }
 
-// The base case, read once (ReadSpec has read it already), and the meshes and contact
-// surfaces its variants share.
+// The base case, read once (ReadSpec has read it already) and parsed once, and the meshes and
+// contact surfaces its variants share.
 struct Loaded {
-  YAML::Node root;
-  std::string base_dir;
+  explicit Loaded(const std::string& file)
+      : variants(YAML::LoadFile(file), fs::path(file).parent_path().string()) {}
+  studies::BaseCase variants;
   SurfaceCache surfaces;
 };
 
@@ -94,15 +95,13 @@ Result RunOne(const Spec& spec, Loaded& base, const std::vector<double>& values,
   Result r;
   r.outputs.assign(spec.outputs.size(), kNaN);
   const auto wall0 = std::chrono::steady_clock::now();
-  const YAML::Node root = YAML::Clone(base.root);
-  for (size_t p = 0; p < spec.parameters.size(); ++p) {
-    const std::string err = studies::SetPath(root, spec.parameters[p].path,
-                                             studies::WithUnit(values[p], spec.parameters[p].unit));
-    if (!err.empty()) return {"refused", err, r.outputs, 0};
-  }
+  std::vector<studies::ValueEdit> edits;
+  for (size_t p = 0; p < spec.parameters.size(); ++p)
+    edits.push_back(
+        {spec.parameters[p].path, studies::WithUnit(values[p], spec.parameters[p].unit)});
   std::unique_ptr<StatsSink> sink;
-  const studies::YamlRun run = studies::RunVariant(
-      root, spec.base_case + " (variant " + std::to_string(index) + ")", base.base_dir,
+  const studies::YamlRun run = base.variants.Run(
+      edits, spec.base_case + " (variant " + std::to_string(index) + ")",
       [&](const Model& model) -> SampleSink& {
         sink = std::make_unique<StatsSink>(model, spec.outputs);
         return *sink;
@@ -159,9 +158,7 @@ std::vector<std::vector<double>> Variants(const Spec& spec) {
 
 std::vector<Result> Run(const Spec& spec, const std::vector<std::vector<double>>& variants,
                         const std::vector<int>& which, int threads) {
-  Loaded base;
-  base.root = YAML::LoadFile(spec.base_case);
-  base.base_dir = fs::path(spec.base_case).parent_path().string();
+  Loaded base(spec.base_case);
   std::vector<Result> results(which.size());
   std::atomic<size_t> next{0};
   auto work = [&] {

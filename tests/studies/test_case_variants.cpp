@@ -5,10 +5,17 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <set>
 
 #include "mjm/case/case_spec.hpp"
+#include "mjm/case/spec_value.hpp"
 #include "mjm/case/surface_cache.hpp"
+#include "mjm/case/tissue_types.hpp"
+#include "mjm/core/dynamics.hpp"
 #include "mjm/studies/case_variants.hpp"
 #include "test_util.hpp"
 
@@ -101,4 +108,204 @@ TEST(SurfaceCache, AMeshIsKnownByEverythingThatMakesIt) {
   // contact surfaces: one per mesh of the cache
   EXPECT_EQ(cache.Contact(first), cache.Contact(first));
   EXPECT_EQ(cache.surfaces_built(), 1);
+}
+
+// ---- Typed variants (mjm/case/spec_value.hpp): a value set in a copy of the parsed spec makes
+// the model that the same text set in the case's tree and parsed again makes ----
+
+namespace {
+
+// Every scalar under node n, as dotted paths below prefix (list items by index).
+void ScalarPaths(const YAML::Node& n, const std::string& prefix, std::vector<std::string>& out) {
+  if (n.IsScalar()) {
+    out.push_back(prefix);
+  } else if (n.IsMap()) {
+    for (const auto& kv : n) ScalarPaths(kv.second, prefix + "." + kv.first.Scalar(), out);
+  } else if (n.IsSequence()) {
+    for (size_t i = 0; i < n.size(); ++i) ScalarPaths(n[i], prefix + "." + std::to_string(i), out);
+  }
+}
+
+// The model's derivative and every element output at its initial state.
+std::vector<double> InitialEvaluation(const Model& m) {
+  Data d(m);
+  Evaluate(m, d, 0.0, d.x, d.xdot);
+  std::vector<double> v(d.xdot.data(), d.xdot.data() + d.xdot.size());
+  v.insert(v.end(), d.element_out.begin(), d.element_out.end());
+  return v;
+}
+
+// What the case with one value set makes: the initial evaluation, or the refusal's message
+// after its place (the two routes place it differently).
+std::string Outcome(const CaseSpec& cs, SurfaceCache& surfaces, std::vector<double>& eval) {
+  try {
+    eval = InitialEvaluation(Compile(cs, &surfaces));
+    return "made";
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    return what.substr(what.rfind(": ") + 2);
+  }
+}
+
+}  // namespace
+
+// Every value of every element kind and key the cases give (the first of each kind, key and
+// case, numbers scaled by 1.25), set both ways: the same model, bit for bit. The typed table
+// (the tissue types' `value`, contacts, bodies' mass, gravity) is kept honest by the reader.
+TEST(BaseCase, EveryTypedValueOfTheCasesMakesTheModelItsTreeMakes) {
+  int typed = 0, cases = 0;
+  std::set<std::string> kinds;  // "ligament:law.stiffness", …
+  std::vector<std::filesystem::path> files = {MJM_TEST_DATA "/every_typed_value.yaml"};
+  for (const auto& f : std::filesystem::recursive_directory_iterator(MJM_SOURCE_DIR "/cases"))
+    if (f.path().extension() == ".yaml") files.push_back(f.path());
+  for (const std::filesystem::path& f : files) {
+    const std::string file = f.string(), dir = f.parent_path().string();
+    YAML::Node root;
+    CaseSpec base;
+    try {
+      root = YAML::LoadFile(file);
+      base = ParseCaseFile(file);
+    } catch (const std::exception&) {
+      continue;  // a sweep, measured or calibration file, not a case
+    }
+    if (base.surrogate.present) continue;
+    ++cases;
+    const studies::BaseCase variants(root, dir);
+    SurfaceCache surfaces;
+    std::set<std::string> seen;
+    for (const char* section : {"tissues", "bodies", "contacts", "gravity"}) {
+      const YAML::Node list = root[section];
+      if (!list || !list.IsSequence()) continue;
+      std::vector<std::string> paths;
+      if (std::string(section) == "gravity") {
+        ScalarPaths(list, "gravity", paths);
+      } else {
+        for (const YAML::Node& e : list)
+          if (e["name"]) ScalarPaths(e, std::string(section) + "." + e["name"].Scalar(), paths);
+      }
+      for (const std::string& path : paths) {
+        const YAML::Node node = studies::FindPath(root, path);
+        std::string text = node.Scalar();
+        char* end_of_number = nullptr;
+        const double x = std::strtod(text.c_str(), &end_of_number);
+        if (end_of_number == text.c_str() || !std::isfinite(x))
+          continue;  // a name, a file, a choice
+        const std::string end(end_of_number), value = studies::ExactNumber(1.25 * x) + end;
+        if (!variants.Typed({{path, value}})) continue;
+        // one of each element type and key per case
+        std::vector<std::string> tok = SplitPath(path);
+        std::string kind = section;  // a tissue by its type, gravity by its component
+        if (kind == "gravity") kind = path;
+        if (kind == "tissues")
+          for (const YAML::Node& e : list)
+            if (e["name"] && e["name"].Scalar() == tok[1]) kind = e["type"].Scalar();
+        for (size_t i = 2; i < tok.size(); ++i) kind += "." + tok[i];
+        if (!seen.insert(kind).second) continue;
+        kinds.insert(kind);
+        ++typed;
+        // the value scaled up, and negated (the reader's sign rules): refused while read on
+        // both routes, refused by the compiler with the same words, or the same model
+        for (const std::string& text : {value, studies::ExactNumber(-1.25 * x) + end}) {
+          std::vector<double> ea, eb;
+          std::string oa = "refused while read", ob = oa;
+          CaseSpec a = base;  // typed: the base's spec with the value set in it
+          const SpecValue v = FindSpecValue(a, path);
+          ASSERT_TRUE(v) << path;
+          try {
+            SetSpecValue(v, text, file, Mark{}, path);
+            oa = Outcome(a, surfaces, ea);
+          } catch (const InputError&) {
+          }
+          YAML::Node tree = YAML::Clone(root);  // the value set in the text, parsed again
+          ASSERT_EQ(studies::SetPath(tree, path, text), "");
+          YAML::Emitter emit;
+          emit << tree;
+          try {
+            ob = Outcome(ParseCaseString(emit.c_str(), file, dir), surfaces, eb);
+          } catch (const InputError&) {
+          }
+          EXPECT_EQ(oa, ob) << file << ": " << path << " = " << text;
+          EXPECT_EQ(ea, eb) << file << ": " << path << " = " << text;  // exact
+        }
+      }
+    }
+  }
+  EXPECT_GE(cases, 15);
+  // every key of every tissue type that the table types (tests/data/every_typed_value.yaml
+  // gives them all), and the cases' contacts, masses and gravity
+  std::vector<std::string> expected = {"bodies.mass",
+                                       "contacts.youngs_modulus",
+                                       "contacts.thickness",
+                                       "contacts.friction",
+                                       "gravity.2",
+                                       "ligament.law.coefficients.2",
+                                       "ligament.reference_force",
+                                       "ligament.reference_strain",
+                                       "ligament.slack_length",
+                                       "ligament.law.transition_strain",
+                                       "nonlinear_bushing.axes.x.stiffness",
+                                       "nonlinear_bushing.axes.rx.coefficients.1"};
+  for (const char* type : {"bushing", "nonlinear_bushing"})
+    for (const char* key : {"stiffness", "coupling", "damping"})
+      for (int i = 0; i < 6; ++i)
+        if (std::string(type) != "bushing" || std::string(key) != "coupling")
+          if (std::string(type) != "nonlinear_bushing" || std::string(key) != "stiffness")
+            expected.push_back(std::string(type) + "." + key + "." + std::to_string(i));
+  for (const char* type :
+       {"spring_dashpot", "ligament", "joint_limit", "joint_friction", "muscle", "joint"}) {
+    const TissueType* t = FindTissueType(type);
+    ASSERT_TRUE(t) << type;
+    for (const TissueField& f : t->fields)
+      if (f.value.find("length") != std::string::npos || f.value.find("(") != std::string::npos ||
+          f.value.rfind("number", 0) == 0 || f.value == "angle")
+        if (f.key.rfind("point", 0) != 0) expected.push_back(std::string(type) + "." + f.key);
+  }
+  for (const std::string& k : expected)
+    EXPECT_TRUE(kinds.count(k)) << k << " was not among the typed values tried";
+  EXPECT_GE(typed, 100);
+  std::string all;
+  for (const auto& k : kinds) all += " " + k;
+  std::printf("typed values tried (%d): %s\n", typed, all.c_str());
+}
+
+// A sweep variant of the hip contact case on the typed route runs as on the tree route, sample
+// for sample; a key the base does not give, or one the spec does not hold typed, takes the tree.
+TEST(BaseCase, AHipContactVariantRunsAsItsTreeDoes) {
+  const YAML::Node root = YAML::LoadFile(kHip);
+  const std::string dir = std::filesystem::path(kHip).parent_path().string();
+  const studies::BaseCase base(root, dir);
+  const std::vector<studies::ValueEdit> edits = {{"contacts.hip.youngs_modulus", "7.5 MPa"},
+                                                 {"contacts.hip.friction", "0.02"}};
+  ASSERT_TRUE(base.Typed(edits));
+  EXPECT_FALSE(base.Typed({{"settings.t_end", "0.3 s"}}));            // not typed
+  EXPECT_FALSE(base.Typed({{"contacts.hip.poisson_ratio", "0.4"}}));  // not in the case
+  auto run = [&](bool typed) {
+    std::unique_ptr<test::Recorder> rec;
+    auto sink = [&](const Model&) -> SampleSink& {
+      rec = std::make_unique<test::Recorder>(
+          [](const Model&, const Data& d) { return d.element_out; });
+      return *rec;
+    };
+    studies::YamlRun r;
+    if (typed) {
+      r = base.Run(edits, kHip, sink);
+    } else {
+      YAML::Node tree;
+      EXPECT_EQ(base.Tree(edits, tree), "");
+      r = studies::RunVariant(tree, kHip, dir, sink);
+    }
+    EXPECT_EQ(r.status, "completed") << r.message;
+    return rec ? rec->rows : std::vector<std::vector<double>>{};
+  };
+  const auto typed = run(true), tree = run(false);
+  ASSERT_GT(typed.size(), 10u);
+  EXPECT_EQ(typed, tree);  // exact
+  // a refused value is refused on either route with the reader's words
+  const studies::YamlRun bad = base.Run({{"contacts.hip.youngs_modulus", "-1 MPa"}}, kHip,
+                                        [](const Model&) -> SampleSink& { std::abort(); });
+  EXPECT_EQ(bad.status, "refused");
+  EXPECT_NE(bad.message.find("'contacts.hip.youngs_modulus' must be positive, got '-1 MPa'"),
+            std::string::npos)
+      << bad.message;
+  EXPECT_NE(bad.message.find("hip_contact.yaml:"), std::string::npos) << bad.message;
 }
