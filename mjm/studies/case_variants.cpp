@@ -178,6 +178,8 @@ struct BaseCase::Impl {
 BaseCase::BaseCase(const YAML::Node& root, std::string base_dir)
     : impl_(std::make_unique<Impl>()), base_dir_(std::move(base_dir)) {
   impl_->root = YAML::Clone(root);
+  const YAML::Node& r = impl_->root;
+  surrogate_ = r.IsMap() && r["surrogate"].IsDefined();
   try {
     impl_->spec = ParseCaseString(Emit(impl_->root), "base case", base_dir_);
     if (impl_->spec->surrogate.present) impl_->spec.reset();  // the surrogate has its own runner

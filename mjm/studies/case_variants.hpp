@@ -78,11 +78,13 @@ class BaseCase {
   // the variant's tree, a copy (for output): "" or what is wrong with an edit's path
   std::string Tree(const std::vector<ValueEdit>& edits, YAML::Node& out) const;
   const std::string& base_dir() const { return base_dir_; }
+  bool surrogate() const { return surrogate_; }  // a `surrogate:` case (not run in time)
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string base_dir_;
+  bool surrogate_ = false;
 };
 
 }  // namespace mjm::studies

@@ -147,11 +147,22 @@ Series SurrogateSeries(const Problem& pb, const YAML::Node& root) {
   return out;
 }
 
-Series RunSeries(const Problem& pb, const YAML::Node& root) {
-  if (root["surrogate"]) return SurrogateSeries(pb, root);
+// The base with edits, run (a surrogate: swept from its tree).
+Series RunSeries(const Problem& pb, const studies::BaseCase& base,
+                 const std::vector<studies::ValueEdit>& edits) {
+  if (base.surrogate()) {
+    YAML::Node root;
+    if (const std::string err = base.Tree(edits, root); !err.empty()) {
+      Series out;
+      out.status = "refused";
+      out.message = err;
+      return out;
+    }
+    return SurrogateSeries(pb, root);
+  }
   std::unique_ptr<SeriesSink> sink;
-  const studies::YamlRun run = studies::RunVariant(
-      root, pb.label, pb.base_dir,
+  const studies::YamlRun run = base.Run(
+      edits, pb.label,
       [&](const Model& model) -> SampleSink& {
         sink = std::make_unique<SeriesSink>(model, pb.columns);
         return *sink;
@@ -167,9 +178,10 @@ Series RunSeries(const Problem& pb, const YAML::Node& root) {
   return out;
 }
 
-Prediction Predict(const Problem& pb, const YAML::Node& root) {
+Prediction Predict(const Problem& pb, const studies::BaseCase& base,
+                   const std::vector<studies::ValueEdit>& edits) {
   Prediction p;
-  const Series run = RunSeries(pb, root);
+  const Series run = RunSeries(pb, base, edits);
   p.status = run.status;
   p.message = run.message;
   const auto& ch = pb.measured->channels;
@@ -189,6 +201,11 @@ Prediction Predict(const Problem& pb, const YAML::Node& root) {
     }
   }
   return p;
+}
+
+// A case tree as it is (parsed for this one run).
+Prediction Predict(const Problem& pb, const YAML::Node& root) {
+  return Predict(pb, studies::BaseCase(root, pb.base_dir), {});
 }
 
 // The baseline's peak relative angular speed of every pair of bodies, from the bodies' world
@@ -411,7 +428,7 @@ struct Fit {
 // an adaptive integrator's tolerance keeps the difference quotient clean).
 struct FitFunctor : DynamicSizeLmFunctor {
   const Problem* pb;
-  const YAML::Node* base;
+  const studies::BaseCase* base;  // the case with the effect's structure, parsed once
   const Effect* effect;
   Part part;
   int fold;
@@ -430,10 +447,9 @@ struct FitFunctor : DynamicSizeLmFunctor {
     ++evaluations;
     std::vector<double> th(u.size());
     for (Eigen::Index i = 0; i < u.size(); ++i) th[i] = ToTheta(effect->parameters[i], u[i]);
-    const YAML::Node root = YAML::Clone(*base);
-    Eigen::VectorXd f = effect->apply(root, th).empty()
-                            ? Residuals(*pb->measured, Predict(*pb, root), part, fold)
-                            : Eigen::VectorXd::Constant(n_values, 1e3);
+    // a refused variant (a value out of its range, a path the case lacks) predicts NaN: 1e3 each
+    Eigen::VectorXd f =
+        Residuals(*pb->measured, Predict(*pb, *base, effect->values(th)), part, fold);
     if (recent.size() == 4) recent.erase(recent.begin());
     recent.emplace_back(u, f);
     return f;
@@ -459,8 +475,16 @@ Fit FitEffect(const Problem& pb, const YAML::Node& base, const Effect& e, Part p
               const std::vector<double>* start, int fold = -1) {
   Fit out;
   out.effect = &e;
-  const int n_fit = static_cast<int>(Residuals(*pb.measured, Predict(pb, base), part, fold).size());
-  FitFunctor f{{}, &pb, &base, &e, part, fold, n_fit, 0, {}};
+  // a structure that cannot be written leaves its values' paths out of the tree: every
+  // evaluation is then refused (residuals of 1e3)
+  YAML::Node tree = YAML::Clone(base);
+  if (e.structure) e.structure(tree);
+  const studies::BaseCase with_effect(tree, pb.base_dir);
+  int n_fit = 0;
+  for (size_t c = 0; c < pb.measured->channels.size(); ++c)
+    for (size_t i = 0; i < pb.measured->channels[c].t.size(); ++i)
+      n_fit += InPart(*pb.measured, c, i, part, fold) ? 1 : 0;
+  FitFunctor f{{}, &pb, &with_effect, &e, part, fold, n_fit, 0, {}};
   const int k = f.inputs();
   Eigen::VectorXd u(k);
   for (int i = 0; i < k; ++i)
@@ -572,19 +596,38 @@ Effect Combine(const std::vector<const Effect*>& added, const Effect& candidate)
   c.parameters.clear();
   for (const Effect* e : all)
     for (const auto& p : e->parameters) c.parameters.push_back(p);
-  c.apply = [all](YAML::Node root, const std::vector<double>& th) {
+  c.structure = [all](YAML::Node root) {
+    for (const Effect* e : all)
+      if (e->structure)
+        if (std::string err = e->structure(root); !err.empty()) return err;
+    return std::string();
+  };
+  c.values = [all](const std::vector<double>& th) {
+    std::vector<studies::ValueEdit> edits;
     size_t at = 0;
     for (const Effect* e : all) {
       const size_t n = e->parameters.size();
-      const std::string err =
-          e->apply(root, std::vector<double>(th.begin() + at, th.begin() + at + n));
-      if (!err.empty()) return err;
+      for (studies::ValueEdit& v :
+           e->values(std::vector<double>(th.begin() + at, th.begin() + at + n)))
+        edits.push_back(std::move(v));
       at += n;
     }
-    return std::string();
+    return edits;
   };
   return c;
 }
+
+}  // namespace
+
+std::string Apply(const Effect& e, YAML::Node root, const std::vector<double>& theta) {
+  if (e.structure)
+    if (std::string err = e.structure(root); !err.empty()) return err;
+  for (const studies::ValueEdit& v : e.values(theta))
+    if (std::string err = studies::SetPath(root, v.path, v.value); !err.empty()) return err;
+  return "";
+}
+
+namespace {
 
 // Parameters [from, to) of a fit with their uncertainties.
 nlohmann::json ParamsJson(const Fit& f, size_t from, size_t to) {
@@ -606,8 +649,8 @@ Effect OneValue(std::string id, std::string family, std::string meaning, Paramet
   e.family = std::move(family);
   e.meaning = std::move(meaning);
   e.parameters.push_back(p);
-  e.apply = [path, unit = p.unit](YAML::Node r, const std::vector<double>& th) {
-    return studies::SetPath(r, path, Q(th[0], unit));
+  e.values = [path, unit = p.unit](const std::vector<double>& th) {
+    return std::vector<studies::ValueEdit>{{path, Q(th[0], unit)}};
   };
   return e;
 }
@@ -627,12 +670,11 @@ void ReadParameters(const SpecReader& r, const YAML::Node& ps, Effect& ef) {
     ef.parameters.push_back(q);
   }
   const auto params = ef.parameters;
-  ef.apply = [params](YAML::Node root, const std::vector<double>& th) {
-    for (size_t i = 0; i < params.size(); ++i) {
-      const std::string err = studies::SetPath(root, params[i].name, Q(th[i], params[i].unit));
-      if (!err.empty()) return err;
-    }
-    return std::string();
+  ef.values = [params](const std::vector<double>& th) {
+    std::vector<studies::ValueEdit> edits;
+    for (size_t i = 0; i < params.size(); ++i)
+      edits.push_back({params[i].name, Q(th[i], params[i].unit)});
+    return edits;
   };
 }
 
@@ -801,8 +843,9 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       p.scan = 15;  // the path is flat in c_ϑ/c_s far from its working range
       e.parameters.push_back(p);
       const std::string key = k.key, unit = k.unit;
-      e.apply = [key, unit](YAML::Node r, const std::vector<double>& th) {
-        return studies::SetPath(r, "surrogate." + key, Q(std::pow(10.0, th[0]), unit));
+      e.values = [key, unit](const std::vector<double>& th) {
+        return std::vector<studies::ValueEdit>{
+            {"surrogate." + key, Q(std::pow(10.0, th[0]), unit)}};
       };
       out.push_back(e);
     }
@@ -843,13 +886,20 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
           std::isfinite(k_max) && k_max > 0 && m_max > 0 ? 4 * std::sqrt(k_max * m_max) : 1e3;
       e.parameters.push_back(
           {"damping", "N*s/m", 0.0, std::max(c_max, 2 * c_now), std::max(c_now, 0.01 * c_max)});
-      e.apply = [names](YAML::Node r, const std::vector<double>& th) {
+      // an element without damping gets the key (at zero) in the structure
+      e.structure = [names](YAML::Node r) {
         for (const std::string& n : names) {
-          const std::string err =
-              studies::SetPath(r, "tissues." + n + ".damping", Q(th[0], "N*s/m"));
-          if (!err.empty()) return err;
+          YAML::Node t = studies::FindPath(r, "tissues." + n);
+          if (!t.IsDefined()) return "no tissue '" + n + "'";
+          if (!t["damping"]) t["damping"] = "0 N*s/m";
         }
         return std::string();
+      };
+      e.values = [names](const std::vector<double>& th) {
+        std::vector<studies::ValueEdit> edits;
+        for (const std::string& n : names)
+          edits.push_back({"tissues." + n + ".damping", Q(th[0], "N*s/m")});
+        return edits;
       };
       out.push_back(e);
     }
@@ -869,15 +919,19 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
                       "' stiffens gradually as its collagen fibres straighten (Blankevoort "
                       "1991: k e^2/(4 e_l) up to 2 e_l), where the model has it linear from slack";
           e.parameters.push_back({"transition_strain", "", 0.002, 0.2, 0.03});
-          e.apply = [name, k](YAML::Node r, const std::vector<double>& th) {
+          e.structure = [name, k, start = e.parameters[0].initial](YAML::Node r) {
             YAML::Node lig = studies::FindPath(r, "tissues." + name);
             if (!lig.IsDefined()) return std::string("no ligament '" + name + "'");
             YAML::Node nl(YAML::NodeType::Map);
             nl["type"] = "blankevoort";
             nl["stiffness"] = Q(k, "N");
-            nl["transition_strain"] = studies::ExactNumber(th[0]);
+            nl["transition_strain"] = studies::ExactNumber(start);
             lig["law"] = nl;
             return std::string();
+          };
+          e.values = [name](const std::vector<double>& th) {
+            return std::vector<studies::ValueEdit>{
+                {"tissues." + name + ".law.transition_strain", studies::ExactNumber(th[0])}};
           };
           out.push_back(e);
         }
@@ -922,9 +976,10 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
         const double top = std::log10(kv[i]);
         e.parameters.push_back({"log10_stiffness", "", top - 7, top, top - 1, true});
         const std::string unit = rot ? "N*m/rad" : "N/m";
-        e.apply = [name, i, unit](YAML::Node r, const std::vector<double>& th) {
-          return studies::SetPath(r, "tissues." + name + ".stiffness." + std::to_string(i),
-                                  Q(std::pow(10.0, th[0]), unit));
+        e.values = [name, i, unit](const std::vector<double>& th) {
+          return std::vector<studies::ValueEdit>{
+              {"tissues." + name + ".stiffness." + std::to_string(i),
+               Q(std::pow(10.0, th[0]), unit)}};
         };
         out.push_back(e);
       }
@@ -998,12 +1053,17 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
         // one scan point per decade: a torque decades below the joint's moments does nothing,
         // and from there LM does not see the way up
         f.parameters.push_back({"log10_torque", "", -5.0, 2.0, -2.0, false, 7});
-        f.apply = [about_axis, name, a, slip](YAML::Node r, const std::vector<double>& th) {
-          YAML::Node fr = about_axis("friction_" + name + "_" + kRot[a], "joint_friction", a);
-          fr["torque"] = Q(std::pow(10.0, th[0]), "N*m");
+        const std::string friction = "friction_" + name + "_" + kRot[a];
+        f.structure = [about_axis, friction, a, slip](YAML::Node r) {
+          YAML::Node fr = about_axis(friction, "joint_friction", a);
+          fr["torque"] = Q(std::pow(10.0, -2.0), "N*m");
           fr["slip_rate"] = slip;
           r["tissues"].push_back(fr);
           return std::string();
+        };
+        f.values = [friction](const std::vector<double>& th) {
+          return std::vector<studies::ValueEdit>{
+              {"tissues." + friction + ".torque", Q(std::pow(10.0, th[0]), "N*m")}};
         };
         out.push_back(f);
         Effect e;
@@ -1014,17 +1074,25 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
                     " axis: 1 N*m at +-limit from the initial pose, rising as exp(rate * angle)";
         e.parameters.push_back({"limit", "rad", 0.5 * kPi / 180, 0.5 * kPi, 0.5, false});
         e.parameters.push_back({"log10_rate", "", 0.0, 2.5, 1.0, false});
-        e.apply = [about_axis, name, a](YAML::Node r, const std::vector<double>& th) {
-          YAML::Node lim = about_axis("limit_" + name + "_" + kRot[a], "joint_limit", a);
-          const std::string rate = studies::ExactNumber(std::pow(10.0, th[1]));
-          lim["lower"] = studies::ExactNumber(-th[0]);
-          lim["upper"] = studies::ExactNumber(th[0]);
+        const std::string limit = "limit_" + name + "_" + kRot[a];
+        e.structure = [about_axis, limit, a](YAML::Node r) {
+          YAML::Node lim = about_axis(limit, "joint_limit", a);
+          lim["lower"] = "-0.5";
+          lim["upper"] = "0.5";
           lim["k_lower"] = "1 N*m";
-          lim["rate_lower"] = rate;
+          lim["rate_lower"] = "10";
           lim["k_upper"] = "1 N*m";
-          lim["rate_upper"] = rate;
+          lim["rate_upper"] = "10";
           r["tissues"].push_back(lim);
           return std::string();
+        };
+        e.values = [limit](const std::vector<double>& th) {
+          const std::string t = "tissues." + limit + ".",
+                            rate = studies::ExactNumber(std::pow(10.0, th[1]));
+          return std::vector<studies::ValueEdit>{{t + "lower", studies::ExactNumber(-th[0])},
+                                                 {t + "upper", studies::ExactNumber(th[0])},
+                                                 {t + "rate_lower", rate},
+                                                 {t + "rate_upper", rate}};
         };
         out.push_back(e);
       }
@@ -1073,14 +1141,12 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       } else {
         e.parameters.push_back({"reference_strain_offset", "", -0.1, 0.1, 0.0});
       }
-      e.apply = [names, e0, key, lengths](YAML::Node r, const std::vector<double>& th) {
-        for (size_t i = 0; i < names.size(); ++i) {
-          const std::string v =
-              lengths ? Q(e0[i] + th[0], "m") : studies::ExactNumber(e0[i] + th[0]);
-          const std::string err = studies::SetPath(r, "tissues." + names[i] + "." + key, v);
-          if (!err.empty()) return err;
-        }
-        return std::string();
+      e.values = [names, e0, key, lengths](const std::vector<double>& th) {
+        std::vector<studies::ValueEdit> edits;
+        for (size_t i = 0; i < names.size(); ++i)
+          edits.push_back({"tissues." + names[i] + "." + key,
+                           lengths ? Q(e0[i] + th[0], "m") : studies::ExactNumber(e0[i] + th[0])});
+        return edits;
       };
       out.push_back(e);
     }
@@ -1115,15 +1181,20 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
                     "' press on each other (cartilage as a foundation of 10^log10_stiffness "
                     "Pa/m), where the model lets them pass through";
         e.parameters.push_back({"log10_stiffness", "", 6.0, 12.0, 9.0, false});
-        e.apply = [a, b](YAML::Node r, const std::vector<double>& th) {
+        const std::string contact = "contact_" + a + "_" + b;
+        e.structure = [a, b, contact](YAML::Node r) {
           YAML::Node c(YAML::NodeType::Map);
-          c["name"] = "contact_" + a + "_" + b;
+          c["name"] = contact;
           c["body1"] = a;
           c["body2"] = b;
           c["law"] = "penalty";
-          c["stiffness"] = Q(std::pow(10.0, th[0]), "N/m^3");
+          c["stiffness"] = Q(std::pow(10.0, 9.0), "N/m^3");
           r["contacts"].push_back(c);
           return std::string();
+        };
+        e.values = [contact](const std::vector<double>& th) {
+          return std::vector<studies::ValueEdit>{
+              {"contacts." + contact + ".stiffness", Q(std::pow(10.0, th[0]), "N/m^3")}};
         };
         out.push_back(e);
       }
@@ -1150,13 +1221,16 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
     e.family = "gravity";
     e.meaning = "the bodies' weight (along world -z) acts but the model has no gravity";
     e.parameters.push_back({"g", "m/s^2", 0.0, 20.0, 1.0});
-    e.apply = [](YAML::Node r, const std::vector<double>& th) {
+    e.structure = [](YAML::Node r) {
       YAML::Node g(YAML::NodeType::Sequence);
       g.push_back(0);
       g.push_back(0);
-      g.push_back(Q(-th[0], "m/s^2"));
+      g.push_back(Q(-1.0, "m/s^2"));
       r["gravity"] = g;
       return std::string();
+    };
+    e.values = [](const std::vector<double>& th) {
+      return std::vector<studies::ValueEdit>{{"gravity.2", Q(-th[0], "m/s^2")}};
     };
     out.push_back(e);
   }
@@ -1218,7 +1292,7 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
   if (refit) {  // the baseline's own free parameters first, on all the data
     const Fit f0 = FitEffect(pb, root, measured.refit, Part::kAll, nullptr);
     current = YAML::Clone(root);
-    measured.refit.apply(current, f0.theta);
+    Apply(measured.refit, current, f0.theta);
     added.push_back(&measured.refit);
     added_theta = f0.theta;
     now = Predict(pb, current);
@@ -1267,7 +1341,7 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
             fits[i] = FitEffect(pb, root, combined[i], Part::kFit, &starts[i]);
             // held-out error of the fitted candidate
             const YAML::Node trial = YAML::Clone(root);
-            combined[i].apply(trial, fits[i].theta);
+            Apply(combined[i], trial, fits[i].theta);
             const Prediction p = Predict(pb, trial);
             fits[i].heldout_rms = Rms(Residuals(measured, p, Part::kHeldOut));
             fits[i].all_rms = Rms(Residuals(measured, p, Part::kAll));
@@ -1282,7 +1356,7 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
             const int fold = static_cast<int>(c);
             const Fit fc = FitEffect(pb, root, combined[i], Part::kFit, &fits[i].theta, fold);
             const YAML::Node trial = YAML::Clone(root);
-            combined[i].apply(trial, fc.theta);
+            Apply(combined[i], trial, fc.theta);
             const Eigen::VectorXd r = Residuals(measured, Predict(pb, trial), Part::kHeldOut, fold);
             ss += r.squaredNorm();
             n += r.size();
@@ -1340,7 +1414,7 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
     const Effect& e = *todo[w];
     Fit final = FitEffect(pb, root, combined[w], Part::kAll, &best->theta);
     current = YAML::Clone(root);
-    combined[w].apply(current, final.theta);
+    Apply(combined[w], current, final.theta);
     added.push_back(&e);
     added_theta = final.theta;
     used.insert(e.id);

@@ -16,6 +16,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mjm/studies/case_variants.hpp"
+
 namespace mjm::diagnose {
 
 // One measured channel, resampled nowhere: the model is interpolated at the measured times.
@@ -56,10 +58,19 @@ struct Effect {
   std::string family;   // e.g. "viscous damping in a tissue group"
   std::string meaning;  // one sentence of physics
   std::vector<ParameterSpec> parameters;
-  // Writes the effect with parameter values theta (in each parameter's unit) into a case tree;
-  // returns "" or what is wrong.
-  std::function<std::string(YAML::Node root, const std::vector<double>& theta)> apply;
+  // What the effect adds to the case's structure (an element, a law of another kind), written
+  // into a case tree once before it is fitted, its values those of the parameters' start; null:
+  // nothing. Returns "" or what is wrong.
+  std::function<std::string(YAML::Node root)> structure;
+  // The values it sets for parameter values theta (each in its parameter's unit), at dotted
+  // paths of the tree with its structure: a fit sets them typed in the parsed case
+  // (studies::BaseCase) at each evaluation.
+  std::function<std::vector<studies::ValueEdit>(const std::vector<double>& theta)> values;
 };
+
+// The effect with parameter values theta written into a case tree (its structure, then its
+// values): "" or what is wrong.
+std::string Apply(const Effect& e, YAML::Node root, const std::vector<double>& theta);
 
 struct Measured {
   std::string file;
