@@ -17,19 +17,6 @@
 
 namespace mjm::studies {
 
-namespace {
-std::vector<std::string> Split(const std::string& s, char sep) {
-  std::vector<std::string> out(1);
-  for (char c : s) {
-    if (c == sep)
-      out.emplace_back();
-    else
-      out.back() += c;
-  }
-  return out;
-}
-}  // namespace
-
 YAML::Node PathChild(const YAML::Node& n, const std::string& tok) {
   if (n.IsMap()) {  // a missing key of a const map is a zombie node, which reset() refuses
     const YAML::Node c = n[tok];
@@ -49,7 +36,7 @@ YAML::Node PathChild(const YAML::Node& n, const std::string& tok) {
 YAML::Node FindPath(const YAML::Node& root, const std::string& path) {
   YAML::Node cur;
   cur.reset(root);
-  for (const std::string& tok : Split(path, '.')) {
+  for (const std::string& tok : SplitPath(path)) {
     if (!cur.IsDefined()) break;
     YAML::Node next = PathChild(cur, tok);
     cur.reset(next);
@@ -58,7 +45,7 @@ YAML::Node FindPath(const YAML::Node& root, const std::string& path) {
 }
 
 std::string SetPath(YAML::Node root, const std::string& path, const std::string& value) {
-  const std::vector<std::string> tok = Split(path, '.');
+  const std::vector<std::string> tok = SplitPath(path);
   YAML::Node cur;
   cur.reset(root);
   for (size_t i = 0; i + 1 < tok.size(); ++i) {
