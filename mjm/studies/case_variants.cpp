@@ -107,8 +107,8 @@ std::string ReplaceScalars(const std::string& text,
 
 namespace {
 // A parsed variant compiled, stability-checked and run (throws InputError and the sinks' errors).
-YamlRun RunSpec(const CaseSpec& cs, const std::function<SampleSink&(const Model&)>& sink,
-                const std::atomic<bool>* stop, SurfaceCache* surfaces) {
+YamlRun CompileAndRun(const CaseSpec& cs, const std::function<SampleSink&(const Model&)>& sink,
+                      const std::atomic<bool>* stop, SurfaceCache* surfaces) {
   YamlRun r;
   if (cs.surrogate.present) return {"refused", "a surrogate case is not run in time", {}};
   const Model model = Compile(cs, surfaces);
@@ -134,7 +134,16 @@ YamlRun RunVariant(const YAML::Node& root, const std::string& label, const std::
                    const std::function<SampleSink&(const Model&)>& sink,
                    const std::atomic<bool>* stop, SurfaceCache* surfaces) {
   try {
-    return RunSpec(ParseCaseString(Emit(root), label, base_dir), sink, stop, surfaces);
+    return CompileAndRun(ParseCaseString(Emit(root), label, base_dir), sink, stop, surfaces);
+  } catch (const std::exception& e) {  // InputError and the sinks' own errors
+    return {"refused", e.what(), {}};
+  }
+}
+
+YamlRun RunSpec(const CaseSpec& spec, const std::function<SampleSink&(const Model&)>& sink,
+                const std::atomic<bool>* stop, SurfaceCache* surfaces) {
+  try {
+    return CompileAndRun(spec, sink, stop, surfaces);
   } catch (const std::exception& e) {  // InputError and the sinks' own errors
     return {"refused", e.what(), {}};
   }
@@ -205,7 +214,7 @@ YamlRun BaseCase::Run(const std::vector<ValueEdit>& edits, const std::string& la
         cs.file = label;
         for (size_t i = 0; i < edits.size(); ++i)
           SetSpecValue(values[i], edits[i].value, label, marks[i], edits[i].path);
-        return RunSpec(cs, sink, stop, surfaces);
+        return CompileAndRun(cs, sink, stop, surfaces);
       }
     }
     YAML::Node root;

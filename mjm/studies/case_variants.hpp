@@ -17,7 +17,8 @@
 
 namespace mjm {
 class SurfaceCache;
-}
+struct CaseSpec;
+}  // namespace mjm
 
 namespace mjm::studies {
 
@@ -56,6 +57,10 @@ struct YamlRun {
 YamlRun RunVariant(const YAML::Node& root, const std::string& label, const std::string& base_dir,
                    const std::function<SampleSink&(const Model&)>& sink,
                    const std::atomic<bool>* stop = nullptr, SurfaceCache* surfaces = nullptr);
+
+// A parsed case (a study's variant set in the spec), as RunVariant.
+YamlRun RunSpec(const CaseSpec& spec, const std::function<SampleSink&(const Model&)>& sink,
+                const std::atomic<bool>* stop = nullptr, SurfaceCache* surfaces = nullptr);
 
 // A study's base case: its tree, and its spec parsed once from the tree. A variant is the base
 // with values set at dotted paths. When every path names a value the base case gives and the

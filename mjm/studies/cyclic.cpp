@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "mjm/case/tissue_types.hpp"
 #include "mjm/studies/case_variants.hpp"
 
 namespace mjm::studies::cyclic {
@@ -190,6 +191,36 @@ std::pair<double, double> Runner::Levels(const Position& q, double level) const 
                            : std::pair{level, level * cap_sup / cap_pro};
 }
 
+Runner::Runner(const YAML::Node& base, const Protocol& P, std::string label, std::string base_dir,
+               const Model& model, int b1, int b2, SurfaceCache* surfaces)
+    : base_(base),
+      P_(P),
+      label_(std::move(label)),
+      dir_(std::move(base_dir)),
+      model_(model),
+      b1_(b1),
+      b2_(b2),
+      surfaces_(surfaces) {
+  YAML::Node plain = YAML::Clone(base_);
+  plain.remove("cyclic");
+  YAML::Emitter emit;
+  emit << plain;
+  base_spec_ = ParseCaseString(emit.c_str(), label_, dir_);
+}
+
+std::vector<std::pair<double, double>> Runner::Bursts(double level, const std::vector<double>& sw,
+                                                      bool on, double t_end) const {
+  std::vector<std::pair<double, double>> pts;
+  pts.push_back({0, on ? level : 0});
+  for (double s : sw) {
+    pts.push_back({s, on ? level : 0});
+    on = !on;
+    pts.push_back({s + P_.ramp, on ? level : 0});
+  }
+  pts.push_back({std::max(t_end, sw.empty() ? 0.0 : sw.back() + P_.ramp) + 1, on ? level : 0});
+  return pts;
+}
+
 // The case with the bursts of the given switch times and t_end.
 YAML::Node Runner::Variant(std::pair<double, double> levels, const std::vector<double>& sw,
                            int first, double t_end, const std::string& name) const {
@@ -199,23 +230,14 @@ YAML::Node Runner::Variant(std::pair<double, double> levels, const std::vector<d
   root["settings"]["t_end"] = studies::WithUnit(t_end, "s");
   // group g (+1 supinators, −1 pronators) is on during movement k when Direction(k) == g
   for (int g : {1, -1}) {
-    const double level = g > 0 ? levels.first : levels.second;
     YAML::Node pts(YAML::NodeType::Sequence);
-    auto add = [&](double t, double u) {
+    for (const auto& [t, u] : Bursts(g > 0 ? levels.first : levels.second, sw, first == g, t_end)) {
       YAML::Node p(YAML::NodeType::Sequence);
       p.push_back(studies::WithUnit(t, "s"));
       p.push_back(studies::ExactNumber(u));
       p.SetStyle(YAML::EmitterStyle::Flow);
       pts.push_back(p);
-    };
-    bool on = first == g;
-    add(0, on ? level : 0);
-    for (double s : sw) {
-      add(s, on ? level : 0);
-      on = !on;
-      add(s + P_.ramp, on ? level : 0);
     }
-    add(std::max(t_end, sw.empty() ? 0.0 : sw.back() + P_.ramp) + 1, on ? level : 0);
     YAML::Node f;
     f["type"] = "table";
     f["points"] = pts;
@@ -225,22 +247,45 @@ YAML::Node Runner::Variant(std::pair<double, double> levels, const std::vector<d
   return root;
 }
 
+// As Variant, in the spec: the reader reads "t s" as t·1 and the exact number u as u, so the
+// table's doubles are the points' own.
+CaseSpec Runner::VariantSpec(std::pair<double, double> levels, const std::vector<double>& sw,
+                             int first, double t_end, const std::string& name) const {
+  CaseSpec cs = base_spec_;
+  cs.name = name;
+  cs.settings.t_end = t_end;
+  for (int g : {1, -1}) {
+    TimeFunctionSpec f;
+    f.kind = TimeFunctionSpec::Kind::kTable;
+    for (const auto& [t, u] : Bursts(g > 0 ? levels.first : levels.second, sw, first == g, t_end))
+      f.t.push_back(t + 0.0), f.y.push_back(u * 1.0);
+    f.label = "table(points)";
+    f.key = "excitation";
+    for (const std::string& m : g > 0 ? P_.supinators : P_.pronators)
+      for (TissueSpec& t : cs.tissues)
+        if (t.name == m) {
+          TimeFunctionSpec fm = f;
+          fm.element = t.path_text;
+          t.Params<MuscleSpec>().excitation = fm;
+        }
+  }
+  return cs;
+}
+
 // Runs a variant, stopping at the end of the movement in direction dir that started at
 // t_from once its burst has stopped at t_watch (t_watch < 0: to the end). Throws on a refused or
 // failed run.
-AngleProbe Runner::Run(const YAML::Node& root, double t_from, double t_watch, int dir) const {
+AngleProbe Runner::Run(const CaseSpec& variant, double t_from, double t_watch, int dir) const {
   AngleProbe probe(b1_, b2_, P_.axis);
   std::atomic<bool> stop{false};
   if (t_watch >= 0) probe.Watch(t_from, t_watch, dir, &stop);
-  const studies::YamlRun run = studies::RunVariant(
-      root, label_, dir_, [&](const Model&) -> SampleSink& { return probe; }, &stop, surfaces_);
+  const studies::YamlRun run = studies::RunSpec(
+      variant, [&](const Model&) -> SampleSink& { return probe; }, &stop, surfaces_);
   if (run.status == "refused" || run.status == "failed")
     throw std::runtime_error(run.status + ": " + run.message);
   return probe;
 }
 
-// Shooting: switch k is placed so that movement k reverses at its end of the range
-// (bracketed root of the overshoot by the Illinois method, to 0.01° or 10 µs).
 Tuned Runner::Tune(const Position& q, double level) const {
   Tuned T;
   const std::pair<double, double> levels = Levels(q, level);
@@ -253,7 +298,7 @@ Tuned Runner::Tune(const Position& q, double level) const {
     auto overshoot = [&](double s, double* t_rev) {
       std::vector<double> sw = T.switches;
       sw.push_back(s);
-      const AngleProbe p = Run(Variant(levels, sw, q.first, s + 1.0, "tune"), t0, s, d);
+      const AngleProbe p = Run(VariantSpec(levels, sw, q.first, s + 1.0, "tune"), t0, s, d);
       if (!p.found)  // no reversal: held at a limit
         return *t_rev = s + 1.0, 10.0;
       *t_rev = p.t_ext;

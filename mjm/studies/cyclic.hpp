@@ -131,16 +131,9 @@ inline int Direction(const Position& q, int k) {
 
 class Runner {
  public:
+  // base: the case's tree, with its `cyclic:` protocol (throws InputError when it does not parse)
   Runner(const YAML::Node& base, const Protocol& P, std::string label, std::string base_dir,
-         const Model& model, int b1, int b2, SurfaceCache* surfaces)
-      : base_(base),
-        P_(P),
-        label_(std::move(label)),
-        dir_(std::move(base_dir)),
-        model_(model),
-        b1_(b1),
-        b2_(b2),
-        surfaces_(surfaces) {}
+         const Model& model, int b1, int b2, SurfaceCache* surfaces);
 
   // Burst levels (supinators, pronators) at a position for the base level: with `balance`, the
   // stronger group's level is scaled down so that both groups' capacities Σ F_max |r| at the
@@ -148,14 +141,18 @@ class Runner {
   // needs equal torques both ways).
   std::pair<double, double> Levels(const Position& q, double level) const;
 
-  // The case with the bursts of the given switch times and t_end.
+  // The case with the bursts of the given switch times and t_end, as a tree (to write).
   YAML::Node Variant(std::pair<double, double> levels, const std::vector<double>& sw, int first,
                      double t_end, const std::string& name) const;
+  // The same case set in a copy of the base's parsed spec (the tuning's runs: no YAML written or
+  // read per run); the same model as Variant's tree parsed, bit for bit.
+  CaseSpec VariantSpec(std::pair<double, double> levels, const std::vector<double>& sw, int first,
+                       double t_end, const std::string& name) const;
 
   // Runs a variant, stopping at the end of the movement in direction dir that started at
   // t_from once its burst has stopped at t_watch (t_watch < 0: to the end). Throws on a refused or
   // failed run.
-  AngleProbe Run(const YAML::Node& root, double t_from, double t_watch, int dir) const;
+  AngleProbe Run(const CaseSpec& variant, double t_from, double t_watch, int dir) const;
 
   // Shooting: switch k is placed so that movement k reverses at its end of the range
   // (bracketed root of the overshoot by the Illinois method, to 0.01° or 10 µs).
@@ -164,7 +161,12 @@ class Runner {
   static std::string FormatAngle(double a);
 
  private:
+  // A group's excitation: (t [s], u) points of its bursts, on at the start when `on`.
+  std::vector<std::pair<double, double>> Bursts(double level, const std::vector<double>& sw,
+                                                bool on, double t_end) const;
+
   YAML::Node base_;
+  CaseSpec base_spec_;  // base_ without its protocol, parsed once
   const Protocol& P_;
   std::string label_, dir_;
   const Model& model_;

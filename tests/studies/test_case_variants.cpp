@@ -17,6 +17,7 @@
 #include "mjm/case/tissue_types.hpp"
 #include "mjm/core/dynamics.hpp"
 #include "mjm/studies/case_variants.hpp"
+#include "mjm/studies/cyclic.hpp"
 #include "test_util.hpp"
 
 using namespace mjm;
@@ -308,4 +309,41 @@ TEST(BaseCase, AHipContactVariantRunsAsItsTreeDoes) {
             std::string::npos)
       << bad.message;
   EXPECT_NE(bad.message.find("hip_contact.yaml:"), std::string::npos) << bad.message;
+}
+
+// The cyclic protocol's tuning runs its bursts set in the parsed spec (Runner::VariantSpec): the
+// same run, sample for sample, as the tree it writes for the tuned case (Runner::Variant).
+TEST(CyclicRunner, BurstsSetInTheSpecRunAsTheirTree) {
+  using namespace studies::cyclic;
+  const std::string file = MJM_SOURCE_DIR "/cases/forearm/cyclic_seed003.yaml";
+  const std::string dir = std::filesystem::path(file).parent_path().string();
+  const CaseSpec spec = ParseCaseFile(file);
+  const Model model = Compile(spec);
+  const YAML::Node root = LoadSpecFile(file, "the file");
+  const Protocol P = ReadProtocol(SpecReader(file), root["cyclic"], spec);
+  SurfaceCache surfaces;
+  const Runner runner(root, P, file, dir, model, model.FindBody(P.body1), model.FindBody(P.body2),
+                      &surfaces);
+  const Position& q = P.positions.at(0);
+  const auto levels = runner.Levels(q, 0.7);
+  const std::vector<double> sw = {0.06, 0.14};
+  const double t_end = 0.2;
+  auto record = [](std::unique_ptr<test::Recorder>& rec) {
+    return [&rec](const Model&) -> SampleSink& {
+      rec = std::make_unique<test::Recorder>(
+          [](const Model&, const Data& d) { return d.element_out; });
+      return *rec;
+    };
+  };
+  std::unique_ptr<test::Recorder> a, b;
+  const studies::YamlRun ra = studies::RunSpec(runner.VariantSpec(levels, sw, q.first, t_end, "v"),
+                                               record(a), nullptr, &surfaces);
+  const studies::YamlRun rb = studies::RunVariant(runner.Variant(levels, sw, q.first, t_end, "v"),
+                                                  file, dir, record(b), nullptr, &surfaces);
+  ASSERT_EQ(ra.status, "completed") << ra.message;
+  ASSERT_EQ(rb.status, "completed") << rb.message;
+  ASSERT_GT(a->rows.size(), 100u);
+  EXPECT_EQ(a->rows, b->rows);  // exact
+  // the bursts act: the excited group's forces differ between the movements
+  EXPECT_NE(a->rows[50], a->rows[150]);
 }
