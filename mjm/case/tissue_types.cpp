@@ -135,9 +135,20 @@ SpecValue Diagonal(const Keys& keys, const char* key, Mat6& m, Dimension transla
 }
 
 // A law's numbers (ParseLaw): linear stiffness (one- or two-sided), polynomial coefficients,
-// Blankevoort's stiffness and transition strain; tables and Mattucci's curve are not typed.
+// Blankevoort's stiffness and transition strain, an inline table's points ("points.3.1": f of
+// the fourth point); Mattucci's curve is not typed.
 SpecValue LawValue(ForceLawSpec& l, const Keys& keys, Dimension force, bool length_variable) {
   using K = ForceLawSpec::Kind;
+  auto index = [](const std::string& k) {
+    return !k.empty() && std::all_of(k.begin(), k.end(), ::isdigit) ? std::stol(k) : -1L;
+  };
+  if (keys.size() == 3 && keys[0] == "points" && l.kind == K::kTable &&
+      (keys[2] == "0" || keys[2] == "1")) {
+    const long i = index(keys[1]);
+    if (i < 0 || i >= static_cast<long>(l.x.size())) return {};
+    return keys[2] == "0" ? SpecValue{&l.x[i], length_variable ? dim::kLength : dim::kNone}
+                          : SpecValue{&l.f[i], force};
+  }
   if (keys.size() == 2 && keys[0] == "coefficients" && l.kind == K::kPolynomial &&
       std::all_of(keys[1].begin(), keys[1].end(), ::isdigit) && !keys[1].empty()) {
     const size_t i = std::stoul(keys[1]);

@@ -245,10 +245,11 @@ double Interp(const std::vector<double>& xs, const std::vector<double>& ys, doub
 
 Curve SegmentCurve(const YAML::Node& seg_case, const Segment& s, double max_moment, int steps,
                    const std::string& label, const std::string& base_dir, SurfaceCache& surfaces) {
-  YAML::Emitter emit;
-  emit << seg_case;
-  const CaseSpec cs = ParseCaseString(emit.c_str(), label, base_dir);
-  const Model model = Compile(cs, &surfaces);
+  return SegmentCurve(BaseCase(seg_case, base_dir).Build({}, label, &surfaces), s, max_moment,
+                      steps);
+}
+
+Curve SegmentCurve(const Model& model, const Segment& s, double max_moment, int steps) {
   LaxitySpec ls;
   ls.body = model.FindBody(s.loaded);
   ls.reference = model.FindBody(s.fixed);
@@ -330,9 +331,16 @@ std::vector<double> TautLengths(const YAML::Node& root, const JointSpec& j, cons
   return out;
 }
 
-void AddSlack(YAML::Node root, const SlackGroup& g, const std::vector<double>& base, double d) {
+// The group's slack lengths lengthened by d [m].
+std::vector<ValueEdit> Slack(const SlackGroup& g, const std::vector<double>& base, double d) {
+  std::vector<ValueEdit> edits;
   for (size_t i = 0; i < g.tissues.size(); ++i)
-    SetPath(root, "tissues." + g.tissues[i] + ".slack_length", WithUnit(base[i] + d, "m"));
+    edits.push_back({"tissues." + g.tissues[i] + ".slack_length", WithUnit(base[i] + d, "m")});
+  return edits;
+}
+
+void AddSlack(YAML::Node root, const SlackGroup& g, const std::vector<double>& base, double d) {
+  for (const ValueEdit& e : Slack(g, base, d)) SetPath(root, e.path, e.value);
 }
 
 // The least slack δ ∈ [0, max] for which the group carries at most share × M_target at the
@@ -345,11 +353,11 @@ double CalibrateSlack(YAML::Node root, const JointSpec& j, const SlackGroup& g,
   for (double& m : soft) m *= 1 - g.share;
   SetTableLaw(root, j.tissue, j.axis_name, j.theta, soft);
   const double m_end = g.side > 0 ? j.moment.back() : j.moment.front();
+  // the segment parsed once; each bisection step sets the slack lengths typed
+  const BaseCase segment(SegmentCase(root, j.seg, label), base_dir);
   auto reaches = [&](double d) {
-    YAML::Node r = YAML::Clone(root);
-    AddSlack(r, g, base, d);
-    const Curve c = SegmentCurve(SegmentCase(r, j.seg, label), j.seg, std::abs(m_end),
-                                 StepsFor(std::abs(m_end)), label, base_dir, surfaces);
+    const Curve c = SegmentCurve(segment.Build(Slack(g, base, d), label, &surfaces), j.seg,
+                                 std::abs(m_end), StepsFor(std::abs(m_end)));
     for (size_t k = 0; k < j.theta.size(); ++k)  // every target point on the group's side
       if (g.side * j.moment[k] >= kMinFitMoment &&
           g.side * Interp(c.moment, c.theta, j.moment[k]) < g.side * j.theta[k])
@@ -386,11 +394,18 @@ JointResult Calibrate(YAML::Node& root, const JointSpec& j, const std::string& l
   size_t i0 = 0;  // the point nearest θ = 0 stays put
   for (size_t i = 1; i < n; ++i)
     if (std::abs(j.theta[i]) < std::abs(j.theta[i0])) i0 = i;
+  // the segment with the law as a table, parsed once; each iteration sets the table's moments
+  // typed
+  YAML::Node with_table = YAML::Clone(root);
+  SetTableLaw(with_table, j.tissue, j.axis_name, j.theta, res.law);
+  const BaseCase segment(SegmentCase(with_table, j.seg, label), base_dir);
   for (int it = 0;; ++it) {
-    YAML::Node r = YAML::Clone(root);
-    SetTableLaw(r, j.tissue, j.axis_name, j.theta, res.law);
-    res.curve = SegmentCurve(SegmentCase(r, j.seg, label), j.seg, max_m, StepsFor(max_m), label,
-                             base_dir, surfaces);
+    std::vector<ValueEdit> law;
+    for (size_t i = 0; i < n; ++i)
+      law.push_back(
+          {"tissues." + j.tissue + ".axes." + j.axis_name + ".points." + std::to_string(i) + ".1",
+           WithUnit(res.law[i], "N*m")});
+    res.curve = SegmentCurve(segment.Build(law, label, &surfaces), j.seg, max_m, StepsFor(max_m));
     res.errors.push_back(JointError(j, res.curve));
     if (res.errors.back() < 0.1 * j.tolerance || it + 1 >= max_iterations) break;
     // M_segment(θ_i) from the curve sorted by rotation

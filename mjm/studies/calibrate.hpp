@@ -104,6 +104,8 @@ void SetTableLaw(YAML::Node root, const std::string& tissue, const std::string& 
 // The segment case's moment–rotation by a laxity test to ±max_moment in `steps` steps.
 Curve SegmentCurve(const YAML::Node& seg_case, const Segment& s, double max_moment, int steps,
                    const std::string& label, const std::string& base_dir, SurfaceCache& surfaces);
+// The same of the segment case compiled.
+Curve SegmentCurve(const Model& segment, const Segment& s, double max_moment, int steps);
 
 double MaxAbs(const std::vector<double>& v);
 

@@ -202,27 +202,40 @@ std::string BaseCase::Tree(const std::vector<ValueEdit>& edits, YAML::Node& out)
   return "";
 }
 
+bool BaseCase::TypedSpec(const std::vector<ValueEdit>& edits, const std::string& label,
+                         CaseSpec& cs) const {
+  if (!impl_->spec) return false;
+  cs = *impl_->spec;
+  std::vector<SpecValue> values;
+  std::vector<Mark> marks;
+  if (!impl_->Resolve(cs, edits, values, marks)) return false;
+  cs.file = label;
+  for (size_t i = 0; i < edits.size(); ++i)
+    SetSpecValue(values[i], edits[i].value, label, marks[i], edits[i].path);
+  return true;
+}
+
+Model BaseCase::Build(const std::vector<ValueEdit>& edits, const std::string& label,
+                      SurfaceCache* surfaces) const {
+  CaseSpec cs;
+  if (TypedSpec(edits, label, cs)) return Compile(cs, surfaces);
+  YAML::Node root;
+  if (std::string err = Tree(edits, root); !err.empty()) throw InputError(label + ": " + err);
+  return Compile(ParseCaseString(Emit(root), label, base_dir_), surfaces);
+}
+
 YamlRun BaseCase::Run(const std::vector<ValueEdit>& edits, const std::string& label,
                       const std::function<SampleSink&(const Model&)>& sink,
                       const std::atomic<bool>* stop, SurfaceCache* surfaces) const {
+  CaseSpec cs;
   try {
-    if (impl_->spec) {
-      CaseSpec cs = *impl_->spec;
-      std::vector<SpecValue> values;
-      std::vector<Mark> marks;
-      if (impl_->Resolve(cs, edits, values, marks)) {
-        cs.file = label;
-        for (size_t i = 0; i < edits.size(); ++i)
-          SetSpecValue(values[i], edits[i].value, label, marks[i], edits[i].path);
-        return CompileAndRun(cs, sink, stop, surfaces);
-      }
-    }
-    YAML::Node root;
-    if (std::string err = Tree(edits, root); !err.empty()) return {"refused", err, {}};
-    return RunVariant(root, label, base_dir_, sink, stop, surfaces);
-  } catch (const std::exception& e) {  // InputError and the sinks' own errors
+    if (TypedSpec(edits, label, cs)) return RunSpec(cs, sink, stop, surfaces);
+  } catch (const InputError& e) {  // a value the reader refuses
     return {"refused", e.what(), {}};
   }
+  YAML::Node root;
+  if (std::string err = Tree(edits, root); !err.empty()) return {"refused", err, {}};
+  return RunVariant(root, label, base_dir_, sink, stop, surfaces);
 }
 
 }  // namespace mjm::studies

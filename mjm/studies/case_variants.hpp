@@ -78,6 +78,10 @@ class BaseCase {
   YamlRun Run(const std::vector<ValueEdit>& edits, const std::string& label,
               const std::function<SampleSink&(const Model&)>& sink,
               const std::atomic<bool>* stop = nullptr, SurfaceCache* surfaces = nullptr) const;
+  // the variant compiled (for a study that does not integrate it: a laxity test); throws
+  // InputError
+  Model Build(const std::vector<ValueEdit>& edits, const std::string& label,
+              SurfaceCache* surfaces = nullptr) const;
   // whether Run sets these edits in the spec (else in the tree)
   bool Typed(const std::vector<ValueEdit>& edits) const;
   // the variant's tree, a copy (for output): "" or what is wrong with an edit's path
@@ -86,6 +90,9 @@ class BaseCase {
   bool surrogate() const { return surrogate_; }  // a `surrogate:` case (not run in time)
 
  private:
+  // the variant's spec set typed into cs, or false when an edit is not typed; throws InputError
+  // for a value the reader refuses
+  bool TypedSpec(const std::vector<ValueEdit>& edits, const std::string& label, CaseSpec& cs) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string base_dir_;

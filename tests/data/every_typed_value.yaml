@@ -33,6 +33,7 @@ tissues:
     axes:
       x: {type: linear, stiffness: 10 N/mm}
       rx: {type: polynomial, coefficients: ["2 N*m/rad", "30 N*m/rad^2"]}
+      ry: {type: table, points: [[-0.2, "-1.5 N*m"], [0, "0 N*m"], [0.3, "2 N*m"]]}
     coupling: ["1 N/mm", "1 N/mm", "1 N/mm", "1 N*m/rad", "1 N*m/rad", "1 N*m/rad"]
     damping: ["1 N*s/m", "1 N*s/m", "1 N*s/m", "0.01 N*m*s/rad", "0.01 N*m*s/rad", "0.01 N*m*s/rad"]
   - {name: jl, type: joint_limit, body1: a, body2: b, axis: [1, 0, 0], lower: -30 deg,

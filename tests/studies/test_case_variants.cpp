@@ -245,7 +245,9 @@ TEST(BaseCase, EveryTypedValueOfTheCasesMakesTheModelItsTreeMakes) {
                                        "ligament.slack_length",
                                        "ligament.law.transition_strain",
                                        "nonlinear_bushing.axes.x.stiffness",
-                                       "nonlinear_bushing.axes.rx.coefficients.1"};
+                                       "nonlinear_bushing.axes.rx.coefficients.1",
+                                       "nonlinear_bushing.axes.ry.points.2.0",
+                                       "nonlinear_bushing.axes.ry.points.2.1"};
   for (const char* type : {"bushing", "nonlinear_bushing"})
     for (const char* key : {"stiffness", "coupling", "damping"})
       for (int i = 0; i < 6; ++i)
