@@ -61,6 +61,28 @@ SpecValue FindSpecValue(CaseSpec& spec, const std::string& path) {
   if (tok.size() == 2 && tok[0] == "gravity" && tok[1].size() == 1 && tok[1][0] >= '0' &&
       tok[1][0] <= '2')
     return {&spec.gravity[tok[1][0] - '0'], dim::kAcceleration};
+  using R = SpecValue::Rule;
+  if (tok.size() == 2 && tok[0] == "settings") {  // ParseSettings: every number is positive
+    Settings& t = spec.settings;
+    const struct {
+      const char* key;
+      double* at;
+      Dimension dim;
+    } settings[] = {{"t_end", &t.t_end, dim::kTime},
+                    {"dt", &t.dt, dim::kTime},
+                    {"rtol", &t.rtol, dim::kNone},
+                    {"atol", &t.atol, dim::kNone},
+                    {"dt_min", &t.dt_min, dim::kTime},
+                    {"dt_max", &t.dt_max, dim::kTime},
+                    {"energy_tolerance", &t.energy_growth_tolerance, dim::kNone},
+                    {"max_speed", &t.max_speed, dim::kVelocity},
+                    {"max_angular_speed", &t.max_angular_speed, dim::kAngularVelocity}};
+    for (const auto& k : settings)
+      if (tok[1] == k.key) return {k.at, k.dim, R::kPositive};
+    return {};
+  }
+  if (tok.size() == 2 && tok[0] == "output" && tok[1] == "dt")
+    return {&spec.settings.output_dt, dim::kTime, R::kPositive};
   if (tok.size() < 3) return {};
   const std::vector<std::string> keys(tok.begin() + 2, tok.end());
   if (tok[0] == "tissues") {
@@ -70,7 +92,20 @@ SpecValue FindSpecValue(CaseSpec& spec, const std::string& path) {
   }
   if (tok[0] == "bodies") {
     BodySpec* b = Named(spec.bodies, tok[1]);
-    if (b && keys.size() == 1 && keys[0] == "mass" && b->mass) return {&*b->mass, dim::kMass};
+    if (!b) return {};
+    if (keys.size() == 1 && keys[0] == "mass" && b->mass) return {&*b->mass, dim::kMass};
+    // an entry of a vector given as a list ("position.0"), read as the list's entries are
+    const struct {
+      const char* key;
+      Vec3* v;
+      Dimension dim;
+    } vectors[] = {{"position", &b->position, dim::kLength},
+                   {"com", &b->com, dim::kLength},
+                   {"velocity", &b->velocity, dim::kVelocity},
+                   {"angular_velocity", &b->angular_velocity, dim::kAngularVelocity}};
+    if (keys.size() == 2 && keys[1].size() == 1 && keys[1][0] >= '0' && keys[1][0] <= '2')
+      for (const auto& v : vectors)
+        if (keys[0] == v.key) return {&(*v.v)[keys[1][0] - '0'], v.dim};
     return {};
   }
   if (tok[0] == "contacts") {

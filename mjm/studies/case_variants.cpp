@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <vector>
@@ -153,19 +154,26 @@ struct BaseCase::Impl {
   YAML::Node root;
   std::optional<CaseSpec> spec;  // none: the base does not parse (the tree route says why)
   // yaml-cpp's reads of one tree are not safe from several threads: every use of `root` by Run
-  // and Tree holds this
+  // and Tree holds this (and the paths' record below)
   mutable std::mutex mutex;
-  // the typed value of each edit in spec, or false when one is not typed
-  bool Resolve(CaseSpec& spec, const std::vector<ValueEdit>& edits, std::vector<SpecValue>& values,
-               std::vector<Mark>& marks) const {
+  // per path seen: the place of its scalar in the tree when the spec holds it typed, else none
+  mutable std::map<std::string, std::optional<Mark>> typed;
+  // whether every edit's path is typed (their places in marks); no copy of the spec is made
+  bool Typed(const std::vector<ValueEdit>& edits, std::vector<Mark>* marks) const {
+    if (!spec) return false;
     std::lock_guard<std::mutex> lock(mutex);
     for (const ValueEdit& e : edits) {
-      const YAML::Node n = FindPath(root, e.path);
-      if (!n.IsDefined() || !n.IsScalar()) return false;
-      const SpecValue v = FindSpecValue(spec, e.path);
-      if (!v) return false;
-      values.push_back(v);
-      marks.push_back(MarkOf(n));
+      auto it = typed.find(e.path);
+      if (it == typed.end()) {
+        std::optional<Mark> at;
+        const YAML::Node n = FindPath(root, e.path);
+        // FindSpecValue only finds the place: the base's spec is not written
+        if (n.IsDefined() && n.IsScalar() && FindSpecValue(const_cast<CaseSpec&>(*spec), e.path))
+          at = MarkOf(n);
+        it = typed.emplace(e.path, at).first;
+      }
+      if (!it->second) return false;
+      if (marks) marks->push_back(*it->second);
     }
     return true;
   }
@@ -187,11 +195,7 @@ BaseCase::BaseCase(const YAML::Node& root, std::string base_dir)
 BaseCase::~BaseCase() = default;
 
 bool BaseCase::Typed(const std::vector<ValueEdit>& edits) const {
-  if (!impl_->spec) return false;
-  CaseSpec cs = *impl_->spec;
-  std::vector<SpecValue> values;
-  std::vector<Mark> marks;
-  return impl_->Resolve(cs, edits, values, marks);
+  return impl_->Typed(edits, nullptr);
 }
 
 std::string BaseCase::Tree(const std::vector<ValueEdit>& edits, YAML::Node& out) const {
@@ -204,14 +208,13 @@ std::string BaseCase::Tree(const std::vector<ValueEdit>& edits, YAML::Node& out)
 
 bool BaseCase::TypedSpec(const std::vector<ValueEdit>& edits, const std::string& label,
                          CaseSpec& cs) const {
-  if (!impl_->spec) return false;
-  cs = *impl_->spec;
-  std::vector<SpecValue> values;
   std::vector<Mark> marks;
-  if (!impl_->Resolve(cs, edits, values, marks)) return false;
+  if (!impl_->Typed(edits, &marks)) return false;
+  cs = *impl_->spec;
   cs.file = label;
   for (size_t i = 0; i < edits.size(); ++i)
-    SetSpecValue(values[i], edits[i].value, label, marks[i], edits[i].path);
+    SetSpecValue(FindSpecValue(cs, edits[i].path), edits[i].value, label, marks[i],
+                 edits[i].path);
   return true;
 }
 

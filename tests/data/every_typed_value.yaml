@@ -8,7 +8,8 @@ settings: {t_end: 0.01 s, integrator: dopri5, dt: 0.1 ms}
 bodies:
   - {name: ground, type: fixed}
   - {name: a, mass: 1 kg, inertia: [1e-3, 1e-3, 1e-3], position: "0 0 0.1 m"}
-  - {name: b, mass: 2 kg, inertia: [2e-3, 2e-3, 2e-3], position: "0 0 0.2 m"}
+  - {name: b, mass: 2 kg, inertia: [2e-3, 2e-3, 2e-3], position: [0, 0, 200 mm],
+     com: [1 mm, 0, 0], velocity: [0.1 m/s, 0, 0], angular_velocity: [0, 0, 1 rad/s]}
 tissues:
   - {name: sd, type: spring_dashpot, body1: ground, point1: "0 0 0 m", body2: a,
      stiffness: 100 N/mm, damping: 5 N*s/m, rest_length: 90 mm}

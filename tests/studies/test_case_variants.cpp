@@ -174,12 +174,12 @@ TEST(BaseCase, EveryTypedValueOfTheCasesMakesTheModelItsTreeMakes) {
     const studies::BaseCase variants(root, dir);
     SurfaceCache surfaces;
     std::set<std::string> seen;
-    for (const char* section : {"tissues", "bodies", "contacts", "gravity"}) {
+    for (const char* section : {"tissues", "bodies", "contacts", "gravity", "settings", "output"}) {
       const YAML::Node list = root[section];
-      if (!list || !list.IsSequence()) continue;
+      if (!list) continue;
       std::vector<std::string> paths;
-      if (std::string(section) == "gravity") {
-        ScalarPaths(list, "gravity", paths);
+      if (!list.IsSequence() || std::string(section) == "gravity") {
+        ScalarPaths(list, section, paths);
       } else {
         for (const YAML::Node& e : list)
           if (e["name"]) ScalarPaths(e, std::string(section) + "." + e["name"].Scalar(), paths);
@@ -195,8 +195,8 @@ TEST(BaseCase, EveryTypedValueOfTheCasesMakesTheModelItsTreeMakes) {
         if (!variants.Typed({{path, value}})) continue;
         // one of each element type and key per case
         std::vector<std::string> tok = SplitPath(path);
-        std::string kind = section;  // a tissue by its type, gravity by its component
-        if (kind == "gravity") kind = path;
+        std::string kind = section;  // a tissue by its type; gravity, settings by their keys
+        if (!list.IsSequence() || kind == "gravity") kind = path;
         if (kind == "tissues")
           for (const YAML::Node& e : list)
             if (e["name"] && e["name"].Scalar() == tok[1]) kind = e["type"].Scalar();
@@ -235,6 +235,14 @@ TEST(BaseCase, EveryTypedValueOfTheCasesMakesTheModelItsTreeMakes) {
   // every key of every tissue type that the table types (tests/data/every_typed_value.yaml
   // gives them all), and the cases' contacts, masses and gravity
   std::vector<std::string> expected = {"bodies.mass",
+                                       "settings.t_end",
+                                       "settings.dt",
+                                       "settings.rtol",
+                                       "output.dt",
+                                       "bodies.position.2",
+                                       "bodies.com.0",
+                                       "bodies.velocity.0",
+                                       "bodies.angular_velocity.2",
                                        "contacts.youngs_modulus",
                                        "contacts.thickness",
                                        "contacts.friction",
@@ -280,7 +288,8 @@ TEST(BaseCase, AHipContactVariantRunsAsItsTreeDoes) {
   const std::vector<studies::ValueEdit> edits = {{"contacts.hip.youngs_modulus", "7.5 MPa"},
                                                  {"contacts.hip.friction", "0.02"}};
   ASSERT_TRUE(base.Typed(edits));
-  EXPECT_FALSE(base.Typed({{"settings.t_end", "0.3 s"}}));            // not typed
+  EXPECT_TRUE(base.Typed({{"settings.t_end", "0.3 s"}}));
+  EXPECT_FALSE(base.Typed({{"settings.integrator", "rk4"}}));         // not a number
   EXPECT_FALSE(base.Typed({{"contacts.hip.poisson_ratio", "0.4"}}));  // not in the case
   auto run = [&](bool typed) {
     std::unique_ptr<test::Recorder> rec;
