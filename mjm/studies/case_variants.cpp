@@ -213,8 +213,7 @@ bool BaseCase::TypedSpec(const std::vector<ValueEdit>& edits, const std::string&
   cs = *impl_->spec;
   cs.file = label;
   for (size_t i = 0; i < edits.size(); ++i)
-    SetSpecValue(FindSpecValue(cs, edits[i].path), edits[i].value, label, marks[i],
-                 edits[i].path);
+    SetSpecValue(FindSpecValue(cs, edits[i].path), edits[i].value, label, marks[i], edits[i].path);
   return true;
 }
 
