@@ -191,21 +191,13 @@ std::pair<double, double> Runner::Levels(const Position& q, double level) const 
                            : std::pair{level, level * cap_sup / cap_pro};
 }
 
-Runner::Runner(const YAML::Node& base, const Protocol& P, std::string label, std::string base_dir,
-               const Model& model, int b1, int b2, SurfaceCache* surfaces)
-    : base_(base),
-      P_(P),
-      label_(std::move(label)),
-      dir_(std::move(base_dir)),
-      model_(model),
-      b1_(b1),
-      b2_(b2),
-      surfaces_(surfaces) {
-  YAML::Node plain = YAML::Clone(base_);
+CaseSpec Runner::WithoutProtocol(const YAML::Node& base, const std::string& label,
+                                 const std::string& base_dir) {
+  YAML::Node plain = YAML::Clone(base);
   plain.remove("cyclic");
   YAML::Emitter emit;
   emit << plain;
-  base_spec_ = ParseCaseString(emit.c_str(), label_, dir_);
+  return ParseCaseString(emit.c_str(), label, base_dir);
 }
 
 std::vector<std::pair<double, double>> Runner::Bursts(double level, const std::vector<double>& sw,

@@ -133,7 +133,16 @@ class Runner {
  public:
   // base: the case's tree, with its `cyclic:` protocol (throws InputError when it does not parse)
   Runner(const YAML::Node& base, const Protocol& P, std::string label, std::string base_dir,
-         const Model& model, int b1, int b2, SurfaceCache* surfaces);
+         const Model& model, int b1, int b2, SurfaceCache* surfaces)
+      : base_(base),
+        base_spec_(WithoutProtocol(base, label, base_dir)),
+        P_(P),
+        label_(std::move(label)),
+        dir_(std::move(base_dir)),
+        model_(model),
+        b1_(b1),
+        b2_(b2),
+        surfaces_(surfaces) {}
 
   // Burst levels (supinators, pronators) at a position for the base level: with `balance`, the
   // stronger group's level is scaled down so that both groups' capacities Σ F_max |r| at the
@@ -161,6 +170,9 @@ class Runner {
   static std::string FormatAngle(double a);
 
  private:
+  // The case without its protocol, parsed (the spec the tuning's variants copy).
+  static CaseSpec WithoutProtocol(const YAML::Node& base, const std::string& label,
+                                  const std::string& base_dir);
   // A group's excitation: (t [s], u) points of its bursts, on at the start when `on`.
   std::vector<std::pair<double, double>> Bursts(double level, const std::vector<double>& sw,
                                                 bool on, double t_end) const;

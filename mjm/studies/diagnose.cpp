@@ -15,6 +15,7 @@
 
 #include "mjm/case/case_spec.hpp"
 #include "mjm/case/spec_reader.hpp"
+#include "mjm/case/spec_value.hpp"
 #include "mjm/case/surface_cache.hpp"
 #include "mjm/case/units.hpp"
 #include "mjm/core/lm_functor.hpp"
@@ -579,13 +580,27 @@ std::string Q(double v, const std::string& unit) {
   return studies::WithUnit(v, unit);
 }
 
-// Reads a quantity scalar of the case ("0.2 N/mm", 200) in SI; NaN when it is not one.
-double CaseQuantity(const YAML::Node& n) {
-  if (!n.IsDefined() || !n.IsScalar()) return kNaN;
-  std::string err;
-  const auto q = ParseQuantity(n.as<std::string>(), err);
-  return q ? q->value : kNaN;
-}
+// The case's numbers as its reader read them (SI, units checked), by dotted path; NaN where
+// the spec does not hold one typed, or the case does not parse (the baseline then says why).
+class CaseNumbers {
+ public:
+  CaseNumbers(const YAML::Node& root, const std::string& base_dir) {
+    try {
+      YAML::Emitter emit;
+      emit << root;
+      spec_ = ParseCaseString(emit.c_str(), "the case", base_dir);
+    } catch (const std::exception&) {
+    }
+  }
+  double operator()(const std::string& path) {
+    const SpecValue v = FindSpecValue(spec_, path);
+    return v ? *v.value : kNaN;
+  }
+  const CaseSpec& spec() const { return spec_; }
+
+ private:
+  CaseSpec spec_;
+};
 
 // The effects added so far followed by a candidate, as one effect with their parameters
 // concatenated; applied in that order.
@@ -655,7 +670,21 @@ Effect OneValue(std::string id, std::string family, std::string meaning, Paramet
   return e;
 }
 
-// [{path, unit, min, max, initial}] → the effect's parameters and its apply
+// An effect that adds one element, made by `make` with its fitted key at a start value, to a
+// list of the case ("tissues", "contacts"), and fits that key as 10^θ₀ in unit.
+void AddsElement(Effect& e, const std::string& list, const std::string& name,
+                 const std::string& key, const std::string& unit,
+                 std::function<YAML::Node()> make) {
+  e.structure = [list, make](YAML::Node r) {
+    r[list].push_back(make());
+    return std::string();
+  };
+  e.values = [path = list + "." + name + "." + key, unit](const std::vector<double>& th) {
+    return std::vector<studies::ValueEdit>{{path, Q(std::pow(10.0, th[0]), unit)}};
+  };
+}
+
+// [{path, unit, min, max, initial}] → the effect's parameters and its values
 void ReadParameters(const SpecReader& r, const YAML::Node& ps, Effect& ef) {
   for (const YAML::Node& p : ps) {
     r.Keys(p, {"path", "unit", "min", "max", "initial"});
@@ -817,9 +846,10 @@ Measured ReadMeasured(const std::string& path) {
   return m;
 }
 
-std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>& user,
-                               const JointRate& joint_rate) {
+std::vector<Effect> Candidates(const YAML::Node& root, const std::string& base_dir,
+                               const std::vector<Effect>& user, const JointRate& joint_rate) {
   std::vector<Effect> out;
+  CaseNumbers number(root, base_dir);
   if (const YAML::Node S = root["surrogate"]) {
     // seed 000's mechanism: its two humero-ulnar springs are the joint's compliant degrees of
     // freedom; each may be missing (held rigid by a stiff value): fitted as log10 of the
@@ -831,7 +861,8 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
                     "ulna and the elbow's flexion axis)"},
                    {"c_s", "axial", "N/m", "slides along the ulna's axis"}};
     for (const auto& k : springs) {
-      const double v = CaseQuantity(S[k.key]);
+      const forearm::Springs& sp = number.spec().surrogate.springs;
+      const double v = std::string(k.key) == "c_theta" ? sp.c_theta : sp.c_s;
       if (!(v > 0)) continue;
       Effect e;
       e.id = std::string("dof:humero_ulnar.") + k.axis;
@@ -859,7 +890,8 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
   if (bodies && bodies.IsSequence())
     for (const YAML::Node& b : bodies) {
       const std::string type = b["type"] ? b["type"].as<std::string>() : "free";
-      if (type == "free" && b["mass"]) m_max = std::max(m_max, CaseQuantity(b["mass"]));
+      if (type == "free" && b["mass"] && b["name"])
+        m_max = std::max(m_max, number("bodies." + b["name"].as<std::string>() + ".mass"));
     }
   if (tissues && tissues.IsSequence()) {
     // 1. viscous damping in a tissue group (all elements of a type share one coefficient)
@@ -869,10 +901,11 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       for (const YAML::Node& t : tissues) {
         if (!t["type"] || t["type"].as<std::string>() != group || !t["name"]) continue;
         names.push_back(t["name"].as<std::string>());
-        if (t["stiffness"]) k_max = std::max(k_max, CaseQuantity(t["stiffness"]));
+        const std::string at = "tissues." + names.back() + ".";
+        if (t["stiffness"]) k_max = std::max(k_max, number(at + "stiffness"));
         if (t["law"] && t["law"]["stiffness"])
-          k_max = std::max(k_max, CaseQuantity(t["law"]["stiffness"]));
-        if (t["damping"]) c_now = std::max(c_now, CaseQuantity(t["damping"]));
+          k_max = std::max(k_max, number(at + "law.stiffness"));
+        if (t["damping"]) c_now = std::max(c_now, number(at + "damping"));
       }
       if (names.empty()) continue;
       Effect e;
@@ -910,7 +943,7 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       const YAML::Node law = t["law"];
       if (type == "ligament" && law && law["type"] && law["type"].as<std::string>() == "linear" &&
           law["variable"] && law["variable"].as<std::string>() == "strain") {
-        const double k = CaseQuantity(law["stiffness"]);
+        const double k = number("tissues." + name + ".law.stiffness");
         if (std::isfinite(k)) {
           Effect e;
           e.id = "toe_region:" + name;
@@ -938,7 +971,7 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       }
       // 3. slack length / pre-strain error
       if (type == "spring_dashpot" && t["rest_length"]) {
-        const double L0 = CaseQuantity(t["rest_length"]);
+        const double L0 = number("tissues." + name + ".rest_length");
         if (std::isfinite(L0) && L0 > 0) {
           out.push_back(OneValue("slack:" + name, "slack length / pre-strain error",
                                  "the rest length of '" + name + "' differs from the model's",
@@ -954,14 +987,14 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       if (!t["type"] || t["type"].as<std::string>() != "bushing" || !t["name"]) continue;
       const YAML::Node k = t["stiffness"];
       if (!k || !k.IsSequence() || k.size() != 6) continue;
+      const std::string name = t["name"].as<std::string>();
       double kmax[2] = {0, 0};
       std::vector<double> kv;
       for (size_t i = 0; i < 6; ++i) {
-        kv.push_back(CaseQuantity(k[i]));
+        kv.push_back(number("tissues." + name + ".stiffness." + std::to_string(i)));
         if (std::isfinite(kv[i])) kmax[i / 3] = std::max(kmax[i / 3], kv[i]);
       }
       static const char* kAxis[6] = {"x", "y", "z", "rx", "ry", "rz"};
-      const std::string name = t["name"].as<std::string>();
       for (size_t i = 0; i < 6; ++i) {
         if (!(kv[i] > 0) || kv[i] < 0.5 * kmax[i / 3]) continue;  // already compliant
         const bool rot = i >= 3;
@@ -1002,8 +1035,11 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
         const YAML::Node k = t["stiffness"];
         if (!k || !k.IsSequence() || k.size() != 6) continue;
         double kmax = 0;
-        for (int a = 0; a < 3; ++a) kmax = std::max(kmax, CaseQuantity(k[3 + a]));
-        for (int a = 0; a < 3; ++a) moves[a] = CaseQuantity(k[3 + a]) < 0.5 * kmax;
+        double kr[3];
+        for (int a = 0; a < 3; ++a)
+          kmax = std::max(
+              kmax, kr[a] = number("tissues." + name + ".stiffness." + std::to_string(3 + a)));
+        for (int a = 0; a < 3; ++a) moves[a] = kr[a] < 0.5 * kmax;
       } else if (const YAML::Node axes = t["axes"]; axes && axes.IsMap()) {
         for (int a = 0; a < 3; ++a) {
           const YAML::Node law = axes[kRot[a]];
@@ -1054,17 +1090,12 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
         // and from there LM does not see the way up
         f.parameters.push_back({"log10_torque", "", -5.0, 2.0, -2.0, false, 7});
         const std::string friction = "friction_" + name + "_" + kRot[a];
-        f.structure = [about_axis, friction, a, slip](YAML::Node r) {
+        AddsElement(f, "tissues", friction, "torque", "N*m", [about_axis, friction, a, slip] {
           YAML::Node fr = about_axis(friction, "joint_friction", a);
           fr["torque"] = Q(std::pow(10.0, -2.0), "N*m");
           fr["slip_rate"] = slip;
-          r["tissues"].push_back(fr);
-          return std::string();
-        };
-        f.values = [friction](const std::vector<double>& th) {
-          return std::vector<studies::ValueEdit>{
-              {"tissues." + friction + ".torque", Q(std::pow(10.0, th[0]), "N*m")}};
-        };
+          return fr;
+        });
         out.push_back(f);
         Effect e;
         e.id = "limit:" + name + "." + kRot[a];
@@ -1107,7 +1138,8 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       const char* key = t["reference_strain"] ? "reference_strain"
                         : t["slack_length"]   ? "slack_length"
                                               : nullptr;
-      if (!key || !std::isfinite(CaseQuantity(t[key]))) continue;
+      if (!key || !std::isfinite(number("tissues." + t["name"].as<std::string>() + "." + key)))
+        continue;
       std::string kind;
       if (const YAML::Node law = t["law"]; law && law.IsMap())
         kind += law["ligament"] ? law["ligament"].as<std::string>()
@@ -1124,8 +1156,7 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
       const bool lengths = by_length.count(names[0]) > 0;
       const std::string key = lengths ? "slack_length" : "reference_strain";
       std::vector<double> e0;
-      for (const std::string& n : names)
-        e0.push_back(CaseQuantity(studies::FindPath(root, "tissues." + n + "." + key)));
+      for (const std::string& n : names) e0.push_back(number("tissues." + n + "." + key));
       Effect e;
       e.id = "slack:" + group;
       e.family = "slack length / pre-strain error";
@@ -1182,20 +1213,15 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
                     "Pa/m), where the model lets them pass through";
         e.parameters.push_back({"log10_stiffness", "", 6.0, 12.0, 9.0, false});
         const std::string contact = "contact_" + a + "_" + b;
-        e.structure = [a, b, contact](YAML::Node r) {
+        AddsElement(e, "contacts", contact, "stiffness", "N/m^3", [a, b, contact] {
           YAML::Node c(YAML::NodeType::Map);
           c["name"] = contact;
           c["body1"] = a;
           c["body2"] = b;
           c["law"] = "penalty";
           c["stiffness"] = Q(std::pow(10.0, 9.0), "N/m^3");
-          r["contacts"].push_back(c);
-          return std::string();
-        };
-        e.values = [contact](const std::vector<double>& th) {
-          return std::vector<studies::ValueEdit>{
-              {"contacts." + contact + ".stiffness", Q(std::pow(10.0, th[0]), "N/m^3")}};
-        };
+          return c;
+        });
         out.push_back(e);
       }
   }
@@ -1204,7 +1230,7 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
     for (const YAML::Node& b : bodies) {
       const std::string type = b["type"] ? b["type"].as<std::string>() : "free";
       if (type != "free" || !b["mass"] || !b["name"]) continue;
-      const double m0 = CaseQuantity(b["mass"]);
+      const double m0 = number("bodies." + b["name"].as<std::string>() + ".mass");
       if (!(m0 > 0)) continue;
       const std::string name = b["name"].as<std::string>();
       out.push_back(OneValue("mass:" + name, "mass error of a body",
@@ -1213,8 +1239,7 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>
     }
   // 5. gravity, when the case has none
   bool has_gravity = false;
-  if (const YAML::Node g = root["gravity"]; g && g.IsSequence())
-    for (const YAML::Node& c : g) has_gravity |= std::abs(CaseQuantity(c)) > 0;
+  for (int i = 0; i < 3; ++i) has_gravity |= std::abs(number.spec().gravity[i]) > 0;
   if (!has_gravity) {
     Effect e;
     e.id = "gravity";
@@ -1248,7 +1273,7 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
     if (!c.abscissa_model.empty()) pb.columns.push_back(c.abscissa_model);
   YAML::Node current = YAML::Clone(root);
   std::vector<Effect> candidates =
-      Candidates(root, measured.user_effects, BaselineJointRates(pb, root));
+      Candidates(root, base_dir, measured.user_effects, BaselineJointRates(pb, root));
   if (!opt.only.empty()) {
     std::vector<Effect> kept;
     for (const Effect& e : candidates)

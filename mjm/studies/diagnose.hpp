@@ -100,8 +100,10 @@ using JointRate = std::function<double(const std::string& body1, const std::stri
 // The built-in candidates that apply to this case (tissue damping per group, toe region per
 // linear ligament, slack length / pre-strain per tissue, mass per free body, gravity, friction
 // and a limit per compliant joint axis) plus the user's. joint_rate sets the friction
-// candidates' slip rate (null: the fallback 0.1 rad/s).
-std::vector<Effect> Candidates(const YAML::Node& root, const std::vector<Effect>& user,
+// candidates' slip rate (null: the fallback 0.1 rad/s). The case's numbers that set the
+// candidates' ranges are read by the case reader (relative files from base_dir).
+std::vector<Effect> Candidates(const YAML::Node& root, const std::string& base_dir,
+                               const std::vector<Effect>& user,
                                const JointRate& joint_rate = nullptr);
 
 struct Options {

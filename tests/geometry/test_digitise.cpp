@@ -219,12 +219,20 @@ TEST(Digitise, ASphereGivesTheNoiseTheOutliersAndEveryPoint) {
 // A hemispherical cup (inner radius 10 mm, outer 15 mm, a flat rim): a ball of 12 mm cannot
 // touch the concave inside, one of 5 mm can. The share left out is the inside's area,
 // 2π r_i² / (2π r_i² + 2π r_o² + π (r_o² − r_i²)) = 200 / 775 = 25.8 %.
-TEST(Digitise, TheStylusLeavesOutWhatItsBallCannotReach) {
-  const TriMesh cup = HemisphericalCup(0.010, 0.015, 24);
+namespace {
+// n points on the surface exactly: no noise, no outliers
+DigitiseOptions Exact(int n) {
   DigitiseOptions o;
-  o.points = 10000;
+  o.points = n;
   o.noise = 0;
   o.outlier_percent = 0;
+  return o;
+}
+}  // namespace
+
+TEST(Digitise, TheStylusLeavesOutWhatItsBallCannotReach) {
+  const TriMesh cup = HemisphericalCup(0.010, 0.015, 24);
+  DigitiseOptions o = Exact(10000);
   o.stylus_radius = 0.012;
   DigitiseReport big;
   const PointCloud pc = Digitise(cup, o, &big);
@@ -238,10 +246,7 @@ TEST(Digitise, TheStylusLeavesOutWhatItsBallCannotReach) {
 }
 
 TEST(Digitise, AMissedPatchHasNoPoints) {
-  DigitiseOptions o;
-  o.points = 10000;
-  o.noise = 0;
-  o.outlier_percent = 0;
+  DigitiseOptions o = Exact(10000);
   o.missed_patch = 0.006;
   DigitiseReport rep;
   const PointCloud pc = Digitise(Icosphere(4, 0.02), o, &rep);
