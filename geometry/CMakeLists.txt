@@ -15,10 +15,10 @@ if(MJM_CGAL_UNIT_FROM)
   endif()
   set_source_files_properties(${cgal_object} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
   add_library(mjm_geometry digitise.cpp iges.cpp mass_properties.cpp mesh_io.cpp ${cgal_object}
-              synthetic.cpp)
+              sampling.cpp synthetic.cpp)
 else()
-  add_library(mjm_geometry digitise.cpp iges.cpp mass_properties.cpp mesh_io.cpp surface.cpp
-              synthetic.cpp)
+  add_library(mjm_geometry digitise.cpp iges.cpp mass_properties.cpp mesh_io.cpp sampling.cpp
+              surface.cpp synthetic.cpp)
 endif()
 target_include_directories(mjm_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mjm_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL CGAL::Eigen3_support assimp::assimp)

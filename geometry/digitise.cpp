@@ -12,6 +12,7 @@
 
 #include "geometry/iges.hpp"
 #include "geometry/mass_properties.hpp"
+#include "geometry/sampling.hpp"
 #include "geometry/surface.hpp"
 
 namespace mjm::geometry {
@@ -33,39 +34,11 @@ PointCloud Digitise(const TriMesh& mesh, const DigitiseOptions& o, DigitiseRepor
                     " border edges): a stylus digitises a solid's surface; close it first "
                     "(mjm mesh remesh fills holes)");
   if (!(o.points > 0)) Fail(where, "the number of points must be positive");
-  // face areas and outward normals (flipped when the mesh is oriented inward)
-  const size_t nf = mesh.faces.size();
-  std::vector<double> cumulative(nf);
-  std::vector<Vec3> normal(nf);
-  double area = 0, volume6 = 0;
-  for (size_t f = 0; f < nf; ++f) {
-    const Vec3& a = mesh.vertices[mesh.faces[f][0]];
-    const Vec3& b = mesh.vertices[mesh.faces[f][1]];
-    const Vec3& c = mesh.vertices[mesh.faces[f][2]];
-    const Vec3 n = (b - a).cross(c - a);
-    area += 0.5 * n.norm();
-    cumulative[f] = area;
-    normal[f] = n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero();
-    volume6 += a.dot(b.cross(c));
-  }
-  if (!(area > 0)) Fail(where, "the mesh has no area");
-  const double outward = volume6 < 0 ? -1.0 : 1.0;
-
+  const SurfaceSampler sampler(mesh);
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  struct Sample {
-    Vec3 p, n;
-  };
-  auto sample = [&]() {
-    const double r = U(rng) * area;
-    const size_t f = std::min<size_t>(
-        std::lower_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin(), nf - 1);
-    const double s = std::sqrt(U(rng)), t = U(rng);
-    const Vec3& a = mesh.vertices[mesh.faces[f][0]];
-    const Vec3& b = mesh.vertices[mesh.faces[f][1]];
-    const Vec3& c = mesh.vertices[mesh.faces[f][2]];
-    return Sample{(1 - s) * a + s * (1 - t) * b + s * t * c, outward * normal[f]};
-  };
+  using Sample = SurfaceSampler::Sample;
+  auto sample = [&]() { return sampler.Draw(rng); };
   DigitiseReport rep;
   if (o.missed_patch > 0) rep.patch_centre = sample().p;
 

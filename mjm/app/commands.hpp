@@ -29,7 +29,7 @@ struct StiffnessOptions {
 };
 
 struct MeshOptions {
-  std::string action;  // synth | reconstruct | remesh | check | props
+  std::string action;  // synth | reconstruct | remesh | check | props | digitise | compare
   std::string input, output, unit, method = "auto", edge, grid, density, points_file, noise;
   double outliers_percent = 2.0, wlop_percent = 0;
   int max_triangles = 0, points = 30000;
@@ -39,7 +39,11 @@ struct MeshOptions {
   // digitise: lengths with units; the share of outliers [%]
   std::string stylus = "1.5 mm", outlier_distance = "3 mm", missed_patch;
   double digitise_outliers_percent = 0.5;
+  std::string reference;  // compare: the second mesh
+  int samples = 100000;   // compare: points drawn on each surface
 };
+// mjm mesh compare (mesh_compare.cpp); unit: [m per file unit]
+int MeshCompare(const MeshOptions& o, double unit);
 
 struct RegressOptions {
   std::string case_path, golden_dir;

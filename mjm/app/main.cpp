@@ -189,6 +189,14 @@ int main(int argc, char** argv) {
   m_chk->add_option("--points", mesh.points_file, "Point cloud to measure the distance from");
   m_chk->add_flag("--json", mesh.json, "JSON on stdout");
   unit_opt(m_chk);
+  auto* m_cmp = cmd_mesh->add_subcommand(
+      "compare", "Distances between two surfaces both ways (points drawn on each), areas, volumes");
+  m_cmp->add_option("mesh", mesh.input, "Mesh file (e.g. a reconstruction)")->required();
+  m_cmp->add_option("reference", mesh.reference, "Mesh file (e.g. its source)")->required();
+  m_cmp->add_option("--samples", mesh.samples, "Points drawn on each surface")->capture_default_str();
+  m_cmp->add_option("--seed", mesh.seed, "Random seed")->capture_default_str();
+  m_cmp->add_flag("--json", mesh.json, "JSON on stdout");
+  unit_opt(m_cmp);
   auto* m_prp = cmd_mesh->add_subcommand(
       "props", "Volume, mass, centre of mass, inertia and principal axes of a closed mesh");
   m_prp->add_option("mesh", mesh.input, "Mesh file")->required();

@@ -206,6 +206,7 @@ int CmdMesh(const MeshOptions& o) {
       }
       return kExitOk;
     }
+    if (o.action == "compare") return MeshCompare(o, unit);
     const TriMesh m = geometry::ReadMesh(o.input, unit);
     if (o.action == "remesh") {
       geometry::RemeshOptions ro;

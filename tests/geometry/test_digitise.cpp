@@ -7,11 +7,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "geometry/digitise.hpp"
 #include "geometry/iges.hpp"
+#include "geometry/sampling.hpp"
 #include "geometry/mesh_io.hpp"
 #include "geometry/synthetic.hpp"
 
@@ -288,4 +290,46 @@ TEST(Digitise, TheCloudFilesReadBackAsWritten) {
   }
   EXPECT_THROW(WritePointCloud(pc, Scratch("c.igs").string(), 0.0254 / 12, "hand", ""),
                std::invalid_argument);
+}
+
+// Two concentric spheres are their radii apart, both ways; a surface is nothing from itself.
+TEST(Sampling, ConcentricSpheresAreTheirRadiiApart) {
+  const double R = 0.020, dR = 0.5e-3;
+  const TriMesh inner = Icosphere(5, R), outer = Icosphere(5, R + dR);
+  const SurfaceComparison c = CompareSurfaces(inner, outer, 20000, 3);
+  // both inscribed in their spheres: a point is dR from the other up to the chord error
+  // e²/(8R) of the level-5 edges (≈ 0.7 mm: 3 µm) of either surface
+  for (const DistanceStats* s : {&c.a_to_b, &c.b_to_a}) {
+    EXPECT_EQ(s->count, 20000);
+    EXPECT_NEAR(s->mean, dR, 6e-6);
+    EXPECT_NEAR(s->max, dR, 8e-6);
+  }
+  EXPECT_TRUE(c.closed_a && c.closed_b);
+  EXPECT_NEAR(c.volume_b / c.volume_a, std::pow((R + dR) / R, 3), 1e-3);
+  EXPECT_NEAR(c.area_a, 4 * kPi * R * R, 0.002 * 4 * kPi * R * R);
+  const SurfaceComparison same = CompareSurfaces(inner, inner, 1000);
+  EXPECT_LT(same.a_to_b.max, 1e-12);
+  EXPECT_LT(same.b_to_a.max, 1e-12);
+}
+
+// Points drawn on a cup: as many on each part as its share of the area (closed forms of the
+// inner and outer hemispheres and the rim annulus), with outward normals.
+TEST(Sampling, PointsFollowTheArea) {
+  const double ri = 0.010, ro = 0.015;
+  const TriMesh cup = HemisphericalCup(ri, ro, 48);
+  const SurfaceSampler s(cup);
+  std::mt19937_64 rng(7);
+  int inner = 0, n = 40000;
+  for (int i = 0; i < n; ++i) {
+    const SurfaceSampler::Sample p = s.Draw(rng);
+    const double r = p.p.norm();
+    if (p.p.z() < -1e-6 && r < 0.5 * (ri + ro)) {
+      ++inner;
+      EXPECT_LT(p.n.dot(p.p), 0);  // the inside faces the centre
+    }
+  }
+  const double a_in = 2 * kPi * ri * ri, a_out = 2 * kPi * ro * ro,
+               a_rim = kPi * (ro * ro - ri * ri);
+  const double share = a_in / (a_in + a_out + a_rim);
+  EXPECT_NEAR(static_cast<double>(inner) / n, share, 3 * std::sqrt(share * (1 - share) / n) + 0.01);
 }
