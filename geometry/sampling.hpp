@@ -39,7 +39,7 @@ class SurfaceSampler {
 DistanceStats Summarise(std::vector<double> d);
 
 struct SurfaceComparison {
-  DistanceStats a_to_b, b_to_a;  // from points on a to b, and back [m]
+  DistanceStats a_to_b, b_to_a;       // from points on a to b, and back [m]
   double area_a = 0, area_b = 0;      // [m²]
   double volume_a = 0, volume_b = 0;  // [m³] (closed surfaces)
   bool closed_a = false, closed_b = false;

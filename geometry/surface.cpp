@@ -265,6 +265,10 @@ TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& o,
     CGAL::jet_smooth_point_set<Seq>(pts, k, CGAL::parameters::point_map(PointMap()));
   }
   rep.used_points = static_cast<int>(pts.size());
+  // the cloud resolves nothing finer than its spacing: the default edge is a multiple of it
+  rep.spacing =
+      CGAL::compute_average_spacing<Seq>(pts, 6, CGAL::parameters::point_map(PointMap()));
+  rep.edge = o.edge_length > 0 ? o.edge_length : kEdgePerSpacing * rep.spacing;
   Mesh mesh;
   ReconstructionMethod method =
       o.method == ReconstructionMethod::kAuto ? ReconstructionMethod::kAdvancingFront : o.method;
@@ -292,7 +296,7 @@ TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& o,
   }
   rep.method = MethodName(method);
   stage("remeshing");
-  RemeshAndDecimate(mesh, o.edge_length, o.remesh_iterations, o.max_triangles);
+  RemeshAndDecimate(mesh, rep.edge, o.remesh_iterations, o.max_triangles);
   Repair(mesh, true, nullptr);
   if (rep_out) *rep_out = rep;
   return FromCgal(mesh, cloud.source);

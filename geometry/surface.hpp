@@ -18,7 +18,9 @@
 //          filling
 //   5. repair: keep the largest component, fill holes (triangulate, refine and fair),
 //      orient outward
-//   6. isotropic remeshing to a target edge length; optional decimation to a triangle budget
+//   6. isotropic remeshing to a target edge length — by default kEdgePerSpacing times the
+//      cloud's mean point spacing (after smoothing), which the cloud resolves and no finer; a
+//      given length overrides it — and optional decimation to a triangle budget
 #pragma once
 
 #include <functional>
@@ -33,6 +35,13 @@ enum class ReconstructionMethod { kAuto, kAdvancingFront, kScaleSpace, kPoisson 
 ReconstructionMethod ParseMethod(const std::string& name);  // throws std::invalid_argument
 const char* MethodName(ReconstructionMethod m);
 
+// The default remeshing edge per mean point spacing (the mean distance to the 6 nearest
+// neighbours, CGAL compute_average_spacing). Measured on the BodyParts3D radius digitised with
+// 30 000 points and 0.05 mm noise (docs/user-guide.md): edges 0.6 to 1.3 mm all lie within
+// 0.035 mm (mean) and 0.10 mm (95th percentile) of the source both ways and keep its volume to
+// 0.7 %; the coarser, the faster (4.4 s to 2.1 s). 1.5 spacings is near 1 mm there.
+inline constexpr double kEdgePerSpacing = 1.5;
+
 struct ReconstructOptions {
   ReconstructionMethod method = ReconstructionMethod::kAuto;
   int neighbours = 24;           // k of the k-nearest-neighbour steps
@@ -40,7 +49,7 @@ struct ReconstructOptions {
   double grid_cell = 0;          // grid simplification cell [m]; 0: none
   double wlop_percent = 0;       // WLOP keeps this share of the points [%]; 0: none
   bool smooth = true;            // jet smoothing
-  double edge_length = 0;        // remeshing target [m]; 0: 2 % of the bounding-box diagonal
+  double edge_length = 0;        // remeshing target [m]; 0: kEdgePerSpacing × the spacing
   int remesh_iterations = 3;
   int max_triangles = 0;  // decimation budget; 0: none
   std::function<void(const std::string& stage)> progress;
@@ -51,13 +60,15 @@ struct ReconstructReport {
   int input_points = 0, used_points = 0;
   int holes_filled = 0, components_removed = 0;
   bool flipped = false;  // faces were reversed to point outward
+  double spacing = 0;    // the cloud's mean point spacing after smoothing [m]
+  double edge = 0;       // the remeshing edge used [m]
 };
 
 TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& options,
                     ReconstructReport* report = nullptr);
 
 struct RemeshOptions {
-  double edge_length = 0;  // [m]; 0: 2 % of the bounding-box diagonal
+  double edge_length = 0;  // [m]; 0: 2 % of the bounding-box diagonal (a mesh has no spacing)
   int iterations = 3;
   bool fill_holes = true;
   int max_triangles = 0;

@@ -163,7 +163,8 @@ int main(int argc, char** argv) {
   m_rec->add_option("--method", mesh.method, "auto | advancing_front | scale_space | poisson")
       ->capture_default_str();
   m_rec->add_option("--edge", mesh.edge,
-                    "Target edge length of the remeshing, with unit (default 2 % of the size)");
+                    "Target edge length of the remeshing, with unit (default 1.5 x the cloud's "
+                    "mean point spacing)");
   m_rec->add_option("--outliers", mesh.outliers_percent, "Percentage of points removed as outliers")
       ->capture_default_str();
   m_rec->add_option("--grid", mesh.grid, "Grid simplification cell, with unit");
@@ -193,7 +194,8 @@ int main(int argc, char** argv) {
       "compare", "Distances between two surfaces both ways (points drawn on each), areas, volumes");
   m_cmp->add_option("mesh", mesh.input, "Mesh file (e.g. a reconstruction)")->required();
   m_cmp->add_option("reference", mesh.reference, "Mesh file (e.g. its source)")->required();
-  m_cmp->add_option("--samples", mesh.samples, "Points drawn on each surface")->capture_default_str();
+  m_cmp->add_option("--samples", mesh.samples, "Points drawn on each surface")
+      ->capture_default_str();
   m_cmp->add_option("--seed", mesh.seed, "Random seed")->capture_default_str();
   m_cmp->add_flag("--json", mesh.json, "JSON on stdout");
   unit_opt(m_cmp);
@@ -269,7 +271,7 @@ int main(int argc, char** argv) {
   if (*cmd_lax) return mjm::CmdLaxity(lax);
   if (*cmd_cal) return mjm::CmdCalibrate(cal);
   if (*cmd_mesh) {
-    for (auto* sub : {m_rec, m_rem, m_chk, m_prp, m_syn, m_dig})
+    for (auto* sub : {m_rec, m_rem, m_chk, m_prp, m_syn, m_dig, m_cmp})
       if (*sub) mesh.action = sub->get_name();
     if (mesh.action == "synth" && !m_syn->count("--outliers")) mesh.outliers_percent = 0;
     return mjm::CmdMesh(mesh);

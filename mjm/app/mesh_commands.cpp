@@ -195,12 +195,17 @@ int CmdMesh(const MeshOptions& o) {
           "removed, %.2f s\n",
           o.output.c_str(), rep.method.c_str(), rep.input_points, rep.used_points, rep.holes_filled,
           rep.components_removed, wall);
+      std::printf("  remeshed at %.3g mm (%s; the cloud's mean point spacing %.3g mm)\n",
+                  rep.edge * 1e3, o.edge.empty() ? "the default, 1.5 spacings" : "--edge",
+                  rep.spacing * 1e3);
       PrintQuality(q);
       if (o.json) {
         nlohmann::json j = QualityJson(q);
         j["method"] = rep.method;
         j["input_points"] = rep.input_points;
         j["used_points"] = rep.used_points;
+        j["spacing_m"] = rep.spacing;
+        j["edge_m"] = rep.edge;
         j["wall_s"] = wall;
         WriteFileAtomic(o.output + ".json", j.dump(2) + "\n");
       }

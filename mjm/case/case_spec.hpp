@@ -50,7 +50,7 @@ struct GeometrySpec {
   bool points = false;            // a point cloud to reconstruct (else a mesh)
   double unit = 1.0;              // [m per file unit]
   std::optional<double> density;  // [kg/m³]: mass properties from the geometry
-  double edge = 0;                // remeshing edge for point clouds [m]; 0: default
+  double edge = 0;                // remeshing edge for point clouds [m]; 0: 1.5 point spacings
   // placement of the file's coordinates M in the body frame B: p_B = R_BM (scale ⊙ p_M) + p_BM
   Vec3 scale = Vec3::Ones();            // per file axis, > 0 (seed 001 Appendix A scaling)
   Vec3 position = Vec3::Zero();         // p_BM [m]

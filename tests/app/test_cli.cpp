@@ -362,6 +362,27 @@ TEST(Cli, MeshSynthWritesAnExactCup) {
   EXPECT_LT(V, 18.767);
 }
 
+// mjm mesh compare: two spheres 0.5 mm apart are 0.5 mm apart both ways (within the chord
+// error of 1 mm edges on a 20 mm radius, 6 µm); a bad sample count is refused.
+TEST(Cli, MeshCompareMeasuresTwoSpheresHalfAMillimetreApart) {
+  const fs::path a = Scratch("sphere20.stl"), b = Scratch("sphere205.stl");
+  ASSERT_EQ(Mjm("mesh synth sphere:0.020 --mesh --edge 1mm -o " + a.string()).code, 0);
+  ASSERT_EQ(Mjm("mesh synth sphere:0.0205 --mesh --edge 1mm -o " + b.string()).code, 0);
+  const Result r = Mjm("mesh compare " + a.string() + " " + b.string() + " --samples 20000 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"a_to_b_m", "b_to_a_m"}) {
+    EXPECT_NEAR(j[k]["mean"].get<double>(), 0.5e-3, 12e-6) << k;
+    EXPECT_EQ(j[k]["count"].get<int>(), 20000) << k;
+  }
+  EXPECT_TRUE(j["closed"][0].get<bool>() && j["closed"][1].get<bool>());
+  const Result text = Mjm("mesh compare " + a.string() + " " + b.string() + " --samples 2000");
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("95th percentile"), std::string::npos) << text.out;
+  EXPECT_EQ(Mjm("mesh compare " + a.string() + " " + b.string() + " --samples 0").code, 2);
+  EXPECT_EQ(Mjm("mesh compare " + a.string() + " nothing.stl").code, 2);
+}
+
 TEST(Cli, ForearmSurrogateRunsAndIdentifiesItsOwnStiffnessRatio) {
   const fs::path out = Scratch("forearm_a");
   const std::string kase = std::string(MJM_SOURCE_DIR) + "/cases/forearm/surrogate_seed000.yaml";

@@ -13,9 +13,11 @@
 
 #include "geometry/digitise.hpp"
 #include "geometry/iges.hpp"
-#include "geometry/sampling.hpp"
+#include "geometry/mass_properties.hpp"
 #include "geometry/mesh_io.hpp"
+#include "geometry/sampling.hpp"
 #include "geometry/synthetic.hpp"
+#include "mjm/io/data_path.hpp"
 
 namespace fs = std::filesystem;
 using namespace mjm;
@@ -332,4 +334,36 @@ TEST(Sampling, PointsFollowTheArea) {
                a_rim = kPi * (ro * ro - ri * ri);
   const double share = a_in / (a_in + a_out + a_rim);
   EXPECT_NEAR(static_cast<double>(inner) / n, share, 3 * std::sqrt(share * (1 - share) / n) + 0.01);
+}
+
+// Issue 22's accuracy targets for the whole chain with the defaults: the BodyParts3D radius and
+// ulna (../shared, used in place) digitised with 30 000 points, 0.05 mm noise, 0.5 % outliers
+// and a 1.5 mm stylus, reconstructed with every option at its default, lie within 0.05 mm
+// (mean) and 0.15 mm (95th percentile) of their source both ways, and keep its volume to 1 %.
+// Measured (docs/user-guide.md): 0.029–0.031 mm, 0.084–0.091 mm, −0.38 % and −0.45 %.
+TEST(Digitise, TheDefaultsReconstructTheRealBonesWithinTheTargets) {
+  for (const char* bone : {"FMA23464", "FMA23467"}) {
+    const std::string file =
+        ResolveDataPath(std::string("shared:bones/bodyparts3d_forearm_right/") + bone + ".stl", "");
+    ASSERT_TRUE(fs::exists(file)) << file << ": the shared data must be beside the project";
+    const TriMesh source = ReadMesh(file, 1e-3);
+    ReconstructReport rep;
+    const TriMesh rec =
+        Reconstruct(Digitise(source, DigitiseOptions{}), ReconstructOptions{}, &rep);
+    EXPECT_NEAR(rep.edge, kEdgePerSpacing * rep.spacing, 1e-12);
+    EXPECT_GT(rep.spacing, 0.4e-3) << bone;  // ~ √(area / points) = 0.64 mm
+    EXPECT_LT(rep.spacing, 0.7e-3) << bone;
+    const SurfaceComparison c = CompareSurfaces(rec, source, 50000);
+    for (const DistanceStats* s : {&c.a_to_b, &c.b_to_a}) {
+      EXPECT_LT(s->mean, 0.05e-3) << bone;
+      EXPECT_LT(s->p95, 0.15e-3) << bone;
+    }
+    EXPECT_NEAR(c.volume_a / c.volume_b, 1.0, 0.01) << bone;
+    EXPECT_TRUE(c.closed_a) << bone;
+    // and its inertia: the principal moments of the reconstruction within 2 % of the source's
+    // (measured: −0.8 % and −0.9 % about the long axis, −0.3 % and −0.6 % across it)
+    const MassProperties pr = ComputeMassProperties(rec, 1850),
+                         ps = ComputeMassProperties(source, 1850);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(pr.principal[i] / ps.principal[i], 1.0, 0.02) << bone;
+  }
 }
