@@ -14,6 +14,7 @@
 #include "mjm/app/cli_util.hpp"
 #include "mjm/app/commands.hpp"
 #include "mjm/case/units.hpp"
+#include "mjm/core/format.hpp"
 #include "mjm/core/input_error.hpp"
 #include "mjm/io/writers.hpp"
 
@@ -42,6 +43,18 @@ std::string SourceAttribution(const std::string& file) {
     if (a != std::string::npos && b != std::string::npos) return line.substr(a + 1, b - a - 1);
   }
   return "";
+}
+
+// A bone is between a millimetre and two metres (as the compiler checks a case's geometry):
+// anything else is a unit mistake, said before any work is done.
+void CheckBoneSize(const std::vector<Vec3>& pts, const std::string& file, const std::string& what) {
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const Vec3& p : pts) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const double size = pts.empty() ? 0.0 : (hi - lo).maxCoeff();
+  if (size > 2.0 || size < 1e-3)
+    throw InputError(file, {}, "",
+                     what + " is " + FormatNumber(size, 4) +
+                         " m across in the units it was read in: is --unit right? (mm: --unit mm)");
 }
 
 nlohmann::json QualityJson(const geometry::QualityReport& q) {
@@ -146,8 +159,9 @@ int CmdMesh(const MeshOptions& o) {
                          "--points must be positive; --noise, --stylus, --missed-patch not "
                          "negative; --outliers a percentage");
       geometry::DigitiseReport rep;
-      const geometry::PointCloud pc =
-          geometry::Digitise(geometry::ReadMesh(o.input, unit), d, &rep);
+      const TriMesh bone = geometry::ReadMesh(o.input, unit);
+      CheckBoneSize(bone.vertices, o.input, "the mesh");
+      const geometry::PointCloud pc = geometry::Digitise(bone, d, &rep);
       char header[320];
       std::snprintf(header, sizeof header,
                     "mjm mesh digitise %s: %d points, noise %.3g mm, %d outliers, stylus radius "
@@ -172,6 +186,7 @@ int CmdMesh(const MeshOptions& o) {
     if (o.action == "reconstruct") {
       const geometry::PointCloud pc = geometry::ReadPointCloud(o.input, unit);
       if (!pc.note.empty() && !o.quiet) std::printf("%s: %s\n", o.input.c_str(), pc.note.c_str());
+      CheckBoneSize(pc.points, o.input, "the cloud");
       // a cloud that names its unit (IGES) gives the output's unit unless --unit says otherwise
       const double out_unit = o.unit.empty() && pc.file_unit > 0 ? pc.file_unit : unit;
       geometry::ReconstructOptions ro;

@@ -207,6 +207,14 @@ TEST(Cli, MeshSynthReconstructCheckProps) {
                 cloud.string() + " --unit mm")
                 .code,
             0);
+  // the cloud is in mm: read as metres it is tens of metres across, refused before any work
+  const Result metres = Mjm("mesh reconstruct " + cloud.string() + " -q -o " + mesh.string());
+  EXPECT_EQ(metres.code, 2);
+  EXPECT_EQ(metres.err.rfind(cloud.string() + ": the cloud is ", 0), 0u) << metres.err;
+  EXPECT_NE(metres.err.find("m across in the units it was read in: is --unit right?"),
+            std::string::npos)
+      << metres.err;
+  EXPECT_FALSE(fs::exists(mesh));
   const Result r =
       Mjm("mesh reconstruct " + cloud.string() + " --unit mm -q --json -o " + mesh.string());
   ASSERT_EQ(r.code, 0) << r.err;
