@@ -2,6 +2,7 @@
 // tensors (symmetric, positive definite, triangle inequality), existing and distinct bodies,
 // unique names, parameters the elements accept.
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "mjm/case/surface_cache.hpp"
 #include "mjm/case/tissue_types.hpp"
 
+#include "mjm/core/dynamics.hpp"
 #include "mjm/core/format.hpp"
 #include "mjm/core/integrator.hpp"
 #include "mjm/core/stability.hpp"
@@ -76,6 +78,57 @@ TimeFunctionPtr BuildTimeFunction(const TimeFunctionSpec& f, const std::string& 
   }
   return nullptr;
 }
+
+namespace {
+
+// A contact pair that starts deep inside itself is a placement mistake, not a state to integrate
+// from: its first forces would be those of a crushed layer. "Deep": at or beyond the thinnest
+// layer for the elastic-foundation laws (δ/h ≥ 1, where the nonlinear law is clamped), and a tenth
+// of the smaller surface's size for the penalty and Hunt–Crossley laws, which have no layer.
+// Found by one evaluation at the initial state (the pair's penetration and centre of pressure).
+void RefuseDeepInitialContact(const CaseSpec& spec, const Model& m) {
+  Data d(m);
+  InitializeState(m, d);  // the initial state, evaluated at t = 0
+  for (size_t e = 0; e < m.elements.size(); ++e) {
+    if (m.elements[e]->kind() != ElementKind::kContact) continue;
+    const auto& c = static_cast<const contact::MeshContact&>(*m.elements[e]);
+    const ContactSpec* cs = nullptr;
+    for (const ContactSpec& x : spec.contacts)
+      if (x.name == c.name()) cs = &x;
+    if (!cs) continue;
+    const double* out = d.element_out.data() + m.element_output_offset[e];
+    const double depth = out[13];  // OutputNames(): fx … cop_x (7) … penetration (13)
+    double limit;
+    std::string what;
+    if (cs->law.UsesThickness()) {
+      limit = cs->law.thickness;
+      for (const contact::ContactLaw::Layer* l : {&cs->law.layer_a, &cs->law.layer_b})
+        limit += l->per_vertex.empty()
+                     ? l->thickness
+                     : *std::min_element(l->per_vertex.begin(), l->per_vertex.end());
+      what = "its layer (" + FormatNumber(limit * 1e3, 3) + " mm)";
+    } else {
+      double size = 1e300;
+      for (int b : {c.body_a(), c.body_b()}) {
+        Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+        for (const Vec3& v : m.bodies[b].mesh->vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+        size = std::min(size, (hi - lo).maxCoeff());
+      }
+      limit = 0.1 * size;
+      what = "a tenth of the smaller surface (" + FormatNumber(limit * 1e3, 3) + " mm)";
+    }
+    if (depth >= limit)
+      throw InputError(spec.file, cs->mark, cs->path,
+                       "the surfaces start " + FormatNumber(depth * 1e3, 3) +
+                           " mm into each other, around (" + FormatNumber(out[7] * 1e3, 4) + ", " +
+                           FormatNumber(out[8] * 1e3, 4) + ", " + FormatNumber(out[9] * 1e3, 4) +
+                           ") mm in the world, deeper than " + what +
+                           ": place the bodies apart (their position, the meshes' "
+                           "placement or units)");
+  }
+}
+
+}  // namespace
 
 Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
   Model m;
@@ -246,6 +299,7 @@ Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
     m.loads.push_back(std::move(L));
   }
   m.Finalize();
+  if (!spec.contacts.empty()) RefuseDeepInitialContact(spec, m);
   return m;
 }
 

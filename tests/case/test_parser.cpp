@@ -533,6 +533,48 @@ TEST(CaseParser, MeshPlacementContactRegionAndStaticSection) {
             "case.yaml:2:9: static: missing required key 'translation_tol'");
 }
 
+// A contact pair that starts deeper than its layer is refused with where and how deep; a small
+// overlap is the contact's to resolve. The 20 mm ball on the 40 mm ball (centres 60 mm apart when
+// touching) of cases/examples/ball_contact.yaml, its 2 mm elastic-foundation layer.
+TEST(CaseParser, ContactStartingDeeperThanItsLayerIsRefused) {
+  const std::string dir = std::string(MJM_SOURCE_DIR) + "/cases/examples";
+  const std::string base =
+      "settings: {t_end: 0.1 s, integrator: dopri5, dt: 0.1 ms}\n"                   // 1
+      "bodies:\n"                                                                    // 2
+      "  - {name: base, type: fixed, geometry: {mesh: ../geometry/ball_r40.stl}}\n"  // 3
+      "  - {name: ball, geometry: {mesh: ../geometry/ball_r20.stl, density: 1850 kg/m^3},\n"
+      "     position: [0, 0, Z]}\n"                                   // 5
+      "contacts:\n"                                                   // 6
+      "  - {name: cartilage, body1: ball, body2: base, law: LAW}\n";  // 7
+  const std::string ef = "elastic_foundation, youngs_modulus: 5 MPa, thickness: 2 mm";
+  const std::string deep = ErrorIn(Replace(Replace(base, "Z", "57 mm"), "LAW", ef), dir);
+  const std::string head = "case.yaml:7:5: contacts[0] 'cartilage': the surfaces start ";
+  ASSERT_EQ(deep.rfind(head, 0), 0u) << deep;
+  // the deepest vertex: 3 mm less the facets' chord (the STLs' ~2 mm edges)
+  const double depth_mm = std::stod(deep.substr(head.size()));
+  EXPECT_GT(depth_mm, 2.7);
+  EXPECT_LE(depth_mm, 3.0);
+  // where: on the axis, between the bottom of the ball (37 mm) and the top of the base (40 mm)
+  const size_t at = deep.find("around (");
+  ASSERT_NE(at, std::string::npos) << deep;
+  double x = 0, y = 0, z = 0;
+  ASSERT_EQ(std::sscanf(deep.c_str() + at, "around (%lf, %lf, %lf)", &x, &y, &z), 3) << deep;
+  EXPECT_LT(std::hypot(x, y), 0.5);
+  EXPECT_GT(z, 37.0);
+  EXPECT_LT(z, 40.0);
+  EXPECT_NE(deep.find("mm in the world, deeper than its layer (2 mm)"), std::string::npos) << deep;
+  EXPECT_NO_THROW(Compile(
+      ParseCaseString(Replace(Replace(base, "Z", "59.5 mm"), "LAW", ef), "case.yaml", dir)));
+  // a penalty law has no layer: a tenth of the smaller surface (the 40 mm ball: 3.99 mm across its
+  // tessellation) is deep
+  const std::string penalty = "penalty, stiffness: 1e10 Pa/m";
+  EXPECT_NO_THROW(Compile(
+      ParseCaseString(Replace(Replace(base, "Z", "57 mm"), "LAW", penalty), "case.yaml", dir)));
+  const std::string deeper = ErrorIn(Replace(Replace(base, "Z", "55 mm"), "LAW", penalty), dir);
+  EXPECT_NE(deeper.find("deeper than a tenth of the smaller surface (3.99 mm)"), std::string::npos)
+      << deeper;
+}
+
 TEST(CaseParser, MeshInWrongUnitsOrSelfIntersectingIsRefused) {
   const std::string dir = std::string(MJM_SOURCE_DIR) + "/cases";
   const std::string base =
