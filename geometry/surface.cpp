@@ -266,8 +266,7 @@ TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& o,
   }
   rep.used_points = static_cast<int>(pts.size());
   // the cloud resolves nothing finer than its spacing: the default edge is a multiple of it
-  rep.spacing =
-      CGAL::compute_average_spacing<Seq>(pts, 6, CGAL::parameters::point_map(PointMap()));
+  rep.spacing = CGAL::compute_average_spacing<Seq>(pts, 6, CGAL::parameters::point_map(PointMap()));
   rep.edge = o.edge_length > 0 ? o.edge_length : kEdgePerSpacing * rep.spacing;
   Mesh mesh;
   ReconstructionMethod method =

@@ -3,9 +3,9 @@
 // file gives it ("tissues.ALL_C4C5.damping", "tissues.C5C6.stiffness.4", "bodies.head.mass",
 // "bodies.head.position.0", "contacts.druj.friction", "gravity.2", "settings.t_end"), and carrying
 // the dimension and sign rule the reader applies to it, so that a value set here is the one the
-// reader would read from the same text, bit for bit (tests/studies/test_case_variants.cpp checks every
-// one against the reader on the cases). The tissue types name their own values beside their parse
-// (TissueType::value).
+// reader would read from the same text, bit for bit (tests/studies/test_case_variants.cpp checks
+// every one against the reader on the cases). The tissue types name their own values beside their
+// parse (TissueType::value).
 #pragma once
 
 #include <string>

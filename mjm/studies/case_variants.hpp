@@ -67,9 +67,9 @@ YamlRun RunSpec(const CaseSpec& spec, const std::function<SampleSink&(const Mode
 // spec holds typed (mjm/case/spec_value.hpp), they are set in a copy of the spec, which is
 // compiled; otherwise in a copy of the tree, which is parsed again (a key the base does not give,
 // a value the spec keeps in another form, a surrogate case). Both routes read the same text
-// with the same rules, so they make the same model bit for bit (tests/studies/test_case_variants.cpp);
-// a refused value's message is placed at the base file's line on the typed route. One BaseCase
-// serves a study's threads.
+// with the same rules, so they make the same model bit for bit
+// (tests/studies/test_case_variants.cpp); a refused value's message is placed at the base file's
+// line on the typed route. One BaseCase serves a study's threads.
 class BaseCase {
  public:
   BaseCase(const YAML::Node& root, std::string base_dir);
