@@ -147,6 +147,14 @@ double ContactLaw::Energy(double d, double h) const {
   return 0.0;
 }
 
+double ContactLaw::ThinnestLayer() const {
+  double h = thickness;
+  for (const Layer* l : {&layer_a, &layer_b})
+    h += l->per_vertex.empty() ? l->thickness
+                               : *std::min_element(l->per_vertex.begin(), l->per_vertex.end());
+  return h;
+}
+
 void ContactLaw::Check() const {
   auto nonneg = [](double v, const char* what) {
     if (!(v >= 0) || !std::isfinite(v))
@@ -161,19 +169,14 @@ void ContactLaw::Check() const {
     if (!(youngs_modulus > 0)) throw std::invalid_argument("youngs_modulus must be positive");
     if (!(poisson >= 0 && poisson < 0.5))
       throw std::invalid_argument("poisson must be in [0, 0.5)");
-    double h_min = thickness;
     for (const Layer* l : {&layer_a, &layer_b}) {
-      double lo = l->thickness;
-      if (!l->per_vertex.empty())
-        lo = *std::min_element(l->per_vertex.begin(), l->per_vertex.end());
       for (double v : l->per_vertex)
         if (!(v >= 0) || !std::isfinite(v))
           throw std::invalid_argument("a per-vertex layer thickness is negative or not finite");
       if (!(l->thickness >= 0)) throw std::invalid_argument("a layer thickness is negative");
-      h_min += lo;
     }
     if (!(thickness >= 0)) throw std::invalid_argument("thickness must be >= 0");
-    if (!(h_min > 0))
+    if (!(ThinnestLayer() > 0))
       throw std::invalid_argument(
           "the layer thickness (thickness + both surfaces' layers) must be positive everywhere");
   }
@@ -463,10 +466,7 @@ void MeshContact::StiffnessLinks(const Model&, std::vector<StiffnessLink>& links
   const double size = std::sqrt(area / 0.01);
   const double d = 0.01 * size, h = 1e-6 * size;
   // the thinnest layer is the stiffest
-  double layer = law_.thickness;
-  for (const ContactLaw::Layer* l : {&law_.layer_a, &law_.layer_b})
-    layer += l->per_vertex.empty() ? l->thickness
-                                   : *std::min_element(l->per_vertex.begin(), l->per_vertex.end());
+  const double layer = law_.ThinnestLayer();
   const double dd = law_.UsesThickness() ? std::min(d, 0.5 * layer) : d;
   double k = (law_.Elastic(dd + h, layer) - law_.Elastic(dd - h, layer)) / (2 * h);
   if (law_.kind != ContactLaw::Kind::kHuntCrossley) k *= area;

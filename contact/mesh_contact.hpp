@@ -62,6 +62,8 @@ struct ContactLaw {
   // [J]) for penetration δ [m] of a layer of thickness h [m].
   double Elastic(double delta, double h) const;
   double Energy(double delta, double h) const;
+  // The thinnest total layer [m]: thickness plus each surface's thinnest layer.
+  double ThinnestLayer() const;
   bool UsesThickness() const {
     return kind == Kind::kElasticFoundation || kind == Kind::kElasticFoundationNonlinear;
   }

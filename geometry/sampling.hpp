@@ -35,9 +35,6 @@ class SurfaceSampler {
   double area_ = 0, volume_ = 0, outward_ = 1;
 };
 
-// mean, 95th percentile and maximum of d (sorted here)
-DistanceStats Summarise(std::vector<double> d);
-
 struct SurfaceComparison {
   DistanceStats a_to_b, b_to_a;       // from points on a to b, and back [m]
   double area_a = 0, area_b = 0;      // [m²]

@@ -346,14 +346,7 @@ QualityReport CheckQuality(const TriMesh& m, const std::vector<Vec3>* points) {
   q.self_intersection_checked = true;
   q.self_intersections = static_cast<int>(pairs.size());
   if (points && !points->empty()) {
-    std::vector<double> d = DistancesToSurface(m, *points);
-    std::sort(d.begin(), d.end());
-    double s = 0;
-    for (double x : d) s += x;
-    q.to_points.count = static_cast<int>(d.size());
-    q.to_points.mean = s / d.size();
-    q.to_points.p95 = d[static_cast<size_t>(0.95 * (d.size() - 1))];
-    q.to_points.max = d.back();
+    q.to_points = Summarise(DistancesToSurface(m, *points));
   }
   return q;
 }

@@ -25,6 +25,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "geometry/mass_properties.hpp"
 #include "geometry/mesh_io.hpp"
@@ -81,6 +82,8 @@ struct DistanceStats {
   double mean = 0, p95 = 0, max = 0;  // [m]
   int count = 0;
 };
+// mean, 95th percentile and maximum of d (sorted here; sampling.cpp)
+DistanceStats Summarise(std::vector<double> d);
 
 struct QualityReport {
   Topology topology;

@@ -101,11 +101,7 @@ void RefuseDeepInitialContact(const CaseSpec& spec, const Model& m) {
     double limit;
     std::string what;
     if (cs->law.UsesThickness()) {
-      limit = cs->law.thickness;
-      for (const contact::ContactLaw::Layer* l : {&cs->law.layer_a, &cs->law.layer_b})
-        limit += l->per_vertex.empty()
-                     ? l->thickness
-                     : *std::min_element(l->per_vertex.begin(), l->per_vertex.end());
+      limit = cs->law.ThinnestLayer();
       what = "its layer (" + FormatNumber(limit * 1e3, 3) + " mm)";
     } else {
       double size = 1e300;
