@@ -333,6 +333,8 @@ TEST(Sampling, PointsFollowTheArea) {
   const double a_in = 2 * kPi * ri * ri, a_out = 2 * kPi * ro * ro,
                a_rim = kPi * (ro * ro - ri * ri);
   const double share = a_in / (a_in + a_out + a_rim);
+  // 3 binomial standard errors, plus 0.01 for the faceted cup's areas against the closed forms
+  // (48 rings: the inscribed facets' area falls short by under 1 %)
   EXPECT_NEAR(static_cast<double>(inner) / n, share, 3 * std::sqrt(share * (1 - share) / n) + 0.01);
 }
 
