@@ -5,6 +5,8 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Advancing_front_surface_reconstruction.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Monge_via_jet_fitting.h>
+#include <CGAL/Orthogonal_k_neighbor_search.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
@@ -16,6 +18,8 @@
 #include <CGAL/Scale_space_reconstruction_3/Advancing_front_mesher.h>
 #include <CGAL/Scale_space_reconstruction_3/Jet_smoother.h>
 #include <CGAL/Scale_space_surface_reconstruction_3.h>
+#include <CGAL/Search_traits_3.h>
+#include <CGAL/Search_traits_adapter.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
@@ -29,9 +33,14 @@
 #include <CGAL/remove_outliers.h>
 #include <CGAL/wlop_simplify_and_regularize_point_set.h>
 
+#include <boost/iterator/counting_iterator.hpp>
+
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
+#include <thread>
 
 namespace mjm::geometry {
 
@@ -126,18 +135,187 @@ bool Repair(Mesh& mesh, bool fill_holes, ReconstructReport* rep) {
   return closed;
 }
 
-void RemeshAndDecimate(Mesh& mesh, double edge, int iterations, int max_triangles) {
-  if (edge <= 0) edge = 0.02 * BboxDiagonal(mesh);
-  if (iterations > 0)
-    PMP::isotropic_remeshing(faces(mesh), edge, mesh,
-                             CGAL::parameters::number_of_iterations(iterations));
-  mesh.collect_garbage();
+void Decimate(Mesh& mesh, int max_triangles) {
   if (max_triangles > 0 && static_cast<int>(mesh.number_of_faces()) > max_triangles) {
     // a closed triangle mesh has 3/2 edges per face
     SMS::Count_stop_predicate<Mesh> stop(static_cast<std::size_t>(1.5 * max_triangles));
     SMS::edge_collapse(mesh, stop);
     mesh.collect_garbage();
   }
+}
+
+void RemeshAndDecimate(Mesh& mesh, double edge, int iterations, int max_triangles) {
+  if (edge <= 0) edge = 0.02 * BboxDiagonal(mesh);
+  if (iterations > 0)
+    PMP::isotropic_remeshing(faces(mesh), edge, mesh,
+                             CGAL::parameters::number_of_iterations(iterations));
+  mesh.collect_garbage();
+  Decimate(mesh, max_triangles);
+}
+
+// The cloud's sizing field: an edge length at every (smoothed) cloud point, from its largest
+// principal curvature |κ|max (a degree-2 jet fitted to its k nearest neighbours, Cazals &
+// Pouget 2005, CGAL Monge_via_jet_fitting). An edge L spanning an arc of radius R = 1/κ lies
+// h = R − √(R² − L²/4) ≈ L²/(8R) off it (the sagitta), so the edge that keeps h ≤ ε is
+//   L(κ) = √(8 ε / κ),  clamped to [L_min, L_max]
+// (L_min: the finest the cloud resolves; L_max: the coarsest allowed). Then graded,
+// L_i ≤ L_j + g |p_i − p_j| over neighbours, so that the size changes by at most g per unit
+// length and a curved patch keeps a fine margin.
+class SizingField {
+ public:
+  SizingField(const std::vector<PN>& pts, int k, double L_min, double L_max, double eps,
+              double grading, const std::function<bool(const Vec3&)>& fine)
+      : points_(pts.size()), pmap_(points_.data()) {
+    for (std::size_t i = 0; i < pts.size(); ++i) points_[i] = pts[i].first;
+    tree_ = std::make_unique<Tree>(boost::counting_iterator<std::size_t>(0),
+                                   boost::counting_iterator<std::size_t>(points_.size()),
+                                   Tree::Splitter(), Traits(pmap_));
+    tree_->build();
+    const std::size_t n = points_.size();
+    L_.assign(n, L_max);
+    std::vector<std::vector<std::size_t>> nb(n);
+    // each point on its own (the tree is only read): the points split over the cores, the
+    // result the same for any split
+    auto fit_range = [&](std::size_t begin, std::size_t end) {
+      CGAL::Monge_via_jet_fitting<K> fit;
+      std::vector<Point> local;
+      for (std::size_t i = begin; i < end; ++i) {
+        Knn search(*tree_, points_[i], static_cast<unsigned>(k), 0, true, Distance(pmap_));
+        local.clear();
+        for (const auto& r : search) {
+          local.push_back(points_[r.first]);
+          if (r.first != i) nb[i].push_back(r.first);
+        }
+        const auto form = fit(local.begin(), local.end(), 2, 2);
+        const double kappa = std::max(std::abs(form.principal_curvatures(0)),
+                                      std::abs(form.principal_curvatures(1)));
+        if (kappa > 0) L_[i] = std::clamp(std::sqrt(8 * eps / kappa), L_min, L_max);
+        if (fine && fine(V(points_[i]))) L_[i] = L_min;
+      }
+    };
+    const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 8);
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < threads; ++t)
+      pool.emplace_back(fit_range, n * t / threads, n * (t + 1) / threads);
+    fit_range(0, n / threads);
+    for (std::thread& t : pool) t.join();
+    for (bool changed = true; changed;) {  // Gauss–Seidel sweeps of the grading bound
+      changed = false;
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j : nb[i]) {
+          const double bound =
+              L_[j] + grading * std::sqrt(CGAL::squared_distance(points_[i], points_[j]));
+          if (bound < L_[i] - 1e-12 * L_min) L_[i] = bound, changed = true;
+        }
+    }
+  }
+  // the size at the cloud point nearest to p [m]
+  double At(const Point& p) const {
+    Knn search(*tree_, p, 1, 0, true, Distance(pmap_));
+    return L_[search.begin()->first];
+  }
+
+ private:
+  using PointPmap = CGAL::Pointer_property_map<Point>::type;
+  using Traits = CGAL::Search_traits_adapter<std::size_t, PointPmap, CGAL::Search_traits_3<K>>;
+  using Knn = CGAL::Orthogonal_k_neighbor_search<Traits>;
+  using Tree = Knn::Tree;
+  using Distance = Knn::Distance;
+  std::vector<Point> points_;
+  PointPmap pmap_;
+  std::unique_ptr<Tree> tree_;
+  std::vector<double> L_;
+};
+
+// The faces marked in, made a range CGAL's remeshing can take as patches: faces with fewer
+// than two marked edge neighbours dropped (spikes), then every face around a vertex where the
+// range's border would pass more than once (two patches meeting at a point) dropped, until no
+// such vertex is left. Dropping keeps those faces at the finer level: never coarser than asked.
+std::vector<Mesh::Face_index> RegularRange(const Mesh& mesh, std::vector<char>& in) {
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (auto f : mesh.faces()) {
+      if (!in[f.idx()]) continue;
+      int marked = 0;
+      for (auto h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
+        const auto g = mesh.face(mesh.opposite(h));
+        marked += g != Mesh::null_face() && in[g.idx()];
+      }
+      if (marked < 2) in[f.idx()] = 0, changed = true;
+    }
+    for (auto v : mesh.vertices()) {
+      int switches = 0;
+      for (auto h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh)) {
+        const auto a = mesh.face(h), b = mesh.face(mesh.opposite(h));
+        const bool ia = a != Mesh::null_face() && in[a.idx()],
+                   ib = b != Mesh::null_face() && in[b.idx()];
+        switches += ia != ib;
+      }
+      if (switches <= 2) continue;
+      for (auto f : CGAL::faces_around_target(mesh.halfedge(v), mesh))
+        if (f != Mesh::null_face() && in[f.idx()]) in[f.idx()] = 0, changed = true;
+    }
+  }
+  std::vector<Mesh::Face_index> range;
+  for (auto f : mesh.faces())
+    if (in[f.idx()]) range.push_back(f);
+  return range;
+}
+
+// Remeshing that follows a sizing field with CGAL 5.5's uniform isotropic remeshing (its
+// adaptive sizing came with 6.0): the whole surface at the finest size first, then, level by
+// level (each √2 coarser), the faces whose size reaches that level as one face range. The
+// range's border edges are protected (neither split nor collapsed: CGAL 5.5 fails an assertion
+// collapsing along a patch border), so each level meets the finer one along the finer edges;
+// flips and relaxation over the seams afterwards keep the triangles there well shaped.
+// Returns the coarsest level used [m].
+double AdaptiveRemesh(Mesh& mesh, const SizingField& size, double L_min, double L_max,
+                      int iterations) {
+  PMP::isotropic_remeshing(faces(mesh), L_min, mesh,
+                           CGAL::parameters::number_of_iterations(iterations));
+  mesh.collect_garbage();
+  // the faces whose size reaches a level, as a range, grown by `rings` rings of faces
+  auto faces_from = [&](double level, int rings) {
+    std::vector<char> in(mesh.number_of_faces(), 0);
+    for (auto f : mesh.faces()) {
+      const auto h = mesh.halfedge(f);
+      const Point c = CGAL::centroid(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
+                                     mesh.point(mesh.target(mesh.next(h))));
+      in[f.idx()] = size.At(c) >= level;
+    }
+    for (int r = 0; r < rings; ++r) {
+      std::vector<char> grown = in;
+      for (auto v : mesh.vertices()) {
+        bool any = false;
+        for (auto f : CGAL::faces_around_target(mesh.halfedge(v), mesh)) any |= in[f.idx()] != 0;
+        if (any)
+          for (auto f : CGAL::faces_around_target(mesh.halfedge(v), mesh)) grown[f.idx()] = 1;
+      }
+      in.swap(grown);
+    }
+    return RegularRange(mesh, in);
+  };
+  double used = L_min;
+  for (double level = L_min * std::sqrt(2.0); level <= L_max * (1 + 1e-9);
+       level *= std::sqrt(2.0)) {
+    const std::vector<Mesh::Face_index> range = faces_from(level, 0);
+    // a level that would coarsen under 2 % of the faces is not worth its pass (they stay finer)
+    if (range.size() < mesh.number_of_faces() / 50) break;
+    PMP::isotropic_remeshing(
+        range, level, mesh,
+        CGAL::parameters::number_of_iterations(std::min(iterations, 2)).protect_constraints(true));
+    mesh.collect_garbage();
+    used = level;
+  }
+  // the seams' triangles: flips and tangential relaxation, no size change, over the coarsened
+  // faces and two rings of the finest around them; deeper inside, the finest faces stay as the
+  // first pass made them
+  if (used > L_min) {
+    PMP::isotropic_remeshing(faces_from(L_min * std::sqrt(2.0), 2), 0.0, mesh,
+                             CGAL::parameters::number_of_iterations(2));
+    mesh.collect_garbage();
+  }
+  return used;
 }
 
 Mesh SoupToMesh(const std::vector<Point>& pts, std::vector<std::vector<std::size_t>> polys) {
@@ -262,7 +440,12 @@ TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& o,
   }
   if (o.smooth) {
     stage("jet smoothing");
+    std::vector<Point> raw;
+    raw.reserve(pts.size());
+    for (const auto& pn : pts) raw.push_back(pn.first);
     CGAL::jet_smooth_point_set<Seq>(pts, k, CGAL::parameters::point_map(PointMap()));
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      rep.noise += std::sqrt(CGAL::squared_distance(raw[i], pts[i].first)) / pts.size();
   }
   rep.used_points = static_cast<int>(pts.size());
   // the cloud resolves nothing finer than its spacing: the default edge is a multiple of it
@@ -295,7 +478,18 @@ TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& o,
   }
   rep.method = MethodName(method);
   stage("remeshing");
-  RemeshAndDecimate(mesh, rep.edge, o.remesh_iterations, o.max_triangles);
+  rep.sagitta = kSagittaPerNoise * rep.noise;
+  rep.adaptive = o.adaptive && o.edge_length <= 0 && rep.sagitta > 0;
+  rep.edge_max = rep.edge;
+  if (rep.adaptive) {
+    const SizingField size(pts, k, rep.edge, kMaxEdgePerSpacing * rep.spacing, rep.sagitta,
+                           kSizeGrading, o.fine);
+    rep.edge_max = AdaptiveRemesh(mesh, size, rep.edge, kMaxEdgePerSpacing * rep.spacing,
+                                  std::max(1, o.remesh_iterations));
+    Decimate(mesh, o.max_triangles);
+  } else {
+    RemeshAndDecimate(mesh, rep.edge, o.remesh_iterations, o.max_triangles);
+  }
   Repair(mesh, true, nullptr);
   if (rep_out) *rep_out = rep;
   return FromCgal(mesh, cloud.source);

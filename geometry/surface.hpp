@@ -18,9 +18,11 @@
 //          filling
 //   5. repair: keep the largest component, fill holes (triangulate, refine and fair),
 //      orient outward
-//   6. isotropic remeshing to a target edge length — by default kEdgePerSpacing times the
-//      cloud's mean point spacing (after smoothing), which the cloud resolves and no finer; a
-//      given length overrides it — and optional decimation to a triangle budget
+//   6. isotropic remeshing — by default with an edge that follows the cloud's curvature, from
+//      kEdgePerSpacing times its mean point spacing (after smoothing), which the cloud resolves
+//      and no finer, where it is curved, to kMaxEdgePerSpacing where it is flat, the finest kept
+//      wherever `fine` says (articular surfaces); one given length overrides it — and optional
+//      decimation to a triangle budget
 #pragma once
 
 #include <functional>
@@ -42,6 +44,15 @@ const char* MethodName(ReconstructionMethod m);
 // 0.035 mm (mean) and 0.10 mm (95th percentile) of the source both ways and keep its volume to
 // 0.7 %; the coarser, the faster (4.4 s to 2.1 s). 1.5 spacings is near 1 mm there.
 inline constexpr double kEdgePerSpacing = 1.5;
+// The default (adaptive) remeshing: the edge follows the cloud's curvature, from
+// kEdgePerSpacing spacings where it is curved to kMaxEdgePerSpacing where it is flat, with the
+// chords kept within kSagittaPerNoise times the cloud's noise of the arcs they span (what the
+// cloud cannot show; its noise: the mean distance jet smoothing moved the points), and the size
+// growing by at most kSizeGrading per unit length (surface.cpp, SizingField). Without smoothing
+// the noise is not known and the edge is the finest everywhere.
+inline constexpr double kMaxEdgePerSpacing = 6.0;
+inline constexpr double kSagittaPerNoise = 0.5;
+inline constexpr double kSizeGrading = 0.5;
 
 struct ReconstructOptions {
   ReconstructionMethod method = ReconstructionMethod::kAuto;
@@ -50,7 +61,12 @@ struct ReconstructOptions {
   double grid_cell = 0;          // grid simplification cell [m]; 0: none
   double wlop_percent = 0;       // WLOP keeps this share of the points [%]; 0: none
   bool smooth = true;            // jet smoothing
-  double edge_length = 0;        // remeshing target [m]; 0: kEdgePerSpacing × the spacing
+  double edge_length = 0;        // uniform remeshing target [m]; 0: from the cloud (below)
+  bool adaptive = true;          // with edge_length 0: the edge follows the curvature;
+                                 // false: kEdgePerSpacing × the spacing everywhere
+  // adaptive: where the edge stays the finest whatever the curvature (articular surfaces), a
+  // predicate on the cloud's coordinates [m]; empty: the curvature alone decides
+  std::function<bool(const Vec3& p)> fine;
   int remesh_iterations = 3;
   int max_triangles = 0;  // decimation budget; 0: none
   std::function<void(const std::string& stage)> progress;
@@ -62,7 +78,11 @@ struct ReconstructReport {
   int holes_filled = 0, components_removed = 0;
   bool flipped = false;  // faces were reversed to point outward
   double spacing = 0;    // the cloud's mean point spacing after smoothing [m]
-  double edge = 0;       // the remeshing edge used [m]
+  double edge = 0;       // the remeshing edge used (adaptive: the finest) [m]
+  double edge_max = 0;   // the coarsest edge level used (uniform: edge) [m]
+  double noise = 0;      // the mean distance jet smoothing moved the points (0: not smoothed) [m]
+  double sagitta = 0;    // adaptive: the chords' tolerance, kSagittaPerNoise × noise [m]
+  bool adaptive = false;
 };
 
 TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& options,

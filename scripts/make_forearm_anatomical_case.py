@@ -246,8 +246,9 @@ com_radius_W = (-0.0134, -0.1881, -0.0033)
 com_radius_R = sub(com_radius_W, H_W)
 
 box = lambda c, h: '{min: %s, max: %s}' % (mm(sub(c, h)), mm(add(c, h)))
-pruj_box = box(to_W(H, E), (0.030, 0.016, 0.030))
-druj_box = box(to_W(F, E), (0.030, 0.025, 0.030))
+PRUJ_HALF, DRUJ_HALF = (0.030, 0.016, 0.030), (0.030, 0.025, 0.030)  # half-sizes [m]
+pruj_box = box(to_W(H, E), PRUJ_HALF)
+druj_box = box(to_W(F, E), DRUJ_HALF)
 C_S, C_THETA, C_PHI = 37.5e3, 11.75, 1000.0   # contact_seed000.yaml: seed 000 x 1000
 K_T, K_R = 1e7, 1e4
 K_LIG, PRESTRAIN = 50e3, 0.02                  # contact_seed000.yaml (assumed)
@@ -300,6 +301,9 @@ geometry = lambda fma, origin: f'''    geometry:
       mesh: shared:bones/bodyparts3d_forearm_right/{fma}.stl
       unit: mm
       digitise: {{points: 30000, noise: 0.05 mm, seed: 1}}   # the FARO-arm chain of seed 002
+      fine:   # the articular ends keep the finest edge (the contacts' regions, in this body's frame)
+        - {box(to_W(H, origin), PRUJ_HALF)}
+        - {box(to_W(F, origin), DRUJ_HALF)}
       orientation: {{quaternion: [{qw:.9f}, {qx:.9f}, {qy:.9f}, {qz:.9f}]}}   # BodyParts3D -> forearm axes
       position: {placed(origin)}'''
 

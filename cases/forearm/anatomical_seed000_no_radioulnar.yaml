@@ -41,6 +41,9 @@ bodies:
       mesh: shared:bones/bodyparts3d_forearm_right/FMA23467.stl
       unit: mm
       digitise: {points: 30000, noise: 0.05 mm, seed: 1}   # the FARO-arm chain of seed 002
+      fine:   # the articular ends keep the finest edge (the contacts' regions, in this body's frame)
+        - {min: [-54.2035 mm, -26.2867 mm, -30.0000 mm], max: [5.7965 mm, 5.7133 mm, 30.0000 mm]}
+        - {min: [-54.2035 mm, -257.4144 mm, -30.0000 mm], max: [5.7965 mm, -207.4144 mm, 30.0000 mm]}
       orientation: {quaternion: [0.775436599, -0.630297351, -0.037572534, -0.003410993]}   # BodyParts3D -> forearm axes
       position: [266.4462 mm, -1003.1396 mm, -262.2661 mm]
   - name: radius                      # frame at the radial head's centre H
@@ -52,6 +55,9 @@ bodies:
       mesh: shared:bones/bodyparts3d_forearm_right/FMA23464.stl
       unit: mm
       digitise: {points: 30000, noise: 0.05 mm, seed: 1}   # the FARO-arm chain of seed 002
+      fine:   # the articular ends keep the finest edge (the contacts' regions, in this body's frame)
+        - {min: [-30.0000 mm, -16.0000 mm, -30.0000 mm], max: [30.0000 mm, 16.0000 mm, 30.0000 mm]}
+        - {min: [-30.0000 mm, -247.1277 mm, -30.0000 mm], max: [30.0000 mm, -197.1277 mm, 30.0000 mm]}
       orientation: {quaternion: [0.775436599, -0.630297351, -0.037572534, -0.003410993]}   # BodyParts3D -> forearm axes
       position: [290.6498 mm, -992.8529 mm, -262.2661 mm]
   - name: handle                      # turns the radius about the classical axis through c_phi

@@ -27,20 +27,26 @@ inline double Quantity(const std::string& opt, const std::string& text, const Di
   return q->value;
 }
 
-// "x y z [unit]" or "x,y,z".
-inline Vec3 Vector(const std::string& opt, std::string text, const Dimension& want) {
+// n numbers and an optional unit for all: "x y z [unit]" or "x,y,z".
+inline std::vector<double> Numbers(const std::string& opt, std::string text, std::size_t n,
+                                   const Dimension& want, const std::string& what) {
   for (char& c : text)
     if (c == ',') c = ' ';
   std::istringstream in(text);
   std::vector<std::string> tok;
   for (std::string t; in >> t;) tok.push_back(t);
   std::string unit;
-  if (tok.size() == 4) unit = tok.back(), tok.pop_back();
-  if (tok.size() != 3)
-    throw InputError("command line", {}, opt, "expected three numbers and an optional unit");
-  Vec3 v;
-  for (int i = 0; i < 3; ++i) v[i] = Quantity(opt, tok[i] + " " + unit, want);
+  if (tok.size() == n + 1) unit = tok.back(), tok.pop_back();
+  if (tok.size() != n)
+    throw InputError("command line", {}, opt, "expected " + what + " and an optional unit");
+  std::vector<double> v;
+  for (const std::string& t : tok) v.push_back(Quantity(opt, t + " " + unit, want));
   return v;
+}
+
+inline Vec3 Vector(const std::string& opt, const std::string& text, const Dimension& want) {
+  const std::vector<double> v = Numbers(opt, text, 3, want, "three numbers");
+  return Vec3(v[0], v[1], v[2]);
 }
 
 // Runs a subcommand body; an input error becomes one line on stderr and exit code 2. Errors

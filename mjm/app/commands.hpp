@@ -34,8 +34,9 @@ struct MeshOptions {
   double outliers_percent = 2.0, wlop_percent = 0;
   int max_triangles = 0, points = 30000;
   unsigned seed = 1;
-  bool no_smooth = false, json = false, quiet = false;
-  bool exact_mesh = false;  // synth: write the tessellated shape, not a point cloud
+  bool no_smooth = false, json = false, quiet = false, uniform = false;
+  std::vector<std::string> fine;  // mesh reconstruct --fine boxes, as written
+  bool exact_mesh = false;        // synth: write the tessellated shape, not a point cloud
   // digitise: lengths with units; the share of outliers [%]
   std::string stylus = "1.5 mm", outlier_distance = "3 mm", missed_patch;
   double digitise_outliers_percent = 0.5;

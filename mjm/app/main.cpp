@@ -163,8 +163,14 @@ int main(int argc, char** argv) {
   m_rec->add_option("--method", mesh.method, "auto | advancing_front | scale_space | poisson")
       ->capture_default_str();
   m_rec->add_option("--edge", mesh.edge,
-                    "Target edge length of the remeshing, with unit (default 1.5 x the cloud's "
-                    "mean point spacing)");
+                    "One edge length for the whole surface, with unit (default: from the cloud, "
+                    "1.5 x its mean point spacing where it is curved, up to 6 x where it is flat)");
+  m_rec->add_option("--fine", mesh.fine,
+                    "A box where the edge stays the finest (an articular surface): \"x0,y0,z0,"
+                    "x1,y1,z1 mm\", corners in the cloud's coordinates; repeatable");
+  m_rec->add_flag("--uniform", mesh.uniform,
+                  "Without --edge: 1.5 x the mean point spacing everywhere, not following the "
+                  "curvature");
   m_rec->add_option("--outliers", mesh.outliers_percent, "Percentage of points removed as outliers")
       ->capture_default_str();
   m_rec->add_option("--grid", mesh.grid, "Grid simplification cell, with unit");

@@ -1,11 +1,13 @@
 // mjm mesh …: bone surfaces from the command line.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "geometry/digitise.hpp"
 #include "geometry/mass_properties.hpp"
@@ -68,6 +70,16 @@ nlohmann::json QualityJson(const geometry::QualityReport& q) {
                                    {"p95", q.to_points.p95},
                                    {"max", q.to_points.max}};
   return j;
+}
+
+// --fine "x0,y0,z0,x1,y1,z1 [unit]": a box's corners {lo, hi} [m]
+std::pair<Vec3, Vec3> FineBox(const std::string& text) {
+  const std::vector<double> c =
+      cli::Numbers("--fine", text, 6, dim::kLength, "six numbers (x0,y0,z0,x1,y1,z1)");
+  const Vec3 lo(c[0], c[1], c[2]), hi(c[3], c[4], c[5]);
+  if (!(hi.array() > lo.array()).all())
+    throw InputError("command line", {}, "--fine", "the box needs x1 > x0, y1 > y0 and z1 > z0");
+  return {lo, hi};
 }
 
 void PrintQuality(const geometry::QualityReport& q) {
@@ -182,6 +194,15 @@ int CmdMesh(const MeshOptions& o) {
       ro.wlop_percent = o.wlop_percent;
       ro.smooth = !o.no_smooth;
       if (!o.edge.empty()) ro.edge_length = cli::Quantity("--edge", o.edge, dim::kLength);
+      ro.adaptive = !o.uniform;
+      std::vector<std::pair<Vec3, Vec3>> boxes;
+      for (const std::string& text : o.fine) boxes.push_back(FineBox(text));
+      if (!boxes.empty())
+        ro.fine = [boxes](const Vec3& p) {
+          return std::any_of(boxes.begin(), boxes.end(), [&](const auto& b) {
+            return (p.array() >= b.first.array()).all() && (p.array() <= b.second.array()).all();
+          });
+        };
       ro.max_triangles = o.max_triangles;
       ro.progress = progress;
       geometry::ReconstructReport rep;
@@ -196,9 +217,19 @@ int CmdMesh(const MeshOptions& o) {
           "removed, %.2f s\n",
           o.output.c_str(), rep.method.c_str(), rep.input_points, rep.used_points, rep.holes_filled,
           rep.components_removed, wall);
-      std::printf("  remeshed at %.3g mm (%s; the cloud's mean point spacing %.3g mm)\n",
-                  rep.edge * 1e3, o.edge.empty() ? "the default, 1.5 spacings" : "--edge",
-                  rep.spacing * 1e3);
+      if (rep.adaptive)
+        std::printf(
+            "  remeshed at %.3g to %.3g mm, following the cloud's curvature (the default: 1.5 "
+            "spacings where curved, chords within %.2g mm of the arcs, half the cloud's noise; "
+            "its mean point spacing %.3g mm)\n",
+            rep.edge * 1e3, rep.edge_max * 1e3, rep.sagitta * 1e3, rep.spacing * 1e3);
+      else
+        std::printf("  remeshed at %.3g mm (%s; the cloud's mean point spacing %.3g mm)\n",
+                    rep.edge * 1e3,
+                    !o.edge.empty() ? "--edge"
+                    : o.uniform     ? "--uniform, 1.5 spacings"
+                                    : "1.5 spacings: without smoothing the noise is not known",
+                    rep.spacing * 1e3);
       PrintQuality(q);
       if (o.json) {
         nlohmann::json j = QualityJson(q);
@@ -207,6 +238,10 @@ int CmdMesh(const MeshOptions& o) {
         j["used_points"] = rep.used_points;
         j["spacing_m"] = rep.spacing;
         j["edge_m"] = rep.edge;
+        j["edge_max_m"] = rep.edge_max;
+        j["adaptive"] = rep.adaptive;
+        j["noise_m"] = rep.noise;
+        j["sagitta_m"] = rep.sagitta;
         j["wall_s"] = wall;
         WriteFileAtomic(o.output + ".json", j.dump(2) + "\n");
       }

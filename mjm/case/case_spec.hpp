@@ -52,7 +52,10 @@ struct GeometrySpec {
   bool points = false;            // a point cloud to reconstruct (else a mesh)
   double unit = 1.0;              // [m per file unit]
   std::optional<double> density;  // [kg/m³]: mass properties from the geometry
-  double edge = 0;                // remeshing edge for point clouds [m]; 0: 1.5 point spacings
+  double edge = 0;  // one remeshing edge for point clouds [m]; 0: from the cloud's curvature
+  // Boxes in the body frame B [m] where a reconstructed surface keeps the finest edge whatever
+  // its curvature (the articular surfaces): {lo_B, hi_B}
+  std::vector<std::pair<Vec3, Vec3>> fine;
   // A mesh digitised (simulated arm, geometry/digitise.hpp) and reconstructed from the cloud
   // when the case is compiled: the whole chain of seed 002, from a source surface.
   std::optional<geometry::DigitiseOptions> digitise;

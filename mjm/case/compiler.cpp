@@ -211,6 +211,14 @@ Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
           if (g.points || g.digitise) {  // a cloud read, or a source surface digitised
             geometry::ReconstructOptions ro;
             ro.edge_length = g.edge;
+            if (!g.fine.empty())  // the boxes are in the body frame: p_B = R_BM (s ⊙ p_M) + p_BM
+              ro.fine = [&g, R_BM = Mat3(g.orientation.toRotationMatrix())](const Vec3& p_M) {
+                const Vec3 p_B = R_BM * g.scale.cwiseProduct(p_M) + g.position;
+                return std::any_of(g.fine.begin(), g.fine.end(), [&](const auto& box) {
+                  return (p_B.array() >= box.first.array()).all() &&
+                         (p_B.array() <= box.second.array()).all();
+                });
+              };
             mesh = geometry::Reconstruct(
                 g.points ? geometry::ReadPointCloud(g.path, g.unit)
                          : geometry::Digitise(geometry::ReadMesh(g.path, g.unit), *g.digitise),

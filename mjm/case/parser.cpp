@@ -122,8 +122,8 @@ BodySpec ParseBody(const Reader& r, const YAML::Node& n, size_t i) {
   if (const YAML::Node g = n["geometry"]) {
     r.RequireMap(g, p, "'geometry'");
     r.CheckKeys(g, p,
-                {"mesh", "points", "unit", "density", "edge", "digitise", "scale", "position",
-                 "orientation"});
+                {"mesh", "points", "unit", "density", "edge", "fine", "digitise", "scale",
+                 "position", "orientation"});
     GeometrySpec gs;
     gs.mark = MarkOf(g);
     if (g["mesh"] && g["points"]) r.Fail(g, p, "'geometry' takes either 'mesh' or 'points'");
@@ -144,6 +144,23 @@ BodySpec ParseBody(const Reader& r, const YAML::Node& n, size_t i) {
     if (g["density"]) gs.density = r.Positive(g["density"], dim::kDensity, p, "geometry.density");
     if (g["edge"]) gs.edge = r.Positive(g["edge"], dim::kLength, p, "geometry.edge");
     if (const YAML::Node d = g["digitise"]) gs.digitise = ParseDigitise(r, d, gs.points, p);
+    if (const YAML::Node f = g["fine"]) {  // boxes in the body frame
+      if (!gs.points && !gs.digitise)
+        r.Fail(f, p,
+               "'geometry.fine' refines a reconstructed surface: give 'points' or 'digitise'");
+      if (!f.IsSequence())
+        r.Fail(f, p, "'geometry.fine' is a list of boxes {min: [...], max: [...]}");
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        const std::string what = "geometry.fine[" + std::to_string(i) + "]";
+        r.RequireMap(f[i], p, "'" + what + "'");
+        r.CheckKeys(f[i], p, {"min", "max"});
+        const Vec3 lo = r.Vector3(r.Required(f[i], "min", p), dim::kLength, p, what + ".min");
+        const Vec3 hi = r.Vector3(r.Required(f[i], "max", p), dim::kLength, p, what + ".max");
+        if (!(hi.array() > lo.array()).all())
+          r.Fail(f[i], p, "'" + what + "' needs max > min in every coordinate");
+        gs.fine.push_back({lo, hi});
+      }
+    }
     if (g["scale"]) {
       gs.scale = r.Vector3(g["scale"], dim::kNone, p, "geometry.scale");
       if (!(gs.scale.minCoeff() > 0))

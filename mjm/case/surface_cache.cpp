@@ -19,6 +19,8 @@ std::string Key(const GeometrySpec& g) {
   };
   add(g.unit);
   add(g.edge);
+  for (const auto& [lo, hi] : g.fine)
+    for (int i = 0; i < 3; ++i) add(lo[i]), add(hi[i]);
   if (const auto& d = g.digitise) {
     k += " digitise " + std::to_string(d->points) + " " + std::to_string(d->seed);
     for (double v :

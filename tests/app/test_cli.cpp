@@ -215,6 +215,15 @@ TEST(Cli, MeshSynthReconstructCheckProps) {
             std::string::npos)
       << metres.err;
   EXPECT_FALSE(fs::exists(mesh));
+  // a --fine box that is not one: one line, nothing written
+  for (const char* box : {"1,2,3", "0,0,0,1,-1,1 mm"}) {
+    const Result bad = Mjm("mesh reconstruct " + cloud.string() + " --unit mm -q --fine \"" + box +
+                           "\" -o " + mesh.string());
+    EXPECT_EQ(bad.code, 2) << box;
+    EXPECT_EQ(bad.err.rfind("command line: --fine: ", 0), 0u) << bad.err;
+    EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+    EXPECT_FALSE(fs::exists(mesh));
+  }
   const Result r =
       Mjm("mesh reconstruct " + cloud.string() + " --unit mm -q --json -o " + mesh.string());
   ASSERT_EQ(r.code, 0) << r.err;

@@ -299,10 +299,10 @@ TEST(ForearmAnatomical, SweepsWithBothJointsLoadedAboutTheClassicalAxis) {
       EXPECT_NEAR(Column(b, q)[k], Column(b, q)[j], 1e-4) << q << " at step " << k;
     EXPECT_LT(Orientation(b, "radius", k).angularDistance(Orientation(b, "radius", j)) / kDeg, 0.2);
   }
-  // the classical axis: 1.06 deg and 1.22 mm at the head seen (the oval head glides 0.65 mm)
+  // the classical axis: 1.05 deg and 1.25 mm at the head seen (the oval head glides 0.65 mm)
   EXPECT_LT(axis, 1.5);
   EXPECT_LT(at_H, 2e-3);
-  EXPECT_LT(sway, 4.0);  // 2.40 deg seen (README): less than seed 000's 7.6 deg (Table 1)
+  EXPECT_LT(sway, 4.0);  // 2.38 deg seen (README): less than seed 000's 7.6 deg (Table 1)
   std::printf("[measured] radius' step axis off the classical axis <= %.3g deg, <= %.3g mm at H\n",
               axis, at_H * 1e3);
   std::printf("[measured] ulna sway, largest = %.4g deg\n", sway);

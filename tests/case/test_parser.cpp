@@ -751,6 +751,60 @@ TEST(CaseParser, DigitisedGeometryBoneSurfacesAndHelicalAxes) {
             "case.yaml:2:58: static.helical_axes[0]: 'reference' needs two different points");
 }
 
+// geometry.fine: boxes in the body frame where the reconstructed surface keeps its finest edge.
+// A 20 mm ball digitised with 16 000 points (spacing 0.47 mm, the arm's 0.05 mm noise) is
+// remeshed at about 1 mm where only its curvature speaks (1/20 mm: a 1.8 mm chord stays within
+// half the noise, 0.02 mm, of the arc; the levels are √2 apart) and at the finest, 1.5
+// spacings, inside the box (measured: 0.64 mm against 0.98 mm). The geometry is turned upside down
+// in the body (orientation 180° about x): the box below the body's origin refines the file's top.
+TEST(CaseParser, FineBoxesKeepTheFinestEdgeInTheBodyFrame) {
+  const std::string dir = std::string(MJM_SOURCE_DIR) + "/cases/examples";
+  const std::string base =
+      "settings: {t_end: 1 s, integrator: rk4, dt: 1 ms}\n"                            // 1
+      "bodies:\n"                                                                      // 2
+      "  - name: ball\n"                                                               // 3
+      "    mass: 1 kg\n"                                                               // 4
+      "    inertia: [1e-4, 1e-4, 1e-4]\n"                                              // 5
+      "    geometry:\n"                                                                // 6
+      "      mesh: ../geometry/ball_r20.stl\n"                                         // 7
+      "      digitise: {points: 16000, seed: 3}\n"                                     // 8
+      "      orientation: {axis: [1, 0, 0], angle: 180 deg}\n"                         // 9
+      "      fine: [{min: [-30 mm, -30 mm, -30 mm], max: [30 mm, 30 mm, -12 mm]}]\n";  // 10
+  auto mean_edge = [](const TriMesh& m, double sign) {  // faces beyond z = ±12 mm
+    double sum = 0;
+    int n = 0;
+    for (const auto& f : m.faces) {
+      const Vec3 c = (m.vertices[f[0]] + m.vertices[f[1]] + m.vertices[f[2]]) / 3;
+      if (sign * c.z() < 0.012) continue;
+      for (int k = 0; k < 3; ++k) sum += (m.vertices[f[(k + 1) % 3]] - m.vertices[f[k]]).norm();
+      n += 3;
+    }
+    return sum / n;
+  };
+  const Model m = Compile(ParseCaseString(base, "case.yaml", dir));
+  const TriMesh& fine = *m.bodies[0].mesh;
+  const double below = mean_edge(fine, -1), above = mean_edge(fine, 1);
+  std::printf("[measured] ball: mean edge %.3g mm in the box, %.3g mm opposite\n", below * 1e3,
+              above * 1e3);
+  EXPECT_LT(below, 0.8 * above);
+  // without the box both caps are as curved, and as coarse
+  const Model plain = Compile(ParseCaseString(
+      Replace(base, "      fine: [{min: [-30 mm, -30 mm, -30 mm], max: [30 mm, 30 mm, -12 mm]}]\n",
+              ""),
+      "case.yaml", dir));
+  EXPECT_NEAR(mean_edge(*plain.bodies[0].mesh, -1), mean_edge(*plain.bodies[0].mesh, 1),
+              0.1 * above);
+  EXPECT_NEAR(mean_edge(*plain.bodies[0].mesh, 1), above, 0.1 * above);
+  EXPECT_EQ(
+      ErrorIn(Replace(base, "max: [30 mm, 30 mm, -12 mm]", "max: [30 mm, 30 mm, -31 mm]"), dir),
+      "case.yaml:10:14: bodies[0] 'ball': 'geometry.fine[0]' needs max > min in every "
+      "coordinate");
+  EXPECT_EQ(
+      ErrorIn(Replace(base, "      digitise: {points: 16000, seed: 3}\n", ""), dir),  // one line up
+      "case.yaml:9:13: bodies[0] 'ball': 'geometry.fine' refines a reconstructed surface: "
+      "give 'points' or 'digitise'");
+}
+
 }  // namespace
 
 namespace {

@@ -342,7 +342,8 @@ TEST(Sampling, PointsFollowTheArea) {
 // ulna (../shared, used in place) digitised with 30 000 points, 0.05 mm noise, 0.5 % outliers
 // and a 1.5 mm stylus, reconstructed with every option at its default, lie within 0.05 mm
 // (mean) and 0.15 mm (95th percentile) of their source both ways, and keep its volume to 1 %.
-// Measured (docs/user-guide.md): 0.029–0.031 mm, 0.084–0.091 mm, −0.38 % and −0.45 %.
+// Measured with the curvature-following edge (docs/user-guide.md): 0.030–0.032 mm,
+// 0.085–0.092 mm, −0.42 % and −0.48 %.
 TEST(Digitise, TheDefaultsReconstructTheRealBonesWithinTheTargets) {
   for (const char* bone : {"FMA23464", "FMA23467"}) {
     const std::string file =
@@ -352,7 +353,9 @@ TEST(Digitise, TheDefaultsReconstructTheRealBonesWithinTheTargets) {
     ReconstructReport rep;
     const TriMesh rec =
         Reconstruct(Digitise(source, DigitiseOptions{}), ReconstructOptions{}, &rep);
-    EXPECT_NEAR(rep.edge, kEdgePerSpacing * rep.spacing, 1e-12);
+    EXPECT_NEAR(rep.edge, kEdgePerSpacing * rep.spacing, 1e-12);  // the finest edge
+    EXPECT_TRUE(rep.adaptive);
+    EXPECT_GT(rep.edge_max, rep.edge);       // and coarser where the bone is flatter
     EXPECT_GT(rep.spacing, 0.4e-3) << bone;  // ~ √(area / points) = 0.64 mm
     EXPECT_LT(rep.spacing, 0.7e-3) << bone;
     const SurfaceComparison c = CompareSurfaces(rec, source, 50000);

@@ -205,6 +205,64 @@ TEST(Reconstruction, EllipsoidInertiaWithinOnePercent) {
   EXPECT_LT(p.com.norm(), 1e-3 * a);
 }
 
+// Mean length of the edges of the faces whose centroid lies within r of p [m].
+double MeanEdgeNear(const TriMesh& m, const Vec3& p, double r) {
+  double sum = 0;
+  int n = 0;
+  for (const auto& f : m.faces) {
+    const Vec3 c = (m.vertices[f[0]] + m.vertices[f[1]] + m.vertices[f[2]]) / 3;
+    if ((c - p).norm() > r) continue;
+    for (int k = 0; k < 3; ++k) sum += (m.vertices[f[(k + 1) % 3]] - m.vertices[f[k]]).norm();
+    n += 3;
+  }
+  return n ? sum / n : 0;
+}
+
+// The adaptive edge against the ellipsoid's closed-form curvatures. On x²/a² + y²/b² + z²/c² = 1
+// the largest principal curvature is a/c² at the x tips and c/b² at the z poles, so the edge
+// whose chord stays within ε of the arc, L = √(8 ε / κ), is √(a b² / (c³)) ≈ 1.89 times longer
+// at the poles (30, 20, 15 mm: 1.2 mm and 2.3 mm for this cloud's ε = 0.04 spacings). The
+// remesher sets edges by levels √2 apart and keeps them within 4/5 to 4/3 of a level, so the
+// measured edge lies within (4/5)/√2 to 4/3 of L, and a surface of uniform finest edges has
+// more faces.
+TEST(Reconstruction, TheAdaptiveEdgeFollowsTheCurvature) {
+  const double a = 0.03, b = 0.02, c = 0.015;
+  NoiseSpec noise;
+  noise.sigma = 5e-5;
+  const PointCloud cloud = SyntheticCloud("ellipsoid:0.03,0.02,0.015", 12000, noise);
+  ReconstructReport rep;
+  const TriMesh m = Reconstruct(cloud, ReconstructOptions{}, &rep);
+  ASSERT_TRUE(rep.adaptive);
+  const double eps = rep.sagitta;
+  EXPECT_NEAR(rep.noise, 0.8 * noise.sigma, 0.2 * noise.sigma);  // E|N(0, σ)| = √(2/π) σ
+  const double L_tip = std::sqrt(8 * eps / (a / (c * c))),
+               L_pole = std::sqrt(8 * eps / (c / (b * b)));
+  const double tip = MeanEdgeNear(m, Vec3(a, 0, 0), 2e-3),
+               pole = MeanEdgeNear(m, Vec3(0, 0, c), 2e-3);
+  EXPECT_GT(tip, std::max(rep.edge, L_tip) * 0.8 / std::sqrt(2.0));
+  EXPECT_LT(tip, std::max(rep.edge, L_tip) * 4 / 3);
+  EXPECT_GT(pole, L_pole * 0.8 / std::sqrt(2.0));
+  EXPECT_LT(pole, L_pole * 4 / 3);
+  EXPECT_GT(pole, 1.4 * tip);
+  ReconstructOptions uniform;
+  uniform.adaptive = false;
+  const TriMesh u = Reconstruct(cloud, uniform);
+  EXPECT_LT(m.faces.size(), 0.8 * u.faces.size());
+  // the coarser faces cost at most ε of mean distance: a flat equilateral triangle whose edges
+  // lie ε (sagitta L²κ/8) inside a sphere lies on average 3ρ²κ/8 = L²κ/8 = ε from it (ρ = L/√3
+  // its circumradius; mean r² over it ρ²/4). Measured: 0.31 ε more than the uniform surface.
+  const PointCloud truth = SyntheticCloud("ellipsoid:0.03,0.02,0.015", 3000, NoiseSpec{0, 0, 99});
+  EXPECT_LT(CheckQuality(m, &truth.points).to_points.mean,
+            CheckQuality(u, &truth.points).to_points.mean + eps);
+  EXPECT_GT(CheckQuality(m).min_angle_deg, 15.0);
+  // a `fine` region keeps the finest edge whatever the curvature: the pole at the floor
+  ReconstructOptions fine;
+  fine.fine = [&](const Vec3& p) { return p.z() > 0.8 * c; };
+  const TriMesh f = Reconstruct(cloud, fine);
+  EXPECT_LT(MeanEdgeNear(f, Vec3(0, 0, c), 2e-3), rep.edge * 1.15);
+  EXPECT_GT(MeanEdgeNear(f, Vec3(0, 0, -c), 2e-3), 1.3 * rep.edge);  // the other still coarse
+}
+
 TEST(Reconstruction, BoneLikeShaftWithCondylesAndEveryMethod) {
   NoiseSpec noise;
   noise.sigma = 5e-5;
