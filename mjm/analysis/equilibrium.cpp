@@ -21,6 +21,10 @@ struct Problem {
   // Residual r = (F, T/L) per free body at state x.
   Eigen::VectorXd Residual(const Eigen::VectorXd& x) {
     ++evaluations;
+    if (o.before_evaluation) {
+      d.x = x;
+      o.before_evaluation(m, d);
+    }
     Evaluate(m, d, o.time, x, d.xdot);
     Eigen::VectorXd r(6 * free.size());
     for (size_t k = 0; k < free.size(); ++k) {

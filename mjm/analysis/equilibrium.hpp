@@ -27,6 +27,9 @@ struct EquilibriumOptions {
   // residuals with a floor, e.g. mesh contact, where a vertex changing its closest face
   // changes the force by a small jump that no pose removes [m], [rad]
   double step_translation_tol = 0, step_rotation_tol = 0;
+  // Called before every evaluation with data.x at the evaluated state (to keep an applied
+  // load aligned with a moving frame)
+  std::function<void(const Model&, Data&)> before_evaluation;
 };
 
 struct EquilibriumResult {

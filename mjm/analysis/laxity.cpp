@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "mjm/analysis/equilibrium.hpp"
 #include "mjm/core/dynamics.hpp"
 
 namespace mjm {
@@ -49,8 +50,26 @@ std::vector<LaxityRow> RunLaxity(const Model& m, const LaxitySpec& spec, RelaxOp
     row.displacement = dir.dot(row.displacement_R);
     row.rotation = dir.dot(row.rotation_R);
   };
+  // one level's equilibrium, by relaxation or by Newton's method (the load set before each
+  // evaluation, as relaxation sets it before each step)
+  EquilibriumOptions eo;
+  eo.force_tol = opt.force_tol;
+  eo.torque_tol = opt.torque_tol;
+  eo.time = opt.time;
+  eo.step_translation_tol = 1e-7;
+  eo.step_rotation_tol = 1e-3 * kPi / 180;
+  eo.before_evaluation = opt.before_step;
+  auto solve = [&]() -> RelaxResult {
+    if (!spec.newton) return Relax(m, d, opt);
+    const EquilibriumResult e = SolveEquilibrium(m, d, eo);
+    RelaxResult r;
+    r.converged = e.converged;
+    r.residual_force = e.residual_force;
+    r.residual_torque = e.residual_torque;
+    return r;
+  };
   // unloaded equilibrium
-  RelaxResult r0 = Relax(m, d, opt);
+  RelaxResult r0 = solve();
   UpdateKinematics(m, d, opt.time, d.x);
   const Mat3 R_WR0 = RotRef(d, spec.reference);
   const Vec3 p0_R =
@@ -68,7 +87,7 @@ std::vector<LaxityRow> RunLaxity(const Model& m, const LaxitySpec& spec, RelaxOp
     d.x = x_unloaded;
     for (int k = 1; k <= spec.steps; ++k) {
       level = sgn * spec.max_load * k / spec.steps;
-      const RelaxResult rr = Relax(m, d, opt);
+      const RelaxResult rr = solve();
       LaxityRow row;
       row.load = level;
       row.converged = rr.converged;

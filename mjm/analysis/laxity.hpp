@@ -20,6 +20,9 @@ struct LaxitySpec {
   double max_load = 1;             // [N] or [N·m]
   int steps = 10;                  // levels per direction
   bool both_directions = true;
+  // each level by Newton's method (equilibrium.hpp; converged when its step moves the body
+  // less than 0.1 µm and 0.001°, the floor of mesh contact's residual) instead of relaxation
+  bool newton = false;
 };
 
 struct LaxityRow {

@@ -70,10 +70,17 @@ Spec ReadCalibrationSpec(const std::string& path) {
   SpecReader r(path);
   const YAML::Node root = LoadSpecFile(path, "the calibration file");
   if (!root.IsMap()) r.Fail(root, "a calibration file is a map");
-  r.Keys(root, {"mjm_calibration", "description", "case", "joints", "checks"});
+  r.Keys(root, {"mjm_calibration", "description", "case", "solver", "joints", "checks"});
   Spec s;
   s.path = path;
   s.case_path = r.DataFile(root, "case");
+  bool newton = false;
+  if (const YAML::Node n = root["solver"]) {
+    const std::string v = n.IsScalar() ? n.as<std::string>() : "";
+    if (v != "newton" && v != "relaxation")
+      r.Fail(n, "'solver' is 'relaxation' (the default) or 'newton'");
+    newton = v == "newton";
+  }
   if (!root["joints"] || !root["joints"].IsSequence())
     r.Fail(root, "expected 'joints:' with a list of joints");
   for (const YAML::Node& j : root["joints"]) {
@@ -143,6 +150,8 @@ Spec ReadCalibrationSpec(const std::string& path) {
       s.checks.push_back(cs);
     }
   }
+  for (JointSpec& j : s.joints) j.seg.newton = newton;
+  for (CheckSpec& c : s.checks) c.seg.newton = newton;
   return s;
 }
 
@@ -268,6 +277,7 @@ Curve SegmentCurve(const Model& model, const Segment& s, double max_moment, int 
   ls.direction = Vec3::Unit(s.axis);
   ls.max_load = max_moment;
   ls.steps = steps;
+  ls.newton = s.newton;
   std::vector<LaxityRow> rows = RunLaxity(model, ls, RelaxOptions{});
   std::sort(rows.begin(), rows.end(),
             [](const LaxityRow& a, const LaxityRow& b) { return a.load < b.load; });

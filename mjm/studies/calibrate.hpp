@@ -31,6 +31,10 @@ struct Segment {
   std::string fixed, loaded;      // held body; body loaded by the moment
   std::vector<std::string> free;  // bodies between them, left free
   int axis = 1;                   // 0, 1, 2: rx, ry, rz of the fixed body's frame
+  // each load level's equilibrium: Newton's method (analysis/equilibrium.hpp) instead of
+  // dynamic relaxation — the spec's `solver: newton`, for segments with contact, whose stiff
+  // facets on bone-sized inertias need millions of relaxation steps
+  bool newton = false;
 };
 
 // Ligaments whose slack is calibrated together: the least slack δ added to their slack_length

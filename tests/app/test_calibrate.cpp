@@ -93,9 +93,12 @@ nlohmann::json ReadJson(const fs::path& p) {
 
 // The target is the laxity curve of the segment with the true law; the calibration starts from
 // the target itself (bushing = whole segment, ligament on top: too stiff) and must return the
-// true law — the ligament's share subtracted — at the target's rotations.
-TEST(Calibrate, RecoversAKnownBushingLawUnderALigament) {
-  const fs::path dir = ScratchRoot("calibrate_law");
+// true law — the ligament's share subtracted — at the target's rotations. Both solvers of the
+// segment's equilibria (dynamic relaxation, the default; `solver: newton`) must.
+class CalibrateSolver : public ::testing::TestWithParam<const char*> {};
+TEST_P(CalibrateSolver, RecoversAKnownBushingLawUnderALigament) {
+  const std::string solver = GetParam();
+  const fs::path dir = ScratchRoot("calibrate_law_" + solver);
   Write(dir / "true/law.csv", LawCsv(1.0));
   Write(dir / "true/segment.yaml", SegmentCase("law.csv", "10 mm"));
   auto lax = RunMjm("laxity " + (dir / "true/segment.yaml").string() +
@@ -109,7 +112,8 @@ TEST(Calibrate, RecoversAKnownBushingLawUnderALigament) {
   const auto& th = *rows.Find("rotation_deg");
   std::ostringstream spec;
   spec.precision(12);
-  spec << "mjm_calibration: 1\ncase: segment.yaml\njoints:\n"
+  spec << "mjm_calibration: 1\ncase: segment.yaml\nsolver: " << solver
+       << "\njoints:\n"
           "  - {tissue: joint, axis: ry, fixed: base, loaded: top, tolerance: 0.01 deg,\n"
           "     target: [";
   // sorted by moment = sorted by rotation (the segment is monotone)
@@ -140,6 +144,7 @@ TEST(Calibrate, RecoversAKnownBushingLawUnderALigament) {
                       dir / "cal/log2");
   EXPECT_EQ(check.code, 0) << check.out << check.err;
 }
+INSTANTIATE_TEST_SUITE_P(Calibrate, CalibrateSolver, ::testing::Values("relaxation", "newton"));
 
 // The least slack for which the ligament carries at most half the target: with a stiff ligament
 // the calibrated slack is positive, the law stays monotone and the segment follows the target.
