@@ -163,11 +163,14 @@ TEST(BaseCase, EveryTypedValueOfTheCasesMakesTheModelItsTreeMakes) {
   // sanitizers (169 s measured with them, session 17). So is the anatomical neck
   // (anatomical_nbdl_15g.yaml: 40 -> 61 s optimised with it, past 120 s sanitized): its kinds and
   // keys are the validation case's (tissues) and the anatomical forearm's (contacts, geometry),
-  // both checked here.
+  // both checked here. So are the anatomical forearm's two variants
+  // (anatomical_seed000_*.yaml, written by the same script: its keys less a ligament or with a
+  // joint for the bushing), whose bones are made again for every geometry value: the sanitized
+  // test took 101 s without geometry.fine and 124 s with it on a loaded machine (session 19).
   for (const auto& f : std::filesystem::recursive_directory_iterator(MJM_SOURCE_DIR "/cases")) {
     const std::string name = f.path().filename().string();
     if (f.path().extension() == ".yaml" && name.rfind("pmhs_", 0) != 0 &&
-        name.rfind("anatomical_nbdl", 0) != 0)
+        name.rfind("anatomical_nbdl", 0) != 0 && name.rfind("anatomical_seed000_", 0) != 0)
       files.push_back(f.path());
   }
   SurfaceCache surfaces;  // one for all the cases (its keys are exact): each bone is made once
