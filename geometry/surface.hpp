@@ -27,6 +27,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "geometry/mass_properties.hpp"
@@ -53,6 +54,13 @@ inline constexpr double kEdgePerSpacing = 1.5;
 inline constexpr double kMaxEdgePerSpacing = 6.0;
 inline constexpr double kSagittaPerNoise = 0.5;
 inline constexpr double kSizeGrading = 0.5;
+
+// Whether p lies in any of the boxes {lo, hi} (faces included), for ReconstructOptions::fine.
+inline bool InAnyBox(const std::vector<std::pair<Vec3, Vec3>>& boxes, const Vec3& p) {
+  for (const auto& [lo, hi] : boxes)
+    if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()) return true;
+  return false;
+}
 
 struct ReconstructOptions {
   ReconstructionMethod method = ReconstructionMethod::kAuto;

@@ -197,12 +197,7 @@ int CmdMesh(const MeshOptions& o) {
       ro.adaptive = !o.uniform;
       std::vector<std::pair<Vec3, Vec3>> boxes;
       for (const std::string& text : o.fine) boxes.push_back(FineBox(text));
-      if (!boxes.empty())
-        ro.fine = [boxes](const Vec3& p) {
-          return std::any_of(boxes.begin(), boxes.end(), [&](const auto& b) {
-            return (p.array() >= b.first.array()).all() && (p.array() <= b.second.array()).all();
-          });
-        };
+      if (!boxes.empty()) ro.fine = [boxes](const Vec3& p) { return geometry::InAnyBox(boxes, p); };
       ro.max_triangles = o.max_triangles;
       ro.progress = progress;
       geometry::ReconstructReport rep;

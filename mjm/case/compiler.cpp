@@ -213,11 +213,7 @@ Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
             ro.edge_length = g.edge;
             if (!g.fine.empty())  // the boxes are in the body frame: p_B = R_BM (s ⊙ p_M) + p_BM
               ro.fine = [&g, R_BM = Mat3(g.orientation.toRotationMatrix())](const Vec3& p_M) {
-                const Vec3 p_B = R_BM * g.scale.cwiseProduct(p_M) + g.position;
-                return std::any_of(g.fine.begin(), g.fine.end(), [&](const auto& box) {
-                  return (p_B.array() >= box.first.array()).all() &&
-                         (p_B.array() <= box.second.array()).all();
-                });
+                return geometry::InAnyBox(g.fine, R_BM * g.scale.cwiseProduct(p_M) + g.position);
               };
             mesh = geometry::Reconstruct(
                 g.points ? geometry::ReadPointCloud(g.path, g.unit)
