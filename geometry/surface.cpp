@@ -13,6 +13,7 @@
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Scale_space_reconstruction_3/Advancing_front_mesher.h>
@@ -133,6 +134,40 @@ bool Repair(Mesh& mesh, bool fill_holes, ReconstructReport* rep) {
     if (rep) rep->flipped = true;
   }
   return closed;
+}
+
+int CountSelfIntersections(const Mesh& mesh) {
+  std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
+  PMP::self_intersections(faces(mesh), mesh, std::back_inserter(pairs));
+  return static_cast<int>(pairs.size());
+}
+
+// V − E + F of a closed mesh: 2 − 2 × its genus (the handles: a vertebra's canal and
+// transverse foramina)
+int EulerCharacteristic(const Mesh& mesh) {
+  return static_cast<int>(mesh.number_of_vertices()) - static_cast<int>(mesh.number_of_edges()) +
+         static_cast<int>(mesh.number_of_faces());
+}
+
+// A thin plate (a vertebra's lamina, 1–2 mm) reconstructed from a noisy cloud can have its two
+// sides' triangles cross, and bridges across narrow gaps add handles. CGAL's experimental local
+// repair (PMP remove_self_intersections: smoothing, else removing and refilling the patch
+// around each crossing) fixes them in place. With the genus preserved it left half of a digitised
+// C7's crossings; without, none, moving the surface by < 1 mm there (0.035 mm mean against
+// the source bone) — so the genus may change, and the report says how.
+void RepairSelfIntersections(Mesh& mesh, ReconstructReport& rep) {
+  rep.self_intersections_found = rep.self_intersections_left = CountSelfIntersections(mesh);
+  rep.euler_before_repair = rep.euler = EulerCharacteristic(mesh);
+  // a refilled patch can close off a sliver as a component of its own (two triangles on the
+  // same three vertices, back to back, crossing each other: 1 of 47 pairs on a C7), removed;
+  // a round that leaves crossings is followed by another, up to three
+  for (int round = 0; round < 3 && rep.self_intersections_left > 0; ++round) {
+    PMP::experimental::remove_self_intersections(mesh, PMP::parameters::preserve_genus(false));
+    rep.components_removed += static_cast<int>(PMP::keep_largest_connected_components(mesh, 1));
+    mesh.collect_garbage();
+    rep.self_intersections_left = CountSelfIntersections(mesh);
+  }
+  rep.euler = EulerCharacteristic(mesh);
 }
 
 void Decimate(Mesh& mesh, int max_triangles) {
@@ -491,6 +526,7 @@ TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& o,
     RemeshAndDecimate(mesh, rep.edge, o.remesh_iterations, o.max_triangles);
   }
   Repair(mesh, true, nullptr);
+  RepairSelfIntersections(mesh, rep);
   if (rep_out) *rep_out = rep;
   return FromCgal(mesh, cloud.source);
 }

@@ -91,6 +91,9 @@ struct ReconstructReport {
   double noise = 0;      // the mean distance jet smoothing moved the points (0: not smoothed) [m]
   double sagitta = 0;    // adaptive: the chords' tolerance, kSagittaPerNoise × noise [m]
   bool adaptive = false;
+  int self_intersections_found = 0;        // intersecting face pairs after remeshing
+  int self_intersections_left = 0;         // after the repair (remove_self_intersections)
+  int euler_before_repair = 0, euler = 0;  // V − E + F = 2 − 2 genus, before and after it
 };
 
 TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& options,

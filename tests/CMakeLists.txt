@@ -14,7 +14,11 @@ set(slow_test_app
   Diagnose.HiddenSwayAndAxialSlideOfTheUlnaAreBothNamed
   ForearmContact.RadiusTurnsAboutTheClassicalAxisWithBothJointsLoaded
   ForearmAnatomical.SweepsWithBothJointsLoadedAboutTheClassicalAxis
-  HeadNeckAnatomical.FacetsOpenAtTheNeutralPoseCarryTheRearImpactsExtension)
+  HeadNeckAnatomical.FacetsOpenAtTheNeutralPoseCarryTheRearImpactsExtension
+  HeadNeckAnatomical.CalibratedC4C5AndC5C6MissExtensionByTheirFacets
+  HeadNeckAnatomical.CalibratedC6C7MissesExtensionByItsFacets
+  HeadNeckAnatomical.CalibratedC7T1FollowsItsTargetWithTheFacets
+  HeadNeckAnatomical.CalibratedUpperLevelsFollowTheirTargetsWithTheFacets)
 set(slow_test_contact MeshContact.BlockOnAnInclineSticksBelowAtanMuAndSlidesAbove)
 set(slow_test_studies BaseCase.EveryTypedValueOfTheCasesMakesTheModelItsTreeMakes)
 set(sanitize_slow_test_forearm ForearmMultibody.RelaxationSweepAgreesWithTheClosedForm)
@@ -23,9 +27,15 @@ set(sanitize_slow_test_app Cyclic.ShippedCaseReproducesTheReadmeTable)
 # of CPU together, measured), while the same diagnose code runs under the sanitizers in the
 # pendulum diagnoses and their models' elements, contact and meshes in the unit tests. Nor is
 # the anatomical neck's rear impact (15.6 s optimised, 17 contact regions over 0.14 s): its
-# contact and region coherence run under the sanitizers in test_contact.
+# contact and region coherence run under the sanitizers in test_contact. Nor are the anatomical
+# neck's calibration checks (18-53 s each optimised, Newton's method on facet segments): the
+# calibration's code runs under the sanitizers in the Calibrate tests.
 set(optimised_only_test_app
   HeadNeckAnatomical.FacetsOpenAtTheNeutralPoseCarryTheRearImpactsExtension
+  HeadNeckAnatomical.CalibratedC4C5AndC5C6MissExtensionByTheirFacets
+  HeadNeckAnatomical.CalibratedC6C7MissesExtensionByItsFacets
+  HeadNeckAnatomical.CalibratedC7T1FollowsItsTargetWithTheFacets
+  HeadNeckAnatomical.CalibratedUpperLevelsFollowTheirTargetsWithTheFacets
   Diagnose.HiddenSwayAndAxialSlideOfTheUlnaAreBothNamed
   Diagnose.HiddenArticularContactIsNamedWithItsStiffness
   Diagnose.HiddenLigamentDampingInTheHeadNeckModel)

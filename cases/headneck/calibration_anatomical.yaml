@@ -2,11 +2,14 @@
 # scripts/make_headneck_anatomical_case.py from calibration_mattucci.yaml (the same targets
 # and checks: Panjabi et al. 2001 per level to +-1 N m, Nightingale et al. 2007 beyond), with
 # the segment's ligaments and facet contacts in the loop and no slack rules (the ligaments
-# keep their neutral lengths). Run
+# keep their neutral lengths: with the rule of calibration_mattucci.yaml, C4-C5's ALL took
+# its 5 mm maximum and the extension was still too stiff, the facets carrying it). Each
+# level's equilibrium by Newton's method; a level it does not solve is relaxed. Run
 #   mjm calibrate cases/headneck/calibration_anatomical.yaml -o out/cal_anatomical --update
 # to rewrite cases/headneck/calibrated/anatomical/*.csv, or with --check to test the case.
 mjm_calibration: 1
 case: anatomical_nbdl_15g.yaml
+solver: newton
 joints:
   - tissue: C7T1
     axis: ry

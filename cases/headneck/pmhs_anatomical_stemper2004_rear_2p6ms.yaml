@@ -133,6 +133,7 @@ tissues:
       rz: {type: linear, stiffness: 20 N*m/rad}
       # flexion-extension: calibrated (mjm calibrate calibration_anatomical.yaml) so that this
       # bushing with the ligaments and facets across it follows the validation case's targets
+      # as closely as it can (each level's error: docs/validation-headneck.md)
       ry: {type: table, file: calibrated/anatomical/C7T1_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C6C7
@@ -146,8 +147,9 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      # flexion-extension: NOT yet calibrated on this neck: the synthetic neck's law (its
-      # calibrated/mattucci table); mjm calibrate calibration_anatomical.yaml --update redoes it
+      # flexion-extension: calibrated (mjm calibrate calibration_anatomical.yaml) so that this
+      # bushing with the ligaments and facets across it follows the validation case's targets
+      # as closely as it can (each level's error: docs/validation-headneck.md)
       ry: {type: table, file: calibrated/anatomical/C6C7_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C5C6
@@ -161,8 +163,9 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      # flexion-extension: NOT yet calibrated on this neck: the synthetic neck's law (its
-      # calibrated/mattucci table); mjm calibrate calibration_anatomical.yaml --update redoes it
+      # flexion-extension: calibrated (mjm calibrate calibration_anatomical.yaml) so that this
+      # bushing with the ligaments and facets across it follows the validation case's targets
+      # as closely as it can (each level's error: docs/validation-headneck.md)
       ry: {type: table, file: calibrated/anatomical/C5C6_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C4C5
@@ -176,8 +179,9 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      # flexion-extension: NOT yet calibrated on this neck: the synthetic neck's law (its
-      # calibrated/mattucci table); mjm calibrate calibration_anatomical.yaml --update redoes it
+      # flexion-extension: calibrated (mjm calibrate calibration_anatomical.yaml) so that this
+      # bushing with the ligaments and facets across it follows the validation case's targets
+      # as closely as it can (each level's error: docs/validation-headneck.md)
       ry: {type: table, file: calibrated/anatomical/C4C5_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C3C4
@@ -191,8 +195,9 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      # flexion-extension: NOT yet calibrated on this neck: the synthetic neck's law (its
-      # calibrated/mattucci table); mjm calibrate calibration_anatomical.yaml --update redoes it
+      # flexion-extension: calibrated (mjm calibrate calibration_anatomical.yaml) so that this
+      # bushing with the ligaments and facets across it follows the validation case's targets
+      # as closely as it can (each level's error: docs/validation-headneck.md)
       ry: {type: table, file: calibrated/anatomical/C3C4_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C2C3
@@ -206,8 +211,9 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      # flexion-extension: NOT yet calibrated on this neck: the synthetic neck's law (its
-      # calibrated/mattucci table); mjm calibrate calibration_anatomical.yaml --update redoes it
+      # flexion-extension: calibrated (mjm calibrate calibration_anatomical.yaml) so that this
+      # bushing with the ligaments and facets across it follows the validation case's targets
+      # as closely as it can (each level's error: docs/validation-headneck.md)
       ry: {type: table, file: calibrated/anatomical/C2C3_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C1C2
@@ -221,8 +227,9 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      # flexion-extension: NOT yet calibrated on this neck: the synthetic neck's law (its
-      # calibrated/mattucci table); mjm calibrate calibration_anatomical.yaml --update redoes it
+      # flexion-extension: calibrated (mjm calibrate calibration_anatomical.yaml) so that this
+      # bushing with the ligaments and facets across it follows the validation case's targets
+      # as closely as it can (each level's error: docs/validation-headneck.md)
       ry: {type: table, file: calibrated/anatomical/C1C2_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C0C1
@@ -236,8 +243,9 @@ tissues:
       z: {type: linear, stiffness: 1000 N/mm}  # axial (assumed)
       rx: {type: linear, stiffness: 20 N*m/rad}
       rz: {type: linear, stiffness: 20 N*m/rad}
-      # flexion-extension: NOT yet calibrated on this neck: the synthetic neck's law (its
-      # calibrated/mattucci table); mjm calibrate calibration_anatomical.yaml --update redoes it
+      # flexion-extension: calibrated (mjm calibrate calibration_anatomical.yaml) so that this
+      # bushing with the ligaments and facets across it follows the validation case's targets
+      # as closely as it can (each level's error: docs/validation-headneck.md)
       ry: {type: table, file: calibrated/anatomical/C0C1_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C7T1_ALL

@@ -59,17 +59,33 @@ std::vector<LaxityRow> RunLaxity(const Model& m, const LaxitySpec& spec, RelaxOp
   eo.step_translation_tol = 1e-7;
   eo.step_rotation_tol = 1e-3 * kPi / 180;
   eo.before_evaluation = opt.before_step;
-  auto solve = [&]() -> RelaxResult {
-    if (!spec.newton) return Relax(m, d, opt);
-    const EquilibriumResult e = SolveEquilibrium(m, d, eo);
+  eo.max_iterations = spec.newton_iterations;
+  // Where Newton's method does not converge (the condyles in the atlas' sockets: 13 of 70
+  // levels), the level is relaxed from the previous level's equilibrium, so that what Newton
+  // cannot solve costs relaxation's time at those levels only.
+  auto solve = [&](LaxityRow& row) {
     RelaxResult r;
-    r.converged = e.converged;
-    r.residual_force = e.residual_force;
-    r.residual_torque = e.residual_torque;
-    return r;
+    if (spec.newton) {
+      const Eigen::VectorXd x_before = d.x;
+      const EquilibriumResult e = SolveEquilibrium(m, d, eo);
+      r.converged = e.converged;
+      r.residual_force = e.residual_force;
+      r.residual_torque = e.residual_torque;
+      if (!e.converged) d.x = x_before;
+    }
+    if (!r.converged) {
+      row.relaxed = spec.newton;
+      RelaxOptions ro = opt;
+      if (spec.newton) ro.max_steps = std::min(ro.max_steps, spec.fallback_steps);
+      r = Relax(m, d, ro);
+    }
+    row.converged = r.converged;
+    row.residual_force = r.residual_force;
+    row.residual_torque = r.residual_torque;
   };
   // unloaded equilibrium
-  RelaxResult r0 = solve();
+  LaxityRow zero;
+  solve(zero);
   UpdateKinematics(m, d, opt.time, d.x);
   const Mat3 R_WR0 = RotRef(d, spec.reference);
   const Vec3 p0_R =
@@ -77,22 +93,15 @@ std::vector<LaxityRow> RunLaxity(const Model& m, const LaxitySpec& spec, RelaxOp
   const Mat3 R0_RB = R_WR0.transpose() * d.kin[spec.body].R_WB;
   const Eigen::VectorXd x_unloaded = d.x;
   std::vector<LaxityRow> rows;
-  LaxityRow zero;
-  zero.converged = r0.converged;
-  zero.residual_force = r0.residual_force;
-  zero.residual_torque = r0.residual_torque;
   rows.push_back(zero);
   for (int sgn : {+1, -1}) {
     if (sgn < 0 && !spec.both_directions) break;
     d.x = x_unloaded;
     for (int k = 1; k <= spec.steps; ++k) {
       level = sgn * spec.max_load * k / spec.steps;
-      const RelaxResult rr = solve();
       LaxityRow row;
       row.load = level;
-      row.converged = rr.converged;
-      row.residual_force = rr.residual_force;
-      row.residual_torque = rr.residual_torque;
+      solve(row);
       measure(row, p0_R, R0_RB);
       rows.push_back(row);
     }

@@ -21,8 +21,13 @@ struct LaxitySpec {
   int steps = 10;                  // levels per direction
   bool both_directions = true;
   // each level by Newton's method (equilibrium.hpp; converged when its step moves the body
-  // less than 0.1 µm and 0.001°, the floor of mesh contact's residual) instead of relaxation
+  // less than 0.1 µm and 0.001°, the floor of mesh contact's residual) instead of relaxation;
+  // a level Newton does not solve is relaxed
   bool newton = false;
+  int newton_iterations = 100;  // most Newton iterations per level
+  // most relaxation steps at a level Newton did not solve: relaxation either converges in a few
+  // hundred thousand (C0–C1) or runs its 2·10⁶ without converging (a facet pressed at C5–C6)
+  long fallback_steps = 300000;
 };
 
 struct LaxityRow {
@@ -31,6 +36,7 @@ struct LaxityRow {
   double rotation = 0;      // about the direction [rad]
   Vec3 displacement_R = Vec3::Zero(), rotation_R = Vec3::Zero();  // full vectors, reference frame
   bool converged = false;
+  bool relaxed = false;  // with newton: Newton did not converge, relaxation solved the level
   double residual_force = 0, residual_torque = 0;
 };
 

@@ -2,6 +2,7 @@
 // writes the plots, the report and (--update) the calibrated laws and slack lengths.
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -76,11 +77,38 @@ std::string Fixed4(double v) {
   return buf;
 }
 
+// Keeps the joints and checks --only names; a name that is neither is bad input.
+void SelectOnly(Spec& spec, const std::vector<std::string>& only, const std::string& file) {
+  std::string names;
+  for (const JointSpec& j : spec.joints) names += (names.empty() ? "" : ", ") + j.tissue;
+  for (const CheckSpec& c : spec.checks)
+    names += (names.empty() ? "" : ", ") + ("'" + c.name + "'");
+  for (const std::string& n : only) {
+    const bool known = std::any_of(spec.joints.begin(), spec.joints.end(),
+                                   [&](const JointSpec& j) { return j.tissue == n; }) ||
+                       std::any_of(spec.checks.begin(), spec.checks.end(),
+                                   [&](const CheckSpec& c) { return c.name == n; });
+    if (!known)
+      throw InputError("--only '" + n + "': " + file + " has no joint or check of that name (" +
+                       names + ")");
+  }
+  auto named = [&](const std::string& n) {
+    return std::find(only.begin(), only.end(), n) != only.end();
+  };
+  spec.joints.erase(std::remove_if(spec.joints.begin(), spec.joints.end(),
+                                   [&](const JointSpec& j) { return !named(j.tissue); }),
+                    spec.joints.end());
+  spec.checks.erase(std::remove_if(spec.checks.begin(), spec.checks.end(),
+                                   [&](const CheckSpec& c) { return !named(c.name); }),
+                    spec.checks.end());
+}
+
 }  // namespace
 
 int CmdCalibrate(const CalibrateOptions& o) {
   return cli::Guard("", [&]() -> int {
-    const Spec spec = ReadCalibrationSpec(o.spec);
+    Spec spec = ReadCalibrationSpec(o.spec);
+    if (!o.only.empty()) SelectOnly(spec, o.only, o.spec);
     const YAML::Node case_root = LoadSpecFile(spec.case_path, "the file");
     const std::string case_dir = fs::path(spec.case_path).parent_path().string();
     const std::string label = spec.case_path;
@@ -139,6 +167,8 @@ int CmdCalibrate(const CalibrateOptions& o) {
       jj["within"] = within;
       jj["iterations"] = Deg(r.errors);
       jj["unconverged_levels"] = r.curve.unconverged;
+      jj["unconverged_moment_Nm"] = r.curve.unconverged_moment;
+      jj["relaxed_levels"] = r.curve.relaxed;
       jj["clamped_points"] = r.clamped.size();
       jj["target_rotation_deg"] = Deg(j.theta);
       jj["target_moment_Nm"] = j.moment;
@@ -165,9 +195,15 @@ int CmdCalibrate(const CalibrateOptions& o) {
                       r.slack[g] >= j.slack[g].max ? " (at its max)" : "");
         slack_text += buf;
       }
-      std::printf("%-10s %s: max error %.3f deg at the target points (tolerance %.3f) %s%s%s%s\n",
+      std::string levels;
+      if (r.curve.unconverged > 0)
+        levels += ", " + std::to_string(r.curve.unconverged) + " load levels unconverged";
+      if (r.curve.relaxed > 0)
+        levels += ", " + std::to_string(r.curve.relaxed) +
+                  " load levels relaxed (Newton's method did not converge)";
+      std::printf("%-10s %s: max error %.3f deg at the target points (tolerance %.3f) %s%s%s%s%s\n",
                   j.tissue.c_str(), j.axis_name.c_str(), err * kDeg, j.tolerance * kDeg,
-                  within ? "ok" : "NOT WITHIN",
+                  within ? "ok" : "NOT WITHIN", levels.c_str(),
                   o.check ? "" : (", " + std::to_string(r.errors.size()) + " iterations").c_str(),
                   r.clamped.empty()
                       ? ""

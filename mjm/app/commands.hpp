@@ -84,6 +84,7 @@ struct CalibrateOptions {
   bool check = false;   // evaluate the case as written, no calibration
   bool update = false;  // write the calibrated laws into the files the case's laws name
   int max_iterations = 8;
+  std::vector<std::string> only;  // the joints (tissue names) and checks to run; empty: all
 };
 int CmdCalibrate(const CalibrateOptions& opt);
 

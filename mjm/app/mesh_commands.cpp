@@ -225,10 +225,22 @@ int CmdMesh(const MeshOptions& o) {
                     : o.uniform     ? "--uniform, 1.5 spacings"
                                     : "1.5 spacings: without smoothing the noise is not known",
                     rep.spacing * 1e3);
+      if (rep.self_intersections_found > 0)
+        std::printf(
+            "  %d self-intersecting face pairs after remeshing repaired%s; genus %d -> %d\n",
+            rep.self_intersections_found - rep.self_intersections_left,
+            rep.self_intersections_left > 0
+                ? (", " + std::to_string(rep.self_intersections_left) + " left").c_str()
+                : "",
+            (2 - rep.euler_before_repair) / 2, (2 - rep.euler) / 2);
       PrintQuality(q);
       if (o.json) {
         nlohmann::json j = QualityJson(q);
         j["method"] = rep.method;
+        j["self_intersections_repaired"] =
+            rep.self_intersections_found - rep.self_intersections_left;
+        j["genus_before_repair"] = (2 - rep.euler_before_repair) / 2;
+        j["genus"] = (2 - rep.euler) / 2;
         j["input_points"] = rep.input_points;
         j["used_points"] = rep.used_points;
         j["spacing_m"] = rep.spacing;

@@ -269,16 +269,19 @@ Curve SegmentCurve(const YAML::Node& seg_case, const Segment& s, double max_mome
                       steps);
 }
 
-Curve SegmentCurve(const Model& model, const Segment& s, double max_moment, int steps) {
+Curve SegmentCurve(const Model& model, const Segment& s, double max_moment, int steps, int side) {
   LaxitySpec ls;
   ls.body = model.FindBody(s.loaded);
   ls.reference = model.FindBody(s.fixed);
   ls.moment = true;
-  ls.direction = Vec3::Unit(s.axis);
+  const double sign = side < 0 ? -1.0 : 1.0;  // the load along −axis: rows' signs flipped back
+  ls.direction = sign * Vec3::Unit(s.axis);
+  ls.both_directions = side == 0;
   ls.max_load = max_moment;
   ls.steps = steps;
   ls.newton = s.newton;
   std::vector<LaxityRow> rows = RunLaxity(model, ls, RelaxOptions{});
+  for (LaxityRow& r : rows) r.load *= sign, r.rotation *= sign;
   std::sort(rows.begin(), rows.end(),
             [](const LaxityRow& a, const LaxityRow& b) { return a.load < b.load; });
   Curve c;
@@ -286,6 +289,8 @@ Curve SegmentCurve(const Model& model, const Segment& s, double max_moment, int 
     c.moment.push_back(r.load);
     c.theta.push_back(r.rotation);
     c.unconverged += r.converged ? 0 : 1;
+    if (!r.converged) c.unconverged_moment.push_back(r.load);
+    c.relaxed += r.relaxed ? 1 : 0;
   }
   for (size_t i = 1; i < c.theta.size(); ++i) c.monotone &= c.theta[i] > c.theta[i - 1];
   return c;
@@ -377,8 +382,9 @@ double CalibrateSlack(YAML::Node root, const JointSpec& j, const SlackGroup& g,
   // the segment parsed once; each bisection step sets the slack lengths typed
   const BaseCase segment(SegmentCase(root, j.seg, label), base_dir);
   auto reaches = [&](double d) {
+    // the group's side only: the other side's levels do not depend on it
     const Curve c = SegmentCurve(segment.Build(Slack(g, base, d), label, &surfaces), j.seg,
-                                 std::abs(m_end), StepsFor(std::abs(m_end)));
+                                 std::abs(m_end), StepsFor(std::abs(m_end)), g.side);
     for (size_t k = 0; k < j.theta.size(); ++k)  // every target point on the group's side
       if (g.side * j.moment[k] >= kMinFitMoment &&
           g.side * Interp(c.moment, c.theta, j.moment[k]) < g.side * j.theta[k])

@@ -72,6 +72,8 @@ struct Spec {
 struct Curve {                        // the segment's moment–rotation, sorted by moment
   std::vector<double> moment, theta;  // [N·m], [rad]
   int unconverged = 0;
+  std::vector<double> unconverged_moment;  // the loads of those levels [N·m]
+  int relaxed = 0;  // levels Newton's method did not solve, relaxed instead (solver: newton)
   bool monotone = true;
 };
 
@@ -108,8 +110,9 @@ void SetTableLaw(YAML::Node root, const std::string& tissue, const std::string& 
 // The segment case's moment–rotation by a laxity test to ±max_moment in `steps` steps.
 Curve SegmentCurve(const YAML::Node& seg_case, const Segment& s, double max_moment, int steps,
                    const std::string& label, const std::string& base_dir, SurfaceCache& surfaces);
-// The same of the segment case compiled.
-Curve SegmentCurve(const Model& segment, const Segment& s, double max_moment, int steps);
+// The same of the segment case compiled; side +1 or −1: that direction only (the moment's sign)
+Curve SegmentCurve(const Model& segment, const Segment& s, double max_moment, int steps,
+                   int side = 0);
 
 double MaxAbs(const std::vector<double>& v);
 

@@ -236,10 +236,13 @@ double Interp(std::vector<double> x, std::vector<double> y, double at) {
 
 }  // namespace
 
-TEST(Calibration, C4C5BushingFromNightingaleReproducesTheCurveWithinItsCorridor) {
-  auto data = Nightingale("C45");
-  // calibration: the flexion–extension law is the measured average curve itself (moment as a
-  // monotone cubic of rotation), extension points mirrored into negative rotations
+namespace {
+
+// C4 on C5 held, joined by a bushing whose flexion–extension law is Nightingale et al.'s (2007)
+// measured C4–C5 average curve itself (moment as a monotone cubic of rotation, extension
+// points mirrored into negative rotations)
+void NightingaleC4C5(Model& m, std::map<std::string, Curve>& data) {
+  data = Nightingale("C45");
   std::vector<std::pair<double, double>> pts;  // (rotation rad, moment N·m)
   for (const char* dir : {"flex", "ext"}) {
     const Curve& c = data[std::string(dir) + "/average"];
@@ -255,7 +258,6 @@ TEST(Calibration, C4C5BushingFromNightingaleReproducesTheCurveWithinItsCorridor)
   laws[3] = MakePolynomialLaw({20.0});  // lateral bending, axial rotation
   laws[5] = MakePolynomialLaw({20.0});
   laws[4] = MakeTabulatedLaw(th, mo, "Nightingale 2007 C4-C5 average");
-  Model m;
   m.bodies.push_back(FixedBody("C5"));
   Body c4 = FreeBody("C4", 0.379, Vec3(2e-4, 2e-4, 3e-4), Vec3(0, 0, 0.0));
   c4.p_BoBcm_B = Vec3(0, 0, 0.01);  // centre of mass 10 mm above the joint centre
@@ -266,12 +268,26 @@ TEST(Calibration, C4C5BushingFromNightingaleReproducesTheCurveWithinItsCorridor)
       BushingFrames(m, 0, Vec3::Zero(), Quat::Identity(), 1, Vec3::Zero(), Quat::Identity()), laws,
       Mat6::Zero(), c));
   m.Finalize();
+}
+
+// The laxity test of that segment: ±3.5 N·m about y (flexion positive) in 7 steps
+LaxitySpec NightingaleLaxity() {
   LaxitySpec s;
   s.body = 1;
   s.moment = true;
-  s.direction = Vec3::UnitY();  // flexion positive
+  s.direction = Vec3::UnitY();
   s.max_load = 3.5;
   s.steps = 7;
+  return s;
+}
+
+}  // namespace
+
+TEST(Calibration, C4C5BushingFromNightingaleReproducesTheCurveWithinItsCorridor) {
+  Model m;
+  std::map<std::string, Curve> data;
+  NightingaleC4C5(m, data);
+  const LaxitySpec s = NightingaleLaxity();
   RelaxOptions opt;
   opt.torque_tol = 1e-6;
   const auto rows = RunLaxity(m, s, opt);
@@ -293,4 +309,34 @@ TEST(Calibration, C4C5BushingFromNightingaleReproducesTheCurveWithinItsCorridor)
     ++checked;
   }
   EXPECT_EQ(checked, 14);
+}
+
+// Newton's method per level gives relaxation's curve; where it does not converge (here: allowed
+// no iteration, so every loaded level fails), the level is relaxed and the curve is still
+// relaxation's.
+TEST(Laxity, NewtonLevelsItCannotSolveAreRelaxed) {
+  Model m;
+  std::map<std::string, Curve> data;
+  NightingaleC4C5(m, data);
+  RelaxOptions opt;
+  opt.torque_tol = 1e-6;
+  LaxitySpec s = NightingaleLaxity();
+  const auto relaxation = RunLaxity(m, s, opt);
+  s.newton = true;
+  const auto newton = RunLaxity(m, s, opt);
+  s.newton_iterations = 0;
+  const auto fallback = RunLaxity(m, s, opt);
+  ASSERT_EQ(newton.size(), relaxation.size());
+  ASSERT_EQ(fallback.size(), relaxation.size());
+  int relaxed = 0;
+  for (size_t i = 0; i < relaxation.size(); ++i) {
+    const LaxityRow &r = relaxation[i], &n = newton[i], &f = fallback[i];
+    ASSERT_TRUE(r.converged && n.converged && f.converged) << r.load;
+    EXPECT_FALSE(r.relaxed || n.relaxed) << r.load;  // relaxation alone; Newton solved them
+    relaxed += f.relaxed ? 1 : 0;
+    // 1e-6 N·m of residual torque on a segment of ≥ 0.05 N·m/deg: ≤ 2e-5 deg apart
+    EXPECT_NEAR(n.rotation * 180 / kPi, r.rotation * 180 / kPi, 1e-4) << r.load;
+    EXPECT_NEAR(f.rotation * 180 / kPi, r.rotation * 180 / kPi, 1e-4) << r.load;
+  }
+  EXPECT_EQ(relaxed, 2 * s.steps) << "every loaded level (the unloaded pose is in equilibrium)";
 }

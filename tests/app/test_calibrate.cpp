@@ -264,6 +264,19 @@ TEST(Calibrate, CorridorMissedIsExitOneAndBadFilesAreExitTwo) {
                      dir / "log3");
   EXPECT_EQ(axis.code, 2);
   EXPECT_NE(axis.err.find("no tissue 'nothere'"), std::string::npos) << axis.err;
+  // --only: the named check runs (and fails as above); a name that is no joint or check is bad
+  // input naming what there is
+  const std::string miss_cmd = "calibrate " + (dir / "miss.yaml").string() + " --check -o " +
+                               (dir / "o5").string() + " --only";
+  auto only = RunMjm(miss_cmd + " 'too stiff'", dir / "log5");
+  EXPECT_EQ(only.code, 1) << only.out << only.err;
+  EXPECT_NE(only.out.find("'too stiff':"), std::string::npos) << only.out;
+  auto nope = RunMjm(miss_cmd + " nope", dir / "log6");
+  EXPECT_EQ(nope.code, 2);
+  EXPECT_NE(nope.err.find("--only 'nope': " + (dir / "miss.yaml").string() +
+                          " has no joint or check of that name ('too stiff')"),
+            std::string::npos)
+      << nope.err;
 }
 
 TEST(ReplaceScalars, EditsValuesAndKeepsCommentsAndLayout) {

@@ -4,6 +4,7 @@
 // rear impact the facets take the extension (docs/validation-headneck.md, "Anatomical neck").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -165,4 +166,99 @@ TEST(HeadNeckAnatomical, OneSegmentsFacetsEngageInExtensionNotInFlexion) {
       Measured("C5-C6 facets' moment at 2 N m of extension [N m]", my);
     }
   }
+}
+
+namespace {
+
+// The committed calibration of the anatomical neck's discs, checked as it is (mjm calibrate
+// --check --only LEVEL... on calibration_anatomical.yaml: the segment's disc bushing with its
+// ligaments and facets, each level's equilibrium by Newton's method) against Panjabi et al.
+// (2001) per level to ±1 N·m and Nightingale et al. (2007) beyond. Returns calibration.json.
+nlohmann::json CheckLevels(const std::string& name, const std::vector<std::string>& levels) {
+  const fs::path dir = mjm::test::ScratchRoot("headneck_calibration_" + name);
+  std::string only;
+  for (const std::string& l : levels) only += " --only " + l;
+  const auto r = RunMjm("calibrate " + (kHeadNeck / "calibration_anatomical.yaml").string() +
+                            " --check -o " + (dir / "out").string() + only,
+                        dir / "log");
+  EXPECT_NE(r.code, 2) << r.err;
+  std::printf("%s", r.out.c_str());
+  return nlohmann::json::parse(Slurp(dir / "out" / "calibration.json"));
+}
+
+// The largest error [deg] at a joint's target points with |M| ≥ 0.05 N·m on one side (+1
+// flexion, −1 extension), from the segment curve calibration.json reports; a target point
+// within a load step (0.1 N·m) of a level neither solver settled is left out (its rotation is
+// not an equilibrium's).
+double SideError(const nlohmann::json& j, int side) {
+  const auto M = j["segment_moment_Nm"].get<std::vector<double>>();
+  const auto th = j["segment_rotation_deg"].get<std::vector<double>>();
+  const auto tm = j["target_moment_Nm"].get<std::vector<double>>();
+  const auto tt = j["target_rotation_deg"].get<std::vector<double>>();
+  const auto unsettled = j["unconverged_moment_Nm"].get<std::vector<double>>();
+  double e = 0;
+  for (size_t k = 0; k < tm.size(); ++k) {
+    if (side * tm[k] < 0.05) continue;
+    if (std::any_of(unsettled.begin(), unsettled.end(),
+                    [&](double m) { return std::abs(m - tm[k]) < 0.1; }))
+      continue;
+    size_t i = 1;
+    while (i + 1 < M.size() && tm[k] > M[i]) ++i;
+    const double at = th[i - 1] + (th[i] - th[i - 1]) * (tm[k] - M[i - 1]) / (M[i] - M[i - 1]);
+    e = std::max(e, std::abs(at - tt[k]));
+  }
+  return e;
+}
+
+// Each level's error on each side within its bound [deg]; the measured errors are printed.
+struct LevelBound {
+  std::string level;
+  double flexion, extension;  // [deg]
+};
+void ExpectLevels(const std::string& name, const std::vector<LevelBound>& bounds) {
+  std::vector<std::string> levels;
+  for (const LevelBound& b : bounds) levels.push_back(b.level);
+  const nlohmann::json j = CheckLevels(name, levels);
+  ASSERT_EQ(j["joints"].size(), bounds.size());
+  for (const auto& jj : j["joints"]) {
+    const std::string level = jj["tissue"];
+    const auto b = std::find_if(bounds.begin(), bounds.end(),
+                                [&](const LevelBound& lb) { return lb.level == level; });
+    ASSERT_NE(b, bounds.end()) << level;
+    const double flexion = SideError(jj, +1), extension = SideError(jj, -1);
+    Measured(level + " flexion error [deg]", flexion);
+    Measured(level + " extension error [deg]", extension);
+    EXPECT_LE(flexion, b->flexion) << level;
+    EXPECT_LE(extension, b->extension) << level;
+    EXPECT_LE(jj["unconverged_levels"].get<int>(), 1) << level;
+  }
+}
+
+}  // namespace
+
+// C0-C1 … C3-C4 within the calibration's 0.25° of their targets on both sides, with their
+// facets in the loop (measured 0.00-0.02°; C0-C1's condyles need relaxation at 2 of its
+// levels), except C1-C2's extension: 0.259° at -0.34 N m, at the edge of its 8.7° neutral zone,
+// where eight fixed-point iterations leave it (bounded at 0.27°).
+TEST(HeadNeckAnatomical, CalibratedUpperLevelsFollowTheirTargetsWithTheFacets) {
+  ExpectLevels(
+      "upper",
+      {{"C0C1", 0.25, 0.25}, {"C1C2", 0.25, 0.27}, {"C2C3", 0.25, 0.25}, {"C3C4", 0.25, 0.25}});
+}
+
+// C4-C5 … C7-T1. At C4-C5 … C6-C7 the facets (and ligaments) alone carry more than Panjabi's
+// whole segment in extension: the bushing law sits at its slope floor and the segment stays
+// short of the target, by 1.23°, 0.26° and 0.66° (measured); C5-C6 is also too stiff at the
+// edge of its flexion neutral zone (0.81° at 0.34 N m). The bounds (the measured misses and
+// about 10 %) keep them from growing unnoticed; C7-T1 and the other sides are within 0.25°.
+// Three tests, each under a minute: C4-C5 and C5-C6 25 s together, C6-C7 and C7-T1 53 s
+// together (measured).
+TEST(HeadNeckAnatomical, CalibratedC4C5AndC5C6MissExtensionByTheirFacets) {
+  ExpectLevels("c4c6", {{"C4C5", 0.25, 1.35}, {"C5C6", 0.9, 0.3}});
+}
+TEST(HeadNeckAnatomical, CalibratedC6C7MissesExtensionByItsFacets) {
+  ExpectLevels("c6c7", {{"C6C7", 0.25, 0.75}});
+}
+TEST(HeadNeckAnatomical, CalibratedC7T1FollowsItsTargetWithTheFacets) {
+  ExpectLevels("c7t1", {{"C7T1", 0.25, 0.25}});
 }

@@ -338,37 +338,74 @@ TEST(Sampling, PointsFollowTheArea) {
   EXPECT_NEAR(static_cast<double>(inner) / n, share, 3 * std::sqrt(share * (1 - share) / n) + 0.01);
 }
 
-// Issue 22's accuracy targets for the whole chain with the defaults: the BodyParts3D radius and
-// ulna (../shared, used in place) digitised with 30 000 points, 0.05 mm noise, 0.5 % outliers
-// and a 1.5 mm stylus, reconstructed with every option at its default, lie within 0.05 mm
-// (mean) and 0.15 mm (95th percentile) of their source both ways, and keep its volume to 1 %.
-// Measured with the curvature-following edge (docs/user-guide.md): 0.030–0.032 mm,
-// 0.085–0.092 mm, −0.42 % and −0.48 %.
+namespace {
+
+// A BodyParts3D bone (../shared, used in place) through the whole chain with every option at its
+// default: digitised (30 000 points, 0.05 mm noise, 0.5 % outliers, a 1.5 mm stylus) and
+// reconstructed; checked against issue 22's accuracy targets: within 0.05 mm (mean) and
+// 0.15 mm (95th percentile) of its source both ways, closed, its volume kept to 1 %.
+struct Chain {
+  TriMesh source, rec;
+  ReconstructReport rep;
+  SurfaceComparison c;
+};
+Chain ThroughTheChain(const std::string& folder, const std::string& bone) {
+  Chain ch;
+  const std::string file = ResolveDataPath("shared:bones/" + folder + "/" + bone + ".stl", "");
+  EXPECT_TRUE(fs::exists(file)) << file << ": the shared data must be beside the project";
+  ch.source = ReadMesh(file, 1e-3);
+  ch.rec = Reconstruct(Digitise(ch.source, DigitiseOptions{}), ReconstructOptions{}, &ch.rep);
+  ch.c = CompareSurfaces(ch.rec, ch.source, 50000);
+  for (const DistanceStats* s : {&ch.c.a_to_b, &ch.c.b_to_a}) {
+    EXPECT_LT(s->mean, 0.05e-3) << bone;
+    EXPECT_LT(s->p95, 0.15e-3) << bone;
+  }
+  EXPECT_NEAR(ch.c.volume_a / ch.c.volume_b, 1.0, 0.01) << bone;
+  EXPECT_TRUE(ch.c.closed_a) << bone;
+  return ch;
+}
+
+}  // namespace
+
+// The radius and ulna within the targets. Measured with the curvature-following edge
+// (docs/user-guide.md): 0.030–0.032 mm, 0.085–0.092 mm, −0.42 % and −0.48 %.
 TEST(Digitise, TheDefaultsReconstructTheRealBonesWithinTheTargets) {
   for (const char* bone : {"FMA23464", "FMA23467"}) {
-    const std::string file =
-        ResolveDataPath(std::string("shared:bones/bodyparts3d_forearm_right/") + bone + ".stl", "");
-    ASSERT_TRUE(fs::exists(file)) << file << ": the shared data must be beside the project";
-    const TriMesh source = ReadMesh(file, 1e-3);
-    ReconstructReport rep;
-    const TriMesh rec =
-        Reconstruct(Digitise(source, DigitiseOptions{}), ReconstructOptions{}, &rep);
+    const Chain ch = ThroughTheChain("bodyparts3d_forearm_right", bone);
+    const ReconstructReport& rep = ch.rep;
     EXPECT_NEAR(rep.edge, kEdgePerSpacing * rep.spacing, 1e-12);  // the finest edge
     EXPECT_TRUE(rep.adaptive);
     EXPECT_GT(rep.edge_max, rep.edge);       // and coarser where the bone is flatter
     EXPECT_GT(rep.spacing, 0.4e-3) << bone;  // ~ √(area / points) = 0.64 mm
     EXPECT_LT(rep.spacing, 0.7e-3) << bone;
-    const SurfaceComparison c = CompareSurfaces(rec, source, 50000);
-    for (const DistanceStats* s : {&c.a_to_b, &c.b_to_a}) {
-      EXPECT_LT(s->mean, 0.05e-3) << bone;
-      EXPECT_LT(s->p95, 0.15e-3) << bone;
-    }
-    EXPECT_NEAR(c.volume_a / c.volume_b, 1.0, 0.01) << bone;
-    EXPECT_TRUE(c.closed_a) << bone;
     // and its inertia: the principal moments of the reconstruction within 2 % of the source's
     // (measured: −0.8 % and −0.9 % about the long axis, −0.3 % and −0.6 % across it)
-    const MassProperties pr = ComputeMassProperties(rec, 1850),
-                         ps = ComputeMassProperties(source, 1850);
+    const MassProperties pr = ComputeMassProperties(ch.rec, 1850),
+                         ps = ComputeMassProperties(ch.source, 1850);
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(pr.principal[i] / ps.principal[i], 1.0, 0.02) << bone;
+  }
+}
+
+// A vertebra's laminae are 1–2 mm thick: with the defaults the reconstructions of C7 and C6
+// intersect themselves there (measured 44–59 face pairs before the repair, varying with the
+// heap's layout for the second bone of a process: docs/user-guide.md), which the case compiler
+// refuses. The repair leaves none and the surfaces meet the targets. It may change the genus:
+// the source bones have 3 handles (the canal, two transverse foramina); the reconstructions
+// bridge or close some — measured 4 → 2 or 3 (C7) and 6 → 4 (C6) — the canal stays.
+TEST(Digitise, AVertebrasThinLaminaeAreRepairedWithinTheTargets) {
+  for (const char* bone : {"FMA12525", "FMA12524"}) {
+    const Chain ch = ThroughTheChain("bodyparts3d_neck", bone);
+    const ReconstructReport& rep = ch.rep;
+    EXPECT_GT(rep.self_intersections_found, 0) << bone << ": nothing to repair any more?";
+    EXPECT_EQ(rep.self_intersections_left, 0) << bone;
+    const QualityReport q = CheckQuality(ch.rec);
+    EXPECT_TRUE(q.self_intersection_checked);
+    EXPECT_EQ(q.self_intersections, 0) << bone;
+    EXPECT_LE(rep.euler, 0) << bone << ": the canal, at least, is a handle";
+    std::printf(
+        "%s: %d self-intersecting face pairs repaired, genus %d -> %d, mean %.4f mm, volume "
+        "%+.2f %%\n",
+        bone, rep.self_intersections_found, (2 - rep.euler_before_repair) / 2, (2 - rep.euler) / 2,
+        1e3 * ch.c.a_to_b.mean, 100 * (ch.c.volume_a / ch.c.volume_b - 1));
   }
 }
