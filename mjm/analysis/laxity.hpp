@@ -25,8 +25,9 @@ struct LaxitySpec {
   // a level Newton does not solve is relaxed
   bool newton = false;
   int newton_iterations = 100;  // most Newton iterations per level
-  // most relaxation steps at a level Newton did not solve: relaxation either converges in a few
-  // hundred thousand (C0–C1) or runs its 2·10⁶ without converging (a facet pressed at C5–C6)
+  // most relaxation steps at a level Newton did not solve: C0–C1's levels converge within it;
+  // with relaxation's own 2·10⁶, C5–C6's calibration ran over 8 min without finishing, with
+  // this 3 min (its one such level unsettled)
   long fallback_steps = 300000;
 };
 
