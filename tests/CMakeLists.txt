@@ -20,7 +20,8 @@ set(slow_test_app
   HeadNeckAnatomical.CalibratedC7T1FollowsItsTargetWithTheFacets
   HeadNeckAnatomical.CalibratedUpperLevelsFollowTheirTargetsWithTheFacets)
 set(slow_test_contact MeshContact.BlockOnAnInclineSticksBelowAtanMuAndSlidesAbove)
-set(slow_test_studies BaseCase.EveryTypedValueOfTheCasesMakesTheModelItsTreeMakes)
+set(slow_test_studies BaseCase.EveryTypedValueOfTheCasesMakesTheModelItsTreeMakes
+  BaseCase.EveryTypedValueOfTheForearmCasesMakesTheModelItsTreeMakes)
 set(sanitize_slow_test_forearm ForearmMultibody.RelaxationSweepAgreesWithTheClosedForm)
 set(sanitize_slow_test_app Cyclic.ShippedCaseReproducesTheReadmeTable)
 # Not run in the sanitizer build: these three diagnose scenarios take 100-146 s each there (530 s

@@ -148,15 +148,16 @@ std::string Outcome(const CaseSpec& cs, SurfaceCache& surfaces, std::vector<doub
   }
 }
 
-}  // namespace
-
 // Every value of every element kind and key the cases give (the first of each kind, key and
 // case, numbers scaled by 1.25), set both ways: the same model, bit for bit. The typed table
 // (the tissue types' `value`, contacts, bodies' mass, gravity) is kept honest by the reader.
-TEST(BaseCase, EveryTypedValueOfTheCasesMakesTheModelItsTreeMakes) {
-  int typed = 0, cases = 0;
-  std::set<std::string> kinds;  // "ligament:law.stiffness", …
-  std::vector<std::filesystem::path> files = {MJM_TEST_DATA "/every_typed_value.yaml"};
+// In two shards, the forearm's cases (their bones digitised and reconstructed) and the others,
+// so that neither takes 120 s under the sanitizers (one test took 123 s there in session 20);
+// the kinds the table must type are checked over both shards' kinds together, each shard
+// checking those its own cases give.
+void TypedValuesOfTheCases(bool forearm, int& typed, int& cases, std::set<std::string>& kinds) {
+  std::vector<std::filesystem::path> files;
+  if (!forearm) files.push_back(MJM_TEST_DATA "/every_typed_value.yaml");
   // The PMHS cases (cases/headneck/pmhs_*.yaml) are left out: their tissues, bodies and
   // contacts are the validation case's line by line (HeadNeckPmhs.CasesAreTheValidationCase…),
   // so their values are checked there, and the four would take this test past 120 s under the
@@ -169,8 +170,10 @@ TEST(BaseCase, EveryTypedValueOfTheCasesMakesTheModelItsTreeMakes) {
   // test took 101 s without geometry.fine and 124 s with it on a loaded machine (session 19).
   for (const auto& f : std::filesystem::recursive_directory_iterator(MJM_SOURCE_DIR "/cases")) {
     const std::string name = f.path().filename().string();
+    const bool in_forearm = f.path().parent_path().filename() == "forearm";
     if (f.path().extension() == ".yaml" && name.rfind("pmhs_", 0) != 0 &&
-        name.rfind("anatomical_nbdl", 0) != 0 && name.rfind("anatomical_seed000_", 0) != 0)
+        name.rfind("anatomical_nbdl", 0) != 0 && name.rfind("anatomical_seed000_", 0) != 0 &&
+        in_forearm == forearm)
       files.push_back(f.path());
   }
   SurfaceCache surfaces;  // one for all the cases (its keys are exact): each bone is made once
@@ -245,9 +248,11 @@ TEST(BaseCase, EveryTypedValueOfTheCasesMakesTheModelItsTreeMakes) {
       }
     }
   }
-  EXPECT_GE(cases, 15);
-  // every key of every tissue type that the table types (tests/data/every_typed_value.yaml
-  // gives them all), and the cases' contacts, masses and gravity
+}
+
+// Every key of every tissue type that the table types (tests/data/every_typed_value.yaml
+// gives them all), and the cases' contacts, masses and gravity.
+std::vector<std::string> ExpectedKinds() {
   std::vector<std::string> expected = {"bodies.mass",
                                        "settings.t_end",
                                        "settings.dt",
@@ -279,18 +284,45 @@ TEST(BaseCase, EveryTypedValueOfTheCasesMakesTheModelItsTreeMakes) {
   for (const char* type :
        {"spring_dashpot", "ligament", "joint_limit", "joint_friction", "muscle", "joint"}) {
     const TissueType* t = FindTissueType(type);
-    ASSERT_TRUE(t) << type;
+    EXPECT_TRUE(t) << type;
+    if (!t) continue;
     for (const TissueField& f : t->fields)
       if (f.value.find("length") != std::string::npos || f.value.find("(") != std::string::npos ||
           f.value.rfind("number", 0) == 0 || f.value == "angle")
         if (f.key.rfind("point", 0) != 0) expected.push_back(std::string(type) + "." + f.key);
   }
-  for (const std::string& k : expected)
-    EXPECT_TRUE(kinds.count(k)) << k << " was not among the typed values tried";
-  EXPECT_GE(typed, 100);
+  return expected;
+}
+
+void PrintKinds(int typed, const std::set<std::string>& kinds) {
   std::string all;
   for (const auto& k : kinds) all += " " + k;
   std::printf("typed values tried (%d): %s\n", typed, all.c_str());
+}
+
+}  // namespace
+
+// The cases outside cases/forearm and the test file with every tissue type: every kind the
+// table must type is among theirs.
+TEST(BaseCase, EveryTypedValueOfTheCasesMakesTheModelItsTreeMakes) {
+  int typed = 0, cases = 0;
+  std::set<std::string> kinds;  // "ligament.law.stiffness", …
+  TypedValuesOfTheCases(false, typed, cases, kinds);
+  EXPECT_GE(cases, 10);
+  for (const std::string& k : ExpectedKinds())
+    EXPECT_TRUE(kinds.count(k)) << k << " was not among the typed values tried";
+  EXPECT_GE(typed, 100);
+  PrintKinds(typed, kinds);
+}
+
+// The forearm's cases (their bones digitised and reconstructed, made once for all of them).
+TEST(BaseCase, EveryTypedValueOfTheForearmCasesMakesTheModelItsTreeMakes) {
+  int typed = 0, cases = 0;
+  std::set<std::string> kinds;
+  TypedValuesOfTheCases(true, typed, cases, kinds);
+  EXPECT_GE(cases, 5);
+  EXPECT_GE(typed, 30);
+  PrintKinds(typed, kinds);
 }
 
 // A sweep variant of the hip contact case on the typed route runs as on the tree route, sample
