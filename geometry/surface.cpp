@@ -142,11 +142,13 @@ int CountSelfIntersections(const Mesh& mesh) {
   return static_cast<int>(pairs.size());
 }
 
-// V − E + F of a closed mesh: 2 − 2 × its genus (the handles: a vertebra's canal and
-// transverse foramina)
-int EulerCharacteristic(const Mesh& mesh) {
-  return static_cast<int>(mesh.number_of_vertices()) - static_cast<int>(mesh.number_of_edges()) +
-         static_cast<int>(mesh.number_of_faces());
+// The handles of a closed connected mesh (a vertebra's canal and transverse foramina), from its
+// Euler characteristic V − E + F = 2 − 2 genus
+int Genus(const Mesh& mesh) {
+  const int chi = static_cast<int>(mesh.number_of_vertices()) -
+                  static_cast<int>(mesh.number_of_edges()) +
+                  static_cast<int>(mesh.number_of_faces());
+  return (2 - chi) / 2;
 }
 
 // A thin plate (a vertebra's lamina, 1–2 mm) reconstructed from a noisy cloud can have its two
@@ -157,7 +159,7 @@ int EulerCharacteristic(const Mesh& mesh) {
 // the source bone) — so the genus may change, and the report says how.
 void RepairSelfIntersections(Mesh& mesh, ReconstructReport& rep) {
   rep.self_intersections_found = rep.self_intersections_left = CountSelfIntersections(mesh);
-  rep.euler_before_repair = rep.euler = EulerCharacteristic(mesh);
+  rep.genus_before_repair = rep.genus = Genus(mesh);
   // a refilled patch can close off a sliver as a component of its own (two triangles on the
   // same three vertices, back to back, crossing each other: 1 of 47 pairs on a C7), removed;
   // a round that leaves crossings is followed by another, up to three
@@ -167,7 +169,7 @@ void RepairSelfIntersections(Mesh& mesh, ReconstructReport& rep) {
     mesh.collect_garbage();
     rep.self_intersections_left = CountSelfIntersections(mesh);
   }
-  rep.euler = EulerCharacteristic(mesh);
+  rep.genus = Genus(mesh);
 }
 
 void Decimate(Mesh& mesh, int max_triangles) {

@@ -93,7 +93,7 @@ struct ReconstructReport {
   bool adaptive = false;
   int self_intersections_found = 0;        // intersecting face pairs after remeshing
   int self_intersections_left = 0;         // after the repair (remove_self_intersections)
-  int euler_before_repair = 0, euler = 0;  // V − E + F = 2 − 2 genus, before and after it
+  int genus_before_repair = 0, genus = 0;  // handles, (2 − (V − E + F)) / 2, before and after it
 };
 
 TriMesh Reconstruct(const PointCloud& cloud, const ReconstructOptions& options,

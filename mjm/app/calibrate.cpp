@@ -145,7 +145,7 @@ int CmdCalibrate(const CalibrateOptions& o) {
         SetTableLaw(calibrated, j.tissue, j.axis_name, j.theta, r.law);
       }
       const double err = r.errors.back();
-      const bool within = err <= j.tolerance && r.curve.unconverged == 0;
+      const bool within = err <= j.tolerance && r.curve.unconverged.empty();
       ok &= within;
       const std::string stem = j.tissue + "_" + j.axis_name;
       WriteFileAtomic((out / (stem + ".svg")).string(), RenderSvg(JointPlot(j, r)));
@@ -166,8 +166,8 @@ int CmdCalibrate(const CalibrateOptions& o) {
       jj["tolerance_deg"] = j.tolerance * kDeg;
       jj["within"] = within;
       jj["iterations"] = Deg(r.errors);
-      jj["unconverged_levels"] = r.curve.unconverged;
-      jj["unconverged_moment_Nm"] = r.curve.unconverged_moment;
+      jj["unconverged_levels"] = r.curve.unconverged.size();
+      jj["unconverged_moment_Nm"] = r.curve.unconverged;
       jj["relaxed_levels"] = r.curve.relaxed;
       jj["clamped_points"] = r.clamped.size();
       jj["target_rotation_deg"] = Deg(j.theta);
@@ -196,8 +196,8 @@ int CmdCalibrate(const CalibrateOptions& o) {
         slack_text += buf;
       }
       std::string levels;
-      if (r.curve.unconverged > 0)
-        levels += ", " + std::to_string(r.curve.unconverged) + " load levels unconverged";
+      if (!r.curve.unconverged.empty())
+        levels += ", " + std::to_string(r.curve.unconverged.size()) + " load levels unconverged";
       if (r.curve.relaxed > 0)
         levels += ", " + std::to_string(r.curve.relaxed) +
                   " load levels relaxed (Newton's method did not converge)";

@@ -232,15 +232,15 @@ int CmdMesh(const MeshOptions& o) {
             rep.self_intersections_left > 0
                 ? (", " + std::to_string(rep.self_intersections_left) + " left").c_str()
                 : "",
-            (2 - rep.euler_before_repair) / 2, (2 - rep.euler) / 2);
+            rep.genus_before_repair, rep.genus);
       PrintQuality(q);
       if (o.json) {
         nlohmann::json j = QualityJson(q);
         j["method"] = rep.method;
         j["self_intersections_repaired"] =
             rep.self_intersections_found - rep.self_intersections_left;
-        j["genus_before_repair"] = (2 - rep.euler_before_repair) / 2;
-        j["genus"] = (2 - rep.euler) / 2;
+        j["genus_before_repair"] = rep.genus_before_repair;
+        j["genus"] = rep.genus;
         j["input_points"] = rep.input_points;
         j["used_points"] = rep.used_points;
         j["spacing_m"] = rep.spacing;

@@ -288,8 +288,7 @@ Curve SegmentCurve(const Model& model, const Segment& s, double max_moment, int 
   for (const LaxityRow& r : rows) {
     c.moment.push_back(r.load);
     c.theta.push_back(r.rotation);
-    c.unconverged += r.converged ? 0 : 1;
-    if (!r.converged) c.unconverged_moment.push_back(r.load);
+    if (!r.converged) c.unconverged.push_back(r.load);
     c.relaxed += r.relaxed ? 1 : 0;
   }
   for (size_t i = 1; i < c.theta.size(); ++i) c.monotone &= c.theta[i] > c.theta[i - 1];
@@ -473,7 +472,7 @@ CheckResult RunCheck(const YAML::Node& root, const CheckSpec& c, const std::stri
     r.model.push_back(t);
     r.inside += (t >= c.lower[k] - c.tolerance && t <= c.upper[k] + c.tolerance) ? 1 : 0;
   }
-  r.pass = r.inside == static_cast<int>(c.moment.size()) && r.curve.unconverged == 0;
+  r.pass = r.inside == static_cast<int>(c.moment.size()) && r.curve.unconverged.empty();
   return r;
 }
 

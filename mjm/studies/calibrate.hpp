@@ -71,8 +71,7 @@ struct Spec {
 
 struct Curve {                        // the segment's moment–rotation, sorted by moment
   std::vector<double> moment, theta;  // [N·m], [rad]
-  int unconverged = 0;
-  std::vector<double> unconverged_moment;  // the loads of those levels [N·m]
+  std::vector<double> unconverged;    // the loads of the levels not in equilibrium [N·m]
   int relaxed = 0;  // levels Newton's method did not solve, relaxed instead (solver: newton)
   bool monotone = true;
 };

@@ -214,6 +214,7 @@ double SideError(const nlohmann::json& j, int side) {
 struct LevelBound {
   std::string level;
   double flexion, extension;  // [deg]
+  int unsettled;              // load levels neither solver settles (measured)
 };
 void ExpectLevels(const std::string& name, const std::vector<LevelBound>& bounds) {
   std::vector<std::string> levels;
@@ -230,7 +231,7 @@ void ExpectLevels(const std::string& name, const std::vector<LevelBound>& bounds
     Measured(level + " extension error [deg]", extension);
     EXPECT_LE(flexion, b->flexion) << level;
     EXPECT_LE(extension, b->extension) << level;
-    EXPECT_LE(jj["unconverged_levels"].get<int>(), 1) << level;
+    EXPECT_LE(jj["unconverged_levels"].get<int>(), b->unsettled) << level;
   }
 }
 
@@ -241,9 +242,10 @@ void ExpectLevels(const std::string& name, const std::vector<LevelBound>& bounds
 // levels), except C1-C2's extension: 0.259° at -0.34 N m, at the edge of its 8.7° neutral zone,
 // where eight fixed-point iterations leave it (bounded at 0.27°).
 TEST(HeadNeckAnatomical, CalibratedUpperLevelsFollowTheirTargetsWithTheFacets) {
-  ExpectLevels(
-      "upper",
-      {{"C0C1", 0.25, 0.25}, {"C1C2", 0.25, 0.27}, {"C2C3", 0.25, 0.25}, {"C3C4", 0.25, 0.25}});
+  ExpectLevels("upper", {{"C0C1", 0.25, 0.25, 0},
+                         {"C1C2", 0.25, 0.27, 1},
+                         {"C2C3", 0.25, 0.25, 0},
+                         {"C3C4", 0.25, 0.25, 0}});
 }
 
 // C4-C5 … C7-T1. At C4-C5 … C6-C7 the facets (and ligaments) alone carry more than Panjabi's
@@ -251,14 +253,13 @@ TEST(HeadNeckAnatomical, CalibratedUpperLevelsFollowTheirTargetsWithTheFacets) {
 // short of the target, by 1.23°, 0.26° and 0.66° (measured); C5-C6 is also too stiff at the
 // edge of its flexion neutral zone (0.81° at 0.34 N m). The bounds (the measured misses and
 // about 10 %) keep them from growing unnoticed; C7-T1 and the other sides are within 0.25°.
-// Three tests, each under a minute: C4-C5 and C5-C6 25 s together, C6-C7 and C7-T1 53 s
-// together (measured).
+// Three tests, each under a minute (measured: 24, 36 and 21 s in CI).
 TEST(HeadNeckAnatomical, CalibratedC4C5AndC5C6MissExtensionByTheirFacets) {
-  ExpectLevels("c4c6", {{"C4C5", 0.25, 1.35}, {"C5C6", 0.9, 0.3}});
+  ExpectLevels("c4c6", {{"C4C5", 0.25, 1.35, 0}, {"C5C6", 0.9, 0.3, 1}});
 }
 TEST(HeadNeckAnatomical, CalibratedC6C7MissesExtensionByItsFacets) {
-  ExpectLevels("c6c7", {{"C6C7", 0.25, 0.75}});
+  ExpectLevels("c6c7", {{"C6C7", 0.25, 0.75, 1}});
 }
 TEST(HeadNeckAnatomical, CalibratedC7T1FollowsItsTargetWithTheFacets) {
-  ExpectLevels("c7t1", {{"C7T1", 0.25, 0.25}});
+  ExpectLevels("c7t1", {{"C7T1", 0.25, 0.25, 1}});
 }

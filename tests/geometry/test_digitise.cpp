@@ -401,11 +401,11 @@ TEST(Digitise, AVertebrasThinLaminaeAreRepairedWithinTheTargets) {
     const QualityReport q = CheckQuality(ch.rec);
     EXPECT_TRUE(q.self_intersection_checked);
     EXPECT_EQ(q.self_intersections, 0) << bone;
-    EXPECT_LE(rep.euler, 0) << bone << ": the canal, at least, is a handle";
+    EXPECT_GE(rep.genus, 1) << bone << ": the canal, at least, is a handle";
     std::printf(
         "%s: %d self-intersecting face pairs repaired, genus %d -> %d, mean %.4f mm, volume "
         "%+.2f %%\n",
-        bone, rep.self_intersections_found, (2 - rep.euler_before_repair) / 2, (2 - rep.euler) / 2,
+        bone, rep.self_intersections_found, rep.genus_before_repair, rep.genus,
         1e3 * ch.c.a_to_b.mean, 100 * (ch.c.volume_a / ch.c.volume_b - 1));
   }
 }
