@@ -437,13 +437,25 @@ void MeshContact::Coherent(const Model& m, const Data& d, Scratch& s, double Da,
     const double moved = side == 0 ? Da : Db;
     std::vector<Sample>& out = side == 0 ? s.samples_a : s.samples_b;
     out.clear();
-    for (const Scratch::Candidate& c : side == 0 ? s.coherence.a : s.coherence.b) {
-      if (c.d0 > moved) continue;  // outside by more than it can have moved: still outside
-      const Vec3 p_W = p_WOo + ko.R_WB * mesh.vertices[c.vertex];
+    // the vertices' pose in the other body at the detection (R0, p0) and now (R1, p1)
+    const Mat3 R_T0 = side == 0 ? s.coherence.R_BA0 : Mat3(s.coherence.R_BA0.transpose());
+    const Vec3 p_T0 = side == 0 ? s.coherence.p_BA0 : Vec3(-(R_T0 * s.coherence.p_BA0));
+    const Mat3 R_T1 = kt.R_WB.transpose() * ko.R_WB;
+    const Vec3 p_T1 = kt.R_WB.transpose() * (p_WOo - p_WTo);
+    const Mat3 dR = R_T1 - R_T0;
+    const Vec3 dp = p_T1 - p_T0;
+    for (Scratch::Candidate& c : side == 0 ? s.coherence.a : s.coherence.b) {
+      if (c.d0 > moved) continue;  // outside by more than any vertex can have moved
+      // outside by more than this one has moved (the signed distance is 1-Lipschitz; the
+      // slack covers the round-off of the two poses)
+      const Vec3& v = mesh.vertices[c.vertex];
+      if (c.d0 > (dR * v + dp).norm() + 1e-12) continue;
+      const Vec3 p_W = p_WOo + ko.R_WB * v;
       const Vec3 p_T = kt.R_WB.transpose() * (p_W - p_WTo);
-      if (law_.region.active && !law_.region.Contains(side == 0 ? mesh.vertices[c.vertex] : p_T))
+      if (law_.region.active && !law_.region.Contains(side == 0 ? v : p_T))
         continue;  // as Collect: the region counts only the elements inside its box
       const MeshQuery::Closest q = theirs.Query(p_T, 1e300, c.hint);
+      c.hint = q.face;  // the answer does not depend on the hint; a nearer one prunes more
       if (-q.signed_distance <= 0) continue;
       out.push_back(MakeSample(ko, kt, body, c.vertex, p_W, theirs, q));
     }
@@ -503,6 +515,7 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
                                  double* out) const {
   Scratch& s = d.Scratch<Scratch>(*this);
   ++s.epoch;
+  ++d.profile.contact_evaluations;
   const auto t_detect =
       d.profile.timing ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   const BodyKinematics& ka = d.kin[a_];
@@ -535,7 +548,7 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
     s.last_full = false;
   } else {
     FullDetection(m, d, s, Xa, Xb);
-    ++s.detections;
+    ++s.detections, ++d.profile.full_detections;
     double La = 0, Lb = 0;
     if (s.last_full) moved(s.R_BA_last, s.p_BA_last, La, Lb);
     s.coherence.valid = false;

@@ -48,6 +48,8 @@ MeshQuery::MeshQuery(const TriMesh& mesh) : mesh_(mesh) {
   vertex_area_.assign(nv, 0.0);
   neighbours_.assign(nv, {});
   std::map<std::pair<int, int>, Vec3> edge_sum;
+  std::map<std::pair<int, int>, int> edge_first;  // lowest-index face of each edge
+  vertex_face_.assign(nv, -1);
   for (size_t f = 0; f < nf; ++f) {
     const auto& t = mesh.faces[f];
     const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
@@ -64,6 +66,8 @@ MeshQuery::MeshQuery(const TriMesh& mesh) : mesh_(mesh) {
       neighbours_[v].push_back(v1);
       edge_sum.try_emplace(std::minmax(v, v1), Vec3::Zero()).first->second +=
           face_normal_[f];  // Eigen does not zero-initialise
+      edge_first.try_emplace(std::minmax(v, v1), static_cast<int>(f));  // faces in order
+      if (vertex_face_[v] < 0) vertex_face_[v] = static_cast<int>(f);
     }
   }
   for (auto& n : vertex_normal_) n.normalize();
@@ -72,10 +76,13 @@ MeshQuery::MeshQuery(const TriMesh& mesh) : mesh_(mesh) {
     nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
   }
   edge_normal_.resize(nf);
+  edge_face_.resize(nf);
   for (size_t f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k)
-      edge_normal_[f][k] =
-          edge_sum[std::minmax(mesh.faces[f][k], mesh.faces[f][(k + 1) % 3])].normalized();
+    for (int k = 0; k < 3; ++k) {
+      const auto e = std::minmax(mesh.faces[f][k], mesh.faces[f][(k + 1) % 3]);
+      edge_normal_[f][k] = edge_sum[e].normalized();
+      edge_face_[f][k] = edge_first[e];
+    }
   order_.resize(nf);
   std::iota(order_.begin(), order_.end(), 0);
   nodes_.reserve(2 * nf);
@@ -112,9 +119,10 @@ int MeshQuery::Build(int begin, int end) {
   return id;
 }
 
-void MeshQuery::Search(int id, const Vec3& p, double& best2, Closest& out, int& feature) const {
+void MeshQuery::Search(int id, double d2_box, const Vec3& p, double& best2, Closest& out,
+                       int& feature) const {
   const Node& n = nodes_[id];
-  if (BoxDistance2(p, n.lo, n.hi) >= best2) return;
+  if (d2_box >= best2) return;
   if (n.left < 0) {
     for (int i = n.begin; i < n.end; ++i) {
       const int f = order_[i];
@@ -139,11 +147,11 @@ void MeshQuery::Search(int id, const Vec3& p, double& best2, Closest& out, int& 
   const double dl = BoxDistance2(p, nodes_[n.left].lo, nodes_[n.left].hi);
   const double dr = BoxDistance2(p, nodes_[n.right].lo, nodes_[n.right].hi);
   if (dl < dr) {
-    Search(n.left, p, best2, out, feature);
-    Search(n.right, p, best2, out, feature);
+    Search(n.left, dl, p, best2, out, feature);
+    Search(n.right, dr, p, best2, out, feature);
   } else {
-    Search(n.right, p, best2, out, feature);
-    Search(n.left, p, best2, out, feature);
+    Search(n.right, dr, p, best2, out, feature);
+    Search(n.left, dl, p, best2, out, feature);
   }
 }
 
@@ -189,25 +197,38 @@ MeshQuery::Closest MeshQuery::Query(const Vec3& p, double max_distance, int hint
     const double d2 = (p - c).squaredNorm();
     if (d2 < best2) best2 = d2, out.point = c, out.face = hint_face, feature = region;
   }
-  Search(0, p, best2, out, feature);
+  Search(0, BoxDistance2(p, nodes_[0].lo, nodes_[0].hi), p, best2, out, feature);
   if (out.face < 0) {
     out.signed_distance = max_distance;
     return out;
   }
-  const auto& t = mesh_.faces[out.face];
+  const auto t = mesh_.faces[out.face];
   switch (feature) {
     case 0:
       out.normal = face_normal_[out.face];
       break;
     case 1:
     case 2:
-    case 3:
-      out.normal = vertex_normal_[t[feature - 1]];
+    case 3: {  // the vertex itself, on its first face
+      const int v = t[feature - 1];
+      out.normal = vertex_normal_[v];
+      out.point = mesh_.vertices[v];
+      out.face = vertex_face_[v];
       break;
-    default:
-      out.normal = edge_normal_[out.face][feature - 4];
+    }
+    default: {  // the projection onto the edge from its lower-index end, on its first face
+      const int k = feature - 4;
+      out.normal = edge_normal_[out.face][k];
+      const auto [u, w] = std::minmax(t[k], t[(k + 1) % 3]);
+      const Vec3& a = mesh_.vertices[u];
+      const Vec3 e = mesh_.vertices[w] - a;
+      const double e2 = e.squaredNorm();
+      out.point = e2 > 0 ? Vec3(a + std::clamp((p - a).dot(e) / e2, 0.0, 1.0) * e) : a;
+      out.face = edge_face_[out.face][k];
       break;
+    }
   }
+  if (feature != 0) best2 = (p - out.point).squaredNorm();
   const double d = std::sqrt(best2);
   out.signed_distance = (p - out.point).dot(out.normal) < 0 ? -d : d;
   return out;

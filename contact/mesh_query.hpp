@@ -22,8 +22,11 @@ class MeshQuery {
     int face = -1;
   };
   // Closest surface point to p (mesh frame); max_distance prunes the search (+∞: none); a
-  // hint face near p (e.g. a neighbour's closest face) only speeds the search up, except at a
-  // point exactly equidistant from two separate features, where either may be returned.
+  // hint face near p (e.g. a neighbour's closest face) only speeds the search up. A closest
+  // point on an edge or at a vertex is computed from that feature, and reported on the
+  // lowest-index face that holds it, whichever face the search reached it from: the answer
+  // does not depend on the hint, bit for bit (but at a point exactly equidistant from two
+  // separate features, where either may be returned).
   Closest Query(const Vec3& p, double max_distance = 1e300, int hint_face = -1) const;
   bool Inside(const Vec3& p) const { return Query(p).signed_distance < 0; }
 
@@ -50,7 +53,8 @@ class MeshQuery {
     int begin = 0, end = 0;     // leaf: faces order_[begin, end)
   };
   int Build(int begin, int end);
-  void Search(int node, const Vec3& p, double& best2, Closest& out, int& feature) const;
+  // node's box is d2 (squared) from p
+  void Search(int node, double d2, const Vec3& p, double& best2, Closest& out, int& feature) const;
   void Near(int node, const MeshQuery& other, int other_node, const Mat3& R, const Mat3& absR,
             const Vec3& p, double margin2, std::vector<int>& faces,
             std::vector<int>& other_faces) const;
@@ -60,6 +64,8 @@ class MeshQuery {
   std::vector<Node> nodes_;
   std::vector<Vec3> face_normal_;
   std::vector<std::array<Vec3, 3>> edge_normal_;  // pseudonormal of edge (k, k+1) of each face
+  std::vector<std::array<int, 3>> edge_face_;     // lowest-index face holding that edge
+  std::vector<int> vertex_face_;                  // lowest-index face holding each vertex
   std::vector<Vec3> vertex_normal_;
   std::vector<double> vertex_area_;
   std::vector<std::vector<int>> neighbours_;

@@ -22,7 +22,7 @@ settings:
   integrator: dopri5
   dt: 0.05 ms
   rtol: 1e-6
-  atol: 1e-9
+  atol: 1e-6
   dt_max: 0.5 ms
 output:
   dt: 1 ms

@@ -108,10 +108,17 @@ void StepDormandPrinceFixed(const Model& model, Data& data, double h) {
   data.t += h;
 }
 
-double StepDormandPrinceAdaptive(const Model& model, Data& data, double& h, double h_max) {
+double StepDormandPrinceAdaptive(const Model& model, Data& data, double& h, double h_max,
+                                 double& err_previous) {
   const Settings& s = model.settings;
   Evaluate(model, data, data.t, data.x, data.stage[0]);
   h = std::min(h, h_max);
+  // PI control: h_new = h · 0.9 · err^−(0.2 − 0.75 β) · err_prev^β, β = 0.04, the factor in
+  // [0.2, 10], and no growth right after a rejection (Hairer, Nørsett & Wanner, Solving ODEs I,
+  // II.4, eq. 4.13, and their DOPRI5 code). The previous error's term damps the alternation of
+  // accepted and rejected steps where stability, not accuracy, limits h.
+  constexpr double kBeta = 0.04, kExpo = 0.2 - 0.75 * kBeta;
+  bool rejected = false;
   for (;;) {
     if (h < s.dt_min) return -1.0;
     DormandPrinceStages(model, data, h);
@@ -124,8 +131,12 @@ double StepDormandPrinceAdaptive(const Model& model, Data& data, double& h, doub
       sum += r * r;
     }
     const double err = n > 0 ? std::sqrt(sum / n) : 0.0;
-    const double factor = err == 0 ? 5.0 : std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0);
     if (std::isfinite(err) && err <= 1.0) {
+      const double e = std::max(err, 1e-10);
+      double factor =
+          std::clamp(0.9 * std::pow(e, -kExpo) * std::pow(err_previous, kBeta), 0.2, 10.0);
+      if (rejected) factor = std::min(factor, 1.0);
+      err_previous = std::max(err, 1e-4);
       const double taken = h;
       data.x = data.xtmp;
       NormalizeQuaternions(model, data.x);
@@ -133,7 +144,8 @@ double StepDormandPrinceAdaptive(const Model& model, Data& data, double& h, doub
       h = std::min(taken * factor, s.dt_max);
       return taken;
     }
-    h *= std::isfinite(err) ? std::min(1.0, factor) : 0.2;
+    rejected = true;
+    h *= std::isfinite(err) ? std::clamp(0.9 * std::pow(err, -kExpo), 0.2, 1.0) : 0.2;
   }
 }
 

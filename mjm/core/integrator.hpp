@@ -16,8 +16,10 @@ void StepDormandPrinceFixed(const Model& model, Data& data, double h);
 
 // One accepted adaptive Dormand–Prince step no longer than h_max. h is the trial step on entry
 // and the proposed next step on exit. Returns the step taken [s], or a negative value when the
-// step fell below settings.dt_min (the caller stops the run).
-double StepDormandPrinceAdaptive(const Model& model, Data& data, double& h, double h_max);
+// step fell below settings.dt_min (the caller stops the run). err_previous: the scaled error of
+// the last accepted step (1e-4 before the first), which the PI step control reads and updates.
+double StepDormandPrinceAdaptive(const Model& model, Data& data, double& h, double h_max,
+                                 double& err_previous);
 
 const char* IntegratorName(IntegratorKind k);
 

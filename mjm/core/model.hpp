@@ -167,6 +167,9 @@ struct StageProfile {
   double contact_detection = 0;  // broad + narrow phase and penetration search of the pairs
   // the evaluation in progress, unweighted (its weight is known only at its end)
   double pending_tissues = 0, pending_contact = 0, pending_detection = 0;
+  // Contact pair evaluations, every one counted (timed or not), and those that ran a full
+  // detection (the others reused the temporal coherence's lists).
+  long contact_evaluations = 0, full_detections = 0;
 };
 
 // The elements' working memory (ForceElement::MakeScratch), one slot per element, null where

@@ -41,7 +41,7 @@ std::string DescribeStateIndex(const Model& model, int i) {
 // Returns "" or why the run cannot go on (an adaptive step below dt_min). Ends early, without
 // a message, when the state is no longer finite or (fixed steps) a stop was requested.
 std::string AdvanceTo(const Model& model, Data& data, double t_target, double& h_adaptive,
-                      const RunControl& control, RunResult& res) {
+                      double& err_adaptive, const RunControl& control, RunResult& res) {
   const Settings& s = model.settings;
   if (s.integrator == IntegratorKind::kDormandPrince && s.adaptive) {
     while (data.t < t_target) {
@@ -51,7 +51,8 @@ std::string AdvanceTo(const Model& model, Data& data, double t_target, double& h
         break;
       }
       const double h_before = h_adaptive;
-      const double taken = StepDormandPrinceAdaptive(model, data, h_adaptive, remaining);
+      const double taken =
+          StepDormandPrinceAdaptive(model, data, h_adaptive, remaining, err_adaptive);
       // a step shortened only to land on the sample time does not shrink the next one
       if (taken > 0 && taken >= remaining && h_before > remaining)
         h_adaptive = std::max(h_adaptive, h_before);
@@ -163,7 +164,7 @@ class Checkpointer {
   bool Due(double t, double t_end) const {
     return every_ > 0 && t >= next_ * every_ * (1 - 1e-12) && t < t_end * (1 - 1e-12);
   }
-  void Write(const Data& data, long sample_index, double h_adaptive, double E0,
+  void Write(const Data& data, long sample_index, double h_adaptive, double err_adaptive, double E0,
              const RunResult& res) {
     next_ = static_cast<long>(std::floor(data.t / every_ + 1e-9)) + 1;
     SimulatorState state;
@@ -173,6 +174,7 @@ class Checkpointer {
     state.events = data.events;
     state.sample_index = sample_index;
     state.h_adaptive = h_adaptive;
+    state.err_adaptive = err_adaptive;
     state.energy_balance0 = E0;
     state.result = res;
     control_.checkpoint(state);
@@ -212,6 +214,8 @@ class RunClock {
     st.output = output_s_;
     st.evaluations = p.evaluations;
     st.timed_evaluations = p.timed;
+    st.contact_evaluations = p.contact_evaluations;
+    st.full_detections = p.full_detections;
     st.contact_detection = p.contact_detection;
     st.contact_forces = std::max(0.0, p.contact - p.contact_detection);
     st.tissues = p.tissues;
@@ -237,7 +241,7 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
   RunResult res;
   const bool has_free_body = std::any_of(model.bodies.begin(), model.bodies.end(),
                                          [](const Body& b) { return b.kind == BodyKind::kFree; });
-  double E0 = 0, h_adaptive = s.dt;
+  double E0 = 0, h_adaptive = s.dt, err_adaptive = 1e-4;
   long k = 0;
   InitializeState(model, data);
   if (const SimulatorState* r = control.resume) {
@@ -252,6 +256,7 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
     res = r->result;
     E0 = r->energy_balance0;
     h_adaptive = r->h_adaptive;
+    err_adaptive = r->err_adaptive;
     k = r->sample_index;
   } else {
     const EnergyState e0 = CurrentEnergy(model, data);
@@ -274,7 +279,8 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
   while (data.t < s.t_end * (1 - 1e-12)) {
     ++k;
     const double t_target = std::min(k * s.output_dt, s.t_end);
-    if (const std::string why = AdvanceTo(model, data, t_target, h_adaptive, control, res);
+    if (const std::string why =
+            AdvanceTo(model, data, t_target, h_adaptive, err_adaptive, control, res);
         !why.empty()) {
       fail(why);
       break;
@@ -288,12 +294,10 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
       res.message = "interrupted at t = " + FormatNumber(data.t) + " s";
       break;
     }
-    // sample: evaluate at the state reached so outputs are consistent with it. Before every
-    // sample the elements forget their history (a contact detects in full), so that a run
-    // resumed from a checkpoint at any sample evaluates it, and all after it, exactly as a run
-    // that never stopped, whether or not that one wrote checkpoints (a coherent contact
-    // evaluation equals a full one but at a point exactly equidistant from two faces).
-    data.element_scratch.Invalidate();
+    // sample: evaluate at the state reached so outputs are consistent with it. The elements
+    // keep their history across samples: a run resumed at a sample (with fresh scratch, a
+    // contact detecting in full) evaluates exactly as one that never stopped, because a
+    // coherent contact evaluation equals a full detection bit for bit (mesh_contact.hpp).
     Evaluate(model, data, data.t, data.x, data.xdot);
     const EnergyState e = CurrentEnergy(model, data);
     if (const std::string why = Divergence(model, data, e, E0, has_free_body, res); !why.empty()) {
@@ -307,7 +311,7 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
     res.energy.work_in = e.work_in;
     res.energy.dissipated = e.dissipated;
     if (checkpointer.Due(data.t, s.t_end))
-      clock.Output([&] { checkpointer.Write(data, k, h_adaptive, E0, res); });
+      clock.Output([&] { checkpointer.Write(data, k, h_adaptive, err_adaptive, E0, res); });
     if (control.progress) {
       const auto now = std::chrono::steady_clock::now();
       if (std::chrono::duration<double>(now - last_progress).count() > 0.1) {

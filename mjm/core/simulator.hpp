@@ -38,6 +38,7 @@ struct StageTimes {
   double integration = 0;          // the integrator's own arithmetic, latches, checks
   double output = 0;               // samples to the sinks, checkpoints
   long evaluations = 0, timed_evaluations = 0;
+  long contact_evaluations = 0, full_detections = 0;  // pair evaluations, and full ones of them
 };
 
 struct RunResult {
@@ -62,6 +63,7 @@ struct SimulatorState {
   std::vector<ElementEvent> events;  // element events so far
   long sample_index = 0;             // samples taken after t = 0
   double h_adaptive = 0;             // next adaptive step [s]
+  double err_adaptive = 1e-4;        // scaled error of the last accepted adaptive step
   double energy_balance0 = 0;        // E + D − W at t = 0 [J]
   RunResult result;                  // counters, extremes and energy report so far
 };

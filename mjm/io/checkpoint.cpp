@@ -10,7 +10,7 @@ namespace mjm {
 
 namespace {
 
-constexpr const char* kFormat = "mjm checkpoint 1";
+constexpr const char* kFormat = "mjm checkpoint 2";  // 2: the PI step control's error
 
 // JSON has no infinity: ±inf travel as strings (e.g. the smallest step before any was taken).
 nlohmann::json Num(double v) {
@@ -115,6 +115,7 @@ void WriteCheckpoint(const std::string& path, const Checkpoint& c) {
                 {"events", EventsJson(s.events)},
                 {"sample_index", s.sample_index},
                 {"h_adaptive", Num(s.h_adaptive)},
+                {"err_adaptive", Num(s.err_adaptive)},
                 {"energy_balance0", Num(s.energy_balance0)},
                 {"result", ResultJson(s.result)}};
   nlohmann::json files = nlohmann::json::array();
@@ -146,6 +147,7 @@ Checkpoint ReadCheckpoint(const std::string& path) {
     c.sim.events = EventsFrom(s.at("events"));
     c.sim.sample_index = s.at("sample_index").get<long>();
     c.sim.h_adaptive = Num(s.at("h_adaptive"));
+    c.sim.err_adaptive = Num(s.at("err_adaptive"));
     c.sim.energy_balance0 = Num(s.at("energy_balance0"));
     c.sim.result = ResultFrom(s.at("result"));
     c.csv.rows = j.at("csv").at("rows").get<long>();

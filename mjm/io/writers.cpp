@@ -304,6 +304,8 @@ nlohmann::json ToJson(const RunResult& r) {
                     {"output", p.output},
                     {"evaluations", p.evaluations},
                     {"timed_evaluations", p.timed_evaluations},
+                    {"contact_pair_evaluations", p.contact_evaluations},
+                    {"contact_full_detections", p.full_detections},
                     {"note",
                      "wall time by stage; the parts of an evaluation are measured on the timed "
                      "evaluations and scaled to all of them"}};

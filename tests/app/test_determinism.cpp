@@ -25,10 +25,13 @@ TEST(Cli, RunsAreBitIdenticalAndMatchTheirRecordedHash) {
     const char* file;
     uint64_t hash;
   } cases[] = {{"spring_pendulum", "bodies.csv", 0x182bce6ec7c5b54cull},
-               {"elbow_tissues", "tissues.csv", 0x1057a83203b86a3dull},
+               // session 21: dopri5's PI step control (integrator.cpp) changes the steps taken
+               {"elbow_tissues", "tissues.csv", 0x5b21725b040f0453ull},
                // session 17: contact elements summed in vertex order and closest-face ties
-               // to the lower index (temporal coherence, contact/mesh_contact.hpp)
-               {"ball_contact", "contacts.csv", 0x986d017f4fa4c1baull}};
+               // to the lower index (temporal coherence, contact/mesh_contact.hpp); session
+               // 21: the PI step control, and closest points on edges and at vertices computed
+               // from the feature (mesh_query.hpp)
+               {"ball_contact", "contacts.csv", 0xf319f400057049deull}};
   const fs::path root = mjm::test::ScratchRoot("determinism");
   for (const auto& c : cases) {
     std::string bytes[2];

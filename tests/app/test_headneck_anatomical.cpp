@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -16,6 +17,7 @@
 #include "app_test_util.hpp"
 #include "geometry/mass_properties.hpp"
 #include "mjm/case/case_spec.hpp"
+#include "mjm/core/simulator.hpp"
 #include "mjm/io/csv.hpp"
 #include "mjm/studies/calibrate.hpp"
 
@@ -165,6 +167,93 @@ TEST(HeadNeckAnatomical, OneSegmentsFacetsEngageInExtensionNotInFlexion) {
       Measured("C5-C6 facet force at 2 N m of extension [N]", f);
       Measured("C5-C6 facets' moment at 2 N m of extension [N m]", my);
     }
+  }
+}
+
+namespace {
+
+// Every sample's state, and the checkpoints a run hands out.
+struct Recorded {
+  std::vector<Eigen::VectorXd> x;
+  std::vector<mjm::SimulatorState> checkpoints;
+  mjm::RunResult result;
+  long full_detections = 0, pair_evaluations = 0;
+  double facet_force_max = 0;  // [N], the contact pairs' |F| over the samples
+};
+class StateRecorder final : public mjm::SampleSink {
+ public:
+  explicit StateRecorder(Recorded& r) : r_(r) {}
+  void Sample(const mjm::Model& m, const mjm::Data& d) override {
+    r_.x.push_back(d.x);
+    for (size_t e = 0; e < m.elements.size(); ++e)
+      if (m.elements[e]->kind() == mjm::ElementKind::kContact)  // outputs: fx, fy, fz, f, …
+        r_.facet_force_max =
+            std::max(r_.facet_force_max, d.element_out[m.element_output_offset[e] + 3]);
+  }
+
+ private:
+  Recorded& r_;
+};
+Recorded Simulated(const mjm::Model& model, const mjm::SimulatorState* resume) {
+  Recorded r;
+  mjm::Data data(model);
+  StateRecorder sink(r);
+  mjm::RunControl control;
+  control.checkpoint_every = 0.01;  // [s]
+  control.checkpoint = [&](const mjm::SimulatorState& s) { r.checkpoints.push_back(s); };
+  control.resume = resume;
+  control.profile_every = 1;
+  r.result = mjm::Simulate(model, data, sink, control);
+  r.full_detections = r.result.profile.full_detections;
+  r.pair_evaluations = r.result.profile.contact_evaluations;
+  return r;
+}
+
+}  // namespace
+
+// Real facets keep a resumed run bit-identical: C5 on C6 held (the segment as above), pushed into
+// extension by a 3 N m step of moment and left to ring in dopri5's adaptive steps, with the
+// contact's coherence lists kept across samples. The closest points of the BodyParts3D facets
+// often lie on edges and at vertices, where the face the search reaches them from depends on
+// where it starts; a run resumed from a checkpoint (its contact detecting in full) must still
+// give every later sample as the run that never stopped (contact/mesh_query.hpp).
+TEST(HeadNeckAnatomical, ARunResumedWithTheFacetsInContactIsBitIdentical) {
+  const fs::path scratch = mjm::test::ScratchRoot("headneck_resume");
+  const YAML::Node root = YAML::LoadFile((kHeadNeck / "anatomical_nbdl_15g.yaml").string());
+  mjm::studies::calibrate::Segment seg;
+  seg.fixed = "C6";
+  seg.loaded = "C5";
+  YAML::Node c = mjm::studies::calibrate::SegmentCase(root, seg, "test");
+  for (YAML::Node t : c["tissues"])
+    if (t["axes"] && t["axes"]["ry"]["file"])
+      t["axes"]["ry"]["file"] = (kHeadNeck / t["axes"]["ry"]["file"].as<std::string>()).string();
+  c["loads"].push_back(YAML::Load(
+      "{name: moment, type: torque, body: C5, direction: [0, 1, 0], magnitude: {type: ramp, "
+      "start: 0 s, end: 2 ms, from: 0 N*m, to: -3 N*m}}"));
+  c["settings"]["t_end"] = "40 ms";
+  c["output"]["dt"] = "1 ms";
+  const fs::path kase = scratch / "extension_step.yaml";
+  std::ofstream(kase) << YAML::Dump(c) << "\n";
+  const mjm::Model model = mjm::Compile(mjm::ParseCaseFile(kase.string()));
+  const Recorded full = Simulated(model, nullptr);
+  ASSERT_EQ(full.result.status, "completed") << full.result.message;
+  ASSERT_EQ(full.checkpoints.size(), 3u);  // 10, 20, 30 ms
+  // the facets are pressed, and most evaluations reuse the lists
+  EXPECT_GT(full.facet_force_max, 5.0);  // [N]
+  Measured("largest facet force [N]", full.facet_force_max);
+  EXPECT_LT(full.full_detections * 20, full.pair_evaluations);
+  Measured("full detections of the facets' evaluations",
+           static_cast<double>(full.full_detections) / full.pair_evaluations);
+  for (const mjm::SimulatorState& from : full.checkpoints) {
+    const Recorded rest = Simulated(model, &from);
+    const size_t offset = static_cast<size_t>(from.sample_index) + 1;
+    ASSERT_EQ(rest.x.size() + offset, full.x.size());
+    for (size_t i = 0; i < rest.x.size(); ++i)
+      ASSERT_EQ(std::memcmp(rest.x[i].data(), full.x[i + offset].data(),
+                            sizeof(double) * rest.x[i].size()),
+                0)
+          << "resumed at " << from.t << " s: sample " << i + offset;
+    EXPECT_EQ(rest.result.steps, full.result.steps);
   }
 }
 

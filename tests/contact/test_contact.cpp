@@ -127,6 +127,57 @@ TEST(MeshQuery, SignedDistanceToASphereAndASlab) {
   EXPECT_LT(qs.Query(Vec3(0.0099, 0.0099, -0.0001)).signed_distance, 0);  // near an inside corner
 }
 
+// A closest point on an edge or at a vertex is the feature's, not the face's the search reached
+// it from: queried from every face around the feature as the hint, points 0.1 mm outside each
+// vertex and each edge's midpoint of a sphere (whose closest feature they are, the polyhedron
+// being convex) give the same answer bit for bit —
+// the vertex itself, or the edge's own projection, on the lowest-index face holding it. (A
+// coherent contact evaluation starts from other faces than a full detection, and the two must
+// agree exactly for a resumed run to equal one that never stopped.)
+TEST(MeshQuery, TheClosestPointOfAnEdgeOrVertexDoesNotDependOnTheHint) {
+  const TriMesh mesh = Icosphere(3, 0.02);
+  const MeshQuery q(mesh);
+  const int nf = static_cast<int>(mesh.faces.size());
+  std::vector<std::vector<int>> faces_of(mesh.vertices.size());
+  for (int f = 0; f < nf; ++f)
+    for (int v : mesh.faces[f]) faces_of[v].push_back(f);
+  auto same = [](const MeshQuery::Closest& a, const MeshQuery::Closest& b) {
+    return a.face == b.face && a.signed_distance == b.signed_distance && a.point == b.point &&
+           a.normal == b.normal;
+  };
+  int queries = 0;
+  for (int v = 0; v < static_cast<int>(mesh.vertices.size()); ++v) {
+    const Vec3& x = mesh.vertices[v];
+    {
+      const Vec3 p = x + 1e-4 * q.vertex_normal()[v];
+      const MeshQuery::Closest c = q.Query(p);
+      ASSERT_TRUE(c.point == x) << "vertex " << v;
+      ASSERT_EQ(c.face, *std::min_element(faces_of[v].begin(), faces_of[v].end()));
+      for (int f : faces_of[v]) {
+        ASSERT_TRUE(same(q.Query(p, 1e300, f), c)) << v << " " << f;
+        ++queries;
+      }
+    }
+    for (int w : q.vertex_neighbours()[v]) {  // the edge (v, w), from each of its two faces
+      if (w < v) continue;
+      const Vec3 mid = 0.5 * (x + mesh.vertices[w]);
+      const Vec3 n = (q.vertex_normal()[v] + q.vertex_normal()[w]).normalized();
+      {
+        const Vec3 p = mid + 1e-4 * n;
+        const MeshQuery::Closest c = q.Query(p);
+        const Vec3 e = mesh.vertices[w] - x;
+        EXPECT_LT((c.point - (x + (p - x).dot(e) / e.squaredNorm() * e)).norm(), 1e-18);
+        for (int f : faces_of[v]) {
+          if (!std::count(mesh.faces[f].begin(), mesh.faces[f].end(), w)) continue;
+          ASSERT_TRUE(same(q.Query(p, 1e300, f), c)) << v << "-" << w << " " << f;
+          ++queries;
+        }
+      }
+    }
+  }
+  EXPECT_GT(queries, 3000);
+}
+
 TEST(MeshContact, SphereOnElasticFoundationMatchesTheOverlapVolume) {
   ContactLaw law;
   law.kind = ContactLaw::Kind::kElasticFoundation;

@@ -75,8 +75,8 @@ TEST(NoAllocation, EveryIntegratorStepIsAllocationFree) {
     StepSymplecticEuler(m, d, 1e-4);
     StepRk4(m, d, 1e-4);
     StepDormandPrinceFixed(m, d, 1e-4);
-    double h = 1e-4;
-    ASSERT_GT(StepDormandPrinceAdaptive(m, d, h, 1e-3), 0);
+    double h = 1e-4, err = 1e-4;
+    ASSERT_GT(StepDormandPrinceAdaptive(m, d, h, 1e-3, err), 0);
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   // the counter does see allocations
