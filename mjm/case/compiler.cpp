@@ -169,6 +169,10 @@ void StartAtEquilibrium(const CaseSpec& spec, Model& m) {
 }  // namespace
 
 Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
+  // Without a study's cache, one for this compile: a bone in several contact pairs (a
+  // vertebra's two facets above and two below) gets one surface per layer, not one per pair.
+  SurfaceCache own;
+  if (!surfaces) surfaces = &own;
   Model m;
   m.name = spec.name;
   m.gravity = spec.gravity;
@@ -242,7 +246,7 @@ Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
                                         " face pairs): repair it, e.g. mjm mesh remesh");
           return mesh;
         };
-        b.mesh = surfaces ? surfaces->Mesh(g, load) : std::make_shared<const TriMesh>(load());
+        b.mesh = surfaces->Mesh(g, load);
         if (g.density) from_geometry = geometry::ComputeMassProperties(*b.mesh, *g.density);
       } catch (const std::invalid_argument& e) {
         fail(g.file + ": " + e.what());
@@ -320,7 +324,6 @@ Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
       const std::shared_ptr<const TriMesh>&ma = m.bodies[a].mesh, &mb = m.bodies[b].mesh;
       auto surface = [&](const std::shared_ptr<const TriMesh>& mesh,
                          const contact::ContactLaw::Layer& layer) {
-        if (!surfaces) return std::shared_ptr<const contact::ContactSurface>();
         return c.law.layers_on_bone ? surfaces->Articular(mesh, layer) : surfaces->Contact(mesh);
       };
       m.elements.push_back(std::make_unique<contact::MeshContact>(
