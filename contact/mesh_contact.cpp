@@ -141,6 +141,9 @@ struct MeshContact::Scratch final : ElementScratch {
   Mat3 R_BA_last = Mat3::Identity();
   Vec3 p_BA_last = Vec3::Zero();
   std::vector<int> near_faces_a, near_faces_b;
+  // Prepare ran for the coming Apply (ahead, on a worker thread, or by Apply itself), and did
+  // a full detection
+  bool prepared = false, full_now = false;
 };
 
 namespace {
@@ -152,6 +155,14 @@ double Displacement(const Mat3& R, const Vec3& p, const Mat3& R0, const Vec3& p0
                     double r) {
   const Mat3 dR = R - R0;
   return dR.norm() * r + (dR * c + p - p0).norm();
+}
+
+// Body b's frame in the world, as FCL takes it.
+fcl::Transform3d PoseOf(const Model& m, const Data& d, int b) {
+  fcl::Transform3d X = fcl::Transform3d::Identity();
+  X.linear() = d.kin[b].R_WB;
+  X.translation() = OriginPosition(m.bodies[b], d.kin[b]);
+  return X;
 }
 
 // Bounding sphere of a mesh's vertices about their box centre (own frame) [m].
@@ -511,24 +522,16 @@ double MeshContact::PeakDepth(const Model& m, const Data& d, int body, int other
   return std::isfinite(peak) ? std::max(peak, e.delta) : e.delta;
 }
 
-ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*,
-                                 double* out) const {
+void MeshContact::Prepare(const Model& m, const Data& d) const {
   Scratch& s = d.Scratch<Scratch>(*this);
   ++s.epoch;
-  ++d.profile.contact_evaluations;
-  const auto t_detect =
-      d.profile.timing ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   const BodyKinematics& ka = d.kin[a_];
   const BodyKinematics& kb = d.kin[b_];
-  fcl::Transform3d Xa = fcl::Transform3d::Identity(), Xb = fcl::Transform3d::Identity();
-  Xa.linear() = ka.R_WB;
-  Xa.translation() = OriginPosition(m.bodies[a_], ka);
-  Xb.linear() = kb.R_WB;
-  Xb.translation() = OriginPosition(m.bodies[b_], kb);
   // a's pose in b's frame, and the motion of each surface relative to the other since the
   // last full detection
   const Mat3 R_BA = kb.R_WB.transpose() * ka.R_WB;
-  const Vec3 p_BA = kb.R_WB.transpose() * (Xa.translation() - Xb.translation());
+  const Vec3 p_BA =
+      kb.R_WB.transpose() * (OriginPosition(m.bodies[a_], ka) - OriginPosition(m.bodies[b_], kb));
   // the largest motion of a's and b's vertices relative to the other since pose (R0, p0)
   auto moved = [&](const Mat3& R0, const Vec3& p0, double& Da, double& Db) {
     Da = Displacement(R_BA, p_BA, R0, p0, centre_a_, radius_a_);
@@ -543,26 +546,41 @@ ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*
   }
   for (const Sample& e : s.samples_a) s.pressure_a[e.vertex] = s.depth_a[e.vertex] = 0;
   for (const Sample& e : s.samples_b) s.pressure_b[e.vertex] = s.depth_b[e.vertex] = 0;
+  s.prepared = true;
+  s.full_now = !coherent;
   if (coherent) {
     Coherent(m, d, s, Da, Db);
     s.last_full = false;
-  } else {
-    FullDetection(m, d, s, Xa, Xb);
-    ++s.detections, ++d.profile.full_detections;
-    double La = 0, Lb = 0;
-    if (s.last_full) moved(s.R_BA_last, s.p_BA_last, La, Lb);
-    s.coherence.valid = false;
-    if (margin_ > 0 && s.last_full && La < margin_ && Lb < margin_) {
-      const fcl::AABBd &ba = s.oa->getAABB(), &bb = s.ob->getAABB();
-      const Vec3 gap = (ba.min_ - bb.max_).cwiseMax(bb.min_ - ba.max_).cwiseMax(0.0);
-      Remember(s, R_BA, p_BA, gap.norm());
-    }
-    s.last_full = true, s.R_BA_last = R_BA, s.p_BA_last = p_BA;
+    return;
   }
-  if (d.profile.timing)  // detection = FCL phases + the penetration search; the rest is forces
-    d.profile.pending_detection +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_detect).count();
-  return Forces(m, d, s, Xa, out);
+  FullDetection(m, d, s, PoseOf(m, d, a_), PoseOf(m, d, b_));
+  ++s.detections;
+  double La = 0, Lb = 0;
+  if (s.last_full) moved(s.R_BA_last, s.p_BA_last, La, Lb);
+  s.coherence.valid = false;
+  if (margin_ > 0 && s.last_full && La < margin_ && Lb < margin_) {
+    const fcl::AABBd &ba = s.oa->getAABB(), &bb = s.ob->getAABB();
+    const Vec3 gap = (ba.min_ - bb.max_).cwiseMax(bb.min_ - ba.max_).cwiseMax(0.0);
+    Remember(s, R_BA, p_BA, gap.norm());
+  }
+  s.last_full = true, s.R_BA_last = R_BA, s.p_BA_last = p_BA;
+}
+
+ElementEnergy MeshContact::Apply(const Model& m, Data& d, const double*, double*,
+                                 double* out) const {
+  Scratch& s = d.Scratch<Scratch>(*this);
+  if (!s.prepared) {  // not done ahead on the worker threads (Evaluate): here, and timed
+    const auto t0 = d.profile.timing ? std::chrono::steady_clock::now()
+                                     : std::chrono::steady_clock::time_point{};
+    Prepare(m, d);
+    if (d.profile.timing)  // detection = FCL phases + the penetration search; the rest is forces
+      d.profile.pending_detection +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  s.prepared = false;
+  ++d.profile.contact_evaluations;
+  if (s.full_now) ++d.profile.full_detections;
+  return Forces(m, d, s, PoseOf(m, d, a_), out);
 }
 
 void MeshContact::FullDetection(const Model& m, const Data& d, Scratch& s,

@@ -136,6 +136,9 @@ class MeshContact final : public ForceElement {
   }
   ElementEnergy Apply(const Model& model, Data& data, const double* x, double* xdot,
                       double* out) const override;
+  // The detection (full or coherent): reads the kinematics, writes the pair's scratch only.
+  bool HasPrepare() const override { return true; }
+  void Prepare(const Model& model, const Data& data) const override;
   void StiffnessLinks(const Model& model, std::vector<StiffnessLink>& links) const override;
 
   std::unique_ptr<ElementScratch> MakeScratch(const Model& model) const override;

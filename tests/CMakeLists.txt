@@ -87,7 +87,8 @@ mjm_test(test_core unit
   core/test_convergence.cpp
   core/test_prescribed.cpp
   core/test_stability.cpp
-  core/test_divergence.cpp)
+  core/test_divergence.cpp
+  core/test_worker_pool.cpp)
 # own binary: it replaces the global operator new (not under AddressSanitizer, which owns it)
 if(NOT MJM_SANITIZE)
   mjm_test(test_no_allocation unit core/test_no_allocation.cpp)

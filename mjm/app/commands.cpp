@@ -185,6 +185,7 @@ int CmdRun(const RunOptions& opt) {
   std::signal(SIGTERM, OnSignal);
   control.stop = &g_stop;
   control.profile_every = 16;  // summary.json: profile
+  control.threads = opt.threads;
   if (show_progress) {
     control.progress = [&](double frac) {
       const double wall =

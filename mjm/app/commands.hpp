@@ -15,6 +15,7 @@ struct RunOptions {
   bool quiet = false, overwrite = false, vtk = false;
   double checkpoint_every = 0;  // [s] of simulated time; 0: no checkpoints
   bool resume = false;          // continue from OUT/checkpoint.json
+  int threads = 1;              // for the contact detections of an evaluation
 };
 
 struct LaxityOptions {

@@ -36,6 +36,11 @@ int main(int argc, char** argv) {
   cmd_run->add_flag("--resume", run.resume,
                     "Continue an interrupted or killed run in OUT from its last checkpoint "
                     "(same case file; the result is identical to an uninterrupted run)");
+  cmd_run
+      ->add_option("--threads", run.threads,
+                   "Threads for each evaluation's contact detections (default 1); the outputs "
+                   "are the same bit for bit with any number")
+      ->check(CLI::Range(1, 64));
 
   mjm::SweepOptions sweep;
   auto* cmd_sweep = app.add_subcommand(

@@ -177,6 +177,27 @@ class EvaluationTimer {
 
 // Stage 2: the force elements [begin, end) add their wrenches, write their outputs and state
 // rates; their dissipated and active powers are summed in element order.
+// The run's elements' Prepare on the data's worker threads (each item writes only its own
+// element's scratch), when there is a pool and more than one element that prepares.
+struct PrepareJob {
+  const Model* model;
+  const Data* data;
+  int begin;
+  static void Item(void* self, int i) {
+    const auto* j = static_cast<const PrepareJob*>(self);
+    j->model->elements[j->begin + i]->Prepare(*j->model, *j->data);
+  }
+};
+bool SharesPrepare(const Model& model, const Data& data, const Model::ElementRun& run) {
+  const WorkerPool* pool = data.workers.pool;
+  return pool && pool->threads() > 1 && run.end - run.begin > 1 &&
+         model.elements[run.begin]->HasPrepare();
+}
+void PrepareInParallel(const Model& model, const Data& data, const Model::ElementRun& run) {
+  PrepareJob job{&model, &data, run.begin};
+  data.workers.pool->For(run.end - run.begin, &PrepareJob::Item, &job);
+}
+
 void ApplyElements(const Model& model, Data& data, const Model::ElementRun& run,
                    const Eigen::VectorXd& x, Eigen::VectorXd& xdot, double& dissipation,
                    double& active_power) {
@@ -212,6 +233,10 @@ void Evaluate(const Model& model, Data& data, double t, const Eigen::VectorXd& x
   for (const Model::ElementRun& run : model.element_runs) {
     const EvaluationTimer::Stage stage(timer,
                                        run.contact ? &prof.pending_contact : &prof.pending_tissues);
+    if (SharesPrepare(model, data, run)) {  // the pairs' detections, timed as one wall span
+      const EvaluationTimer::Stage detection(timer, &prof.pending_detection);
+      PrepareInParallel(model, data, run);
+    }
     ApplyElements(model, data, run, x, xdot, dissipation, active_power);
   }
 

@@ -98,6 +98,11 @@ class ForceElement {
   // time derivatives (written), out: OutputNames().size() channel values (written).
   virtual ElementEnergy Apply(const Model& model, Data& data, const double* x, double* xdot,
                               double* out) const = 0;
+  // Work of the next Apply that reads the kinematics and writes only the element's scratch (a
+  // contact pair's detection), done ahead so that the elements of a run can do it on several
+  // threads (Evaluate with a WorkerPool); Apply then does the rest. Default: none.
+  virtual bool HasPrepare() const { return false; }
+  virtual void Prepare(const Model& /*model*/, const Data& /*data*/) const {}
 
   // Links for the stability guard at the model's initial pose.
   virtual void StiffnessLinks(const Model& model, std::vector<StiffnessLink>& links) const = 0;

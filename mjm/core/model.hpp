@@ -12,6 +12,7 @@
 #include "mjm/core/spatial.hpp"
 #include "mjm/core/time_function.hpp"
 #include "mjm/core/trimesh.hpp"
+#include "mjm/core/worker_pool.hpp"
 
 namespace mjm {
 
@@ -211,6 +212,8 @@ struct Data {
   double power_in = 0;  // power of loads and prescribed bodies into the system [W]
   StageProfile profile;
   ElementScratchSlots element_scratch;
+  // Threads for the elements' Prepare, set by the run loop for its own Data (RunControl::threads)
+  WorkerPoolRef workers;
   // Integrator scratch, sized once.
   std::vector<Eigen::VectorXd> stage;
   Eigen::VectorXd xtmp, xerr;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -237,6 +238,14 @@ class RunClock {
 // asked, evaluate at the state reached, check it (monitors), hand it to the sink (sampler),
 // checkpoint when due.
 RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunControl& control) {
+  // the worker threads live for this run and serve this Data only
+  std::unique_ptr<WorkerPool> workers;
+  if (control.threads > 1) workers = std::make_unique<WorkerPool>(control.threads);
+  struct Detach {
+    Data& d;
+    ~Detach() { d.workers.pool = nullptr; }
+  } detach{data};
+  data.workers.pool = workers.get();
   const Settings& s = model.settings;
   RunResult res;
   const bool has_free_body = std::any_of(model.bodies.begin(), model.bodies.end(),

@@ -78,6 +78,9 @@ struct RunControl {
   std::function<void(const SimulatorState&)> checkpoint;
   const SimulatorState* resume = nullptr;  // continue from this state instead of t = 0
   int profile_every = 0;  // time every this many evaluations (RunResult::profile); 0: off
+  // Threads for an evaluation's contact detections (WorkerPool), the calling one included; the
+  // samples do not depend on it, bit for bit.
+  int threads = 1;
 };
 
 // Initialises data from the model (or from control.resume) and runs. The caller has checked

@@ -194,7 +194,7 @@ class StateRecorder final : public mjm::SampleSink {
  private:
   Recorded& r_;
 };
-Recorded Simulated(const mjm::Model& model, const mjm::SimulatorState* resume) {
+Recorded Simulated(const mjm::Model& model, const mjm::SimulatorState* resume, int threads = 1) {
   Recorded r;
   mjm::Data data(model);
   StateRecorder sink(r);
@@ -203,6 +203,7 @@ Recorded Simulated(const mjm::Model& model, const mjm::SimulatorState* resume) {
   control.checkpoint = [&](const mjm::SimulatorState& s) { r.checkpoints.push_back(s); };
   control.resume = resume;
   control.profile_every = 1;
+  control.threads = threads;
   r.result = mjm::Simulate(model, data, sink, control);
   r.full_detections = r.result.profile.full_detections;
   r.pair_evaluations = r.result.profile.contact_evaluations;
@@ -211,12 +212,12 @@ Recorded Simulated(const mjm::Model& model, const mjm::SimulatorState* resume) {
 
 }  // namespace
 
-// Real facets keep a resumed run bit-identical: C5 on C6 held (the segment as above), pushed into
-// extension by a 3 N m step of moment and left to ring in dopri5's adaptive steps, with the
-// contact's coherence lists kept across samples. The closest points of the BodyParts3D facets
-// often lie on edges and at vertices, where the face the search reaches them from depends on
-// where it starts; a run resumed from a checkpoint (its contact detecting in full) must still
-// give every later sample as the run that never stopped (contact/mesh_query.hpp).
+// Real facets keep a resumed run bit-identical, and a run on two threads: C5 on C6 held (the
+// segment as above), pushed into extension by a 3 N m step of moment and left to ring in dopri5's
+// adaptive steps, with the contact's coherence lists kept across samples. The closest points of the
+// BodyParts3D facets often lie on edges and at vertices, where the face the search reaches them
+// from depends on where it starts; a run resumed from a checkpoint (its contact detecting in full)
+// must still give every later sample as the run that never stopped (contact/mesh_query.hpp).
 TEST(HeadNeckAnatomical, ARunResumedWithTheFacetsInContactIsBitIdentical) {
   const fs::path scratch = mjm::test::ScratchRoot("headneck_resume");
   const YAML::Node root = YAML::LoadFile((kHeadNeck / "anatomical_nbdl_15g.yaml").string());
@@ -255,6 +256,13 @@ TEST(HeadNeckAnatomical, ARunResumedWithTheFacetsInContactIsBitIdentical) {
           << "resumed at " << from.t << " s: sample " << i + offset;
     EXPECT_EQ(rest.result.steps, full.result.steps);
   }
+  // the two pairs' detections on two threads (mjm run --threads 2): the same samples
+  const Recorded two = Simulated(model, nullptr, 2);
+  ASSERT_EQ(two.x.size(), full.x.size());
+  for (size_t i = 0; i < two.x.size(); ++i)
+    ASSERT_EQ(std::memcmp(two.x[i].data(), full.x[i].data(), sizeof(double) * two.x[i].size()), 0)
+        << "two threads: sample " << i;
+  EXPECT_EQ(two.full_detections, full.full_detections);
 }
 
 namespace {
