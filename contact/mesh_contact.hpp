@@ -23,15 +23,18 @@
 // distance d₀ then. While every vertex has moved by less than m relative to the other body
 // since (bounded from the relative pose: |ΔR|_F r + |ΔR c + Δp| over the surface's bounding
 // sphere (c, r)), no other vertex can have crossed the other surface, so an evaluation only
-// tests the listed vertices, and of those only the ones whose d₀ the motion could have used up:
-// the same elements as a full detection (their values to round-off: a closest point found from
-// another starting face). Beyond m, or after ElementScratch::Invalidate, detection is full
-// again. A pair without listed vertices skips everything while it moves less than its gap.
-// With a region, the lists also keep body2's inside vertices outside its box (the growth visits
-// them), and an evaluation counts only the listed vertices inside the box, as a full one does.
-// The lists are made on the second full detection in a row near one pose, so that single
-// evaluations (a compile's check, a Newton step) cost what they cost without coherence.
-// Note: FCL allocates while it collides, so a step with mesh contact is not allocation-free.
+// tests the listed vertices, and of those only the ones whose d₀ their own motion since (|ΔR v +
+// Δp|) could have used up: the same elements as a full detection, and the same values bit for
+// bit (MeshQuery's answer does not depend on the face it starts from, but at a point exactly
+// equidistant from two separate faces), so the lists are kept across output samples. Beyond m,
+// or after ElementScratch::Invalidate, detection is full again. The detection is Prepare, which
+// writes only the pair's scratch, so that a run's pairs can detect on several threads. A pair
+// without listed vertices skips everything while it moves less than its gap. With a region, the
+// lists also keep body2's inside vertices outside its box (the growth visits them), and an
+// evaluation counts only the listed vertices inside the box, as a full one does. The lists are made
+// on the second full detection in a row near one pose, so that single evaluations (a compile's
+// check, a Newton step) cost what they cost without coherence. Note: FCL allocates while it
+// collides, so a step with mesh contact is not allocation-free.
 #pragma once
 
 #include <memory>

@@ -62,8 +62,10 @@ struct ElementScratch {
   virtual ~ElementScratch() = default;
   virtual std::unique_ptr<ElementScratch> Clone() const = 0;
   // Forgets what carries over between evaluations (a contact's temporal coherence), so that
-  // the next evaluation depends on the state alone: the simulator calls it where a run may
-  // resume from a checkpoint, so that a resumed run repeats the original bit for bit.
+  // the next evaluation depends on the state alone; the simulator calls it when a run resumes
+  // from a checkpoint. What an element carries over must not change its results, or a resumed
+  // run would not repeat the original bit for bit (a contact's coherent evaluation equals its
+  // full detection exactly: mesh_contact.hpp).
   virtual void Invalidate() {}
 };
 

@@ -260,7 +260,8 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
     data.x = r->x;
     data.element_discrete = r->discrete;
     data.events = r->events;
-    data.element_scratch.Invalidate();  // as every run does before a sample
+    // fresh anyway in a new Data; what the elements carry over does not change their results
+    data.element_scratch.Invalidate();
     Evaluate(model, data, data.t, data.x, data.xdot);
     res = r->result;
     E0 = r->energy_balance0;
