@@ -18,6 +18,7 @@
 #include "app_test_util.hpp"
 #include "mjm/case/case_spec.hpp"
 #include "mjm/core/simulator.hpp"
+#include "recorded_run.hpp"
 #include "test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -58,44 +59,13 @@ loads:
 )";
 }
 
-struct Recorded {
-  std::vector<double> t;
-  std::vector<Eigen::VectorXd> x;
-  RunResult result;
-  std::vector<SimulatorState> checkpoints;
-};
-
-class StateRecorder final : public SampleSink {
- public:
-  explicit StateRecorder(Recorded& r) : r_(r) {}
-  void Sample(const Model&, const Data& d) override {
-    r_.t.push_back(d.t);
-    r_.x.push_back(d.x);
-  }
-
- private:
-  Recorded& r_;
-};
-
-Recorded Simulated(const Model& model, double checkpoint_every, const SimulatorState* resume) {
-  Recorded r;
-  Data data(model);
-  StateRecorder sink(r);
-  RunControl control;
-  control.checkpoint_every = checkpoint_every;
-  control.checkpoint = [&](const SimulatorState& s) { r.checkpoints.push_back(s); };
-  control.resume = resume;
-  r.result = Simulate(model, data, sink, control);
-  return r;
-}
-
 TEST(Checkpoint, ResumedRunIsBitIdenticalForEveryIntegrator) {
   for (const std::string integrator : {"symplectic_euler", "rk4", "dopri5"}) {
     SCOPED_TRACE(integrator);
     const fs::path file = Scratch("failure_" + integrator + ".yaml");
     std::ofstream(file) << FailureCase(integrator);
     const Model model = Compile(ParseCaseFile(file.string()));
-    const Recorded full = Simulated(model, 0.05, nullptr);
+    const test::RecordedRun full = test::SimulateRecorded(model, 0.05, nullptr);
     ASSERT_EQ(full.result.status, "completed") << full.result.message;
     // the ligament must fail mid-run, or the discrete state goes untested
     ASSERT_EQ(full.result.events.size(), 1u);
@@ -110,7 +80,7 @@ TEST(Checkpoint, ResumedRunIsBitIdenticalForEveryIntegrator) {
     // resume from one before the failure and one after it
     for (size_t c : {size_t{0}, full.checkpoints.size() - 1}) {
       const SimulatorState& from = full.checkpoints[c];
-      const Recorded rest = Simulated(model, 0.05, &from);
+      const test::RecordedRun rest = test::SimulateRecorded(model, 0.05, &from);
       const size_t offset = static_cast<size_t>(from.sample_index) + 1;
       ASSERT_EQ(rest.t.size() + offset, full.t.size());
       for (size_t i = 0; i < rest.t.size(); ++i) {

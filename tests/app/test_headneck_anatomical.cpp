@@ -17,9 +17,9 @@
 #include "app_test_util.hpp"
 #include "geometry/mass_properties.hpp"
 #include "mjm/case/case_spec.hpp"
-#include "mjm/core/simulator.hpp"
 #include "mjm/io/csv.hpp"
 #include "mjm/studies/calibrate.hpp"
+#include "recorded_run.hpp"
 
 namespace fs = std::filesystem;
 
@@ -41,6 +41,20 @@ double Column(const mjm::CsvTable& t, const std::string& name, size_t row) {
 void Measured(const std::string& what, double value) {
   std::printf("[measured] %s = %.4g\n", what.c_str(), value);
   ::testing::Test::RecordProperty(what, std::to_string(value));
+}
+
+// C5 on C6 held, cut out of the anatomical neck as mjm calibrate cuts it (the disc bushing, the
+// C5-C6 ligaments and both facets), its disc curves named by absolute path.
+YAML::Node C5OnC6Segment() {
+  const YAML::Node root = YAML::LoadFile((kHeadNeck / "anatomical_nbdl_15g.yaml").string());
+  mjm::studies::calibrate::Segment seg;
+  seg.fixed = "C6";
+  seg.loaded = "C5";
+  YAML::Node c = mjm::studies::calibrate::SegmentCase(root, seg, "test");
+  for (YAML::Node t : c["tissues"])
+    if (t["axes"] && t["axes"]["ry"]["file"])
+      t["axes"]["ry"]["file"] = (kHeadNeck / t["axes"]["ry"]["file"].as<std::string>()).string();
+  return c;
 }
 
 }  // namespace
@@ -119,15 +133,8 @@ TEST(HeadNeckAnatomical, FacetsOpenAtTheNeutralPoseCarryTheRearImpactsExtension)
 // flexion, and in extension they carry part of the moment (the rest the disc and ligaments).
 TEST(HeadNeckAnatomical, OneSegmentsFacetsEngageInExtensionNotInFlexion) {
   const fs::path scratch = mjm::test::ScratchRoot("headneck_segment");
-  const YAML::Node root = YAML::LoadFile((kHeadNeck / "anatomical_nbdl_15g.yaml").string());
-  mjm::studies::calibrate::Segment seg;
-  seg.fixed = "C6";
-  seg.loaded = "C5";
   for (const double moment : {2.0, -2.0}) {  // [N m] flexion, extension
-    YAML::Node c = mjm::studies::calibrate::SegmentCase(root, seg, "test");
-    for (YAML::Node t : c["tissues"])
-      if (t["axes"] && t["axes"]["ry"]["file"])
-        t["axes"]["ry"]["file"] = (kHeadNeck / t["axes"]["ry"]["file"].as<std::string>()).string();
+    YAML::Node c = C5OnC6Segment();
     YAML::Node load;
     load["name"] = "moment";
     load["type"] = "torque";
@@ -170,48 +177,6 @@ TEST(HeadNeckAnatomical, OneSegmentsFacetsEngageInExtensionNotInFlexion) {
   }
 }
 
-namespace {
-
-// Every sample's state, and the checkpoints a run hands out.
-struct Recorded {
-  std::vector<Eigen::VectorXd> x;
-  std::vector<mjm::SimulatorState> checkpoints;
-  mjm::RunResult result;
-  long full_detections = 0, pair_evaluations = 0;
-  double facet_force_max = 0;  // [N], the contact pairs' |F| over the samples
-};
-class StateRecorder final : public mjm::SampleSink {
- public:
-  explicit StateRecorder(Recorded& r) : r_(r) {}
-  void Sample(const mjm::Model& m, const mjm::Data& d) override {
-    r_.x.push_back(d.x);
-    for (size_t e = 0; e < m.elements.size(); ++e)
-      if (m.elements[e]->kind() == mjm::ElementKind::kContact)  // outputs: fx, fy, fz, f, …
-        r_.facet_force_max =
-            std::max(r_.facet_force_max, d.element_out[m.element_output_offset[e] + 3]);
-  }
-
- private:
-  Recorded& r_;
-};
-Recorded Simulated(const mjm::Model& model, const mjm::SimulatorState* resume, int threads = 1) {
-  Recorded r;
-  mjm::Data data(model);
-  StateRecorder sink(r);
-  mjm::RunControl control;
-  control.checkpoint_every = 0.01;  // [s]
-  control.checkpoint = [&](const mjm::SimulatorState& s) { r.checkpoints.push_back(s); };
-  control.resume = resume;
-  control.profile_every = 1;
-  control.threads = threads;
-  r.result = mjm::Simulate(model, data, sink, control);
-  r.full_detections = r.result.profile.full_detections;
-  r.pair_evaluations = r.result.profile.contact_evaluations;
-  return r;
-}
-
-}  // namespace
-
 // Real facets keep a resumed run bit-identical, and a run on two threads: C5 on C6 held (the
 // segment as above), pushed into extension by a 3 N m step of moment and left to ring in dopri5's
 // adaptive steps, with the contact's coherence lists kept across samples. The closest points of the
@@ -220,14 +185,7 @@ Recorded Simulated(const mjm::Model& model, const mjm::SimulatorState* resume, i
 // must still give every later sample as the run that never stopped (contact/mesh_query.hpp).
 TEST(HeadNeckAnatomical, ARunResumedWithTheFacetsInContactIsBitIdentical) {
   const fs::path scratch = mjm::test::ScratchRoot("headneck_resume");
-  const YAML::Node root = YAML::LoadFile((kHeadNeck / "anatomical_nbdl_15g.yaml").string());
-  mjm::studies::calibrate::Segment seg;
-  seg.fixed = "C6";
-  seg.loaded = "C5";
-  YAML::Node c = mjm::studies::calibrate::SegmentCase(root, seg, "test");
-  for (YAML::Node t : c["tissues"])
-    if (t["axes"] && t["axes"]["ry"]["file"])
-      t["axes"]["ry"]["file"] = (kHeadNeck / t["axes"]["ry"]["file"].as<std::string>()).string();
+  YAML::Node c = C5OnC6Segment();
   c["loads"].push_back(YAML::Load(
       "{name: moment, type: torque, body: C5, direction: [0, 1, 0], magnitude: {type: ramp, "
       "start: 0 s, end: 2 ms, from: 0 N*m, to: -3 N*m}}"));
@@ -236,17 +194,23 @@ TEST(HeadNeckAnatomical, ARunResumedWithTheFacetsInContactIsBitIdentical) {
   const fs::path kase = scratch / "extension_step.yaml";
   std::ofstream(kase) << YAML::Dump(c) << "\n";
   const mjm::Model model = mjm::Compile(mjm::ParseCaseFile(kase.string()));
-  const Recorded full = Simulated(model, nullptr);
+  const mjm::test::RecordedRun full = mjm::test::SimulateRecorded(model, 0.01, nullptr);
   ASSERT_EQ(full.result.status, "completed") << full.result.message;
   ASSERT_EQ(full.checkpoints.size(), 3u);  // 10, 20, 30 ms
   // the facets are pressed, and most evaluations reuse the lists
-  EXPECT_GT(full.facet_force_max, 5.0);  // [N]
-  Measured("largest facet force [N]", full.facet_force_max);
-  EXPECT_LT(full.full_detections * 20, full.pair_evaluations);
+  double facet_force_max = 0;  // [N], the contact pairs' |F| (outputs fx, fy, fz, f, …)
+  for (const std::vector<double>& out : full.out)
+    for (size_t e = 0; e < model.elements.size(); ++e)
+      if (model.elements[e]->kind() == mjm::ElementKind::kContact)
+        facet_force_max = std::max(facet_force_max, out[model.element_output_offset[e] + 3]);
+  EXPECT_GT(facet_force_max, 5.0);  // [N]
+  Measured("largest facet force [N]", facet_force_max);
+  const mjm::StageTimes& p = full.result.profile;
+  EXPECT_LT(p.full_detections * 20, p.contact_evaluations);
   Measured("full detections of the facets' evaluations",
-           static_cast<double>(full.full_detections) / full.pair_evaluations);
+           static_cast<double>(p.full_detections) / p.contact_evaluations);
   for (const mjm::SimulatorState& from : full.checkpoints) {
-    const Recorded rest = Simulated(model, &from);
+    const mjm::test::RecordedRun rest = mjm::test::SimulateRecorded(model, 0.01, &from);
     const size_t offset = static_cast<size_t>(from.sample_index) + 1;
     ASSERT_EQ(rest.x.size() + offset, full.x.size());
     for (size_t i = 0; i < rest.x.size(); ++i)
@@ -257,12 +221,12 @@ TEST(HeadNeckAnatomical, ARunResumedWithTheFacetsInContactIsBitIdentical) {
     EXPECT_EQ(rest.result.steps, full.result.steps);
   }
   // the two pairs' detections on two threads (mjm run --threads 2): the same samples
-  const Recorded two = Simulated(model, nullptr, 2);
+  const mjm::test::RecordedRun two = mjm::test::SimulateRecorded(model, 0.01, nullptr, 2);
   ASSERT_EQ(two.x.size(), full.x.size());
   for (size_t i = 0; i < two.x.size(); ++i)
     ASSERT_EQ(std::memcmp(two.x[i].data(), full.x[i].data(), sizeof(double) * two.x[i].size()), 0)
         << "two threads: sample " << i;
-  EXPECT_EQ(two.full_detections, full.full_detections);
+  EXPECT_EQ(two.result.profile.full_detections, p.full_detections);
 }
 
 namespace {
