@@ -367,22 +367,24 @@ void MeshContact::Collect(const Model& m, const Data& d, Scratch& s, int body, i
     if (delta <= 0) continue;  // outside: the region ends here
     for (int nb : own.vertex_neighbours()[v])
       if (stamp[nb] != s.epoch) stamp[nb] = s.epoch, s.stack.push_back({nb, c.face});
-    // outside the region: not an element, but the region may continue beyond it, and the
-    // vertex may move into the box while inside (the coherence lists keep it)
-    if (law_.region.active &&
-        !law_.region.Contains(body == a_ ? mesh.vertices[v]
-                                         : kt.R_WB.transpose() * (p_W - p_WTo))) {
+    // outside the region (and its fade): not an element, but the region may continue beyond
+    // it, and the vertex may move into the box while inside (the coherence lists keep it)
+    const double w = law_.region.active
+                         ? law_.region.Weight(body == a_ ? mesh.vertices[v]
+                                                         : kt.R_WB.transpose() * (p_W - p_WTo))
+                         : 1.0;
+    if (w == 0) {
       if (body == b_) s.outside_b.push_back({v, c.face, c.signed_distance});
       continue;
     }
-    out.push_back(MakeSample(ko, kt, body, v, p_W, theirs, c));
+    out.push_back(MakeSample(ko, kt, body, v, p_W, theirs, c, w));
   }
 }
 
 MeshContact::Sample MeshContact::MakeSample(const BodyKinematics& ko, const BodyKinematics& kt,
                                             int body, int v, const Vec3& p_W,
-                                            const MeshQuery& theirs,
-                                            const MeshQuery::Closest& c) const {
+                                            const MeshQuery& theirs, const MeshQuery::Closest& c,
+                                            double weight) const {
   const Vec3 n_W = kt.R_WB * c.normal;
   const Vec3 v_rel = ko.PointVelocityW(ko.R_WB.transpose() * (p_W - ko.p_WBcm)) -
                      kt.PointVelocityW(kt.R_WB.transpose() * (p_W - kt.p_WBcm));
@@ -391,8 +393,9 @@ MeshContact::Sample MeshContact::MakeSample(const BodyKinematics& ko, const Body
   const ContactLaw::Layer& lt = body == a_ ? law_.layer_b : law_.layer_a;
   const double h = law_.thickness + LayerAt(lo, v) + LayerAt(lt, theirs.mesh(), c.face, c.point);
   const MeshQuery& own = body == a_ ? *query_a_ : *query_b_;
-  return {p_W, n_W,   v_rel + rate * n_W, -c.signed_distance, rate, own.vertex_area()[v], h,
-          v,   c.face};
+  return {
+      p_W, n_W,   v_rel + rate * n_W, -c.signed_distance, rate, weight * own.vertex_area()[v], h,
+      v,   c.face};
 }
 
 void MeshContact::Remember(Scratch& s, const Mat3& R_BA, const Vec3& p_BA, double box_gap) const {
@@ -463,12 +466,13 @@ void MeshContact::Coherent(const Model& m, const Data& d, Scratch& s, double Da,
       if (c.d0 > (dR * v + dp).norm() + 1e-12) continue;
       const Vec3 p_W = p_WOo + ko.R_WB * v;
       const Vec3 p_T = kt.R_WB.transpose() * (p_W - p_WTo);
-      if (law_.region.active && !law_.region.Contains(side == 0 ? v : p_T))
-        continue;  // as Collect: the region counts only the elements inside its box
+      // as Collect: the region counts only the elements inside its box and fade
+      const double w = law_.region.active ? law_.region.Weight(side == 0 ? v : p_T) : 1.0;
+      if (w == 0) continue;
       const MeshQuery::Closest q = theirs.Query(p_T, 1e300, c.hint);
       c.hint = q.face;  // the answer does not depend on the hint; a nearer one prunes more
       if (-q.signed_distance <= 0) continue;
-      out.push_back(MakeSample(ko, kt, body, c.vertex, p_W, theirs, q));
+      out.push_back(MakeSample(ko, kt, body, c.vertex, p_W, theirs, q, w));
     }
   }
 }

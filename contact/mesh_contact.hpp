@@ -37,6 +37,7 @@
 // collides, so a step with mesh contact is not allocation-free.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 
 #include "contact/mesh_query.hpp"
@@ -74,12 +75,21 @@ struct ContactLaw {
   Vec3 p_AoM_A = Vec3::Zero();  // point the moment is taken about, fixed in body a [m]
   // Optional box in body a's frame [m]: only contact elements inside it count, so that one
   // pair of bones with two articulations (radio-ulnar, tibiofemoral compartments) can be
-  // reported as two pairs.
+  // reported as two pairs. With a fade, an element's area is weighted by
+  //   w = min(1, e/fade),  e = its distance from the box's nearest face [m] (inside; 0 outside),
+  // so that a loaded patch sliding across the box's faces changes the force continuously (a
+  // hard box adds or drops a penetrated element's whole force at once, and an adaptive step
+  // then shrinks to the jump). The box stays the region's bound: nothing outside it counts, and
+  // farther than the fade inside it w = 1 exactly.
   struct Region {
     bool active = false;
     Vec3 lo_A = Vec3::Zero(), hi_A = Vec3::Zero();
-    bool Contains(const Vec3& p_A) const {  // inside the box (callers check `active`)
-      return (p_A.array() >= lo_A.array()).all() && (p_A.array() <= hi_A.array()).all();
+    double fade = 0;  // [m]; 0: the box's edge is hard
+    // The weight w above (callers check `active`): 0 outside, 1 deeper than the fade inside.
+    double Weight(const Vec3& p_A) const {
+      const double e = (p_A - lo_A).cwiseMin(hi_A - p_A).minCoeff();
+      if (e < 0) return 0.0;
+      return fade > 0 ? std::min(1.0, e / fade) : 1.0;
     }
   };
   Region region;
@@ -169,9 +179,11 @@ class MeshContact final : public ForceElement {
   // vertex happens to sit at the deepest point; e.delta when the fit has no interior maximum.
   double PeakDepth(const Model& m, const Data& d, int body, int other, const MeshQuery& own,
                    const MeshQuery& theirs, const Sample& e) const;
-  // The element of `body`'s vertex v at p_W inside the other surface (closest point c there).
+  // The element of `body`'s vertex v at p_W inside the other surface (closest point c there),
+  // its area weighted by the region's w (ContactLaw::Region).
   Sample MakeSample(const BodyKinematics& ko, const BodyKinematics& kt, int body, int v,
-                    const Vec3& p_W, const MeshQuery& theirs, const MeshQuery::Closest& c) const;
+                    const Vec3& p_W, const MeshQuery& theirs, const MeshQuery::Closest& c,
+                    double weight) const;
   // FCL's candidates grown into elements (Collect), on both surfaces.
   void FullDetection(const Model& m, const Data& d, Scratch& s, const Eigen::Isometry3d& Xa,
                      const Eigen::Isometry3d& Xb) const;

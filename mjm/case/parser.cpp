@@ -350,12 +350,17 @@ ContactSpec ParseContact(const Reader& r, const YAML::Node& n, size_t i) {
   if (n["moment_point"]) L.p_AoM_A = r.Vector3(n["moment_point"], dim::kLength, p, "moment_point");
   if (const YAML::Node g = n["region"]) {  // a box in body1's frame
     r.RequireMap(g, p, "'region'");
-    r.CheckKeys(g, p, {"min", "max"});
+    r.CheckKeys(g, p, {"min", "max", "fade"});
     L.region.active = true;
     L.region.lo_A = r.Vector3(r.Required(g, "min", p), dim::kLength, p, "region.min");
     L.region.hi_A = r.Vector3(r.Required(g, "max", p), dim::kLength, p, "region.max");
     if (!(L.region.hi_A.array() > L.region.lo_A.array()).all())
       r.Fail(g, p, "'region' needs max > min in every coordinate");
+    if (const YAML::Node f = g["fade"]) {
+      L.region.fade = r.Quantity(f, dim::kLength, p, "region.fade");
+      if (!(L.region.fade >= 0) || !std::isfinite(L.region.fade))
+        r.Fail(f, p, "'region.fade' must be a length >= 0, got '" + f.as<std::string>() + "'");
+    }
   }
   if (L.kind == K::kElasticFoundation || L.kind == K::kElasticFoundationNonlinear) {
     L.youngs_modulus =

@@ -524,6 +524,12 @@ TEST(CaseParser, MeshPlacementContactRegionAndStaticSection) {
   EXPECT_EQ(spec.statics.steps, 4);
   EXPECT_DOUBLE_EQ(spec.statics.translation_tol, 1e-6);
   EXPECT_TRUE(spec.contacts[0].law.region.active);
+  EXPECT_EQ(spec.contacts[0].law.region.fade, 0.0);  // a hard edge unless asked
+  EXPECT_DOUBLE_EQ(
+      ParseCaseString(Replace(base, "1 mm, 1 mm]}", "1 mm, 1 mm], fade: 0.5 mm}"), "case.yaml", dir)
+          .contacts[0]
+          .law.region.fade,
+      0.5e-3);
   const Model m = Compile(spec);
   // against the file as it is: doubled along z, z turned onto y and y onto −z, 1 m down
   const Model raw = Compile(ParseCaseString(
@@ -541,6 +547,12 @@ TEST(CaseParser, MeshPlacementContactRegionAndStaticSection) {
             "case.yaml:7:58: bodies[0] 'bone': 'geometry.scale' needs three positive factors");
   EXPECT_EQ(ErrorIn(Replace(base, "max: [1 mm, 1 mm, 1 mm]", "max: [1 mm, 0, 1 mm]"), dir),
             "case.yaml:12:14: contacts[0] 'c': 'region' needs max > min in every coordinate");
+  EXPECT_EQ(ErrorIn(Replace(base, "1 mm, 1 mm]}", "1 mm, 1 mm], fade: -1 mm}"), dir),
+            "case.yaml:12:62: contacts[0] 'c': 'region.fade' must be a length >= 0, got '-1 mm'");
+  EXPECT_EQ(
+      ErrorIn(Replace(base, "1 mm, 1 mm]}", "1 mm, 1 mm], fade: 2 s}"), dir),
+      "case.yaml:12:62: contacts[0] 'c': 'region.fade' expects a length (m, mm), but '2 s' is "
+      "a time (s, ms)");
   EXPECT_EQ(ErrorIn(Replace(base, "steps: 4", "steps: 2.5"), dir),
             "case.yaml:2:17: static: 'steps' must be a whole number >= 1");
   EXPECT_EQ(ErrorIn(Replace(base, "translation_tol: 1 um, ", ""), dir),

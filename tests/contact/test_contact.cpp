@@ -825,36 +825,173 @@ TEST(MeshContact, TemporalCoherenceGivesTheForcesOfFullDetectionOnAMovingContact
 // the contact patch (x < 1 mm, while the slab slides 1.2 mm under the sphere and the sphere
 // rolls), so that slab vertices inside the sphere, deeper than the margin, enter the box at
 // every few poses: the elements and forces of full detection, pose by pose.
+// With a fade (1 mm) the lists keep the vertices beyond it, and the weighted elements are full
+// detection's too.
 TEST(MeshContact, TemporalCoherenceWithARegionCountsWhatFullDetectionCounts) {
-  const double R = 0.02;
-  auto sphere = std::make_shared<const TriMesh>(Icosphere(4, R));
-  const int steps = 600;
+  for (const double fade : {0.0, 1e-3}) {
+    SCOPED_TRACE("fade " + std::to_string(fade));
+    const double R = 0.02;
+    auto sphere = std::make_shared<const TriMesh>(Icosphere(4, R));
+    const int steps = 600;
+    ContactLaw::Region box;
+    box.active = true;
+    box.lo_A = Vec3(-1, -1, -1);
+    box.hi_A = Vec3(1e-3, 1, 1);
+    box.fade = fade;
+    const CoherenceRun r = AlongAPath(
+        sphere,
+        [&](int k, Vec3& p, Quat& q) {
+          const double s = k * 2e-6;
+          // pressed from 0.2 to 6 mm: the middle of the patch deeper than the margin and than
+          // the trees' leaf boxes reach (what NearFaces lists)
+          p = Vec3(s, 0.3 * s, R - 0.2e-3 - 5.8e-3 * std::sin(kPi * k / steps));
+          q = Quat(Eigen::AngleAxisd(1e-4 * k, Vec3(0.3, 1, 0.1).normalized()));
+        },
+        steps, box);
+    int changed = 0;  // poses at which the box holds another count of elements than before
+    for (int k = 0; k < steps; ++k) {
+      ASSERT_EQ(r.elements_coherent[k], r.elements_full[k]) << "pose " << k;
+      ASSERT_GT(r.elements_full[k], 5) << "pose " << k;
+      EXPECT_TRUE(r.coherent[k] == r.full[k]) << "pose " << k << ": " << r.coherent[k].transpose()
+                                              << " against " << r.full[k].transpose();
+      changed += k > 0 && r.elements_full[k] != r.elements_full[k - 1];
+    }
+    EXPECT_GT(changed, 20);       // the box's edge sweeps through the patch
+    EXPECT_LT(r.detections, 60);  // coherence still works: 7 mm of travel, a 0.69 mm margin
+    Measured(fade > 0 ? "full detections of 600 coherent evaluations with a faded region"
+                      : "full detections of 600 coherent evaluations with a region",
+             static_cast<double>(r.detections));
+  }
+}
+
+// A region's fade (ContactLaw::Region): w = 0 outside the box, on its faces and its corners,
+// e/fade at the distance e inside from the nearest face, 1 deeper; without a fade the box's
+// indicator. Hand values.
+TEST(MeshContact, ARegionsFadeWeightsByTheDistanceFromTheBoxsFaces) {
   ContactLaw::Region box;
   box.active = true;
-  box.lo_A = Vec3(-1, -1, -1);
-  box.hi_A = Vec3(1e-3, 1, 1);
-  const CoherenceRun r = AlongAPath(
-      sphere,
-      [&](int k, Vec3& p, Quat& q) {
-        const double s = k * 2e-6;
-        // pressed from 0.2 to 6 mm: the middle of the patch deeper than the margin and than
-        // the trees' leaf boxes reach (what NearFaces lists)
-        p = Vec3(s, 0.3 * s, R - 0.2e-3 - 5.8e-3 * std::sin(kPi * k / steps));
-        q = Quat(Eigen::AngleAxisd(1e-4 * k, Vec3(0.3, 1, 0.1).normalized()));
-      },
-      steps, box);
-  int changed = 0;  // poses at which the box holds another count of elements than before
-  for (int k = 0; k < steps; ++k) {
-    ASSERT_EQ(r.elements_coherent[k], r.elements_full[k]) << "pose " << k;
-    ASSERT_GT(r.elements_full[k], 5) << "pose " << k;
-    EXPECT_TRUE(r.coherent[k] == r.full[k]) << "pose " << k << ": " << r.coherent[k].transpose()
-                                            << " against " << r.full[k].transpose();
-    changed += k > 0 && r.elements_full[k] != r.elements_full[k - 1];
+  box.lo_A = Vec3(0, 0, 0);
+  box.hi_A = Vec3(2e-3, 4e-3, 6e-3);
+  box.fade = 0.5e-3;
+  EXPECT_EQ(box.Weight(Vec3(1e-3, 2e-3, 3e-3)), 1.0);
+  EXPECT_EQ(box.Weight(Vec3(0.5e-3, 2e-3, 3e-3)), 1.0);               // a fade deep
+  EXPECT_NEAR(box.Weight(Vec3(1.9e-3, 2e-3, 3e-3)), 0.2, 1e-12);      // 0.1 mm inside a face
+  EXPECT_NEAR(box.Weight(Vec3(1e-3, 0.3e-3, 3e-3)), 0.6, 1e-12);      // the other side
+  EXPECT_NEAR(box.Weight(Vec3(1.8e-3, 0.1e-3, 5.9e-3)), 0.2, 1e-12);  // the nearest face counts
+  EXPECT_EQ(box.Weight(Vec3(2e-3, 2e-3, 3e-3)), 0.0);                 // on a face
+  EXPECT_EQ(box.Weight(Vec3(2.1e-3, 2e-3, 3e-3)), 0.0);
+  box.fade = 0;
+  EXPECT_EQ(box.Weight(Vec3(2e-3, 2e-3, 3e-3)), 1.0);  // a hard box holds its faces
+  EXPECT_EQ(box.Weight(Vec3(2.0001e-3, 2e-3, 3e-3)), 0.0);
+}
+
+namespace {
+// The force on a sphere (R = 20 mm, level 4) pressed 1 mm into a slab (0.5 mm grid), its
+// region a half-space x ≤ edge of the sphere's frame (the other faces 1 m away), fade f.
+// The surfaces and their trees are built once and shared by every pair made here.
+struct HalfSpaceRegion {
+  std::shared_ptr<const TriMesh> sphere = std::make_shared<const TriMesh>(Icosphere(4, 0.02)),
+                                 slab =
+                                     std::make_shared<const TriMesh>(GridPlate(121, 0.5e-3, 0.01));
+  std::shared_ptr<const ContactSurface> sa = std::make_shared<const ContactSurface>(sphere),
+                                        sb = std::make_shared<const ContactSurface>(slab);
+  // The pair with the edge at `edge` [m] and fade f [m] (or no region).
+  Model Pair(double edge, double f, bool region = true) const {
+    ContactLaw law;
+    law.kind = ContactLaw::Kind::kElasticFoundation;
+    law.youngs_modulus = 1e7;
+    law.thickness = 2e-3;
+    law.coherence_margin = 0;
+    law.region.active = region;
+    law.region.lo_A = Vec3(-1, -1, -1);
+    law.region.hi_A = Vec3(edge, 1, 1);
+    law.region.fade = f;
+    Model m;
+    m.bodies.push_back(MeshBody("sphere", BodyKind::kFree, sphere, Vec3(0, 0, 0.02 - 1e-3)));
+    m.bodies.push_back(MeshBody("slab", BodyKind::kFixed, slab, Vec3::Zero()));
+    m.elements.push_back(std::make_unique<MeshContact>("c", m, 0, 1, law, sa, sb));
+    m.Finalize();
+    return m;
   }
-  EXPECT_GT(changed, 20);       // the box's edge sweeps through the patch
-  EXPECT_LT(r.detections, 60);  // coherence still works: 7 mm of travel, a 0.69 mm margin
-  Measured("full detections of 600 coherent evaluations with a region",
-           static_cast<double>(r.detections));
+  // The force on the sphere with its centre at x_s along x [m].
+  static Vec3 Force(const Model& m, Data& d, double x_s) {
+    InitializeState(m, d);
+    FreeBodyState<Eigen::VectorXd>(d.x, m.bodies[0]).p_WBcm().x() = x_s;
+    Evaluate(m, d, 0.0, d.x, d.xdot);
+    return d.wrench[0].f_W[kContact];
+  }
+  Vec3 Force(double edge, double f, bool region = true) const {
+    const Model m = Pair(edge, f, region);
+    Data d(m);
+    return Force(m, d, 0);
+  }
+};
+}  // namespace
+
+// A faded edge is the mean of hard edges: for a half-space x ≤ x₀ each element's weight
+//   min(1, (x₀ − x)/f) = (1/f) ∫_{x₀−f}^{x₀} H(s − x) ds,
+// so the faded force is the average of the forces with a hard edge at s over [x₀ − f, x₀] —
+// here by the midpoint rule over 400 edges (each element's weight then within 1/800 of its
+// integral's). The fade reaches from 2 mm off the 6.3 mm patch's centre to 1 mm past it. A box
+// holding the whole patch deeper than its fade gives the force without a region bit for bit.
+TEST(MeshContact, AFadedRegionEdgeIsTheMeanOfHardEdgesAcrossTheFade) {
+  const HalfSpaceRegion pair;
+  const double x0 = 1e-3, f = 3e-3;
+  const int n = 400;
+  const Vec3 faded = pair.Force(x0, f);
+  Vec3 mean = Vec3::Zero();
+  for (int k = 0; k < n; ++k) mean += pair.Force(x0 - f + (k + 0.5) * f / n, 0) / n;
+  const Vec3 lo = pair.Force(x0 - f, 0), hi = pair.Force(x0, 0);
+  ASSERT_GT(hi.z(), 1.5 * lo.z());  // the fade holds a good part of the patch
+  EXPECT_GT(faded.z(), lo.z());
+  EXPECT_LT(faded.z(), hi.z());
+  EXPECT_LT((faded - mean).norm(), 1.25e-3 * faded.norm())
+      << faded.transpose() << " against " << mean.transpose();
+  Measured("faded edge against the mean of 400 hard edges (relative)",
+           (faded - mean).norm() / faded.norm());
+  const Vec3 none = pair.Force(0, 0, false);
+  EXPECT_TRUE(pair.Force(0.1, 3e-3) == none);
+  EXPECT_TRUE(pair.Force(0.1, 0) == none);
+}
+
+// Sliding the sphere 2 mm along x across the edge in 4 µm steps. With a hard edge the force
+// jumps as the slab's grid columns (0.5 mm apart, aligned with the edge) cross it: 4 jumps in the
+// slide, each a column's whole force. With a 1 mm fade no step changes it by more than the
+// weights' slope gives, F_fade |Δx| / f (F_fade: the force of the elements in the fade, the hard
+// force with the edge at 0 less the one at −f), plus what the same step changes without a region
+// (the depths under the moving sphere).
+TEST(MeshContact, AFadedRegionEdgeChangesTheForceContinuously) {
+  const HalfSpaceRegion pair;
+  const int n = 500;
+  const double dx = 2e-3 / n, f = 1e-3;
+  const Model hard = pair.Pair(0, 0), faded = pair.Pair(0, f), none = pair.Pair(0, 0, false),
+              edge_inside = pair.Pair(-f, 0);
+  Data dh(hard), df(faded), dn(none), de(edge_inside);
+  double jump_hard = 0, jump_faded = 0, jump_none = 0, in_fade = 0;
+  int jumps = 0;
+  Vec3 prev_hard, prev_faded, prev_none;
+  for (int k = 0; k <= n; ++k) {
+    const double x = -1e-3 + dx * k;  // the sphere's centre; the edge fixed in it at 0
+    const Vec3 fh = HalfSpaceRegion::Force(hard, dh, x), ff = HalfSpaceRegion::Force(faded, df, x),
+               fn = HalfSpaceRegion::Force(none, dn, x);
+    in_fade = std::max(in_fade, (fh - HalfSpaceRegion::Force(edge_inside, de, x)).norm());
+    if (k > 0) {
+      const double jh = (fh - prev_hard).norm();
+      jump_hard = std::max(jump_hard, jh);
+      jumps += jh > 10;  // [N]
+      jump_faded = std::max(jump_faded, (ff - prev_faded).norm());
+      jump_none = std::max(jump_none, (fn - prev_none).norm());
+    }
+    prev_hard = fh, prev_faded = ff, prev_none = fn;
+  }
+  EXPECT_EQ(jumps, 4);
+  EXPECT_LT(jump_faded, jump_hard / 10);
+  EXPECT_LE(jump_faded, in_fade * dx / f + jump_none);
+  Measured("largest change of the force in a 4 um step, hard edge [N]", jump_hard);
+  Measured("largest change of the force in a 4 um step, 1 mm fade [N]", jump_faded);
+  Measured("largest change of the force in a 4 um step, no region [N]", jump_none);
+  Measured("the fade's bound F_fade dx/f + the change without a region [N]",
+           in_fade * dx / f + jump_none);
 }
 
 // A contact that appears elsewhere is not missed: a body of two balls, one resting in the
