@@ -76,11 +76,16 @@ struct ContactLaw {
   // Optional box in body a's frame [m]: only contact elements inside it count, so that one
   // pair of bones with two articulations (radio-ulnar, tibiofemoral compartments) can be
   // reported as two pairs. With a fade, an element's area is weighted by
-  //   w = min(1, e/fade),  e = its distance from the box's nearest face [m] (inside; 0 outside),
-  // so that a loaded patch sliding across the box's faces changes the force continuously (a
-  // hard box adds or drops a penetrated element's whole force at once, and an adaptive step
-  // then shrinks to the jump). The box stays the region's bound: nothing outside it counts, and
-  // farther than the fade inside it w = 1 exactly.
+  //   w = S(min(1, e/fade)),  S(s) = s²(3 − 2s),
+  // e its distance from the box's nearest face [m] (inside; outside w = 0), so that a loaded
+  // patch sliding across the box's faces changes the force continuously, and its slope too (S'
+  // vanishes at both ends): a hard box adds or drops a penetrated element's whole force at once,
+  // and an adaptive step then shrinks to the jump. The box stays the region's bound: nothing
+  // outside it counts, and farther than the fade inside it w = 1 exactly. The weight scales the
+  // element's area, its force stays along the contact normal: w's own gradient is not applied,
+  // so a vertex moving through the fade does work that is not in the contact's energy (applied,
+  // it would push the elements out of the box with a tangential force about δ/fade times their
+  // normal force: as large as the normal force for the neck's facets, 1 mm deep in a 1 mm fade).
   struct Region {
     bool active = false;
     Vec3 lo_A = Vec3::Zero(), hi_A = Vec3::Zero();
@@ -89,7 +94,9 @@ struct ContactLaw {
     double Weight(const Vec3& p_A) const {
       const double e = (p_A - lo_A).cwiseMin(hi_A - p_A).minCoeff();
       if (e < 0) return 0.0;
-      return fade > 0 ? std::min(1.0, e / fade) : 1.0;
+      if (!(fade > 0) || e >= fade) return 1.0;
+      const double s = e / fade;
+      return s * s * (3 - 2 * s);
     }
   };
   Region region;

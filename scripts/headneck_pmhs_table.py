@@ -8,9 +8,9 @@ peak) for at least 95 % of the window; partly = 50-95 %; outside = below 50 %; w
 after the build (about 5 s):
   python3 scripts/headneck_pmhs_table.py [--mjm build/bin/mjm] [--out out/pmhs_table]
 With --neck anatomical, the same for the BodyParts3D neck (pmhs_anatomical_*.yaml: the rear
-impacts take about 20 s each; the Kang runs stall, and are stopped after --timeout, 600 s), the
-facets' share of each level's extension moment at the head's peak in the rear impacts, and the
-Kang runs with the facet regions faded (they run to the end: 0.5 and 2.5 min)."""
+impacts take about 20 s each, the Kang runs 0.5 and 2.5 min; a run is stopped after --timeout,
+600 s), and the facets' share of each level's extension moment at the head's peak in the rear
+impacts."""
 import argparse, csv, json, os, re, subprocess
 
 root = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..')
@@ -26,13 +26,6 @@ VARIANTS = [('lateral bending stiffness x10 (rx 200 N m/rad)', 'kang2018_lateral
              [(r'rz: \{type: linear, stiffness: 20 N\*m/rad\}', 'rz: {type: linear, stiffness: 200 N*m/rad}')]),
             ('shear stiffness x3 (x 300 N/mm)', 'stemper2004_rear_2p6ms',
              [(r'x: \{type: linear, stiffness: 100 N/mm\}', 'x: {type: linear, stiffness: 300 N/mm}')])]
-# the anatomical neck's: its facet regions faded by 1 mm inside their faces (docs/case-format.md,
-# region.fade), without which the Kang runs stall at a hard box's edge (a vertex 1.35 mm deep
-# crossing C4-C5's lateral bound); not in the validation case, whose disc calibration was made
-# with hard boxes (docs/validation-headneck.md)
-FADE = [(r'(region: \{min: \[[^]]*\], max: \[[^]]*\])\}', r'\1, fade: 1 mm}')]
-ANATOMICAL_VARIANTS = [('facet regions faded by 1 mm', 'kang2018_lateral', FADE),
-                       ('facet regions faded by 1 mm', 'kang2018_twist', FADE)]
 
 
 PREFIX = ''   # '' the synthetic neck, 'anatomical_' the BodyParts3D one (--neck)
@@ -130,10 +123,12 @@ def main():
             print('Facets at 125 ms, Stemper 2004 rear %s:' % speed.replace('p', '.').replace('ms', ' m/s'))
             facet_shares(a.out, 'stemper2004_rear_' + speed, 125)
             print()
+    if PREFIX:
+        return  # the variants are the synthetic neck's
     print('| variant (not shipped) | channel | model peak | reference peak | inside the corridor '
           '| ISO/TS 18571 rating (grade): corridor, phase, magnitude, slope | verdict |')
     print('|---|---|---|---|---|---|---|')
-    for label, test, subs in ANATOMICAL_VARIANTS if PREFIX else VARIANTS:
+    for label, test, subs in VARIANTS:
         for name, c in run(a.mjm, a.out, test, subs).items():
             if name != 't1_rotation':
                 print(row(label, name, c))

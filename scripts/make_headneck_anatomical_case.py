@@ -27,7 +27,8 @@ on the source meshes (mm; "lateral" = y from the bone's midline, the middle of i
                one side (C2-T1: lateral > 12 mm; C1-C2: the lateral atlanto-axial joints,
                lateral > 8 mm, and the median one, the dens against the anterior arch; C0-C1:
                the condyles); its centre the centroid of the lower bone's patch, its normal that
-               patch's mean normal; its contact region the patches' bounding box grown by GROW
+               patch's mean normal; its contact region the patches' bounding box grown by GROW,
+               faded over FADE inside it
   C0-C1, C1-C2 joint centres: the midpoint of the left and right facet centres
   ALL          the most anterior midline body vertex within 4 mm of the endplate facing the disc
   PLL          the most posterior midline body vertex within 4 mm of that endplate
@@ -77,6 +78,13 @@ E_CART, NU_CART, H_CART = 5.0, 0.45, 0.4     # [MPa], [-], [mm]
 CLEARANCE = 0.1                              # [mm] the least gap left between the layers
 REACH = 3.0                                  # [mm] an articulation's vertices
 GROW = 6.0                                   # [mm] the contact regions beyond the articulations
+# [mm] the regions' fade (docs/case-format.md, region.fade): a regularisation, not anatomy. A
+# hard box drops or adds a penetrated vertex's whole force as the bones slide across its faces,
+# and the adaptive steps then shrink to the jump: the Kang lateral and twist runs stalled at
+# 90-130 ms (sessions 20-25), a vertex 1.35 mm deep crossing C4-C5's lateral bound. Within 1 mm
+# inside a box's faces (the meshes' median edge is 1.1-1.3 mm) the force goes in and out
+# continuously; the boxes stay the bounds (the uncovertebral lips stay out).
+FADE = 1.0
 
 
 def to_model(p, o):
@@ -381,7 +389,7 @@ def case_text(g):
             w('    surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside')
             w('    thickness1: %g mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)' % H_CART)
             w('    thickness2: %g mm' % H_CART)
-            w('    region: {min: %s, max: %s}' % (rel(lo, lo_box), rel(lo, hi_box)))
+            w('    region: {min: %s, max: %s, fade: %g mm}' % (rel(lo, lo_box), rel(lo, hi_box), FADE))
             w('    moment_point: %s          # the joint centre' % rel(lo, c))
     return '\n'.join(L) + '\n'
 

@@ -974,7 +974,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-24.5937 mm, 12.5126 mm, 3.6417 mm], max: [4.4602 mm, 32.0859 mm, 25.8056 mm]}
+    region: {min: [-24.5937 mm, 12.5126 mm, 3.6417 mm], max: [4.4602 mm, 32.0859 mm, 25.8056 mm], fade: 1 mm}
     moment_point: [2.6830 mm, 0.7907 mm, 7.7785 mm]          # the joint centre
   - name: C7T1_right                # 88 + 95 vertices within 3 mm
     body1: T1
@@ -985,7 +985,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-23.0461 mm, -29.1641 mm, 1.2017 mm], max: [8.3589 mm, -11.4874 mm, 28.0755 mm]}
+    region: {min: [-23.0461 mm, -29.1641 mm, 1.2017 mm], max: [8.3589 mm, -11.4874 mm, 28.0755 mm], fade: 1 mm}
     moment_point: [2.6830 mm, 0.7907 mm, 7.7785 mm]          # the joint centre
   - name: C6C7_left                # 110 + 148 vertices within 3 mm
     body1: C7
@@ -996,7 +996,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-22.7045 mm, 11.4002 mm, 1.0382 mm], max: [10.1807 mm, 30.9066 mm, 26.1495 mm]}
+    region: {min: [-22.7045 mm, 11.4002 mm, 1.0382 mm], max: [10.1807 mm, 30.9066 mm, 26.1495 mm], fade: 1 mm}
     moment_point: [2.3095 mm, -0.0926 mm, 7.8664 mm]          # the joint centre
   - name: C6C7_right                # 123 + 183 vertices within 3 mm
     body1: C7
@@ -1007,7 +1007,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-22.9203 mm, -34.8007 mm, 1.2481 mm], max: [10.1073 mm, -12.5998 mm, 25.4694 mm]}
+    region: {min: [-22.9203 mm, -34.8007 mm, 1.2481 mm], max: [10.1073 mm, -12.5998 mm, 25.4694 mm], fade: 1 mm}
     moment_point: [2.3095 mm, -0.0926 mm, 7.8664 mm]          # the joint centre
   - name: C5C6_left                # 149 + 90 vertices within 3 mm
     body1: C6
@@ -1018,7 +1018,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-23.7732 mm, 11.3562 mm, 2.1466 mm], max: [8.9351 mm, 30.1070 mm, 23.7057 mm]}
+    region: {min: [-23.7732 mm, 11.3562 mm, 2.1466 mm], max: [8.9351 mm, 30.1070 mm, 23.7057 mm], fade: 1 mm}
     moment_point: [2.1376 mm, 0.3607 mm, 7.5225 mm]          # the joint centre
   - name: C5C6_right                # 100 + 66 vertices within 3 mm
     body1: C6
@@ -1029,7 +1029,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-21.9279 mm, -33.7456 mm, 2.5965 mm], max: [11.3652 mm, -12.6438 mm, 24.5757 mm]}
+    region: {min: [-21.9279 mm, -33.7456 mm, 2.5965 mm], max: [11.3652 mm, -12.6438 mm, 24.5757 mm], fade: 1 mm}
     moment_point: [2.1376 mm, 0.3607 mm, 7.5225 mm]          # the joint centre
   - name: C4C5_left                # 138 + 167 vertices within 3 mm
     body1: C5
@@ -1040,7 +1040,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-23.0518 mm, 12.0407 mm, -0.2142 mm], max: [10.6736 mm, 33.6368 mm, 21.2152 mm]}
+    region: {min: [-23.0518 mm, 12.0407 mm, -0.2142 mm], max: [10.6736 mm, 33.6368 mm, 21.2152 mm], fade: 1 mm}
     moment_point: [0.7785 mm, 0.3156 mm, 7.9363 mm]          # the joint centre
   - name: C4C5_right                # 85 + 108 vertices within 3 mm
     body1: C5
@@ -1051,7 +1051,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-23.5253 mm, -31.9899 mm, 0.7858 mm], max: [8.7881 mm, -11.9593 mm, 21.6352 mm]}
+    region: {min: [-23.5253 mm, -31.9899 mm, 0.7858 mm], max: [8.7881 mm, -11.9593 mm, 21.6352 mm], fade: 1 mm}
     moment_point: [0.7785 mm, 0.3156 mm, 7.9363 mm]          # the joint centre
   - name: C3C4_left                # 56 + 77 vertices within 3 mm
     body1: C4
@@ -1062,7 +1062,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-23.6751 mm, 11.4393 mm, -3.3537 mm], max: [-1.6478 mm, 32.5247 mm, 19.1187 mm]}
+    region: {min: [-23.6751 mm, 11.4393 mm, -3.3537 mm], max: [-1.6478 mm, 32.5247 mm, 19.1187 mm], fade: 1 mm}
     moment_point: [-1.0096 mm, -0.8710 mm, 7.7326 mm]          # the joint centre
   - name: C3C4_right                # 73 + 75 vertices within 3 mm
     body1: C4
@@ -1073,7 +1073,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-23.3551 mm, -33.7359 mm, -2.1037 mm], max: [-1.0155 mm, -12.5607 mm, 20.2188 mm]}
+    region: {min: [-23.3551 mm, -33.7359 mm, -2.1037 mm], max: [-1.0155 mm, -12.5607 mm, 20.2188 mm], fade: 1 mm}
     moment_point: [-1.0096 mm, -0.8710 mm, 7.7326 mm]          # the joint centre
   - name: C2C3_left                # 77 + 51 vertices within 3 mm
     body1: C3
@@ -1084,7 +1084,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-23.7301 mm, 12.6360 mm, -4.9773 mm], max: [-4.3110 mm, 30.5808 mm, 16.8927 mm]}
+    region: {min: [-23.7301 mm, 12.6360 mm, -4.9773 mm], max: [-4.3110 mm, 30.5808 mm, 16.8927 mm], fade: 1 mm}
     moment_point: [-0.0585 mm, 0.3317 mm, 8.1903 mm]          # the joint centre
   - name: C2C3_right                # 24 + 8 vertices within 3 mm
     body1: C3
@@ -1095,7 +1095,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-21.2838 mm, -30.2039 mm, -0.3072 mm], max: [-1.1077 mm, -11.3640 mm, 16.5427 mm]}
+    region: {min: [-21.2838 mm, -30.2039 mm, -0.3072 mm], max: [-1.1077 mm, -11.3640 mm, 16.5427 mm], fade: 1 mm}
     moment_point: [-0.0585 mm, 0.3317 mm, 8.1903 mm]          # the joint centre
   - name: C1C2_left                # 88 + 101 vertices within 3 mm
     body1: C2
@@ -1106,7 +1106,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-9.0159 mm, 8.0990 mm, -2.2985 mm], max: [21.6511 mm, 28.9006 mm, 19.8988 mm]}
+    region: {min: [-9.0159 mm, 8.0990 mm, -2.2985 mm], max: [21.6511 mm, 28.9006 mm, 19.8988 mm], fade: 1 mm}
     moment_point: [7.8889 mm, -0.4881 mm, 7.7378 mm]          # the joint centre
   - name: C1C2_right                # 59 + 82 vertices within 3 mm
     body1: C2
@@ -1117,7 +1117,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-5.6388 mm, -29.6108 mm, -2.0185 mm], max: [21.5256 mm, -7.9010 mm, 19.6988 mm]}
+    region: {min: [-5.6388 mm, -29.6108 mm, -2.0185 mm], max: [21.5256 mm, -7.9010 mm, 19.6988 mm], fade: 1 mm}
     moment_point: [7.8889 mm, -0.4881 mm, 7.7378 mm]          # the joint centre
   - name: C1C2_dens                # 89 + 81 vertices within 3 mm
     body1: C2
@@ -1128,7 +1128,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [2.3214 mm, -7.9010 mm, 2.8415 mm], max: [23.4258 mm, 8.0990 mm, 26.4416 mm]}
+    region: {min: [2.3214 mm, -7.9010 mm, 2.8415 mm], max: [23.4258 mm, 8.0990 mm, 26.4416 mm], fade: 1 mm}
     moment_point: [7.8889 mm, -0.4881 mm, 7.7378 mm]          # the joint centre
   - name: C0C1_left                # 32 + 52 vertices within 3 mm
     body1: C1
@@ -1139,7 +1139,7 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-12.9183 mm, 10.1464 mm, 0.3982 mm], max: [4.4912 mm, 29.8982 mm, 16.7883 mm]}
+    region: {min: [-12.9183 mm, 10.1464 mm, 0.3982 mm], max: [4.4912 mm, 29.8982 mm, 16.7883 mm], fade: 1 mm}
     moment_point: [-2.9240 mm, 0.0936 mm, 7.7488 mm]          # the joint centre
   - name: C0C1_right                # 84 + 91 vertices within 3 mm
     body1: C1
@@ -1150,5 +1150,5 @@ contacts:
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
     thickness1: 0.4 mm                 # assumed (Yoganandan et al. 2003 measured it; values not at hand)
     thickness2: 0.4 mm
-    region: {min: [-13.7506 mm, -29.2771 mm, 0.5182 mm], max: [17.8292 mm, -6.3832 mm, 18.8982 mm]}
+    region: {min: [-13.7506 mm, -29.2771 mm, 0.5182 mm], max: [17.8292 mm, -6.3832 mm, 18.8982 mm], fade: 1 mm}
     moment_point: [-2.9240 mm, 0.0936 mm, 7.7488 mm]          # the joint centre

@@ -356,15 +356,20 @@ TEST(HeadNeckAnatomical, CalibratedUpperLevelsFollowTheirTargetsWithTheFacets) {
 
 // C4-C5 … C7-T1. At C4-C5 … C6-C7 the facets (and ligaments) alone carry more than Panjabi's
 // whole segment in extension: the bushing law sits at its slope floor and the segment stays
-// short of the target, by 1.23°, 0.26° and 0.66° (measured); C5-C6 is also too stiff at the
+// short of the target, by 1.24°, 0.25° and 0.41° (measured); C5-C6 is also too stiff at the
 // edge of its flexion neutral zone (0.81° at 0.34 N m). The bounds (the measured misses and
 // about 10 %) keep them from growing unnoticed; C7-T1 and the other sides are within 0.25°.
+// The unsettled load levels are counted as measured: since the facet regions fade (session 26,
+// region.fade), neither solver settles C5-C6 at its three largest extension moments (-3.3 to
+// -3.5 N m; one before) nor C6-C7 at four (-1.9 to -3.6 N m; one before; not the fade's
+// missing gradient force: with it, measured, 2 and 3); those rotations are not equilibria, and
+// SideError leaves out the target points next to them.
 // Three tests, each under a minute (measured: 24, 36 and 21 s in CI).
 TEST(HeadNeckAnatomical, CalibratedC4C5AndC5C6MissExtensionByTheirFacets) {
-  ExpectLevels("c4c6", {{"C4C5", 0.25, 1.35, 0}, {"C5C6", 0.9, 0.3, 1}});
+  ExpectLevels("c4c6", {{"C4C5", 0.25, 1.35, 0}, {"C5C6", 0.9, 0.3, 3}});
 }
 TEST(HeadNeckAnatomical, CalibratedC6C7MissesExtensionByItsFacets) {
-  ExpectLevels("c6c7", {{"C6C7", 0.25, 0.75, 1}});
+  ExpectLevels("c6c7", {{"C6C7", 0.25, 0.45, 4}});
 }
 TEST(HeadNeckAnatomical, CalibratedC7T1FollowsItsTargetWithTheFacets) {
   ExpectLevels("c7t1", {{"C7T1", 0.25, 0.25, 1}});

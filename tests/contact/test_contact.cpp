@@ -865,8 +865,8 @@ TEST(MeshContact, TemporalCoherenceWithARegionCountsWhatFullDetectionCounts) {
 }
 
 // A region's fade (ContactLaw::Region): w = 0 outside the box, on its faces and its corners,
-// e/fade at the distance e inside from the nearest face, 1 deeper; without a fade the box's
-// indicator. Hand values.
+// S(e/fade) = s²(3 − 2s) at the distance e inside from the nearest face, 1 deeper; without a
+// fade the box's indicator. Hand values.
 TEST(MeshContact, ARegionsFadeWeightsByTheDistanceFromTheBoxsFaces) {
   ContactLaw::Region box;
   box.active = true;
@@ -874,11 +874,12 @@ TEST(MeshContact, ARegionsFadeWeightsByTheDistanceFromTheBoxsFaces) {
   box.hi_A = Vec3(2e-3, 4e-3, 6e-3);
   box.fade = 0.5e-3;
   EXPECT_EQ(box.Weight(Vec3(1e-3, 2e-3, 3e-3)), 1.0);
-  EXPECT_EQ(box.Weight(Vec3(0.5e-3, 2e-3, 3e-3)), 1.0);               // a fade deep
-  EXPECT_NEAR(box.Weight(Vec3(1.9e-3, 2e-3, 3e-3)), 0.2, 1e-12);      // 0.1 mm inside a face
-  EXPECT_NEAR(box.Weight(Vec3(1e-3, 0.3e-3, 3e-3)), 0.6, 1e-12);      // the other side
-  EXPECT_NEAR(box.Weight(Vec3(1.8e-3, 0.1e-3, 5.9e-3)), 0.2, 1e-12);  // the nearest face counts
-  EXPECT_EQ(box.Weight(Vec3(2e-3, 2e-3, 3e-3)), 0.0);                 // on a face
+  EXPECT_EQ(box.Weight(Vec3(0.5e-3, 2e-3, 3e-3)), 1.0);                 // a fade deep
+  EXPECT_NEAR(box.Weight(Vec3(1.9e-3, 2e-3, 3e-3)), 0.104, 1e-12);      // 0.1 mm inside a face
+  EXPECT_NEAR(box.Weight(Vec3(1e-3, 0.3e-3, 3e-3)), 0.648, 1e-12);      // the other side
+  EXPECT_NEAR(box.Weight(Vec3(1.8e-3, 0.1e-3, 5.9e-3)), 0.104, 1e-12);  // the nearest face
+  EXPECT_NEAR(box.Weight(Vec3(1.75e-3, 2e-3, 3e-3)), 0.5, 1e-12);       // half way
+  EXPECT_EQ(box.Weight(Vec3(2e-3, 2e-3, 3e-3)), 0.0);                   // on a face
   EXPECT_EQ(box.Weight(Vec3(2.1e-3, 2e-3, 3e-3)), 0.0);
   box.fade = 0;
   EXPECT_EQ(box.Weight(Vec3(2e-3, 2e-3, 3e-3)), 1.0);  // a hard box holds its faces
@@ -928,26 +929,30 @@ struct HalfSpaceRegion {
 };
 }  // namespace
 
-// A faded edge is the mean of hard edges: for a half-space x ≤ x₀ each element's weight
-//   min(1, (x₀ − x)/f) = (1/f) ∫_{x₀−f}^{x₀} H(s − x) ds,
-// so the faded force is the average of the forces with a hard edge at s over [x₀ − f, x₀] —
-// here by the midpoint rule over 400 edges (each element's weight then within 1/800 of its
-// integral's). The fade reaches from 2 mm off the 6.3 mm patch's centre to 1 mm past it. A box
-// holding the whole patch deeper than its fade gives the force without a region bit for bit.
+// A faded edge is a mean of hard edges: for a half-space x ≤ x₀ each element's weight
+//   S(min(1, (x₀ − x)/f)) = ∫_{x₀−f}^{x₀} H(s − x) S'((x₀ − s)/f) ds/f,
+// so the faded force is the mean of the forces with a hard edge at s over [x₀ − f, x₀], weighted
+// by S' — here by the midpoint rule over 400 edges (each element's weight then within
+// max S'/800 = 1/533 of its integral's). The fade reaches from 2 mm off the 6.3 mm patch's
+// centre to 1 mm past it. A box holding the whole patch deeper than its fade gives the force
+// without a region bit for bit.
 TEST(MeshContact, AFadedRegionEdgeIsTheMeanOfHardEdgesAcrossTheFade) {
   const HalfSpaceRegion pair;
   const double x0 = 1e-3, f = 3e-3;
   const int n = 400;
   const Vec3 faded = pair.Force(x0, f);
   Vec3 mean = Vec3::Zero();
-  for (int k = 0; k < n; ++k) mean += pair.Force(x0 - f + (k + 0.5) * f / n, 0) / n;
+  for (int k = 0; k < n; ++k) {
+    const double u = (k + 0.5) / n;  // (x₀ − s)/f
+    mean += pair.Force(x0 - u * f, 0) * 6 * u * (1 - u) / n;
+  }
   const Vec3 lo = pair.Force(x0 - f, 0), hi = pair.Force(x0, 0);
   ASSERT_GT(hi.z(), 1.5 * lo.z());  // the fade holds a good part of the patch
   EXPECT_GT(faded.z(), lo.z());
   EXPECT_LT(faded.z(), hi.z());
-  EXPECT_LT((faded - mean).norm(), 1.25e-3 * faded.norm())
+  EXPECT_LT((faded - mean).norm(), 1.9e-3 * faded.norm())
       << faded.transpose() << " against " << mean.transpose();
-  Measured("faded edge against the mean of 400 hard edges (relative)",
+  Measured("faded edge against the S'-weighted mean of 400 hard edges (relative)",
            (faded - mean).norm() / faded.norm());
   const Vec3 none = pair.Force(0, 0, false);
   EXPECT_TRUE(pair.Force(0.1, 3e-3) == none);
@@ -957,9 +962,9 @@ TEST(MeshContact, AFadedRegionEdgeIsTheMeanOfHardEdgesAcrossTheFade) {
 // Sliding the sphere 2 mm along x across the edge in 4 µm steps. With a hard edge the force
 // jumps as the slab's grid columns (0.5 mm apart, aligned with the edge) cross it: 4 jumps in the
 // slide, each a column's whole force. With a 1 mm fade no step changes it by more than the
-// weights' slope gives, F_fade |Δx| / f (F_fade: the force of the elements in the fade, the hard
-// force with the edge at 0 less the one at −f), plus what the same step changes without a region
-// (the depths under the moving sphere).
+// weights' slope gives, max S' F_fade |Δx| / f = 1.5 F_fade |Δx| / f (F_fade: the force of the
+// elements in the fade, the hard force with the edge at 0 less the one at −f), plus what the same
+// step changes without a region (the depths under the moving sphere).
 TEST(MeshContact, AFadedRegionEdgeChangesTheForceContinuously) {
   const HalfSpaceRegion pair;
   const int n = 500;
@@ -986,12 +991,12 @@ TEST(MeshContact, AFadedRegionEdgeChangesTheForceContinuously) {
   }
   EXPECT_EQ(jumps, 4);
   EXPECT_LT(jump_faded, jump_hard / 10);
-  EXPECT_LE(jump_faded, in_fade * dx / f + jump_none);
+  EXPECT_LE(jump_faded, 1.5 * in_fade * dx / f + jump_none);
   Measured("largest change of the force in a 4 um step, hard edge [N]", jump_hard);
   Measured("largest change of the force in a 4 um step, 1 mm fade [N]", jump_faded);
   Measured("largest change of the force in a 4 um step, no region [N]", jump_none);
-  Measured("the fade's bound F_fade dx/f + the change without a region [N]",
-           in_fade * dx / f + jump_none);
+  Measured("the fade's bound 1.5 F_fade dx/f + the change without a region [N]",
+           1.5 * in_fade * dx / f + jump_none);
 }
 
 // A contact that appears elsewhere is not missed: a body of two balls, one resting in the
