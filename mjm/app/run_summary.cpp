@@ -62,6 +62,19 @@ void PrintRunSummary(const Model& model, const RunResult& res,
         "profile)\n",
         pc(p.contact_detection), pc(p.contact_forces), pc(p.tissues), pc(p.kinematics_dynamics),
         pc(p.integration), pc(p.output));
+    // what limits the adaptive steps: where the rejected steps' error was largest
+    long rejected = 0;
+    for (const auto& r : p.rejected_steps) rejected += r.second;
+    if (rejected > 0) {
+      std::string top;
+      for (size_t i = 0; i < p.rejected_steps.size() && i < 3; ++i)
+        top += (i ? ", " : "") + p.rejected_steps[i].first + " " +
+               std::to_string(
+                   static_cast<int>(std::lround(100.0 * p.rejected_steps[i].second / rejected))) +
+               " %";
+      std::printf("  rejected steps: %ld, the largest error in %s (summary.json: profile)\n",
+                  rejected, top.c_str());
+    }
   }
   for (const auto& w : res.warnings) std::printf("  warning: %s\n", w.c_str());
   const bool has_contacts =

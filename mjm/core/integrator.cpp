@@ -123,12 +123,14 @@ double StepDormandPrinceAdaptive(const Model& model, Data& data, double& h, doub
     if (h < s.dt_min) return -1.0;
     DormandPrinceStages(model, data, h);
     // RMS of the scaled error (Hairer, Nørsett & Wanner, II.4).
-    double sum = 0;
+    double sum = 0, worst = -1;
+    int worst_state = 0;
     const int n = model.num_states;
     for (int i = 0; i < n; ++i) {
       const double sc = s.atol + s.rtol * std::max(std::abs(data.x[i]), std::abs(data.xtmp[i]));
       const double r = data.xerr[i] / sc;
       sum += r * r;
+      if (r * r > worst) worst = r * r, worst_state = i;
     }
     const double err = n > 0 ? std::sqrt(sum / n) : 0.0;
     if (std::isfinite(err) && err <= 1.0) {
@@ -145,6 +147,7 @@ double StepDormandPrinceAdaptive(const Model& model, Data& data, double& h, doub
       return taken;
     }
     rejected = true;
+    if (!data.profile.rejected_by_state.empty()) ++data.profile.rejected_by_state[worst_state];
     h *= std::isfinite(err) ? std::clamp(0.9 * std::pow(err, -kExpo), 0.2, 1.0) : 0.2;
   }
 }

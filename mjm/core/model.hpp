@@ -180,6 +180,9 @@ struct StageProfile {
   // Contact pair evaluations, every one counted (timed or not), and those that ran a full
   // detection (the others reused the temporal coherence's lists).
   long contact_evaluations = 0, full_detections = 0;
+  // Rejected adaptive steps, each counted at the state with the largest scaled error (what
+  // limits the step there); sized at the start of a profiled run, empty otherwise.
+  std::vector<long> rejected_by_state;
 };
 
 // The elements' working memory (ForceElement::MakeScratch), one slot per element, null where

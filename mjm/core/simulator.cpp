@@ -179,11 +179,36 @@ class Checkpointer {
 
 // Where the run's wall time goes (StageTimes), timed outside the physics: the clock's own cost,
 // the sinks and checkpoints, and at the end the split that Evaluate's StageProfile gathered.
+
+// StageProfile::rejected_by_state summed by what owns each state (StageTimes::rejected_steps).
+std::vector<std::pair<std::string, long>> RejectedSteps(const Model& model,
+                                                        const std::vector<long>& by_state) {
+  std::vector<std::pair<std::string, long>> out;
+  if (by_state.empty()) return out;
+  auto add = [&](const std::string& what, int begin, int end) {
+    long n = 0;
+    for (int i = begin; i < end; ++i) n += by_state[i];
+    if (n > 0) out.push_back({what, n});
+  };
+  for (const Body& b : model.bodies)
+    if (b.state_offset >= 0)
+      add(b.name, b.state_offset, b.state_offset + FreeBodyState<Eigen::VectorXd>::kSize);
+  for (size_t e = 0; e < model.elements.size(); ++e) {
+    const int o = model.num_body_states + model.element_state_offset[e];
+    add(model.elements[e]->name(), o, o + model.elements[e]->NumStates());
+  }
+  add("energy balance", model.work_state, model.num_states);
+  std::stable_sort(out.begin(), out.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  return out;
+}
+
 class RunClock {
  public:
   RunClock(Data& data, int profile_every) : every_(profile_every) {
     data.profile = StageProfile{};
     data.profile.every = profile_every;
+    if (profile_every > 0) data.profile.rejected_by_state.assign(data.x.size(), 0);
     if (profile_every > 0) {  // the cost of one clock read, to take out of the intervals
       const auto c0 = std::chrono::steady_clock::now();
       auto c1 = c0;
@@ -197,10 +222,11 @@ class RunClock {
     f();
     output_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  void Finish(Data& data, StageTimes& st) const {
+  void Finish(const Model& model, Data& data, StageTimes& st) const {
     if (every_ <= 0) return;
     const StageProfile& p = data.profile;
     st = StageTimes{};
+    st.rejected_steps = RejectedSteps(model, p.rejected_by_state);
     st.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
     st.output = output_s_;
     st.evaluations = p.evaluations;
@@ -322,7 +348,7 @@ RunResult Simulate(const Model& model, Data& data, SampleSink& sink, const RunCo
   }
   if (!std::isfinite(res.dt_min_taken)) res.dt_min_taken = 0;
   res.events = data.events;
-  clock.Finish(data, res.profile);
+  clock.Finish(model, data, res.profile);
   if (res.status == "completed") {
     res.message = "reached t_end = " + FormatNumber(s.t_end) + " s in " +
                   std::to_string(res.steps) + " steps";

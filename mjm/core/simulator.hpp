@@ -39,6 +39,10 @@ struct StageTimes {
   double output = 0;               // samples to the sinks, checkpoints
   long evaluations = 0, timed_evaluations = 0;
   long contact_evaluations = 0, full_detections = 0;  // pair evaluations, and full ones of them
+  // Rejected adaptive steps by what had the largest scaled error in them, most first: a free
+  // body's name (any of its 13 states), an element's name (its internal states), or "energy
+  // balance" (the work and dissipation integrals). Counted since the run (or its resume) began.
+  std::vector<std::pair<std::string, long>> rejected_steps;
 };
 
 struct RunResult {

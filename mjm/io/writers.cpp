@@ -279,6 +279,15 @@ void WriteFileAtomic(const std::string& path, const std::string& text) {
   std::filesystem::rename(tmp, path);
 }
 
+namespace {
+// StageTimes::rejected_steps as [{"what", "rejected"}], most first.
+nlohmann::json RejectedStepsJson(const StageTimes& p) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& [what, n] : p.rejected_steps) a.push_back({{"what", what}, {"rejected", n}});
+  return a;
+}
+}  // namespace
+
 nlohmann::json ToJson(const RunResult& r) {
   nlohmann::json j;
   j["status"] = r.status;
@@ -306,6 +315,7 @@ nlohmann::json ToJson(const RunResult& r) {
                     {"timed_evaluations", p.timed_evaluations},
                     {"contact_pair_evaluations", p.contact_evaluations},
                     {"contact_full_detections", p.full_detections},
+                    {"rejected_steps", RejectedStepsJson(p)},
                     {"note",
                      "wall time by stage; the parts of an evaluation are measured on the timed "
                      "evaluations and scaled to all of them"}};

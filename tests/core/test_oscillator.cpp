@@ -95,3 +95,43 @@ TEST(DampedOscillatorSignal, FrequencyAndDampingRatioFromTheSignal) {
   // peaks sampled at 1 ms: the sampled maximum is within (ω_d·0.5 ms)²/2 ≈ 1e-5 of the true one
   EXPECT_NEAR(zeta_measured, zeta, 2e-4);
 }
+
+// A profiled run counts each rejected adaptive step at the state with the largest scaled
+// error, summed by what owns it (RunResult::profile.rejected_steps): of two undamped
+// oscillators, ω = 1000 and 10 rad/s, started with a step of 1 ms (ω h = 1 for the fast one),
+// every rejection is the fast body's — dopri5's error estimate scales as (ω h)⁵, 10¹⁰ times
+// smaller for the slow one at any step — and without profiling nothing is counted.
+TEST(AdaptiveSteps, RejectionsAreCountedWhereTheErrorIsLargest) {
+  Model m;
+  m.bodies.push_back(FixedBody("ground"));
+  m.bodies.push_back(FreeBody("fast", 1.0, Vec3(1, 1, 1), Vec3(kL0 + kX0, 0, 0)));
+  m.bodies.push_back(FreeBody("slow", 1.0, Vec3(1, 1, 1), Vec3(0, kL0 + kX0, 0)));
+  m.elements.push_back(std::make_unique<SpringDashpot>("fast_spring", m, 0, Vec3::Zero(), 1,
+                                                       Vec3::Zero(), 1e6, 0.0, kL0));
+  m.elements.push_back(std::make_unique<SpringDashpot>("slow_spring", m, 0, Vec3::Zero(), 2,
+                                                       Vec3::Zero(), kK, 0.0, kL0));
+  m.settings.integrator = IntegratorKind::kDormandPrince;
+  m.settings.dt = 1e-3;
+  m.settings.t_end = 0.05;
+  m.settings.output_dt = 1e-2;
+  m.settings.rtol = 1e-8;
+  m.settings.atol = 1e-10;
+  m.Finalize();
+  for (const int every : {1, 0}) {
+    Data d(m);
+    Recorder rec([](const Model&, const Data&) { return std::vector<double>{}; });
+    RunControl control;
+    control.profile_every = every;
+    const RunResult r = Simulate(m, d, rec, control);
+    ASSERT_EQ(r.status, "completed") << r.message;
+    if (every == 0) {
+      EXPECT_TRUE(r.profile.rejected_steps.empty());
+      continue;
+    }
+    ASSERT_EQ(r.profile.rejected_steps.size(), 1u);
+    EXPECT_EQ(r.profile.rejected_steps[0].first, "fast");
+    EXPECT_GT(r.profile.rejected_steps[0].second, 0);
+    std::printf("[measured] rejected steps, all the fast body's: %ld of %ld steps\n",
+                r.profile.rejected_steps[0].second, r.steps);
+  }
+}
