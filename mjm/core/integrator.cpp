@@ -147,7 +147,8 @@ double StepDormandPrinceAdaptive(const Model& model, Data& data, double& h, doub
       return taken;
     }
     rejected = true;
-    if (!data.profile.rejected_by_state.empty()) ++data.profile.rejected_by_state[worst_state];
+    if (std::isfinite(err) && !data.profile.rejected_by_state.empty())
+      ++data.profile.rejected_by_state[worst_state];
     h *= std::isfinite(err) ? std::clamp(0.9 * std::pow(err, -kExpo), 0.2, 1.0) : 0.2;
   }
 }

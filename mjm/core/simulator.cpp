@@ -177,9 +177,6 @@ class Checkpointer {
   long next_;
 };
 
-// Where the run's wall time goes (StageTimes), timed outside the physics: the clock's own cost,
-// the sinks and checkpoints, and at the end the split that Evaluate's StageProfile gathered.
-
 // StageProfile::rejected_by_state summed by what owns each state (StageTimes::rejected_steps).
 std::vector<std::pair<std::string, long>> RejectedSteps(const Model& model,
                                                         const std::vector<long>& by_state) {
@@ -203,11 +200,14 @@ std::vector<std::pair<std::string, long>> RejectedSteps(const Model& model,
   return out;
 }
 
+// Where the run's wall time goes (StageTimes), timed outside the physics: the clock's own cost,
+// the sinks and checkpoints, and at the end the split that Evaluate's StageProfile gathered.
 class RunClock {
  public:
   RunClock(Data& data, int profile_every) : every_(profile_every) {
     data.profile = StageProfile{};
     data.profile.every = profile_every;
+    // sized here, before the steps (a step does not allocate)
     if (profile_every > 0) data.profile.rejected_by_state.assign(data.x.size(), 0);
     if (profile_every > 0) {  // the cost of one clock read, to take out of the intervals
       const auto c0 = std::chrono::steady_clock::now();
