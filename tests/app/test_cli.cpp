@@ -619,6 +619,16 @@ TEST(Cli, SummaryProfilesTheRunByStage) {
       const double total = p["total"].get<double>();
       EXPECT_GT(total, 0);
       EXPECT_GT(p["evaluations"].get<long>(), 0);
+      // the rejected adaptive steps by where their error was largest: the ball, the only free
+      // body of the contact case (dopri5); none with the pendulum's fixed rk4 steps
+      ASSERT_TRUE(p["rejected_steps"].is_array()) << kase;
+      if (contact) {
+        ASSERT_EQ(p["rejected_steps"].size(), 1u) << p["rejected_steps"].dump();
+        EXPECT_EQ(p["rejected_steps"][0]["what"], "ball");
+        EXPECT_GT(p["rejected_steps"][0]["rejected"].get<long>(), 0);
+      } else {
+        EXPECT_TRUE(p["rejected_steps"].empty());
+      }
       if (!contact) {
         EXPECT_EQ(p["contact_detection"].get<double>(), 0);
         EXPECT_EQ(p["contact_forces"].get<double>(), 0);
