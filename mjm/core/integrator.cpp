@@ -123,14 +123,15 @@ double StepDormandPrinceAdaptive(const Model& model, Data& data, double& h, doub
     if (h < s.dt_min) return -1.0;
     DormandPrinceStages(model, data, h);
     // RMS of the scaled error (Hairer, Nørsett & Wanner, II.4).
-    double sum = 0, worst = -1;
-    int worst_state = 0;
+    double sum = 0;
     const int n = model.num_states;
+    auto scaled = [&](int i) {
+      return data.xerr[i] /
+             (s.atol + s.rtol * std::max(std::abs(data.x[i]), std::abs(data.xtmp[i])));
+    };
     for (int i = 0; i < n; ++i) {
-      const double sc = s.atol + s.rtol * std::max(std::abs(data.x[i]), std::abs(data.xtmp[i]));
-      const double r = data.xerr[i] / sc;
+      const double r = scaled(i);
       sum += r * r;
-      if (r * r > worst) worst = r * r, worst_state = i;
     }
     const double err = n > 0 ? std::sqrt(sum / n) : 0.0;
     if (std::isfinite(err) && err <= 1.0) {
@@ -147,8 +148,13 @@ double StepDormandPrinceAdaptive(const Model& model, Data& data, double& h, doub
       return taken;
     }
     rejected = true;
-    if (std::isfinite(err) && !data.profile.rejected_by_state.empty())
-      ++data.profile.rejected_by_state[worst_state];
+    if (std::isfinite(err) && !data.profile.rejected_by_state.empty()) {
+      // profiled runs only, and on rejection only: the state with the largest scaled error
+      int worst = 0;
+      for (int i = 1; i < n; ++i)
+        if (std::abs(scaled(i)) > std::abs(scaled(worst))) worst = i;
+      ++data.profile.rejected_by_state[worst];
+    }
     h *= std::isfinite(err) ? std::clamp(0.9 * std::pow(err, -kExpo), 0.2, 1.0) : 0.2;
   }
 }
