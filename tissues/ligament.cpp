@@ -1,19 +1,22 @@
 #include "tissues/ligament.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace mjm {
 
 Ligament::Ligament(std::string name, TissuePath path, ForceLawPtr law, LawVariable variable,
-                   double slack_length, double damping, std::optional<double> fail_deflection)
+                   double slack_length, double damping, std::optional<double> fail_deflection,
+                   PastFailure past_failure)
     : ForceElement(std::move(name)),
       path_(std::move(path)),
       law_(std::move(law)),
       var_(variable),
       L0_(slack_length),
       c_(damping),
-      fail_(fail_deflection) {
+      fail_(fail_deflection),
+      past_failure_(past_failure) {
   if (!(slack_length > 0) || !std::isfinite(slack_length))
     throw std::invalid_argument("slack length must be positive");
   if (!(damping >= 0) || !std::isfinite(damping))
@@ -36,7 +39,8 @@ ElementEnergy Ligament::Apply(const Model& model, Data& data, const double*, dou
   const TissuePath::Kinematics pk = path_.Evaluate(data);
   const double L = pk.length, Ldot = pk.rate;
   const double x = Variable(L);
-  const bool failed = fail_ && data.Discrete(model, *this)[0] != 0;
+  const bool failed =
+      fail_ && past_failure_ == PastFailure::kReleases && data.Discrete(model, *this)[0] != 0;
   double f_el = 0, T = 0, V = 0;
   if (x > 0 && !failed) {
     f_el = law_->Force(x);
@@ -65,9 +69,15 @@ void Ligament::PostStep(const Model&, Data& data, double* discrete,
   const double d = path_.Evaluate(data).length - L0_;
   if (d > *fail_) {
     discrete[0] = 1;
+    char past[96];
+    std::snprintf(past, sizeof past, "deflection %.3f mm exceeded d_fail %.3f mm", d * 1e3,
+                  *fail_ * 1e3);
     events.push_back({data.t, name(),
-                      "failed: deflection " + std::to_string(d * 1e3) + " mm exceeded d_fail " +
-                          std::to_string(*fail_ * 1e3) + " mm"});
+                      past_failure_ == PastFailure::kReleases
+                          ? std::string("failed: ") + past
+                          : std::string("past failure: ") + past +
+                                "; the force held at the law's maximum (failure: false), where "
+                                "the measured ligament failed"});
   }
 }
 

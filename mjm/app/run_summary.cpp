@@ -77,6 +77,12 @@ void PrintRunSummary(const Model& model, const RunResult& res,
     }
   }
   for (const auto& w : res.warnings) std::printf("  warning: %s\n", w.c_str());
+  // events (a ligament failed or passed its failure deflection): the first few, in time order
+  for (size_t i = 0; i < res.events.size() && i < 5; ++i)
+    std::printf("  event at %.4g s: %s %s\n", res.events[i].t, res.events[i].element.c_str(),
+                res.events[i].what.c_str());
+  if (res.events.size() > 5)
+    std::printf("  … and %zu more events (summary.json: events)\n", res.events.size() - 5);
   const bool has_contacts =
       std::any_of(model.elements.begin(), model.elements.end(),
                   [](const auto& e) { return e->kind() == ElementKind::kContact; });

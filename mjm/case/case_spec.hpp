@@ -133,7 +133,9 @@ struct ForceLawSpec {
 struct LawSpec {
   ForceLawSpec law;
   LawVariable variable = LawVariable::kDeflection;
-  std::optional<double> fail_deflection;  // [m] (Mattucci with failure: true)
+  std::optional<double> fail_deflection;  // [m] Mattucci's d_fail
+  // failure: false: past d_fail the force holds (the event is still reported)
+  PastFailure past_failure = PastFailure::kReleases;
 };
 
 // One tissue element: what every type has, and its type's own spec (tissue_types.hpp: a

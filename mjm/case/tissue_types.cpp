@@ -272,8 +272,10 @@ LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p,
         r.Required(n, "ligament", p), p, k + "ligament", {"ALL", "PLL", "LF", "CL", "ISL"}));
     ls.law.kind = K::kMattucci;
     ls.law.mattucci = mp;
-    if (n["failure"] && r.Bool(n["failure"], p, k + "failure"))
-      ls.fail_deflection = mp.d_fail * 1e-3;
+    // failure: false keeps d_fail to report the crossing; the force holds past it
+    ls.fail_deflection = mp.d_fail * 1e-3;
+    if (!(n["failure"] && r.Bool(n["failure"], p, k + "failure")))
+      ls.past_failure = PastFailure::kHolds;
   }
   ls.variable = strain ? LawVariable::kStrain : LawVariable::kDeflection;
   return ls;
@@ -520,7 +522,7 @@ std::unique_ptr<ForceElement> BuildLigament(const TissueBuild& b) {
     L0 = L_ref;  // taut but unloaded at the initial pose
   }
   return std::make_unique<Ligament>(b.tissue.name, std::move(path), law, s.law.variable, L0,
-                                    s.damping, s.law.fail_deflection);
+                                    s.damping, s.law.fail_deflection, s.law.past_failure);
 }
 
 // ---- nonlinear_bushing: f_i = law_i(u_i) + (k_c u)_i + (c u̇)_i ----

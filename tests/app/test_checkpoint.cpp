@@ -36,7 +36,7 @@ fs::path Scratch(const std::string& name) {
 
 // A block pulled away from the ground by a ramp force through a Mattucci ALL ligament that
 // fails part-way (a discrete state and an event), with a damped spring behind it.
-std::string FailureCase(const std::string& integrator) {
+std::string FailureCase(const std::string& integrator, const std::string& failure = "true") {
   return R"(mjm: 1
 name: ligament_failure
 settings: {t_end: 0.3 s, integrator: )" +
@@ -49,7 +49,8 @@ tissues:
   - name: all
     type: ligament
     path: [{body: ground, point: [0, 0, 0]}, {body: block, point: [0, 0, 0]}]
-    law: {type: mattucci, ligament: ALL, failure: true}
+    law: {type: mattucci, ligament: ALL, failure: )" +
+         failure + R"(}
     reference_strain: 0
   - {name: spring, type: spring_dashpot, body1: ground, point1: [0, 0, 0], body2: block,
      point2: [0, 0, 0], stiffness: 5 N/mm, damping: 4 N*s/m}
@@ -100,6 +101,32 @@ TEST(Checkpoint, ResumedRunIsBitIdenticalForEveryIntegrator) {
       ASSERT_EQ(rest.checkpoints.size(), full.checkpoints.size() - c - 1);
     }
   }
+}
+
+TEST(Checkpoint, AMattucciLigamentWithoutFailureHoldsItsForceAndReportsTheCrossing) {
+  // The same case with failure: false: the event still names the crossing of d_fail (4.12 mm)
+  // at the same time as with failure (the motion is the same up to it), and the ligament still
+  // carries its law's maximum at the end — the run is not read as intact tissue, and the model
+  // does not lose the ligament.
+  const fs::path with = Scratch("fails.yaml"), without = Scratch("holds.yaml");
+  std::ofstream(with) << FailureCase("rk4");
+  std::ofstream(without) << FailureCase("rk4", "false");
+  const test::RecordedRun a =
+      test::SimulateRecorded(Compile(ParseCaseFile(with.string())), 0.05, nullptr);
+  const Model holds = Compile(ParseCaseFile(without.string()));
+  const test::RecordedRun b = test::SimulateRecorded(holds, 0.05, nullptr);
+  ASSERT_EQ(a.result.events.size(), 1u);
+  ASSERT_EQ(b.result.events.size(), 1u);
+  EXPECT_EQ(b.result.events[0].element, "all");
+  EXPECT_EQ(b.result.events[0].what.rfind("past failure: ", 0), 0u) << b.result.events[0].what;
+  EXPECT_EQ(b.result.events[0].t, a.result.events[0].t);
+  // the block ends beyond d_fail, pulled by 600 N: the ligament (element 0: deflection,
+  // force = out[3], out[4]) holds the curve's maximum, as without failure it never would drop
+  const MattucciParams all = MattucciCervical("ALL");
+  const ForceLawPtr law = MakeMattucciLaw(all);
+  ASSERT_GT(b.out.back()[3], all.d_fail * 1e-3);
+  EXPECT_NEAR(b.out.back()[4], law->Force(all.d_fail * 1e-3), 1e-6);
+  EXPECT_EQ(a.out.back()[4], 0.0);
 }
 
 // `mjm run` as a child process; returns its pid.

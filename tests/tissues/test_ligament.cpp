@@ -15,13 +15,15 @@ namespace {
 
 // Ground–bob ligament along x; the bob starts at x0 with velocity v0.
 Model LigamentModel(double x0, double v0, ForceLawPtr law, LawVariable var, double L0, double c,
-                    std::optional<double> fail = std::nullopt) {
+                    std::optional<double> fail = std::nullopt,
+                    PastFailure past = PastFailure::kReleases) {
   Model m;
   m.bodies.push_back(FixedBody("ground"));
   m.bodies.push_back(FreeBody("bob", 0.2, Vec3(1e-4, 1e-4, 1e-4), Vec3(x0, 0, 0)));
   m.bodies[1].v_WBo0 = Vec3(v0, 0, 0);
   TissuePath path(m, {{0, Vec3::Zero()}, {1, Vec3::Zero()}}, {});
-  m.elements.push_back(std::make_unique<Ligament>("lig", std::move(path), law, var, L0, c, fail));
+  m.elements.push_back(
+      std::make_unique<Ligament>("lig", std::move(path), law, var, L0, c, fail, past));
   m.Finalize();
   return m;
 }
@@ -97,6 +99,47 @@ TEST(Ligament, FailsPastTheFailureDeflectionAndReportsIt) {
   EXPECT_GT(r.events[0].t, t_cross - 1e-5 - 1e-9);
   EXPECT_EQ(last_force, 0.0);
   EXPECT_EQ(rec.rows.back()[1], 1.0);
+}
+
+TEST(Ligament, HoldingPastTheFailureDeflectionKeepsItsForceAndReportsTheCrossing) {
+  // The same pull with failure: false (PastFailure::kHolds): the ligament keeps the law's
+  // force past d_fail = 4.12 mm — Mattucci's curve held at its maximum, F(d_fail) — and the
+  // crossing is reported once, at the time the deflection first exceeds d_fail.
+  auto law = MakeMattucciLaw(MattucciCervical("ALL"));
+  Model m = LigamentModel(0.013, 2.0, law, LawVariable::kDeflection, 0.010, 0.0, 4.12e-3,
+                          PastFailure::kHolds);
+  m.settings.integrator = IntegratorKind::kRk4;
+  m.settings.dt = 1e-6;
+  m.settings.t_end = 3e-3;
+  m.settings.output_dt = 1e-5;
+  Data d(m);
+  Recorder rec([&](const Model&, const Data& data) {
+    return std::vector<double>{data.element_out[3], data.element_out[4], data.element_out[8]};
+  });
+  const RunResult r = Simulate(m, d, rec, {});
+  ASSERT_EQ(r.events.size(), 1u);
+  EXPECT_EQ(r.events[0].element, "lig");
+  EXPECT_EQ(r.events[0].what.rfind("past failure: ", 0), 0u) << r.events[0].what;
+  double t_cross = -1;
+  size_t i_cross = 0;
+  for (size_t i = 0; i < rec.t.size(); ++i)
+    if (rec.rows[i][0] > 4.12e-3) {
+      t_cross = rec.t[i], i_cross = i;
+      break;
+    }
+  ASSERT_GT(t_cross, 0);
+  EXPECT_LE(r.events[0].t, t_cross + 1e-9);
+  EXPECT_GT(r.events[0].t, t_cross - 1e-5 - 1e-9);
+  // past the crossing the force is the law's, never released, and the channel stays 0
+  bool beyond = false;
+  for (size_t i = i_cross; i < rec.t.size(); ++i) {
+    if (rec.rows[i][0] <= 4.12e-3) continue;
+    beyond = true;
+    EXPECT_NEAR(rec.rows[i][1], law->Force(rec.rows[i][0]), 1e-9);
+    EXPECT_GT(rec.rows[i][1], 0.5 * law->Force(4.12e-3));
+    EXPECT_EQ(rec.rows[i][2], 0.0);
+  }
+  EXPECT_TRUE(beyond);
 }
 
 TEST(Ligament, ElasticCycleReturnsItsEnergy) {
