@@ -71,7 +71,8 @@ int main(int argc, char** argv) {
   cmd_diag->add_option("--measured", diag.measured, "Measured channels (YAML mapping)")->required();
   cmd_diag->add_option("--effects", diag.effects,
                        "Only these candidates (comma list of ids or families, e.g. "
-                       "damping,mass:head)");
+                       "damping,mass:head; A+B one candidate with shared values at several "
+                       "targets, e.g. limit:C6C7+C7T1.ry)");
   cmd_diag->add_option("-o,--out", diag.out_dir, "Output folder (default CASE.diagnose/)");
   cmd_diag->add_option("--threads", diag.threads, "Worker threads (default: all cores)");
   cmd_diag->add_option("--max-effects", diag.max_effects, "Effects added at most")

@@ -695,6 +695,69 @@ Effect Combine(const std::vector<const Effect*>& added, const Effect& candidate)
 
 }  // namespace
 
+Effect GroupedEffect(const std::string& id, const std::vector<Effect>& candidates) {
+  const size_t colon = id.find(':');
+  if (colon == std::string::npos || id.find('+') < colon)
+    throw std::invalid_argument("'" + id + "': a group is FAMILY:A+B.SUFFIX");
+  std::vector<std::string> targets;
+  std::string cur;
+  for (char c : id.substr(colon + 1) + "+") {
+    if (c != '+') {
+      cur += c;
+      continue;
+    }
+    if (cur.empty()) throw std::invalid_argument("'" + id + "': an empty target");
+    targets.push_back(cur);
+    cur.clear();
+  }
+  const size_t dot = targets.back().rfind('.');
+  const std::string suffix = dot == std::string::npos ? "" : targets.back().substr(dot);
+  std::vector<const Effect*> members;
+  for (std::string t : targets) {
+    if (t.find('.') == std::string::npos) t += suffix;
+    const std::string member = id.substr(0, colon + 1) + t;
+    const Effect* m = nullptr;
+    for (const Effect& e : candidates)
+      if (e.id == member) m = &e;
+    if (!m) throw std::invalid_argument("'" + id + "': '" + member + "' is not a candidate here");
+    if (!members.empty()) {
+      const auto& p0 = members[0]->parameters;
+      bool same = m->parameters.size() == p0.size();
+      for (size_t k = 0; same && k < p0.size(); ++k)
+        same = m->parameters[k].name == p0[k].name && m->parameters[k].lo == p0[k].lo &&
+               m->parameters[k].hi == p0[k].hi;
+      if (!same)
+        throw std::invalid_argument("'" + id + "': '" + member + "' and '" + members[0]->id +
+                                    "' do not have the same parameters");
+    }
+    members.push_back(m);
+  }
+  Effect g;
+  g.id = id;
+  g.family = members[0]->family;
+  std::string names;
+  for (size_t i = 0; i < targets.size(); ++i)
+    names += (i ? i + 1 == targets.size() ? " and " : ", " : "") + targets[i];
+  g.meaning = "the same effect, one set of values, at " + names + ": " + members[0]->meaning;
+  g.parameters = members[0]->parameters;
+  // copies: the group outlives the candidate list it was made from
+  std::vector<Effect> ms;
+  for (const Effect* m : members) ms.push_back(*m);
+  g.structure = [ms](YAML::Node root) {
+    for (const Effect& m : ms)
+      if (m.structure)
+        if (std::string err = m.structure(root); !err.empty()) return err;
+    return std::string();
+  };
+  g.values = [ms](const std::vector<double>& theta) {
+    std::vector<studies::ValueEdit> all;
+    for (const Effect& m : ms)
+      for (studies::ValueEdit& v : m.values(theta)) all.push_back(std::move(v));
+    return all;
+  };
+  return g;
+}
+
 std::string Apply(const Effect& e, YAML::Node root, const std::vector<double>& theta) {
   if (e.structure)
     if (std::string err = e.structure(root); !err.empty()) return err;
@@ -1392,6 +1455,14 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
           kept.push_back(e);
           break;
         }
+    for (const std::string& o : opt.only)
+      if (o.find('+') != std::string::npos) {
+        try {
+          kept.push_back(GroupedEffect(o, candidates));
+        } catch (const std::invalid_argument& e) {
+          throw std::runtime_error(case_label + ": --effects " + e.what());
+        }
+      }
     candidates = kept;
   }
   nlohmann::json j;

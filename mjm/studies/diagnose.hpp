@@ -116,10 +116,20 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::string& base_d
                                const std::vector<Effect>& user,
                                const JointRate& joint_rate = nullptr);
 
+// One candidate acting on several targets with shared parameters, asked for by an id
+// "FAMILY:A+B+C.SUFFIX" (e.g. "limit:C5C6+C6C7+C7T1.ry": one limit and one sharpness at the
+// three joints): the members are FAMILY:A.SUFFIX, … (a target written with its own suffix keeps
+// it), each a candidate of the case with the same parameters; the group adds every member's
+// structure and sets every member's values from the one theta. Throws std::invalid_argument
+// naming a missing member or parameters that differ.
+Effect GroupedEffect(const std::string& id, const std::vector<Effect>& candidates);
+
 struct Options {
   int threads = 1;
   int max_effects = 3;
-  std::vector<std::string> only;  // restrict candidates to these ids or families' prefixes
+  // restrict candidates to these ids or families' prefixes; an id with '+' asks for a group
+  // (GroupedEffect)
+  std::vector<std::string> only;
   // One line at a time as the diagnosis goes (the baseline, each candidate's fit as it ends,
   // each iteration's choice), called from the worker threads one at a time; empty: silent.
   std::function<void(const std::string&)> progress;

@@ -517,6 +517,73 @@ loads:)");
   EXPECT_NE(Slurp(dir / "out" / "inner_angle.svg").find("outer.rz [deg]"), std::string::npos);
 }
 
+// Both hinges of the two bars meet the same passive limit (±15°, 1 N·m there, rate 20/rad),
+// twisted in 3 s; measured: both bars' angles. Offered each hinge's limit and the group
+// "limit:hinge1+hinge2.rz" (one limit and rate at both), the group is named: a limit at one
+// hinge leaves the other's over-rotation, and the group has no more parameters than either.
+TEST(Diagnose, AGroupedCandidateSharesItsParametersAcrossJointsAndIsNamedWhenAllMeetIt) {
+  const std::string base = R"(mjm: 1
+name: two_bars
+settings: {t_end: 3 s, integrator: dopri5, dt: 0.1 ms, rtol: 1e-8, atol: 1e-10}
+output: {dt: 10 ms}
+bodies:
+  - {name: ground, type: fixed}
+  - {name: inner, mass: 1 kg, inertia: [3e-3, 3e-3, 5e-3]}
+  - {name: outer, mass: 1 kg, inertia: [3e-3, 3e-3, 5e-3]}
+tissues:
+  - name: hinge1
+    type: bushing
+    body1: ground
+    body2: inner
+    stiffness: ["1e5 N/m", "1e5 N/m", "1e5 N/m", "100 N*m/rad", "100 N*m/rad", "2 N*m/rad"]
+    damping: ["10 N*s/m", "10 N*s/m", "10 N*s/m", "0.05 N*m*s/rad", "0.05 N*m*s/rad", "0.02 N*m*s/rad"]
+  - name: hinge2
+    type: bushing
+    body1: inner
+    body2: outer
+    stiffness: ["1e5 N/m", "1e5 N/m", "1e5 N/m", "100 N*m/rad", "100 N*m/rad", "2 N*m/rad"]
+    damping: ["10 N*s/m", "10 N*s/m", "10 N*s/m", "0.05 N*m*s/rad", "0.05 N*m*s/rad", "0.02 N*m*s/rad"]
+loads:
+  - {name: twist, type: torque, body: outer, direction: [0, 0, 1],
+     magnitude: {type: smooth_step, start: 0 s, end: 3 s, to: 1.5 N*m}}
+)";
+  const std::string stops =
+      R"(  - {name: stop1, type: joint_limit, body1: ground, body2: inner, axis: [0, 0, 1],
+     lower: -15 deg, upper: 15 deg, k_lower: 1 N*m, rate_lower: 20, k_upper: 1 N*m,
+     rate_upper: 20}
+  - {name: stop2, type: joint_limit, body1: inner, body2: outer, axis: [0, 0, 1],
+     lower: -15 deg, upper: 15 deg, k_lower: 1 N*m, rate_lower: 20, k_upper: 1 N*m,
+     rate_upper: 20}
+loads:)";
+  const fs::path dir = Dir("grouped");
+  MakeMeasured(dir, Replace(base, "loads:", stops),
+               {{"inner_angle", "inner.rz", 0.3}, {"outer_angle", "outer.rz", 0.3}}, true, 5);
+  const auto j = Diagnose(dir, base, "--effects limit,limit:hinge1+hinge2.rz");
+  std::set<std::string> offered;
+  for (const auto& c : j["candidates"]) offered.insert(c["id"].get<std::string>());
+  EXPECT_EQ(offered, (std::set<std::string>{"limit:hinge1.rz", "limit:hinge2.rz",
+                                            "limit:hinge1+hinge2.rz"}));
+  ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["added"][0]["id"], "limit:hinge1+hinge2.rz");
+  EXPECT_NEAR(Param(j["added"][0], "limit"), 15 * M_PI / 180, 1 * M_PI / 180);  // 1°
+  EXPECT_NEAR(Param(j["added"][0], "log10_rate"), std::log10(20.0), 0.1);
+  ExpectGapClosed(j);
+  // the diagnosed case has both stops, with the one fitted limit
+  const std::string diagnosed = Slurp(dir / "base.diagnosed.yaml");
+  EXPECT_NE(diagnosed.find("limit_hinge1_rz"), std::string::npos);
+  EXPECT_NE(diagnosed.find("limit_hinge2_rz"), std::string::npos);
+  // a member the case does not have: one line, no diagnosis
+  std::ofstream(dir / "base.yaml") << base;
+  const int code = Mjm("diagnose " + (dir / "base.yaml").string() + " --measured " +
+                           (dir / "measured.yaml").string() + " -o " + (dir / "bad").string() +
+                           " --effects limit:hinge1+hinge3.rz",
+                       dir / "bad.log");
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(Slurp(dir / "bad.log").find("'limit:hinge3.rz' is not a candidate here"),
+            std::string::npos)
+      << Slurp(dir / "bad.log");
+}
+
 TEST(Diagnose, TheBaselinesOwnParametersAreRefittedWithTheCandidates) {
   // truth: the example pendulum; baseline: without damping AND with its spring 4 % too stiff.
   // With the spring's stiffness declared free (`refit:`), the damping is still the one effect
