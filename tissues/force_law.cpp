@@ -108,7 +108,8 @@ struct Cubic {
 
 class Tabulated final : public ForceLaw {
  public:
-  Tabulated(std::vector<double> x, std::vector<double> f, std::string label)
+  Tabulated(std::vector<double> x, std::vector<double> f, std::string label, double slope_below,
+            double slope_above)
       : x_(std::move(x)), label_(std::move(label)) {
     const size_t n = x_.size();
     if (n < 2 || f.size() != n)
@@ -149,8 +150,10 @@ class Tabulated final : public ForceLaw {
     }
     f_first_ = f.front();
     f_last_ = f.back();
-    m_first_ = m.front();
-    m_last_ = m.back();
+    if (std::isinf(slope_below) || std::isinf(slope_above))
+      throw std::invalid_argument("tabulated law: an extrapolation slope must be finite");
+    m_first_ = std::isnan(slope_below) ? m.front() : slope_below;
+    m_last_ = std::isnan(slope_above) ? m.back() : slope_above;
     cum_.assign(n, 0.0);  // ∫_{x_0}^{x_i}
     for (size_t i = 0; i + 1 < n; ++i) cum_[i + 1] = cum_[i] + pieces_[i].I(x_[i + 1] - x_[i]);
     V0_ = Integral(0.0);
@@ -292,8 +295,10 @@ ForceLawPtr MakeBlankevoortLaw(double k, double eps_l) {
 ForceLawPtr MakePolynomialLaw(std::vector<double> c) {
   return std::make_shared<Polynomial>(std::move(c));
 }
-ForceLawPtr MakeTabulatedLaw(std::vector<double> x, std::vector<double> f, std::string label) {
-  return std::make_shared<Tabulated>(std::move(x), std::move(f), std::move(label));
+ForceLawPtr MakeTabulatedLaw(std::vector<double> x, std::vector<double> f, std::string label,
+                             double slope_below, double slope_above) {
+  return std::make_shared<Tabulated>(std::move(x), std::move(f), std::move(label), slope_below,
+                                     slope_above);
 }
 ForceLawPtr MakeMattucciLaw(const MattucciParams& p) {
   return std::make_shared<Mattucci>(p);

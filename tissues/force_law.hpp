@@ -3,6 +3,8 @@
 // tension-only ligaments satisfy f(x ≤ 0) = 0; bushing laws are two-sided.
 #pragma once
 
+#include <limits>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,8 +34,13 @@ ForceLawPtr MakePolynomialLaw(std::vector<double> coefficients);
 
 // Tabulated f(x) through (x_i, f_i), strictly increasing x, monotone piecewise-cubic Hermite
 // interpolation (Fritsch & Carlson 1980): the curve is monotone wherever the data are.
-// Extrapolation: linear with the end slopes beyond both ends. Throws std::invalid_argument.
-ForceLawPtr MakeTabulatedLaw(std::vector<double> x, std::vector<double> f, std::string label);
+// Extrapolation: linear beyond both ends, with the end slopes or, where given (finite), with
+// slope_below [f per x] before the first point and slope_above after the last — a measured
+// stiffness past the table's range (the curve is then continuous, its slope not). Throws
+// std::invalid_argument.
+ForceLawPtr MakeTabulatedLaw(std::vector<double> x, std::vector<double> f, std::string label,
+                             double slope_below = std::numeric_limits<double>::quiet_NaN(),
+                             double slope_above = std::numeric_limits<double>::quiet_NaN());
 
 // Mattucci & Cronin (2015) three-region cervical ligament law, deflection d [m] (the paper's
 // constants are in mm and N):

@@ -4,6 +4,7 @@
 
 #include <any>
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -124,10 +125,14 @@ struct ForceLawSpec {
   double stiffness = 0;              // linear tension [N per x]; Blankevoort [N]
   double transition_strain = 0.03;   // Blankevoort ε_l
   std::vector<double> x, f;          // table points: x [m, rad or 1], f [N or N·m]
-  std::string label;                 // the table's name in messages
-  MattucciParams mattucci;           // Mattucci & Cronin (2015) curve
-  Mark mark;                         // where it was read, for the error of an invalid law
-  std::string key;                   // its key in the element ("law", "axes.ry")
+  // a table's extrapolation slopes [f per x] before its first and after its last point; NaN:
+  // its end slopes
+  double slope_below = std::numeric_limits<double>::quiet_NaN();
+  double slope_above = std::numeric_limits<double>::quiet_NaN();
+  std::string label;        // the table's name in messages
+  MattucciParams mattucci;  // Mattucci & Cronin (2015) curve
+  Mark mark;                // where it was read, for the error of an invalid law
+  std::string key;          // its key in the element ("law", "axes.ry")
 };
 
 struct LawSpec {

@@ -163,7 +163,11 @@ SpecValue LawValue(ForceLawSpec& l, const Keys& keys, Dimension force, bool leng
                       {"stiffness", dim::kForce, Rule::kAny,
                        l.kind == K::kBlankevoort ? &l.stiffness : nullptr},
                       {"transition_strain", dim::kNone, Rule::kPositive,
-                       l.kind == K::kBlankevoort ? &l.transition_strain : nullptr}});
+                       l.kind == K::kBlankevoort ? &l.transition_strain : nullptr},
+                      {"slope_below", CoefficientDim(force, length_variable, 1), Rule::kAny,
+                       l.kind == K::kTable ? &l.slope_below : nullptr},
+                      {"slope_above", CoefficientDim(force, length_variable, 1), Rule::kAny,
+                       l.kind == K::kTable ? &l.slope_above : nullptr}});
 }
 
 // A force law. `force` is the dimension of the law's output (force or torque);
@@ -187,6 +191,14 @@ LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p,
     if (!n["variable"]) return;
     if (!allow_strain) r.Fail(n["variable"], p, "'" + k + "variable' only applies to ligaments");
     strain = r.Choice(n["variable"], p, k + "variable", {"strain", "deflection"}) == "strain";
+  };
+  // a table's extrapolation slopes (f per x: N*m/deg, N/mm, N per unit strain)
+  auto read_slopes = [&]() {
+    const bool len = !(rotational || strain);
+    for (const char* side : {"slope_below", "slope_above"})
+      if (n[side])
+        (side[6] == 'b' ? ls.law.slope_below : ls.law.slope_above) =
+            r.Quantity(n[side], CoefficientDim(force, len, 1), p, k + side);
   };
   if (type == "linear") {
     r.CheckKeys(n, p, {"type", "stiffness", "variable"});
@@ -216,7 +228,9 @@ LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p,
     ls.law.coefficients = c;
   } else if (type == "table" && n["file"]) {
     // the points from two columns of a CSV file (e.g. a calibrated law, `mjm calibrate`)
-    r.CheckKeys(n, p, {"type", "file", "x_column", "f_column", "x_unit", "f_unit", "variable"});
+    r.CheckKeys(n, p,
+                {"type", "file", "x_column", "f_column", "x_unit", "f_unit", "variable",
+                 "slope_below", "slope_above"});
     read_variable();
     const Dimension xd = (rotational || strain) ? dim::kNone : dim::kLength;
     const std::string rel = r.String(n["file"], p, k + "file");
@@ -240,8 +254,9 @@ LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p,
     ls.law.x = x;
     ls.law.f = f;
     ls.law.label = p + " " + key + " (" + rel + ")";
+    read_slopes();
   } else if (type == "table") {
-    r.CheckKeys(n, p, {"type", "points", "variable"});
+    r.CheckKeys(n, p, {"type", "points", "variable", "slope_below", "slope_above"});
     read_variable();
     const Dimension xd = (rotational || strain) ? dim::kNone : dim::kLength;
     const YAML::Node pts = r.Required(n, "points", p);
@@ -258,6 +273,7 @@ LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p,
     ls.law.x = xs;
     ls.law.f = fs;
     ls.law.label = p + " " + key;
+    read_slopes();
   } else if (type == "blankevoort") {
     r.CheckKeys(n, p, {"type", "stiffness", "transition_strain"});
     strain = true;

@@ -8,6 +8,7 @@
 
 #include "geometry/mesh_io.hpp"
 #include "mjm/case/case_spec.hpp"
+#include "mjm/case/tissue_types.hpp"
 #include "mjm/core/dynamics.hpp"
 #include "mjm/io/csv.hpp"
 #include "tissues/muscle.hpp"
@@ -655,6 +656,16 @@ TEST(CaseParser, TableLawFromACsvFileAndItsErrors) {
       ErrorIn(Replace(ok, "f_unit: N*m", "f_unit: N"), dir),
       "case.yaml:16:106: tissues[0] 'spring': 'axes.ry.f_unit' must be a torque or rotational "
       "stiffness (N*m, N*m/rad), got a force (N)");
+  // a measured stiffness past the table's last point: 1.03 N*m/deg = 1.03 * 180/pi N*m/rad
+  const std::string sloped = Replace(ok, "f_unit: N*m}", "f_unit: N*m, slope_above: 1.03 N*m/deg}");
+  const CaseSpec spec = ParseCaseString(sloped, "case.yaml", dir);
+  const ForceLawSpec& ry = spec.tissues.at(0).Params<NonlinearBushingSpec>().axis_laws[4];
+  EXPECT_NEAR(ry.slope_above, 1.03 * 180 / M_PI, 1e-12);
+  EXPECT_TRUE(std::isnan(ry.slope_below));
+  EXPECT_EQ(ErrorIn(sloped, dir), "");
+  EXPECT_EQ(ErrorIn(Replace(sloped, "slope_above: 1.03 N*m/deg", "slope_above: 1.03 N"), dir),
+            "case.yaml:16:124: tissues[0] 'spring': 'axes.ry.slope_above' expects a torque or "
+            "rotational stiffness (N*m, N*m/rad), but '1.03 N' is a force (N)");
 }
 
 // An inline table of [time, value] pairs, each with its unit, and its errors.

@@ -144,6 +144,35 @@ TEST(ForceLaws, TabulatedMonotoneCubicAndExtrapolation) {
   EXPECT_THROW(MakeTabulatedLaw({0, 0}, {0, 1}, "bad"), std::invalid_argument);
 }
 
+TEST(ForceLaws, TabulatedWithGivenExtrapolationSlopes) {
+  // the same table continued past its ends with given slopes (a measured stiffness beyond the
+  // data): inside the table the curve is unchanged; beyond, f = f_end + slope (x - x_end)
+  // exactly, continuous at the ends, and the energy is still the force's integral
+  const std::vector<double> x = {-0.2, 0.0, 0.1, 0.2, 0.4};
+  const std::vector<double> f = {-5.0, 0.0, 0.5, 3.0, 10.0};
+  auto plain = MakeTabulatedLaw(x, f, "t");
+  auto law = MakeTabulatedLaw(x, f, "t", 7.0, 59.0);
+  for (double s : {-0.2, -0.1, 0.05, 0.15, 0.3, 0.4}) EXPECT_EQ(law->Force(s), plain->Force(s));
+  EXPECT_NEAR(law->Force(0.5), 10.0 + 59.0 * 0.1, 1e-12);
+  EXPECT_NEAR(law->Force(-0.3), -5.0 - 7.0 * 0.1, 1e-12);
+  EXPECT_EQ(law->Stiffness(0.7), 59.0);
+  EXPECT_EQ(law->Stiffness(-0.7), 7.0);
+  EXPECT_NEAR(law->Force(0.4 + 1e-12), law->Force(0.4 - 1e-12), 1e-9);
+  // the energy: the table's inside (quadrature), its analytic integral beyond the kinks (a
+  // quadrature across a kink is not accurate to 1e-9)
+  CheckEnergyAndStiffness(*law, {-0.19, -0.1, 0.05, 0.3, 0.39}, 1e-9);
+  EXPECT_EQ(law->Energy(0.4), plain->Energy(0.4));
+  EXPECT_EQ(law->Energy(-0.2), plain->Energy(-0.2));
+  for (double s : {0.05, 0.5})
+    EXPECT_NEAR(law->Energy(0.4 + s), law->Energy(0.4) + 10.0 * s + 59.0 * s * s / 2, 1e-12);
+  for (double s : {-0.05, -0.3})
+    EXPECT_NEAR(law->Energy(-0.2 + s), law->Energy(-0.2) - 5.0 * s + 7.0 * s * s / 2, 1e-12);
+  // NaN keeps the end slope on that side
+  auto upper_only = MakeTabulatedLaw(x, f, "t", std::nan(""), 59.0);
+  EXPECT_EQ(upper_only->Stiffness(-0.7), plain->Stiffness(-0.7));
+  EXPECT_THROW(MakeTabulatedLaw(x, f, "t", 0.0, HUGE_VAL), std::invalid_argument);
+}
+
 TEST(ForceLaws, PolynomialAndLinear) {
   auto p = MakePolynomialLaw({2.0, -1.0, 3.0});  // 2x − x² + 3x³
   EXPECT_NEAR(p->Force(0.5), 1.0 - 0.25 + 0.375, 1e-15);
