@@ -22,6 +22,8 @@ class NonlinearBushing final : public ForceElement {
   ElementEnergy Apply(const Model& model, Data& data, const double* x, double* xdot,
                       double* out) const override;
   void StiffnessLinks(const Model& model, std::vector<StiffnessLink>& links) const override;
+  // axis 0..5 (x y z rx ry rz): its law, null where free
+  const ForceLawPtr& law(int axis) const { return laws_.at(axis); }
 
  private:
   BushingFrames frames_;

@@ -972,7 +972,7 @@ ForceLawPtr TissueBuild::Law(const ForceLawSpec& l) const {
       case K::kPolynomial:
         return MakePolynomialLaw(l.coefficients);
       case K::kTable:
-        return MakeTabulatedLaw(l.x, l.f, l.label);
+        return MakeTabulatedLaw(l.x, l.f, l.label, l.slope_below, l.slope_above);
       case K::kBlankevoort:
         return MakeBlankevoortLaw(l.stiffness, l.transition_strain);
       case K::kMattucci:

@@ -12,6 +12,7 @@
 #include "mjm/core/dynamics.hpp"
 #include "mjm/io/csv.hpp"
 #include "tissues/muscle.hpp"
+#include "tissues/nonlinear_bushing.hpp"
 
 using namespace mjm;
 
@@ -662,7 +663,11 @@ TEST(CaseParser, TableLawFromACsvFileAndItsErrors) {
   const ForceLawSpec& ry = spec.tissues.at(0).Params<NonlinearBushingSpec>().axis_laws[4];
   EXPECT_NEAR(ry.slope_above, 1.03 * 180 / M_PI, 1e-12);
   EXPECT_TRUE(std::isnan(ry.slope_below));
-  EXPECT_EQ(ErrorIn(sloped, dir), "");
+  // and the compiled law continues so: 1 N*m at the last point (5 deg), 1.03 N*m per degree on
+  const Model m = Compile(spec);
+  const auto* b = dynamic_cast<const NonlinearBushing*>(m.elements.at(0).get());
+  ASSERT_NE(b, nullptr);
+  EXPECT_NEAR(b->law(4)->Force(10 * M_PI / 180), 1.0 + 1.03 * 5, 1e-9);
   EXPECT_EQ(ErrorIn(Replace(sloped, "slope_above: 1.03 N*m/deg", "slope_above: 1.03 N"), dir),
             "case.yaml:16:124: tissues[0] 'spring': 'axes.ry.slope_above' expects a torque or "
             "rotational stiffness (N*m, N*m/rad), but '1.03 N' is a force (N)");
