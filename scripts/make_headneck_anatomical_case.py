@@ -93,6 +93,15 @@ FADE = 1.0
 # segments' stiffnesses by at most 50 % in every mode (Moroney et al. 1988, J Biomech
 # 21:769-779), so the disc alone carries at least about half the segment's moment
 DISC_SHARE = 0.5
+# Past a disc's calibrated flexion table (Panjabi 2001 and Nightingale 2007 end at 3.5 N m, 6-9
+# deg) its law continues with the measured flexion stiffness of whole mid-lower cervical
+# intervertebral joints: 1.03 +- 0.11 N m/deg quasi-static, 0.80-1.35 over 5 specimens, to
+# 11-15 deg (Voo, Pintar, Yoganandan & Liu 1998, J Biomech Eng 120:693-696), instead of the
+# table's end slope (no data). The disc takes it alone because past their failure deflection
+# the Mattucci ligaments hold their force with no stiffness. C2-C3 to C7-T1; the upper cervical
+# joints are another anatomy and keep their end slopes.
+VOO_FLEXION_STIFFNESS = '1.03'                 # [N m/deg]
+VOO_LEVELS = ('C2C3', 'C3C4', 'C4C5', 'C5C6', 'C6C7', 'C7T1')
 
 
 def to_model(p, o):
@@ -407,7 +416,16 @@ def case_text(g):
         else:
             w('      # flexion-extension: NOT yet calibrated on this neck: the synthetic neck\'s law (its')
             w('      # calibrated/mattucci table); mjm calibrate calibration_anatomical.yaml --update redoes it')
-        w('      ry: {type: table, file: calibrated/anatomical/%s_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}' % level)
+        if level in VOO_LEVELS:
+            # past the calibrated table (Nightingale's 3.5 N m) in flexion: the mid-lower cervical
+            # joints' measured stiffness, where the end slope had no data behind it
+            w('      # past its last point in flexion: %s N*m/deg, the mean quasi-static flexion stiffness of' % VOO_FLEXION_STIFFNESS)
+            w('      # mid-lower cervical intervertebral joints to 11-15 deg (Voo et al. 1998, J Biomech Eng')
+            w('      # 120:693; 0.80-1.35, 5 specimens), which the segment keeps once its ligaments hold')
+            w('      ry: {type: table, file: calibrated/anatomical/%s_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m, slope_above: %s N*m/deg}'
+              % (level, VOO_FLEXION_STIFFNESS))
+        else:
+            w('      ry: {type: table, file: calibrated/anatomical/%s_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}' % level)
         w('    damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]')
     for level, grp, lo, p1, up, p2, law in ligs:
         w('  - name: %s_%s' % (level, grp))

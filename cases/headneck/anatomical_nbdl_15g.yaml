@@ -144,7 +144,10 @@ tissues:
       # flexion-extension: calibrated (mjm calibrate calibration_anatomical.yaml) so that this
       # bushing with the ligaments and facets across it follows the validation case's targets
       # as closely as it can (each level's error: docs/validation-headneck.md)
-      ry: {type: table, file: calibrated/anatomical/C7T1_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
+      # past its last point in flexion: 1.03 N*m/deg, the mean quasi-static flexion stiffness of
+      # mid-lower cervical intervertebral joints to 11-15 deg (Voo et al. 1998, J Biomech Eng
+      # 120:693; 0.80-1.35, 5 specimens), which the segment keeps once its ligaments hold
+      ry: {type: table, file: calibrated/anatomical/C7T1_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m, slope_above: 1.03 N*m/deg}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C6C7
     type: nonlinear_bushing
@@ -166,7 +169,10 @@ tissues:
       # flexion-extension: calibrated (mjm calibrate calibration_anatomical.yaml) so that this
       # bushing with the ligaments and facets across it follows the validation case's targets
       # as closely as it can (each level's error: docs/validation-headneck.md)
-      ry: {type: table, file: calibrated/anatomical/C6C7_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
+      # past its last point in flexion: 1.03 N*m/deg, the mean quasi-static flexion stiffness of
+      # mid-lower cervical intervertebral joints to 11-15 deg (Voo et al. 1998, J Biomech Eng
+      # 120:693; 0.80-1.35, 5 specimens), which the segment keeps once its ligaments hold
+      ry: {type: table, file: calibrated/anatomical/C6C7_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m, slope_above: 1.03 N*m/deg}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C5C6
     type: nonlinear_bushing
@@ -188,7 +194,10 @@ tissues:
       # flexion-extension: calibrated (mjm calibrate calibration_anatomical.yaml) so that this
       # bushing with the ligaments and facets across it follows the validation case's targets
       # as closely as it can (each level's error: docs/validation-headneck.md)
-      ry: {type: table, file: calibrated/anatomical/C5C6_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
+      # past its last point in flexion: 1.03 N*m/deg, the mean quasi-static flexion stiffness of
+      # mid-lower cervical intervertebral joints to 11-15 deg (Voo et al. 1998, J Biomech Eng
+      # 120:693; 0.80-1.35, 5 specimens), which the segment keeps once its ligaments hold
+      ry: {type: table, file: calibrated/anatomical/C5C6_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m, slope_above: 1.03 N*m/deg}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C4C5
     type: nonlinear_bushing
@@ -210,7 +219,10 @@ tissues:
       # flexion-extension: calibrated (mjm calibrate calibration_anatomical.yaml) so that this
       # bushing with the ligaments and facets across it follows the validation case's targets
       # as closely as it can (each level's error: docs/validation-headneck.md)
-      ry: {type: table, file: calibrated/anatomical/C4C5_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
+      # past its last point in flexion: 1.03 N*m/deg, the mean quasi-static flexion stiffness of
+      # mid-lower cervical intervertebral joints to 11-15 deg (Voo et al. 1998, J Biomech Eng
+      # 120:693; 0.80-1.35, 5 specimens), which the segment keeps once its ligaments hold
+      ry: {type: table, file: calibrated/anatomical/C4C5_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m, slope_above: 1.03 N*m/deg}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C3C4
     type: nonlinear_bushing
@@ -232,7 +244,10 @@ tissues:
       # flexion-extension: calibrated (mjm calibrate calibration_anatomical.yaml) so that this
       # bushing with the ligaments and facets across it follows the validation case's targets
       # as closely as it can (each level's error: docs/validation-headneck.md)
-      ry: {type: table, file: calibrated/anatomical/C3C4_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
+      # past its last point in flexion: 1.03 N*m/deg, the mean quasi-static flexion stiffness of
+      # mid-lower cervical intervertebral joints to 11-15 deg (Voo et al. 1998, J Biomech Eng
+      # 120:693; 0.80-1.35, 5 specimens), which the segment keeps once its ligaments hold
+      ry: {type: table, file: calibrated/anatomical/C3C4_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m, slope_above: 1.03 N*m/deg}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C2C3
     type: nonlinear_bushing
@@ -254,7 +269,10 @@ tissues:
       # flexion-extension: calibrated (mjm calibrate calibration_anatomical.yaml) so that this
       # bushing with the ligaments and facets across it follows the validation case's targets
       # as closely as it can (each level's error: docs/validation-headneck.md)
-      ry: {type: table, file: calibrated/anatomical/C2C3_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m}
+      # past its last point in flexion: 1.03 N*m/deg, the mean quasi-static flexion stiffness of
+      # mid-lower cervical intervertebral joints to 11-15 deg (Voo et al. 1998, J Biomech Eng
+      # 120:693; 0.80-1.35, 5 specimens), which the segment keeps once its ligaments hold
+      ry: {type: table, file: calibrated/anatomical/C2C3_ry.csv, x_column: rotation_deg, f_column: moment_Nm, x_unit: deg, f_unit: N*m, slope_above: 1.03 N*m/deg}
     damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]
   - name: C1C2
     type: nonlinear_bushing

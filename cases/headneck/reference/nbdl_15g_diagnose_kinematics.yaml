@@ -7,6 +7,12 @@
 # The window starts at 10 ms, where every SD is no longer zero. Same channels as
 # reference/nbdl_15g.yaml (mjm compare).
 description: NBDL 15 g frontal, head rotation, acceleration and displacement, mean and SD of 7 volunteers
+# Fitted on the even tenths of the window and held out on the odd (24 ms blocks): the response is
+# a transient whose first half (10-130 ms) ends before the head has turned much (its peak at
+# 166 ms), so a fit on it cannot see an effect of the large rotations, and the halves' held-out
+# error judges an extrapolation (session 30: with halves a lighter head, 2.65 kg, was named; with
+# blocks a flexion limit shared by the levels is, the head's mass 3.49 kg as the runner-up).
+split_blocks: 10
 channels:
   - {name: head_rotation, file: shared:reference/nbdl_15g_frontal/head_yrotdisp.csv,
      time_column: time_ms, time_unit: ms, value_column: mean, sd_column: sd, unit: deg,
