@@ -5,11 +5,15 @@ moments measured -- Panjabi et al. 2001 (1 N*m, every level C0-C1 ... C6-C7) and
 al. 2007 (3.5 N*m, O-C2, C4-C5, C6-C7; the average curve) -- read in place from
 shared:reference/cervical/. An angle is the difference of the two bodies' rotations about the
 world y axis, 2 atan2(q_y, q_w) unwrapped, as `mjm compare`'s `{twist: y, minus: ...}` (the
-Stemper segmental channels). Usage, after `mjm run CASE -o OUT`:
+Stemper segmental channels). Then each level's ligaments (LEVEL_ALL, _PLL, _LF, _ISL, _CLl, _CLr in tissues.csv): the largest
+deflection over the run against the Mattucci & Cronin (2015) failure deflection d_fail
+(shared:reference/cervical/mattucci2015_ligaments.csv) and, from summary.json's events, when it
+first passed it ("past failure" with `failure: false`, "failed" with `failure: true`).
+Usage, after `mjm run CASE -o OUT`:
   python3 scripts/headneck_level_angles.py OUT [--at-ms 100 150]
 The case's bodies must be T1, C7 ... C1 and head (both neck cases are). Rotations about y are
 positive in flexion in the model's axes (x forward, z up)."""
-import argparse, csv, math, os
+import argparse, csv, json, math, os
 
 root = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..')
 shared = os.environ.get('MJM_DATA_DIR') or os.path.join(root, '..', 'shared')
@@ -84,6 +88,38 @@ def main():
                                     ' (O-C2)' if seg == 'OC2' else '') if seg else '-')
         print('| ' + ' | '.join(cells) + ' |')
     print('| head-T1 | ' + ' | '.join('%.1f' % rel('T1', 'head', i) for i in samples) + ' | | |')
+    ligaments(a.out, cerv)
+
+
+def ligaments(out, cerv):
+    """Each level's ligaments: largest deflection / d_fail [mm], and when d_fail was passed."""
+    tissues_csv = os.path.join(out, 'tissues.csv')
+    if not os.path.exists(tissues_csv):
+        return
+    with open(tissues_csv) as f:
+        rows = list(csv.DictReader(f))
+    events = {}
+    summary = os.path.join(out, 'summary.json')
+    if os.path.exists(summary):
+        with open(summary) as f:
+            events = {e['element']: e['t'] for e in json.load(f).get('events', [])}
+    with open(os.path.join(cerv, 'mattucci2015_ligaments.csv')) as f:
+        d_fail = {r['ligament']: float(r['d_fail_mm']) for r in csv.DictReader(f)}
+    print()
+    print('| level | ligaments: largest deflection / d_fail [mm] (first past d_fail) |')
+    print('|---|---|')
+    for lv in LEVELS:
+        cells = []
+        for k in ('ALL', 'PLL', 'LF', 'ISL', 'CLl', 'CLr'):
+            name = '%s_%s' % (lv, k)
+            if name + '.deflection' not in rows[0]:
+                continue
+            dmax = 1e3 * max(float(r[name + '.deflection']) for r in rows)
+            past = ' (%.0f ms)' % (1e3 * events[name]) if name in events else ''
+            cells.append('%s %.1f/%.2f%s' % (k, dmax, d_fail[k[:2] if k.startswith('CL') else k],
+                                              past))
+        if cells:
+            print('| %s | %s |' % (lv, ', '.join(cells)))
 
 
 if __name__ == '__main__':

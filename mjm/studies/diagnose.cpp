@@ -551,11 +551,12 @@ Fit FitEffect(const Problem& pb, const YAML::Node& base, const Effect& e, Part p
   Eigen::VectorXd u(k);
   for (int i = 0; i < k; ++i)
     u[i] = ToU(e.parameters[i], start ? (*start)[i] : e.parameters[i].initial);
-  if (k == 1 && e.parameters[0].scan > 0) {
+  // a scan of the first parameter, the others at their start: the fit starts from the best
+  if (e.parameters[0].scan > 0) {
     const ParameterSpec& p = e.parameters[0];
     double best = f.Eval(u).squaredNorm();
     for (int i = 0; i < p.scan; ++i) {
-      Eigen::VectorXd v(1);
+      Eigen::VectorXd v = u;
       v[0] = ToU(p, p.lo + (p.hi - p.lo) * (i + 0.5) / p.scan);
       const double ss = f.Eval(v).squaredNorm();
       if (ss < best) best = ss, u = v;
@@ -1277,7 +1278,10 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::string& base_d
         e.meaning = "joint '" + name + "' meets a passive limit in rotation about its " +
                     std::string(kRot[a]).substr(1) +
                     " axis: 1 N*m at +-limit from the initial pose, rising as exp(rate * angle)";
-        e.parameters.push_back({"limit", "rad", 0.5 * kPi / 180, 0.5 * kPi, 0.5, false});
+        // the limit scanned first (6 points, 8-82 deg): from the one start the fit can stay
+        // where the limit first bites (the NBDL neck's grouped limit, session 30: 27-29 deg from
+        // 0.5 rad, where the 9.5 deg of another start fitted the data better)
+        e.parameters.push_back({"limit", "rad", 0.5 * kPi / 180, 0.5 * kPi, 0.5, false, 6});
         e.parameters.push_back({"log10_rate", "", 0.0, 2.5, 1.0, false});
         const std::string limit = "limit_" + name + "_" + kRot[a];
         e.structure = [about_axis, limit, a](YAML::Node r) {

@@ -56,9 +56,10 @@ struct ParameterSpec {
   // At its lower bound the element no longer acts on the motion (a stiffness decades below
   // what matters): a fit there means "free", reported as such, not a rejection on the bound.
   bool free_below = false;
-  // A one-parameter fit first scans the range at this many evenly spaced points (0: none) and
-  // starts from the best: for responses flat over part of the range (a stiffness far above what
-  // matters, a friction torque far below), where a local start would not see the way.
+  // For the first parameter: the fit first scans its range at this many evenly spaced points
+  // (0: none), the others at their start, and starts from the best: for responses flat over
+  // part of the range (a stiffness far above what matters, a friction torque far below, a limit
+  // beyond the motion), where a local start would not see the way.
   int scan = 0;
 };
 
