@@ -9,8 +9,13 @@ Stemper segmental channels). Then each level's ligaments (LEVEL_ALL, _PLL, _LF, 
 deflection over the run against the Mattucci & Cronin (2015) failure deflection d_fail
 (shared:reference/cervical/mattucci2015_ligaments.csv) and, from summary.json's events, when it
 first passed it ("past failure" with `failure: false`, "failed" with `failure: true`).
+With --case CASE (the case OUT was run from): each level's muscle moment capacity at the run's
+first sample, the sum over the muscles whose path crosses the level of F_max times the moment
+arm about the disc centre (the nonlinear bushing's frame1) about y, extensors and flexors apart,
+and their sum (all fully excited, as the NBDL case's fitted rise takes them) -- the force-length
+factor left out.
 Usage, after `mjm run CASE -o OUT`:
-  python3 scripts/headneck_level_angles.py OUT [--at-ms 100 150]
+  python3 scripts/headneck_level_angles.py OUT [--at-ms 100 150] [--case CASE]
 The case's bodies must be T1, C7 ... C1 and head (both neck cases are). Rotations about y are
 positive in flexion in the model's axes (x forward, z up)."""
 import argparse, csv, json, math, os
@@ -52,6 +57,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('out', help='a run folder with bodies.csv')
     ap.add_argument('--at-ms', type=float, nargs='*', default=[])
+    ap.add_argument('--case', help='the case the run is of: the muscles\' moment capacity')
     a = ap.parse_args()
     with open(os.path.join(a.out, 'bodies.csv')) as f:
         rows = list(csv.DictReader(f))
@@ -89,6 +95,53 @@ def main():
         print('| ' + ' | '.join(cells) + ' |')
     print('| head-T1 | ' + ' | '.join('%.1f' % rel('T1', 'head', i) for i in samples) + ' | | |')
     ligaments(a.out, cerv)
+    if a.case:
+        muscle_capacity(a.case, rows[0])
+
+
+def muscle_capacity(case_path, first):
+    """Each level's muscles: sum of F_max x moment arm about the disc centre, about y [N*m]."""
+    import yaml  # only here: the other tables need nothing beyond the standard library
+    with open(case_path) as f:
+        case = yaml.safe_load(f)
+
+    def si(v):  # "12 mm" -> 0.012, "204 N" -> 204
+        q = str(v).split()
+        return float(q[0]) * (1e-3 if len(q) > 1 and q[1] == 'mm' else 1.0)
+
+    def world(body, point):  # body-frame point -> world, at the first sample
+        w, x, y, z = (float(first[body + '.q' + c]) for c in 'wxyz')
+        R = [[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+             [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+             [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]
+        p = [si(c) for c in point]
+        return [float(first[body + '.' + 'xyz'[i]]) + sum(R[i][j] * p[j] for j in range(3))
+                for i in range(3)]
+
+    tissues = case['tissues']
+    discs = {t['name']: t for t in tissues if t.get('type') == 'nonlinear_bushing'}
+    print()
+    print('| level | muscles\' extension capacity [N*m] | flexion capacity [N*m] | '
+          'net, all fully excited [N*m] |')
+    print('|---|---|---|---|')
+    for k in reversed(range(len(LEVELS))):
+        disc = discs.get(LEVELS[k])
+        if not disc:
+            continue
+        c = world(disc['body1'], disc['frame1']['position'])
+        ext = flex = 0.0
+        for t in tissues:
+            if t.get('type') != 'muscle':
+                continue
+            pts = [(CHAIN.index(q['body']), world(q['body'], q['point'])) for q in t['path']]
+            for (ia, pa), (ib, pb) in zip(pts, pts[1:]):
+                if ia <= k < ib:  # this segment crosses the level: the pull on the upper point
+                    d = [pa[i] - pb[i] for i in range(3)]
+                    n = math.sqrt(sum(v * v for v in d))
+                    r = [pb[i] - c[i] for i in range(3)]
+                    m = si(t['max_force']) * (r[2] * d[0] - r[0] * d[2]) / n
+                    ext, flex = (ext + m, flex) if m < 0 else (ext, flex + m)
+        print('| %s | %.1f | %.1f | %.1f |' % (LEVELS[k], ext, flex, ext + flex))
 
 
 def ligaments(out, cerv):
