@@ -195,10 +195,9 @@ LawSpec ParseLaw(const YamlReader& r, const YAML::Node& n, const std::string& p,
   // a table's extrapolation slopes (f per x: N*m/deg, N/mm, N per unit strain)
   auto read_slopes = [&]() {
     const bool len = !(rotational || strain);
-    for (const char* side : {"slope_below", "slope_above"})
-      if (n[side])
-        (side[6] == 'b' ? ls.law.slope_below : ls.law.slope_above) =
-            r.Quantity(n[side], CoefficientDim(force, len, 1), p, k + side);
+    for (const auto& [side, slope] : {std::pair{"slope_below", &ls.law.slope_below},
+                                      std::pair{"slope_above", &ls.law.slope_above}})
+      if (n[side]) *slope = r.Quantity(n[side], CoefficientDim(force, len, 1), p, k + side);
   };
   if (type == "linear") {
     r.CheckKeys(n, p, {"type", "stiffness", "variable"});

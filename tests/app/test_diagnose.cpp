@@ -457,14 +457,8 @@ tissues:
   ExpectGapClosed(j);
 }
 
-// A driving variable as the abscissa: two bars in series on hinges (soft about z), the outer one
-// twisted by a slowly rising torque; measured, the inner bar's angle against the outer bar's (in
-// degrees, the way seed 000 gives the ulna's sway against the pronation angle). The truth's
-// outer hinge meets a passive limit at ±15°, so beyond it the inner bar takes the rotation; and
-// the truth was twisted twice as slowly as the model, so a comparison at equal times would be
-// meaningless while one at equal outer-bar angles is not.
-TEST(Diagnose, ADrivingVariableAsTheAbscissaLocatesAndNamesTheHiddenLimit) {
-  const std::string base = R"(mjm: 1
+// Two bars in series on hinges (soft about z), the outer one twisted by a torque rising over 3 s.
+const std::string kTwoBars = R"(mjm: 1
 name: two_bars
 settings: {t_end: 3 s, integrator: dopri5, dt: 0.1 ms, rtol: 1e-8, atol: 1e-10}
 output: {dt: 10 ms}
@@ -489,6 +483,15 @@ loads:
   - {name: twist, type: torque, body: outer, direction: [0, 0, 1],
      magnitude: {type: smooth_step, start: 0 s, end: 3 s, to: 1.5 N*m}}
 )";
+
+// A driving variable as the abscissa: two bars in series on hinges (soft about z), the outer one
+// twisted by a slowly rising torque; measured, the inner bar's angle against the outer bar's (in
+// degrees, the way seed 000 gives the ulna's sway against the pronation angle). The truth's
+// outer hinge meets a passive limit at ±15°, so beyond it the inner bar takes the rotation; and
+// the truth was twisted twice as slowly as the model, so a comparison at equal times would be
+// meaningless while one at equal outer-bar angles is not.
+TEST(Diagnose, ADrivingVariableAsTheAbscissaLocatesAndNamesTheHiddenLimit) {
+  const std::string& base = kTwoBars;
   std::string truth = Replace(base, "t_end: 3 s", "t_end: 6 s");
   truth = Replace(truth, "end: 3 s", "end: 6 s");
   truth = Replace(
@@ -522,31 +525,7 @@ loads:)");
 // "limit:hinge1+hinge2.rz" (one limit and rate at both), the group is named: a limit at one
 // hinge leaves the other's over-rotation, and the group has no more parameters than either.
 TEST(Diagnose, AGroupedCandidateSharesItsParametersAcrossJointsAndIsNamedWhenAllMeetIt) {
-  const std::string base = R"(mjm: 1
-name: two_bars
-settings: {t_end: 3 s, integrator: dopri5, dt: 0.1 ms, rtol: 1e-8, atol: 1e-10}
-output: {dt: 10 ms}
-bodies:
-  - {name: ground, type: fixed}
-  - {name: inner, mass: 1 kg, inertia: [3e-3, 3e-3, 5e-3]}
-  - {name: outer, mass: 1 kg, inertia: [3e-3, 3e-3, 5e-3]}
-tissues:
-  - name: hinge1
-    type: bushing
-    body1: ground
-    body2: inner
-    stiffness: ["1e5 N/m", "1e5 N/m", "1e5 N/m", "100 N*m/rad", "100 N*m/rad", "2 N*m/rad"]
-    damping: ["10 N*s/m", "10 N*s/m", "10 N*s/m", "0.05 N*m*s/rad", "0.05 N*m*s/rad", "0.02 N*m*s/rad"]
-  - name: hinge2
-    type: bushing
-    body1: inner
-    body2: outer
-    stiffness: ["1e5 N/m", "1e5 N/m", "1e5 N/m", "100 N*m/rad", "100 N*m/rad", "2 N*m/rad"]
-    damping: ["10 N*s/m", "10 N*s/m", "10 N*s/m", "0.05 N*m*s/rad", "0.05 N*m*s/rad", "0.02 N*m*s/rad"]
-loads:
-  - {name: twist, type: torque, body: outer, direction: [0, 0, 1],
-     magnitude: {type: smooth_step, start: 0 s, end: 3 s, to: 1.5 N*m}}
-)";
+  const std::string& base = kTwoBars;
   const std::string stops =
       R"(  - {name: stop1, type: joint_limit, body1: ground, body2: inner, axis: [0, 0, 1],
      lower: -15 deg, upper: 15 deg, k_lower: 1 N*m, rate_lower: 20, k_upper: 1 N*m,
