@@ -1,6 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The tests keep reconstructed bone surfaces in the build folder, not in the user's cache
+# (mjm/case/reconstruction_store.hpp): a clean build starts without any.
+set(mjm_test_env "MJM_SURFACE_CACHE=${CMAKE_BINARY_DIR}/surface_cache")
+
 # Every test has a ctest label (docs/testing.md): `unit` (a function or a model in-process),
 # `scenario` (the mjm executable end to end), `regression` (golden files), or `slow` for those
 # named in slow_<binary> below (10 s or more in the optimised build on two cores, measured),
@@ -76,15 +80,16 @@ function(mjm_test name label)
   if(slow)  # discovered twice: the slow tests, then the others
     list(JOIN slow ":" filter)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${filter}"
-      PROPERTIES LABELS slow COST 1000)
+      PROPERTIES LABELS slow COST 1000 ENVIRONMENT "${mjm_test_env}")
   endif()
   set(others ${slow} ${skip})
   if(others)
     list(JOIN others ":" filter)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${filter}"
-      PROPERTIES LABELS ${label})
+      PROPERTIES LABELS ${label} ENVIRONMENT "${mjm_test_env}")
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label}
+      ENVIRONMENT "${mjm_test_env}")
   endif()
 endfunction()
 
@@ -119,7 +124,8 @@ target_compile_definitions(test_analysis PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURC
 mjm_test(test_case unit
   case/test_units.cpp
   case/test_parser.cpp
-  case/test_tissue_types.cpp)
+  case/test_tissue_types.cpp
+  case/test_reconstruction_store.cpp)
 target_compile_definitions(test_case PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The scenarios: the mjm executable end to end. test_determinism (the recorded output hashes and
 # checkpoint/resume) is its own binary so that the Debug step of .ci/run builds only it and mjm.

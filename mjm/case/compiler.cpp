@@ -12,6 +12,7 @@
 #include "geometry/surface.hpp"
 #include "mjm/analysis/equilibrium.hpp"
 #include "mjm/case/case_spec.hpp"
+#include "mjm/case/reconstruction_store.hpp"
 #include "mjm/case/surface_cache.hpp"
 #include "mjm/case/tissue_types.hpp"
 
@@ -274,10 +275,13 @@ Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
               ro.fine = [&g, R_BM = Mat3(g.orientation.toRotationMatrix())](const Vec3& p_M) {
                 return geometry::InAnyBox(g.fine, R_BM * g.scale.cwiseProduct(p_M) + g.position);
               };
-            mesh = geometry::Reconstruct(
-                g.points ? geometry::ReadPointCloud(g.path, g.unit)
-                         : geometry::Digitise(geometry::ReadMesh(g.path, g.unit), *g.digitise),
-                ro);
+            // seconds a bone: kept across runs (mjm/case/reconstruction_store.hpp)
+            mesh = StoredReconstruction(ReconstructionStoreDir(), SurfaceKey(g), [&] {
+              return geometry::Reconstruct(
+                  g.points ? geometry::ReadPointCloud(g.path, g.unit)
+                           : geometry::Digitise(geometry::ReadMesh(g.path, g.unit), *g.digitise),
+                  ro);
+            });
           } else {
             mesh = geometry::ReadMesh(g.path, g.unit);
           }

@@ -7,10 +7,8 @@
 
 namespace mjm {
 
-namespace {
-
 // Every input of the surface, exactly (hex floats), and the file's identity on disk.
-std::string Key(const GeometrySpec& g) {
+std::string SurfaceKey(const GeometrySpec& g) {
   std::string k = g.path + '\n' + (g.points ? "points" : "mesh") + (g.display ? " display" : "");
   char buf[32];
   auto add = [&](double v) {
@@ -38,11 +36,9 @@ std::string Key(const GeometrySpec& g) {
   return k;
 }
 
-}  // namespace
-
 std::shared_ptr<const TriMesh> SurfaceCache::Mesh(const GeometrySpec& g,
                                                   const std::function<TriMesh()>& load) {
-  const std::string key = Key(g);
+  const std::string key = SurfaceKey(g);
   std::lock_guard<std::mutex> lock(mutex_);  // held while loading: one load per mesh
   if (auto it = meshes_.find(key); it != meshes_.end()) return it->second;
   auto mesh = std::make_shared<const TriMesh>(load());

@@ -19,6 +19,10 @@ namespace mjm {
 
 struct GeometrySpec;
 
+// Everything that makes g's surface, exactly: the file (path, size, modification time), cloud or
+// mesh, unit, edge, fine boxes, digitiser and placement.
+std::string SurfaceKey(const GeometrySpec& g);
+
 class SurfaceCache {
  public:
   // The mesh of g, made by load() the first time (what load throws propagates, and nothing is
