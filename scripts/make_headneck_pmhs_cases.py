@@ -27,7 +27,8 @@ shared = os.environ.get('MJM_DATA_DIR') or os.path.join(root, '..', 'shared')
 hn = os.path.join(root, 'cases/headneck')
 # the validation case of each neck, and the prefix of its PMHS cases: the synthetic neck and the
 # BodyParts3D one (scripts/make_headneck_anatomical_case.py); the reference mappings are shared
-BASES = [('nbdl_15g_neck_muscles.yaml', ''), ('anatomical_nbdl_15g.yaml', 'anatomical_')]
+BASES = [('nbdl_15g_neck_muscles.yaml', ''), ('anatomical_nbdl_15g.yaml', 'anatomical_'),
+         ('anatomical_digitised_nbdl_15g.yaml', 'anatomical_digitised_')]
 PMHS = 'shared:reference/pmhs_headneck/'
 
 

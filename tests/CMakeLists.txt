@@ -19,6 +19,7 @@ set(slow_test_app
   ForearmContact.RadiusTurnsAboutTheClassicalAxisWithBothJointsLoaded
   ForearmAnatomical.SweepsWithBothJointsLoadedAboutTheClassicalAxis
   HeadNeckAnatomical.FacetsOpenAtTheNeutralPoseCarryTheRearImpactsExtension
+  HeadNeckAnatomical.DigitisedBonesGiveTheRearImpactOfTheSourceBones
   HeadNeckAnatomical.CalibratedC4C5AndC5C6MissExtensionByTheirFacets
   HeadNeckAnatomical.CalibratedC6C7MissesExtensionByItsFacets
   HeadNeckAnatomical.CalibratedC7T1FollowsItsTargetWithTheFacets
@@ -36,11 +37,14 @@ set(sanitize_slow_test_app Cyclic.ShippedCaseReproducesTheReadmeTable)
 # of CPU together, measured), while the same diagnose code runs under the sanitizers in the
 # pendulum diagnoses and their models' elements, contact and meshes in the unit tests. Nor is
 # the anatomical neck's rear impact (15.6 s optimised, 17 contact regions over 0.14 s): its
-# contact and region coherence run under the sanitizers in test_contact. Nor are the anatomical
+# contact and region coherence run under the sanitizers in test_contact, nor its digitised twin
+# (nine reconstructions, 22 s optimised, then the same run: the digitiser, reconstruction and
+# store run under the sanitizers in test_geometry and test_case). Nor are the anatomical
 # neck's calibration checks (4-48 s each optimised, Newton's method on facet segments): the
 # calibration's code runs under the sanitizers in the Calibrate tests.
 set(optimised_only_test_app
   HeadNeckAnatomical.FacetsOpenAtTheNeutralPoseCarryTheRearImpactsExtension
+  HeadNeckAnatomical.DigitisedBonesGiveTheRearImpactOfTheSourceBones
   HeadNeckAnatomical.CalibratedC4C5AndC5C6MissExtensionByTheirFacets
   HeadNeckAnatomical.CalibratedC6C7MissesExtensionByItsFacets
   HeadNeckAnatomical.CalibratedC7T1FollowsItsTargetWithTheFacets

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "app_test_util.hpp"
@@ -131,6 +132,69 @@ TEST(HeadNeckAnatomical, FacetsOpenAtTheNeutralPoseCarryTheRearImpactsExtension)
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(Slurp(out / "compare" / "compare.json"));
   EXPECT_GE(j["channels"]["head_t1_angle"]["in_corridor"].get<double>(), 0.95);
+}
+
+// The digitised twin (issue 23 item 1): every bone of anatomical_digitised_nbdl_15g.yaml goes
+// through the surface pipeline as the case compiles (seed 002's digitiser simulated on the
+// source surface, reconstructed by CGAL at the source meshes' mean edge) and nothing else
+// differs from anatomical_nbdl_15g.yaml. Against the second method, the same rear impact on
+// the source bones: nothing touches at the neutral pose, every channel inside its corridor as
+// there, and the peaks the same within 1.5 deg (head-T1), 1 deg (segments), 3 mm (retraction).
+// Measured with two fresh stores: 0.28-0.37 deg, at most 0.34 deg, 0.9-1.0 mm (docs/
+// validation-headneck.md); the bounds are 3-4 x that because a fresh store reconstructs anew and
+// two processes reconstruct the same cloud differently (CGAL follows the heap's layout: 0.16 deg
+// on the head-T1 peak between two such reconstructions, measured).
+TEST(HeadNeckAnatomical, DigitisedBonesGiveTheRearImpactOfTheSourceBones) {
+  // one parameter set: the twin is the case with the digitiser's two keys on each bone
+  const auto strip = [](const std::string& text, int* dropped) {
+    std::istringstream in(text);
+    std::string line, out;
+    while (std::getline(in, line)) {
+      if (line.rfind("#", 0) == 0 || line.rfind("name: ", 0) == 0) continue;
+      if (line.rfind("      digitise: ", 0) == 0 || line.rfind("      edge: ", 0) == 0) {
+        ++*dropped;
+        continue;
+      }
+      out += line + "\n";
+    }
+    return out;
+  };
+  int none = 0, dropped = 0;
+  EXPECT_EQ(strip(Slurp(kHeadNeck / "anatomical_digitised_nbdl_15g.yaml"), &dropped),
+            strip(Slurp(kHeadNeck / "anatomical_nbdl_15g.yaml"), &none));
+  EXPECT_EQ(none, 0);
+  EXPECT_EQ(dropped, 18);  // nine bones
+
+  const fs::path scratch = mjm::test::ScratchRoot("headneck_digitised");
+  std::map<std::string, nlohmann::json> channels;
+  for (const char* twin : {"pmhs_anatomical_stemper2004_rear_1p8ms",
+                           "pmhs_anatomical_digitised_stemper2004_rear_1p8ms"}) {
+    const fs::path out = scratch / twin;
+    auto r = RunMjm(
+        "run " + (kHeadNeck / (std::string(twin) + ".yaml")).string() + " -o " + out.string(),
+        scratch / "log");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const mjm::CsvTable c = mjm::ReadCsv((out / "contacts.csv").string(), "contacts.csv");
+    for (const char* level : kLevels)
+      for (const char* side : {"left", "right"})
+        EXPECT_EQ(Column(c, std::string(level) + "_" + side + ".f", 0), 0.0)
+            << twin << " " << level << side;
+    r = RunMjm("compare " + out.string() + " --reference " +
+                   (kHeadNeck / "reference/pmhs_stemper2004_rear_1p8ms.yaml").string(),
+               scratch / "log");
+    ASSERT_EQ(r.code, 0) << r.err;
+    channels[twin] = nlohmann::json::parse(Slurp(out / "compare" / "compare.json"))["channels"];
+  }
+  const nlohmann::json& src = channels["pmhs_anatomical_stemper2004_rear_1p8ms"];
+  const nlohmann::json& dig = channels["pmhs_anatomical_digitised_stemper2004_rear_1p8ms"];
+  ASSERT_EQ(dig.size(), 7u);
+  for (const auto& [name, c] : dig.items()) {
+    EXPECT_GE(c["in_corridor"].get<double>(), 0.95) << name;
+    const double bound = name == "head_t1_angle" ? 1.5 : name == "head_t1_retraction" ? 3e-3 : 1.0;
+    const double d = c["peak_sim"].get<double>() - src[name]["peak_sim"].get<double>();
+    EXPECT_LT(std::abs(d), bound) << name;
+    Measured(name + " peak, digitised - source", d);
+  }
 }
 
 // One motion segment cut out of the anatomical neck as mjm calibrate cuts it (C5 on C6 held,

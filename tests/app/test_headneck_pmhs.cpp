@@ -73,11 +73,13 @@ nlohmann::json RunAndCompare(const std::string& kase, const fs::path& scratch) {
 
 }  // namespace
 
-// Both necks: the synthetic one (pmhs_*.yaml) and the BodyParts3D one (pmhs_anatomical_*.yaml).
+// Every neck: the synthetic one (pmhs_*.yaml), the BodyParts3D one (pmhs_anatomical_*.yaml) and
+// its digitised twin (pmhs_anatomical_digitised_*.yaml).
 TEST(HeadNeckPmhs, CasesAreTheValidationCaseWithOnlyTheTestsBoundaryConditions) {
   for (const auto& [validation, prefix] :
        {std::pair<std::string, std::string>{"nbdl_15g_neck_muscles.yaml", "pmhs_"},
-        {"anatomical_nbdl_15g.yaml", "pmhs_anatomical_"}}) {
+        {"anatomical_nbdl_15g.yaml", "pmhs_anatomical_"},
+        {"anatomical_digitised_nbdl_15g.yaml", "pmhs_anatomical_digitised_"}}) {
     const std::string base = Folded(Slurp(kHeadNeck / validation));
     ASSERT_GT(base.size(), 10000u);
     for (const char* k : kCases) {

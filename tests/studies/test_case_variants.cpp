@@ -164,7 +164,9 @@ void TypedValuesOfTheCases(bool forearm, int& typed, int& cases, std::set<std::s
   // sanitizers (169 s measured with them, session 17). So is the anatomical neck
   // (anatomical_nbdl_15g.yaml: 40 -> 61 s optimised with it, past 120 s sanitized): its kinds and
   // keys are the validation case's (tissues) and the anatomical forearm's (contacts, geometry),
-  // both checked here. So are the anatomical forearm's two variants
+  // both checked here, and its digitised twin (anatomical_digitised_nbdl_15g.yaml: the same case
+  // with the forearm's digitise and edge keys, HeadNeckAnatomical.DigitisedBones…). So are the
+  // anatomical forearm's two variants
   // (anatomical_seed000_*.yaml, written by the same script: its keys less a ligament or with a
   // joint for the bushing), whose bones are made again for every geometry value: the sanitized
   // test took 101 s without geometry.fine and 124 s with it on a loaded machine (session 19).
@@ -172,8 +174,8 @@ void TypedValuesOfTheCases(bool forearm, int& typed, int& cases, std::set<std::s
     const std::string name = f.path().filename().string();
     const bool in_forearm = f.path().parent_path().filename() == "forearm";
     if (f.path().extension() == ".yaml" && name.rfind("pmhs_", 0) != 0 &&
-        name.rfind("anatomical_nbdl", 0) != 0 && name.rfind("anatomical_seed000_", 0) != 0 &&
-        in_forearm == forearm)
+        name.rfind("anatomical_nbdl", 0) != 0 && name.rfind("anatomical_digitised_", 0) != 0 &&
+        name.rfind("anatomical_seed000_", 0) != 0 && in_forearm == forearm)
       files.push_back(f.path());
   }
   SurfaceCache surfaces;  // one for all the cases (its keys are exact): each bone is made once
