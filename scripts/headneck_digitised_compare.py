@@ -64,8 +64,12 @@ def bones(mjm, out):
     d = os.path.join(out, 'bones')
     os.makedirs(d, exist_ok=True)
     edge = DIGITISED_EDGE.replace(' ', '')
-    print('| bone | triangles (source) | mean distance, rec. to source / source to rec. [mm] | 95th percentile [mm] | largest [mm] | volume |')
-    print('|---|---|---|---|---|---|')
+    print('| bone | triangles (source) | mean distance, rec. to source / source to rec. [mm] | 95th percentile [mm] | largest [mm] | volume | centre of mass moved [mm] | principal moments at one mass |')
+    print('|---|---|---|---|---|---|---|---|')
+
+    def props(mesh):
+        return json.loads(subprocess.run([mjm, 'mesh', 'props', mesh, '--unit', 'mm', '--density', '1000kg/m^3',
+                                          '--json'], check=True, capture_output=True, text=True).stdout)
     for body, f in FILES:
         src = os.path.join(shared, 'bones', 'bodyparts3d_neck', f + '.stl')
         cloud, rec = os.path.join(d, body + '.xyz'), os.path.join(d, body + '.stl')
@@ -81,10 +85,15 @@ def bones(mjm, out):
         a, b = c['a_to_b_m'], c['b_to_a_m']
         q_src = json.loads(subprocess.run([mjm, 'mesh', 'check', src, '--unit', 'mm', '--json'],
                                           check=True, capture_output=True, text=True).stdout)
-        print('| %s | %d (%d) | %.3f / %.3f | %.2f / %.2f | %.2f / %.2f | %+.1f %% |' % (
+        pr, ps = props(rec), props(src)
+        moved = 1e3 * sum((x - y) ** 2 for x, y in zip(pr['com_m'], ps['com_m'])) ** 0.5
+        # the principal moments of the same mass (the case's geometry.mass): relative change
+        moments = ', '.join('%+.1f %%' % (100 * (r / pr['mass_kg'] / (t / ps['mass_kg']) - 1))
+                            for r, t in zip(pr['principal_moments_kg_m2'], ps['principal_moments_kg_m2']))
+        print('| %s | %d (%d) | %.3f / %.3f | %.2f / %.2f | %.2f / %.2f | %+.1f %% | %.2f | %s |' % (
             body, q.get('triangles', 0), q_src.get('triangles', 0), 1e3 * a['mean'], 1e3 * b['mean'],
             1e3 * a['p95'], 1e3 * b['p95'], 1e3 * a['max'], 1e3 * b['max'],
-            100 * (c['volume_m3'][0] / c['volume_m3'][1] - 1)))
+            100 * (c['volume_m3'][0] / c['volume_m3'][1] - 1), moved, moments))
 
 
 def main():

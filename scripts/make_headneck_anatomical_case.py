@@ -327,8 +327,10 @@ def build():
 # cloud reconstructed by CGAL at one edge, the source meshes' own mean edge (1.45-1.67 mm,
 # mjm mesh check): the default curvature-following edge, 0.5-0.7 mm here, gave 8 x the
 # triangles, 30 x the contact cost and the same NBDL response to 0.1 deg
-# (docs/validation-headneck.md, "The neck through the digitiser"). Everything else is the
-# case's: the placement, the landmarks, the gaps and the mass properties are the source meshes'.
+# (docs/validation-headneck.md, "The neck through the digitiser"). The vertebrae's centres of mass
+# and inertias are the reconstructions' (geometry.mass: a uniform solid of the cited mass);
+# everything else is the case's: the placement, the landmarks and the gaps are found on the
+# source meshes.
 DIGITISE = '{points: 30000, noise: 0.05 mm, seed: %d}'
 DIGITISED_EDGE = '1.5 mm'
 
@@ -352,7 +354,8 @@ def case_text(g, digitised=False):
     w('#   mjm compare OUT --reference cases/headneck/reference/nbdl_15g.yaml')
     if digitised:
         w('# The twin of anatomical_nbdl_15g.yaml, which reads the bones as the data set gives them:')
-        w('# placement, landmarks, gaps and mass properties are the source meshes\', found by the script.')
+        w('# the vertebrae\'s centres of mass and inertias are the reconstructions\' (geometry.mass), the')
+        w('# placement, landmarks and gaps the source meshes\', found by the script.')
     w('# Geometry: BodyParts3D, Copyright(C) The Database Center for Life Science licensed by CC')
     w('# Attribution-Share Alike 2.1 Japan (Mitsuhashi et al. 2009, Nucleic Acids Res 37:D782).')
     w('# Bones moved apart from the assembled pose where closer than the cartilage [mm]:')
@@ -387,6 +390,8 @@ def case_text(g, digitised=False):
             w('    mass: %g kg                      # the validation case\'s, within Beier et al. 1979' % HEAD_MASS)
             I = [HEAD_MASS * (k * 1e-3) ** 2 for k in HEAD_GYRATION]
             w('    inertia: [%.5g, %.5g, %.5g]   # m k^2, Beier et al. 1980 mean radii of gyration %g, %g, %g mm' % (tuple(I) + HEAD_GYRATION))
+        elif b != 'T1' and digitised:
+            pass  # geometry.mass below: the reconstructed bone as a uniform solid of the cited mass
         elif b != 'T1':
             vol, c, I = mp[b]
             k = MASS[b] / vol * 1e-6   # [kg/mm^3 -> kg m^2 per mm^5]
@@ -402,6 +407,8 @@ def case_text(g, digitised=False):
         if digitised:
             w('      digitise: %s   # seed 002\'s digitiser, simulated' % (DIGITISE % (1 + CHAIN.index(b))))
             w('      edge: %s                   # the source meshes\' mean edge (script: DIGITISED_EDGE)' % DIGITISED_EDGE)
+            if b not in ('T1', 'head'):
+                w('      mass: %g kg                 # OpenSim neck model; com and inertia: the reconstruction as a uniform solid' % MASS[b])
         w('      orientation: {quaternion: [0.707106781, 0, 0, 0.707106781]}   # BodyParts3D -> model axes')
         # p_B = R p_file + t: the file origin's place in the body frame
         t = sub(add(to_model((0, 0, 0), g['origin']), g['shift'][b]), O[b] if b != 'T1' else (0, 0, 0))

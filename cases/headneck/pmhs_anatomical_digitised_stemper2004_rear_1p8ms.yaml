@@ -12,7 +12,8 @@
 # centre of gravity. Compare with
 #   mjm compare OUT --reference cases/headneck/reference/nbdl_15g.yaml
 # The twin of anatomical_nbdl_15g.yaml, which reads the bones as the data set gives them:
-# placement, landmarks, gaps and mass properties are the source meshes', found by the script.
+# the vertebrae's centres of mass and inertias are the reconstructions' (geometry.mass), the
+# placement, landmarks and gaps the source meshes', found by the script.
 # Geometry: BodyParts3D, Copyright(C) The Database Center for Life Science licensed by CC
 # Attribution-Share Alike 2.1 Japan (Mitsuhashi et al. 2009, Nucleic Acids Res 37:D782).
 # Bones moved apart from the assembled pose where closer than the cartilage [mm]:
@@ -50,87 +51,73 @@ bodies:
       orientation: {quaternion: [0.707106781, 0, 0, 0.707106781]}   # BodyParts3D -> model axes
       position: [-74.9999 mm, 2.9535 mm, -1374.7983 mm]
   - name: C7
-    mass: 0.523 kg                    # OpenSim neck model
-    com: [-12.8378 mm, -0.4562 mm, 3.3131 mm]        # the mesh's centroid
-    inertia: [9.3144e-05, 0.00012421, 0.00019198, 1.6318e-06, 2.9829e-06, 2.1431e-07]   # the mesh as a uniform solid of this mass
     position: [5.7218 mm, 1.9089 mm, 14.7274 mm]
     geometry:
       mesh: shared:bones/bodyparts3d_neck/FMA12525.stl
       unit: mm
       digitise: {points: 30000, noise: 0.05 mm, seed: 2}   # seed 002's digitiser, simulated
       edge: 1.5 mm                   # the source meshes' mean edge (script: DIGITISED_EDGE)
+      mass: 0.523 kg                 # OpenSim neck model; com and inertia: the reconstruction as a uniform solid
       orientation: {quaternion: [0.707106781, 0, 0, 0.707106781]}   # BodyParts3D -> model axes
       position: [-80.9391 mm, 1.3136 mm, -1388.7319 mm]
   - name: C6
-    mass: 0.454 kg                    # OpenSim neck model
-    com: [-10.2147 mm, -1.4741 mm, 2.4922 mm]        # the mesh's centroid
-    inertia: [8.0816e-05, 7.8881e-05, 0.00014336, 1.245e-06, 2.0146e-06, 8.1637e-07]   # the mesh as a uniform solid of this mass
     position: [10.1277 mm, 3.0924 mm, 29.8603 mm]
     geometry:
       mesh: shared:bones/bodyparts3d_neck/FMA12524.stl
       unit: mm
       digitise: {points: 30000, noise: 0.05 mm, seed: 3}   # seed 002's digitiser, simulated
       edge: 1.5 mm                   # the source meshes' mean edge (script: DIGITISED_EDGE)
+      mass: 0.454 kg                 # OpenSim neck model; com and inertia: the reconstruction as a uniform solid
       orientation: {quaternion: [0.707106781, 0, 0, 0.707106781]}   # BodyParts3D -> model axes
       position: [-86.0376 mm, 0.2013 mm, -1402.4834 mm]
   - name: C5
-    mass: 0.384 kg                    # OpenSim neck model
-    com: [-8.6268 mm, 0.3838 mm, 1.9513 mm]        # the mesh's centroid
-    inertia: [7.373e-05, 4.6956e-05, 0.00010795, -3.7263e-08, -1.0572e-06, 1.5839e-07]   # the mesh as a uniform solid of this mass
     position: [12.5239 mm, 2.1392 mm, 45.7602 mm]
     geometry:
       mesh: shared:bones/bodyparts3d_neck/FMA12523.stl
       unit: mm
       digitise: {points: 30000, noise: 0.05 mm, seed: 4}   # seed 002's digitiser, simulated
       edge: 1.5 mm                   # the source meshes' mean edge (script: DIGITISED_EDGE)
+      mass: 0.384 kg                 # OpenSim neck model; com and inertia: the reconstruction as a uniform solid
       orientation: {quaternion: [0.707106781, 0, 0, 0.707106781]}   # BodyParts3D -> model axes
       position: [-88.5124 mm, 1.1011 mm, -1417.8242 mm]
   - name: C4
-    mass: 0.379 kg                    # OpenSim neck model
-    com: [-9.0337 mm, -0.6202 mm, 0.1544 mm]        # the mesh's centroid
-    inertia: [6.7532e-05, 4.9891e-05, 0.00010401, 9.4216e-07, -7.0919e-06, 1.288e-06]   # the mesh as a uniform solid of this mass
     position: [13.9017 mm, 3.0053 mm, 61.2892 mm]
     geometry:
       mesh: shared:bones/bodyparts3d_neck/FMA12522.stl
       unit: mm
       digitise: {points: 30000, noise: 0.05 mm, seed: 5}   # seed 002's digitiser, simulated
       edge: 1.5 mm                   # the source meshes' mean edge (script: DIGITISED_EDGE)
+      mass: 0.379 kg                 # OpenSim neck model; com and inertia: the reconstruction as a uniform solid
       orientation: {quaternion: [0.707106781, 0, 0, 0.707106781]}   # BodyParts3D -> model axes
       position: [-89.6406 mm, 0.2420 mm, -1433.2838 mm]
   - name: C3
-    mass: 0.376 kg                    # OpenSim neck model
-    com: [-8.7818 mm, 0.3764 mm, -1.0833 mm]        # the mesh's centroid
-    inertia: [6.5696e-05, 4.8544e-05, 9.9957e-05, -2.4844e-08, -9.6333e-06, 1.0473e-06]   # the mesh as a uniform solid of this mass
     position: [12.9660 mm, 2.1284 mm, 76.7751 mm]
     geometry:
       mesh: shared:bones/bodyparts3d_neck/FMA12521.stl
       unit: mm
       digitise: {points: 30000, noise: 0.05 mm, seed: 6}   # seed 002's digitiser, simulated
       edge: 1.5 mm                   # the source meshes' mean edge (script: DIGITISED_EDGE)
+      mass: 0.376 kg                 # OpenSim neck model; com and inertia: the reconstruction as a uniform solid
       orientation: {quaternion: [0.707106781, 0, 0, 0.707106781]}   # BodyParts3D -> model axes
       position: [-88.9384 mm, 1.1095 mm, -1448.5572 mm]
   - name: C2
-    mass: 0.526 kg                    # OpenSim neck model
-    com: [0.0000 mm, 0.0000 mm, 0.0000 mm]        # the mesh's centroid
-    inertia: [9.5914e-05, 0.00010014, 0.0001371, 4.4268e-08, -2.8404e-05, -4.1815e-07]   # the mesh as a uniform solid of this mass
     position: [4.6823 mm, 2.5807 mm, 93.8364 mm]
     geometry:
       mesh: shared:bones/bodyparts3d_neck/FMA12520.stl
       unit: mm
       digitise: {points: 30000, noise: 0.05 mm, seed: 7}   # seed 002's digitiser, simulated
       edge: 1.5 mm                   # the source meshes' mean edge (script: DIGITISED_EDGE)
+      mass: 0.526 kg                 # OpenSim neck model; com and inertia: the reconstruction as a uniform solid
       orientation: {quaternion: [0.707106781, 0, 0, 0.707106781]}   # BodyParts3D -> model axes
       position: [-80.6548 mm, 0.6573 mm, -1465.6185 mm]
   - name: C1
-    mass: 0.418 kg                    # OpenSim neck model
-    com: [0.0000 mm, 0.0000 mm, 0.0000 mm]        # the mesh's centroid
-    inertia: [0.00016252, 5.4386e-05, 0.00020721, 3.5699e-06, -4.7563e-06, 5.404e-06]   # the mesh as a uniform solid of this mass
     position: [6.8381 mm, 2.6305 mm, 108.8169 mm]
     geometry:
       mesh: shared:bones/bodyparts3d_neck/FMA12519.stl
       unit: mm
       digitise: {points: 30000, noise: 0.05 mm, seed: 8}   # seed 002's digitiser, simulated
       edge: 1.5 mm                   # the source meshes' mean edge (script: DIGITISED_EDGE)
+      mass: 0.418 kg                 # OpenSim neck model; com and inertia: the reconstruction as a uniform solid
       orientation: {quaternion: [0.707106781, 0, 0, 0.707106781]}   # BodyParts3D -> model axes
       position: [-81.1391 mm, 1.2313 mm, -1479.8117 mm]
   - name: head

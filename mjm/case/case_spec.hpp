@@ -53,6 +53,9 @@ struct GeometrySpec {
   bool points = false;            // a point cloud to reconstruct (else a mesh)
   double unit = 1.0;              // [m per file unit]
   std::optional<double> density;  // [kg/m³]: mass properties from the geometry
+  // [kg]: the geometry as a uniform solid of this mass (a bone of a cited mass): its centre of
+  // mass and inertia from the surface, the density mass / volume; not with density
+  std::optional<double> mass;
   double edge = 0;  // one remeshing edge for point clouds [m]; 0: from the cloud's curvature
   // Boxes in the body frame B [m] where a reconstructed surface keeps the finest edge whatever
   // its curvature (the articular surfaces): {lo_B, hi_B}

@@ -308,6 +308,14 @@ Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
         };
         b.mesh = surfaces->Mesh(g, load);
         if (g.density) from_geometry = geometry::ComputeMassProperties(*b.mesh, *g.density);
+        if (g.mass) {  // a uniform solid of the given mass: density m / V
+          geometry::MassProperties unit = geometry::ComputeMassProperties(*b.mesh, 1.0);
+          const double k = *g.mass / unit.volume;  // [kg/m³]
+          unit.mass = *g.mass;
+          unit.inertia *= k;
+          unit.principal *= k;
+          from_geometry = unit;
+        }
       } catch (const std::invalid_argument& e) {
         fail(g.file + ": " + e.what());
       } catch (const std::runtime_error& e) {

@@ -122,7 +122,7 @@ BodySpec ParseBody(const Reader& r, const YAML::Node& n, size_t i) {
   if (const YAML::Node g = n["geometry"]) {
     r.RequireMap(g, p, "'geometry'");
     r.CheckKeys(g, p,
-                {"mesh", "points", "unit", "density", "edge", "fine", "digitise", "scale",
+                {"mesh", "points", "unit", "density", "mass", "edge", "fine", "digitise", "scale",
                  "position", "orientation", "display"});
     GeometrySpec gs;
     gs.mark = MarkOf(g);
@@ -142,10 +142,15 @@ BodySpec ParseBody(const Reader& r, const YAML::Node& n, size_t i) {
       gs.unit = u->value;
     }
     if (g["density"]) gs.density = r.Positive(g["density"], dim::kDensity, p, "geometry.density");
+    if (g["mass"]) {
+      if (gs.density)
+        r.Fail(g["mass"], p, "'geometry' takes 'density' or 'mass' (the solid's mass), not both");
+      gs.mass = r.Positive(g["mass"], dim::kMass, p, "geometry.mass");
+    }
     if (g["display"]) gs.display = r.Bool(g["display"], p, "geometry.display");
-    if (gs.display && (gs.density || gs.points))
+    if (gs.display && (gs.density || gs.mass || gs.points))
       r.Fail(g["display"], p,
-             "'geometry.display' is a surface to show: no 'density' or 'points' with it");
+             "'geometry.display' is a surface to show: no 'density', 'mass' or 'points' with it");
     if (g["edge"]) gs.edge = r.Positive(g["edge"], dim::kLength, p, "geometry.edge");
     if (const YAML::Node d = g["digitise"]) gs.digitise = ParseDigitise(r, d, gs.points, p);
     if (const YAML::Node f = g["fine"]) {  // boxes in the body frame
@@ -173,13 +178,14 @@ BodySpec ParseBody(const Reader& r, const YAML::Node& n, size_t i) {
     if (g["position"]) gs.position = r.Vector3(g["position"], dim::kLength, p, "geometry.position");
     if (g["orientation"])
       gs.orientation = r.Orientation(g["orientation"], p, "geometry.orientation");
-    if (gs.density && (n["mass"] || n["inertia"] || n["com"]))
+    if ((gs.density || gs.mass) && (n["mass"] || n["inertia"] || n["com"]))
       r.Fail(g, p,
-             "mass, com and inertia come from the geometry when 'density' is given; remove them or "
-             "the density");
+             std::string("mass, com and inertia come from the geometry when '") +
+                 (gs.density ? "density" : "mass") + "' is given; remove them or the geometry's " +
+                 (gs.density ? "density" : "mass"));
     b.geometry = gs;
   }
-  if (b.kind == BodyKind::kFree && !(b.geometry && b.geometry->density)) {
+  if (b.kind == BodyKind::kFree && !(b.geometry && (b.geometry->density || b.geometry->mass))) {
     r.Required(n, "mass", p);
     r.Required(n, "inertia", p);
   }

@@ -136,22 +136,33 @@ TEST(HeadNeckAnatomical, FacetsOpenAtTheNeutralPoseCarryTheRearImpactsExtension)
 
 // The digitised twin (issue 23 item 1): every bone of anatomical_digitised_nbdl_15g.yaml goes
 // through the surface pipeline as the case compiles (seed 002's digitiser simulated on the
-// source surface, reconstructed by CGAL at the source meshes' mean edge) and nothing else
-// differs from anatomical_nbdl_15g.yaml. Against the second method, the same rear impact on
+// source surface, reconstructed by CGAL at the source meshes' mean edge), each vertebra's centre
+// of mass and inertia are its reconstruction's at the cited mass (geometry.mass, tested on a box
+// in CaseParser.BodyMassPropertiesFromItsMeshAtAGivenMass), and nothing else differs from
+// anatomical_nbdl_15g.yaml. Against the second method, the same rear impact on
 // the source bones: nothing touches at the neutral pose, every channel inside its corridor as
 // there, and the peaks the same within 1.5 deg (head-T1), 1 deg (segments), 3 mm (retraction).
-// Measured with two fresh stores: 0.28-0.37 deg, at most 0.34 deg, 0.9-1.0 mm (docs/
-// validation-headneck.md); the bounds are 3-4 x that because a fresh store reconstructs anew and
+// Measured with fresh stores: 0.28-0.46 deg, at most 0.41 deg, 0.9-1.2 mm (docs/
+// validation-headneck.md); the bounds are 2.5-3 x that because a fresh store reconstructs anew and
 // two processes reconstruct the same cloud differently (CGAL follows the heap's layout: 0.16 deg
 // on the head-T1 peak between two such reconstructions, measured).
 TEST(HeadNeckAnatomical, DigitisedBonesGiveTheRearImpactOfTheSourceBones) {
-  // one parameter set: the twin is the case with the digitiser's two keys on each bone
+  // one parameter set: the twin is the case with the digitiser's two keys on each bone and the
+  // vertebrae's mass properties from their geometry, where the case gives the source meshes'
   const auto strip = [](const std::string& text, int* dropped) {
     std::istringstream in(text);
     std::string line, out;
+    const auto starts = [&line](const char* s) { return line.rfind(s, 0) == 0; };
     while (std::getline(in, line)) {
-      if (line.rfind("#", 0) == 0 || line.rfind("name: ", 0) == 0) continue;
-      if (line.rfind("      digitise: ", 0) == 0 || line.rfind("      edge: ", 0) == 0) {
+      if (starts("#") || starts("name: ")) continue;
+      const bool vertebra_mass = (starts("    mass: ") || starts("    inertia: ")) &&
+                                 line.find("OpenSim neck model") != std::string::npos;
+      const bool vertebra_mp =
+          vertebra_mass ||
+          (starts("    inertia: ") && line.find("uniform solid") != std::string::npos) ||
+          starts("    com: ");
+      if (starts("      digitise: ") || starts("      edge: ") || starts("      mass: ") ||
+          vertebra_mp) {
         ++*dropped;
         continue;
       }
@@ -159,11 +170,11 @@ TEST(HeadNeckAnatomical, DigitisedBonesGiveTheRearImpactOfTheSourceBones) {
     }
     return out;
   };
-  int none = 0, dropped = 0;
-  EXPECT_EQ(strip(Slurp(kHeadNeck / "anatomical_digitised_nbdl_15g.yaml"), &dropped),
-            strip(Slurp(kHeadNeck / "anatomical_nbdl_15g.yaml"), &none));
-  EXPECT_EQ(none, 0);
-  EXPECT_EQ(dropped, 18);  // nine bones
+  int source = 0, twin = 0;
+  EXPECT_EQ(strip(Slurp(kHeadNeck / "anatomical_digitised_nbdl_15g.yaml"), &twin),
+            strip(Slurp(kHeadNeck / "anatomical_nbdl_15g.yaml"), &source));
+  EXPECT_EQ(source, 21);  // seven vertebrae's mass, com and inertia
+  EXPECT_EQ(twin, 25);    // nine bones' digitise and edge, seven vertebrae's geometry.mass
 
   const fs::path scratch = mjm::test::ScratchRoot("headneck_digitised");
   std::map<std::string, nlohmann::json> channels;

@@ -354,8 +354,7 @@ TEST(CaseParser, BodyMassPropertiesFromItsMesh) {
   EXPECT_GT(b.I_Bcm_B(0, 0), 50 * b.I_Bcm_B(2, 2));  // a long thin bone
   EXPECT_EQ(ErrorIn(kMeshBody + "    mass: 1 kg\n", std::string(MJM_SOURCE_DIR) + "/cases"),
             "case.yaml:5:7: bodies[0] 'ulna': mass, com and inertia come from the geometry when "
-            "'density' is "
-            "given; remove them or the density");
+            "'density' is given; remove them or the geometry's density");
   EXPECT_EQ(
       ErrorIn(Replace(kMeshBody, "ulna.stl", "ulnar.stl"), std::string(MJM_SOURCE_DIR) + "/cases"),
       "case.yaml:5:13: bodies[0] 'ulna': 'geometry.mesh': no such file 'geometry/ulnar.stl' "
@@ -364,6 +363,51 @@ TEST(CaseParser, BodyMassPropertiesFromItsMesh) {
   EXPECT_EQ(
       ErrorIn(Replace(kMeshBody, "unit: mm", "unit: kg"), std::string(MJM_SOURCE_DIR) + "/cases"),
       "case.yaml:6:13: bodies[0] 'ulna': 'geometry.unit' must be a length unit (m, mm, …)");
+}
+
+// geometry.mass: the surface as a uniform solid of a given mass (a bone of a cited mass). On a
+// 20 x 40 x 60 mm box (exact for the divergence theorem): the mass as given, the centre of mass
+// at the box's centre, the inertia m (b² + c²) / 12 about each axis.
+TEST(CaseParser, BodyMassPropertiesFromItsMeshAtAGivenMass) {
+  const std::string dir = ::testing::TempDir();
+  TriMesh box;
+  const double a = 0.02, b = 0.04, c = 0.06;  // [m]
+  for (int i = 0; i < 8; ++i)
+    box.vertices.push_back(Vec3(i & 1 ? a : 0, i & 2 ? b : 0, i & 4 ? c : 0) + Vec3(0.01, 0, 0));
+  box.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+               {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  geometry::WriteMesh(box, dir + "/box_mass.stl", 1e-3);  // written in mm
+  const std::string text =
+      "settings: {t_end: 0.1 s, integrator: rk4, dt: 0.1 ms}\n"  // 1
+      "bodies:\n"                                                // 2
+      "  - name: box\n"                                          // 3
+      "    geometry:\n"                                          // 4
+      "      mesh: box_mass.stl\n"                               // 5
+      "      unit: mm\n"                                         // 6
+      "      mass: 0.3 kg\n";                                    // 7
+  const Model m = Compile(ParseCaseString(text, "case.yaml", dir));
+  const Body& body = m.bodies[0];
+  EXPECT_DOUBLE_EQ(body.mass, 0.3);
+  EXPECT_LT((body.p_BoBcm_B - Vec3(0.02, 0.02, 0.03)).norm(), 1e-12);
+  const double k = 0.3 / 12;
+  EXPECT_NEAR(body.I_Bcm_B(0, 0), k * (b * b + c * c), 1e-12);
+  EXPECT_NEAR(body.I_Bcm_B(1, 1), k * (a * a + c * c), 1e-12);
+  EXPECT_NEAR(body.I_Bcm_B(2, 2), k * (a * a + b * b), 1e-12);
+  EXPECT_NEAR(body.I_Bcm_B(0, 1), 0.0, 1e-15);
+  // the same as the density m / V
+  const Model d = Compile(ParseCaseString(
+      Replace(text, "mass: 0.3 kg", "density: " + std::to_string(0.3 / (a * b * c)) + " kg/m^3"),
+      "case.yaml", dir));
+  EXPECT_NEAR(d.bodies[0].mass, 0.3, 1e-6);
+  EXPECT_LT((d.bodies[0].I_Bcm_B - body.I_Bcm_B).norm(), 1e-6 * body.I_Bcm_B.norm());
+  EXPECT_EQ(ErrorIn(text + "      density: 1000 kg/m^3\n", dir),
+            "case.yaml:7:13: bodies[0] 'box': 'geometry' takes 'density' or 'mass' (the solid's "
+            "mass), not both");
+  EXPECT_EQ(ErrorIn(text + "    inertia: [1, 1, 1]\n", dir),
+            "case.yaml:5:7: bodies[0] 'box': mass, com and inertia come from the geometry when "
+            "'mass' is given; remove them or the geometry's mass");
+  EXPECT_EQ(ErrorIn(Replace(text, "mass: 0.3 kg", "mass: -1 kg"), dir),
+            "case.yaml:7:13: bodies[0] 'box': 'geometry.mass' must be positive, got '-1 kg'");
 }
 
 TEST(CaseParser, SlackLengthAtANamedReferencePose) {
