@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <system_error>
+#include <thread>
 
 namespace mjm {
 
@@ -90,7 +91,9 @@ void Write(const fs::path& dir, const fs::path& file, const std::string& key, co
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return;
-  const fs::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
+  // one temporary name per process and thread: two writers of one key never share a file
+  const fs::path tmp = file.string() + ".tmp" + std::to_string(::getpid()) + "." +
+                       std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) return;
