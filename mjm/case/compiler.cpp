@@ -194,14 +194,27 @@ void StartAtEquilibrium(const CaseSpec& spec, Model& m) {
   InitializeState(m, d);
   if (E.tone) SolveTone(spec, m, d);
   const EquilibriumResult r = SolveEquilibrium(m, d, E.Options(0));
-  if (!r.converged)
+  if (!r.converged) {
+    // what the tone's solve left, which the equilibrium started from: a tone solved with the
+    // pose that stalled at once leaves the pose given and no tone (the anatomical neck with an
+    // added flexion stop of 0.13 N·m at that pose: 0 iterations, measured)
+    const Model::InitialEquilibrium& t = m.initial_equilibrium;
+    std::string tone;
+    if (E.tone)
+      tone = "; the tone" + std::string(t.tone_pose_solved ? " solved with the pose" : "") +
+             " left " + FormatNumber(t.tone_force_after, 4) + " N of " +
+             FormatNumber(t.tone_force_before, 4) + " N" +
+             (t.tone_pose_solved ? " after " + std::to_string(t.tone_iterations) + " iterations"
+                                 : std::string());
     throw InputError(spec.file, E.mark, "initial_equilibrium",
                      "no static equilibrium at t = 0 from the pose given: largest residual " +
                          FormatNumber(r.residual_force, 4) + " N, " +
                          FormatNumber(r.residual_torque, 4) + " N·m after " +
                          std::to_string(r.iterations) +
                          " iterations (a free body that nothing holds, or a load beyond what its "
-                         "tissues carry?)");
+                         "tissues carry?)" +
+                         tone);
+  }
   Model::InitialEquilibrium& out = m.initial_equilibrium;
   out.solved = true;
   out.iterations = r.iterations;

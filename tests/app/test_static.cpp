@@ -475,6 +475,28 @@ tissues:
   EXPECT_NE(rb.err.find(":5:48: initial_equilibrium.tone: no muscle 'rigth' in tissues"),
             std::string::npos)
       << rb.err;
+  // no equilibrium: one muscle pulling sideways cannot carry the weight, and the line says what
+  // the tone left of the residual it started from (all of it: the weight)
+  const std::string sideways = R"(mjm: 1
+settings: {t_end: 0.2 s, integrator: dopri5, dt: 0.1 ms}
+gravity: [0, 0, -9.81]
+initial_equilibrium: {tone: {muscles: all}}
+bodies:
+  - {name: wall, type: fixed}
+  - {name: block, mass: 1 kg, inertia: [1e-3, 1e-3, 1e-3]}
+tissues:
+  - {name: guide, type: bushing, body1: wall, body2: block, stiffness: [0, 0, 0, 10, 10, 10]}
+  - {name: m, type: muscle, body1: wall, point1: [-0.1, 0, 0], body2: block, point2: [0, 0, 0],
+     max_force: 100 N, optimal_length: initial, min_activation: 0}
+)";
+  const fs::path ks = Write(root / "sideways", sideways);
+  const auto rs =
+      RunMjm("run " + ks.string() + " -o " + (root / "sideways_out").string(), root / "s_log");
+  EXPECT_EQ(rs.code, 2);
+  EXPECT_NE(rs.err.find(":4:22: initial_equilibrium: no static equilibrium at t = 0"),
+            std::string::npos)
+      << rs.err;
+  EXPECT_NE(rs.err.find("; the tone left 9.81 N of 9.81 N\n"), std::string::npos) << rs.err;
   fs::remove_all(root);
 }
 
