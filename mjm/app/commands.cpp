@@ -326,6 +326,11 @@ int CmdRun(const RunOptions& opt, const RunHooks& hooks) {
       }
     }
   }
+  if (const auto& rc = model.reconstructions; rc.made + rc.read > 0)
+    j["reconstructions"] = {{"made", rc.made},
+                            {"made_s", rc.made_s},
+                            {"read_from_store", rc.read},
+                            {"store", rc.store}};
   j["outputs"] = {"bodies.csv", "tissues.csv"};
   if (o.vtk) j["outputs"].push_back("vtk/series.pvd");
   for (const auto& e : model.elements)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "mjm/core/format.hpp"
 #include "mjm/core/integrator.hpp"
 
 namespace mjm {
@@ -15,6 +16,15 @@ void PrintRunSummary(const Model& model, const RunResult& res,
   std::printf("  %s, %ld steps, %ld samples, wall %.3g s (%.3g x real time)\n",
               IntegratorName(model.settings.integrator), res.steps, res.samples, wall,
               res.t_reached > 0 ? wall / res.t_reached : 0.0);
+  if (const auto& rc = model.reconstructions; rc.made + rc.read > 0) {
+    std::string what;
+    if (rc.made > 0)
+      what = std::to_string(rc.made) + " reconstructed (" + FormatNumber(rc.made_s, 3) + " s)" +
+             (rc.store.empty() ? ", not kept (MJM_SURFACE_CACHE=off)" : ", kept for later runs");
+    if (rc.read > 0) what += (what.empty() ? "" : "; ") + std::to_string(rc.read) + " read back";
+    std::printf("  bone surfaces: %s%s%s (summary.json: reconstructions)\n", what.c_str(),
+                rc.store.empty() ? "" : " in the surface store ", rc.store.c_str());
+  }
   if (const auto& e = model.initial_equilibrium; e.solved)
     std::printf(
         "  started from the static equilibrium at t = 0: %d iterations, residual %.3g N, %.3g "

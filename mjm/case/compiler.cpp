@@ -3,6 +3,7 @@
 // unique names, parameters the elements accept.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -289,12 +290,28 @@ Model Compile(const CaseSpec& spec, SurfaceCache* surfaces) {
                 return geometry::InAnyBox(g.fine, R_BM * g.scale.cwiseProduct(p_M) + g.position);
               };
             // seconds a bone: kept across runs (mjm/case/reconstruction_store.hpp)
-            mesh = StoredReconstruction(ReconstructionStoreDir(), SurfaceKey(g), [&] {
-              return geometry::Reconstruct(
-                  g.points ? geometry::ReadPointCloud(g.path, g.unit)
-                           : geometry::Digitise(geometry::ReadMesh(g.path, g.unit), *g.digitise),
-                  ro);
-            });
+            const auto store = ReconstructionStoreDir();
+            const auto start = std::chrono::steady_clock::now();
+            bool read = false;
+            mesh = StoredReconstruction(
+                store, SurfaceKey(g),
+                [&] {
+                  return geometry::Reconstruct(
+                      g.points
+                          ? geometry::ReadPointCloud(g.path, g.unit)
+                          : geometry::Digitise(geometry::ReadMesh(g.path, g.unit), *g.digitise),
+                      ro);
+                },
+                &read);
+            Model::Reconstructions& rec = m.reconstructions;
+            rec.store = store ? store->string() : "";
+            if (read) {
+              ++rec.read;
+            } else {
+              ++rec.made;
+              rec.made_s +=
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            }
           } else {
             mesh = geometry::ReadMesh(g.path, g.unit);
           }

@@ -138,11 +138,15 @@ fs::path StoredReconstructionFile(const fs::path& dir, const std::string& key) {
 }
 
 TriMesh StoredReconstruction(const std::optional<fs::path>& dir, const std::string& key,
-                             const std::function<TriMesh()>& make) {
+                             const std::function<TriMesh()>& make, bool* read) {
+  if (read) *read = false;
   if (!dir || BinaryIdentity().empty()) return make();
   const std::string full = key + '\n' + BinaryIdentity();
   const fs::path file = StoredReconstructionFile(*dir, key);
-  if (std::optional<TriMesh> m = Read(file, full)) return *std::move(m);
+  if (std::optional<TriMesh> m = Read(file, full)) {
+    if (read) *read = true;
+    return *std::move(m);
+  }
   TriMesh m = make();
   Write(*dir, file, full, m);
   return m;

@@ -25,8 +25,10 @@ std::optional<std::filesystem::path> ReconstructionStoreDir();
 // made again and replaced; a folder that cannot be written is skipped. Files are written whole
 // under a temporary name and renamed, so concurrent runs never read half a surface. Only the
 // vertices and faces are kept (source and attribution are the caller's).
+// *read (if given) says whether the surface came from the store.
 TriMesh StoredReconstruction(const std::optional<std::filesystem::path>& dir,
-                             const std::string& key, const std::function<TriMesh()>& make);
+                             const std::string& key, const std::function<TriMesh()>& make,
+                             bool* read = nullptr);
 
 // The file StoredReconstruction uses for key in dir.
 std::filesystem::path StoredReconstructionFile(const std::filesystem::path& dir,

@@ -128,6 +128,16 @@ struct Model {
   };
   InitialEquilibrium initial_equilibrium;
 
+  // The bone surfaces reconstructed for this compile (geometry.points or digitise; a study's
+  // later variants share the first one's): how many were made and in what wall time [s], how
+  // many were read back from the surface store, and the store's folder ("" if none).
+  struct Reconstructions {
+    int made = 0, read = 0;
+    double made_s = 0;
+    std::string store;
+  };
+  Reconstructions reconstructions;
+
   int FindBody(const std::string& body_name) const;
   // Computes the derived layout; call once after filling bodies and elements.
   void Finalize();

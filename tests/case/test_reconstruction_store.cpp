@@ -142,8 +142,14 @@ TEST(ReconstructionStore, ACaseTakesItsReconstructedBoneFromTheStore) {
   const CaseSpec spec = ParseCaseString(text, "case.yaml", folder);
   const Model a = Compile(spec);
   ASSERT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+  EXPECT_EQ(a.reconstructions.made, 1);
+  EXPECT_EQ(a.reconstructions.read, 0);
+  EXPECT_GT(a.reconstructions.made_s, 0.0);
+  EXPECT_EQ(a.reconstructions.store, dir.string());
   const Model b = Compile(spec);
   EXPECT_TRUE(Same(*a.bodies[0].mesh, *b.bodies[0].mesh));
+  EXPECT_EQ(b.reconstructions.made, 0);  // the model says where its surface came from
+  EXPECT_EQ(b.reconstructions.read, 1);
 
   const std::string key = SurfaceKey(*spec.bodies[0].geometry);
   fs::remove(StoredReconstructionFile(dir, key));
