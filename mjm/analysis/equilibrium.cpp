@@ -72,6 +72,20 @@ struct Problem {
       J.col(j) = (Residual(Moved(x, e)) - shift - G) / h;
     }
   }
+  // J = ∂r/∂δ at x by central differences, two evaluations per unknown: where an element is at
+  // a kink at x (a tendon or ligament exactly at its slack length, as the pose given makes
+  // them), the forward difference is one side's slope in every coordinate and J δ misses the
+  // change along a mixed direction δ (measured on the anatomical neck: by 40 % of |J δ|).
+  void CentralJacobian(const Eigen::VectorXd& x, Eigen::MatrixXd& J) {
+    const int n = static_cast<int>(J.cols());
+    for (int j = 0; j < n; ++j) {
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+      const double h = j % 6 < 3 ? o.h_translation : o.h_rotation;
+      e[j] = h;
+      const Eigen::VectorXd up = Residual(Moved(x, e));
+      J.col(j) = (up - Residual(Moved(x, -e))) / (2 * h);
+    }
+  }
   // W: the residual's change per unit of each state at x (the pose and the other states as
   // there), the states' force being linear above their clamps: two points each, mid and hi.
   void StateColumns(const Eigen::VectorXd& x, const std::vector<int>& states, double mid, double hi,
@@ -303,11 +317,15 @@ PoseStateBalanceResult BalanceWithStatesAndPose(const Model& model, Data& data,
   Eigen::MatrixXd J(m6, m6), W(m6, n);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m6);  // no shift: J of r itself
   const double mid = lo + 0.5 * (hi - lo);
+  bool central = false;  // after a stall: J by central differences (P.CentralJacobian)
   for (res.iterations = 0; res.iterations < w.max_iterations; ++res.iterations) {
     double f, t;
     P.Largest(r, f, t);
     if (f < o.force_tol && t < o.torque_tol) break;
-    P.Jacobian(x, r, zero, J);  // J = ∂r/∂δ
+    if (central)
+      P.CentralJacobian(x, J);
+    else
+      P.Jacobian(x, r, zero, J);  // J = ∂r/∂δ
     P.StateColumns(x, states, mid, hi, W);
     const Eigen::VectorXd e = deviation(x), s = states_of(x);
     // the linearised equilibrium J δ + W ds = −r gives the pose step for a states' step ds:
@@ -341,6 +359,11 @@ PoseStateBalanceResult BalanceWithStatesAndPose(const Model& model, Data& data,
       for (int j = 0; j < n; ++j) y[states[j]] = std::clamp(s[j] + step * ds[j], lo, hi);
       const Eigen::VectorXd ry = P.Residual(y);
       if (ry.squaredNorm() < r.squaredNorm()) x = y, r = ry, accepted = true;
+    }
+    if (!accepted && !central) {  // the same iteration again with the central Jacobian
+      central = true;
+      --res.iterations;
+      continue;
     }
     if (!accepted) break;
   }

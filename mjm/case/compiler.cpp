@@ -197,8 +197,8 @@ void StartAtEquilibrium(const CaseSpec& spec, Model& m) {
   const EquilibriumResult r = SolveEquilibrium(m, d, E.Options(0));
   if (!r.converged) {
     // what the tone's solve left, which the equilibrium started from: a tone solved with the
-    // pose that stalled at once leaves the pose given and no tone (the anatomical neck with an
-    // added flexion stop of 0.13 N·m at that pose: 0 iterations, measured)
+    // pose that stalled at once leaves the pose given and no tone (the anatomical neck with three
+    // added flexion stops did, 0 iterations, before the solve retried with a central Jacobian)
     const Model::InitialEquilibrium& t = m.initial_equilibrium;
     std::string tone;
     if (E.tone)

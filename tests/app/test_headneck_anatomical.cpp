@@ -319,17 +319,14 @@ TEST(HeadNeckAnatomical, ARunResumedWithTheFacetsInContactIsBitIdentical) {
 // finds nothing to do (the muscles can only add to the column's compression there: every
 // activation zero, docs/validation-headneck.md), which this case's residual at the pose given,
 // the head's weight, records.
-TEST(HeadNeckAnatomical, UnderGravityAToneSolvedWithThePoseCarriesTheHead) {
-  const mjm::Model m =
-      mjm::Compile(mjm::ParseCaseFile((kHeadNeck / "anatomical_nbdl_15g.yaml").string()));
-  EXPECT_EQ(m.gravity, mjm::Vec3(0, 0, -9.81));
-  const auto& e = m.initial_equilibrium;
-  ASSERT_TRUE(e.solved);
-  EXPECT_TRUE(e.tone_pose_solved);
+namespace {
+// The largest net force [N] and torque [N m] on a free body of m at the state its compile starts
+// from, by an evaluation of the test's own.
+void LargestNetWrench(const mjm::Model& m, double& f_max, double& t_max) {
   mjm::Data d(m);
   mjm::InitializeState(m, d);
   mjm::Evaluate(m, d, 0.0, d.x, d.xdot);
-  double f_max = 0, t_max = 0;
+  f_max = t_max = 0;
   for (size_t i = 0; i < m.bodies.size(); ++i) {
     if (m.bodies[i].kind != mjm::BodyKind::kFree) continue;
     mjm::Vec3 F, T;
@@ -337,6 +334,18 @@ TEST(HeadNeckAnatomical, UnderGravityAToneSolvedWithThePoseCarriesTheHead) {
     f_max = std::max(f_max, F.norm());
     t_max = std::max(t_max, T.norm());
   }
+}
+}  // namespace
+
+TEST(HeadNeckAnatomical, UnderGravityAToneSolvedWithThePoseCarriesTheHead) {
+  const mjm::Model m =
+      mjm::Compile(mjm::ParseCaseFile((kHeadNeck / "anatomical_nbdl_15g.yaml").string()));
+  EXPECT_EQ(m.gravity, mjm::Vec3(0, 0, -9.81));
+  const auto& e = m.initial_equilibrium;
+  ASSERT_TRUE(e.solved);
+  EXPECT_TRUE(e.tone_pose_solved);
+  double f_max = 0, t_max = 0;
+  LargestNetWrench(m, f_max, t_max);
   Measured("residual force [N]", f_max);
   Measured("residual torque [N m]", t_max);
   Measured("moved [mm]", 1e3 * e.moved);
@@ -356,6 +365,58 @@ TEST(HeadNeckAnatomical, UnderGravityAToneSolvedWithThePoseCarriesTheHead) {
   EXPECT_EQ(e.tone.size(), 26u);
   EXPECT_GT(mean, 0.01);
   EXPECT_LT(mean, 0.2);
+}
+
+// The same solve with a what-if the case does not have: flexion stops at C5-C6 ... C7-T1
+// (joint_limit, 3.5 N m at 6.8 deg, 27.5 per rad: 0.13 N m each at the pose given). At the pose
+// given tendons and ligaments sit at their slack lengths, kinks where a forward-difference
+// Jacobian is one side's slope in every coordinate: with it the solve stalled at once (0
+// iterations, 41.2 N left, the compile refused: measured, session 31); after such a stall the
+// solve retries with central differences. Checked by the test's own evaluation, to the solve's
+// tolerances.
+TEST(HeadNeckAnatomical, AToneSolvedWithThePoseAlsoHoldsTheNeckWithAddedFlexionStops) {
+  YAML::Node root = YAML::LoadFile((kHeadNeck / "anatomical_nbdl_15g.yaml").string());
+  YAML::Node tissues = root["tissues"];
+  const std::vector<std::string> levels = {"C5C6", "C6C7", "C7T1"};
+  std::vector<YAML::Node> stops;
+  for (const YAML::Node t : tissues)
+    for (const std::string& level : levels)
+      if (t["name"].as<std::string>() == level) {
+        YAML::Node stop;
+        stop["name"] = level + "_stop";
+        stop["type"] = "joint_limit";
+        stop["body1"] = t["body1"];
+        stop["frame1"] = YAML::Clone(t["frame1"]);
+        stop["body2"] = t["body2"];
+        stop["axis"] = YAML::Load("[0, 1, 0]");
+        stop["lower"] = "-60 deg";
+        stop["upper"] = "6.8 deg";
+        stop["k_lower"] = "0.001 N*m";
+        stop["rate_lower"] = 1;
+        stop["k_upper"] = "3.5 N*m";
+        stop["rate_upper"] = 27.5;
+        stops.push_back(stop);
+      }
+  ASSERT_EQ(stops.size(), 3u);
+  for (const YAML::Node& stop : stops) tissues.push_back(stop);
+  for (YAML::Node t : tissues)  // the calibrated tables, from the case's folder
+    for (const char* axis : {"rx", "ry", "rz"})
+      if (t["axes"] && t["axes"][axis]["file"])
+        t["axes"][axis]["file"] = (kHeadNeck / t["axes"][axis]["file"].as<std::string>()).string();
+  const mjm::Model m = mjm::Compile(
+      mjm::ParseCaseString(YAML::Dump(root), "anatomical_with_stops.yaml", kHeadNeck.string()));
+  const auto& e = m.initial_equilibrium;
+  ASSERT_TRUE(e.solved);
+  EXPECT_GT(e.tone_iterations, 0);
+  double f_max = 0, t_max = 0;
+  LargestNetWrench(m, f_max, t_max);
+  Measured("with stops: residual force [N]", f_max);
+  Measured("with stops: tone iterations", e.tone_iterations);
+  Measured("with stops: moved [mm]", 1e3 * e.moved);
+  EXPECT_LT(f_max, 1e-6);
+  EXPECT_LT(t_max, 1e-8);
+  EXPECT_LT(e.moved, 5e-3);  // the equilibrium nearest the pose given, as without the stops
+  EXPECT_LT(e.turned, 5 * M_PI / 180);
 }
 
 namespace {
