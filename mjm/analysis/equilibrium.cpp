@@ -73,9 +73,10 @@ struct Problem {
     }
   }
   // J = ∂r/∂δ at x by central differences, two evaluations per unknown: where an element is at
-  // a kink at x (a tendon or ligament exactly at its slack length, as the pose given makes
-  // them), the forward difference is one side's slope in every coordinate and J δ misses the
-  // change along a mixed direction δ (measured on the anatomical neck: by 40 % of |J δ|).
+  // a kink at x (likely a tendon exactly at its slack length, as the neck's generator sets them
+  // at the pose given), the forward difference is one side's slope in every coordinate and J δ
+  // misses the change along a mixed direction δ (measured on the anatomical neck: by 40 % of
+  // |J δ|, while a directional difference agreed with itself from 1e-10 to 1e-7).
   void CentralJacobian(const Eigen::VectorXd& x, Eigen::MatrixXd& J) {
     const int n = static_cast<int>(J.cols());
     for (int j = 0; j < n; ++j) {

@@ -369,8 +369,8 @@ TEST(HeadNeckAnatomical, UnderGravityAToneSolvedWithThePoseCarriesTheHead) {
 
 // The same solve with a what-if the case does not have: flexion stops at C5-C6 ... C7-T1
 // (joint_limit, 3.5 N m at 6.8 deg, 27.5 per rad: 0.13 N m each at the pose given). At the pose
-// given tendons and ligaments sit at their slack lengths, kinks where a forward-difference
-// Jacobian is one side's slope in every coordinate: with it the solve stalled at once (0
+// given the forward-difference Jacobian missed the residual's change along the step by 40 %
+// (likely kinks: tendons at their slack lengths): with it the solve stalled at once (0
 // iterations, 41.2 N left, the compile refused: measured, session 31); after such a stall the
 // solve retries with central differences. Checked by the test's own evaluation, to the solve's
 // tolerances.
