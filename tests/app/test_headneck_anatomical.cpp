@@ -379,7 +379,7 @@ TEST(HeadNeckAnatomical, AToneSolvedWithThePoseAlsoHoldsTheNeckWithAddedFlexionS
   YAML::Node tissues = root["tissues"];
   const std::vector<std::string> levels = {"C5C6", "C6C7", "C7T1"};
   std::vector<YAML::Node> stops;
-  for (const YAML::Node t : tissues)
+  for (YAML::Node t : tissues)
     for (const std::string& level : levels)
       if (t["name"].as<std::string>() == level) {
         YAML::Node stop;
