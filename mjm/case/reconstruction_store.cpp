@@ -69,6 +69,7 @@ std::optional<TriMesh> Read(const fs::path& file, const std::string& key) {
   std::string stored(key_size, '\0');
   if (!in.read(stored.data(), key_size) || stored != key || !ReadPod(in, nv) || !ReadPod(in, nf))
     return std::nullopt;
+  if (nv > bytes || nf > bytes) return std::nullopt;  // a header no file this size holds
   const std::uintmax_t expect = sizeof magic + 3 * sizeof(std::uint64_t) + key_size +
                                 nv * 3 * sizeof(double) + nf * 3 * sizeof(std::int32_t);
   if (bytes != expect) return std::nullopt;  // truncated, or something else
