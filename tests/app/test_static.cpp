@@ -33,6 +33,14 @@ fs::path Write(const fs::path& dir, const std::string& text) {
   return dir / "case.yaml";
 }
 
+// mjm run on text written to root/name/case.yaml, its outputs in root/name_out.
+mjm::test::CliResult RunText(const fs::path& root, const std::string& name,
+                             const std::string& text) {
+  return RunMjm(
+      "run " + Write(root / name, text).string() + " -o " + (root / (name + "_out")).string(),
+      root / (name + "_log"));
+}
+
 const std::vector<double>& Column(const mjm::CsvTable& t, const std::string& name) {
   const std::vector<double>* c = t.Find(name);
   if (!c) throw std::runtime_error(t.label + " has no column " + name);
@@ -248,14 +256,12 @@ tissues:
   // a body the case does not have: one line, exit 2, nothing written
   std::string text = Slurp(kase);
   text.replace(text.find("body: block"), 11, "body: blok");
-  const fs::path bad = Write(root / "bad", text);
-  const auto rb =
-      RunMjm("run " + bad.string() + " -o " + (root / "bad/out").string(), root / "logb");
+  const auto rb = RunText(root, "bad", text);
   EXPECT_EQ(rb.code, 2);
   EXPECT_NE(rb.err.find("case.yaml:7:13: static.helical_axes[0]: no body 'blok'"),
             std::string::npos)
       << rb.err;
-  EXPECT_FALSE(fs::exists(root / "bad/out/bodies.csv"));
+  EXPECT_FALSE(fs::exists(root / "bad_out/bodies.csv"));
   fs::remove_all(root);
 }
 
@@ -468,9 +474,7 @@ tissues:
   // a muscle the case lacks, one line
   std::string bad = text;
   bad.replace(bad.find("muscles: all"), 12, "muscles: [left, rigth]");
-  const fs::path kb = Write(root / "bad", bad);
-  const auto rb =
-      RunMjm("run " + kb.string() + " -o " + (root / "bad_out").string(), root / "bad_log");
+  const auto rb = RunText(root, "bad", bad);
   EXPECT_EQ(rb.code, 2);
   EXPECT_NE(rb.err.find(":5:48: initial_equilibrium.tone: no muscle 'rigth' in tissues"),
             std::string::npos)
@@ -489,9 +493,7 @@ tissues:
   - {name: m, type: muscle, body1: wall, point1: [-0.1, 0, 0], body2: block, point2: [0, 0, 0],
      max_force: 100 N, optimal_length: initial, min_activation: 0}
 )";
-  const fs::path ks = Write(root / "sideways", sideways);
-  const auto rs =
-      RunMjm("run " + ks.string() + " -o " + (root / "sideways_out").string(), root / "s_log");
+  const auto rs = RunText(root, "sideways", sideways);
   EXPECT_EQ(rs.code, 2);
   EXPECT_NE(rs.err.find(":4:22: initial_equilibrium: no static equilibrium at t = 0"),
             std::string::npos)
@@ -580,9 +582,7 @@ tissues:
   // a bad value, one line
   std::string bad = text;
   bad.replace(bad.find("pose: solved"), 12, "pose: held  ");
-  const fs::path kb = Write(root / "bad", bad);
-  const auto rb =
-      RunMjm("run " + kb.string() + " -o " + (root / "bad_out").string(), root / "bad_log");
+  const auto rb = RunText(root, "bad", bad);
   EXPECT_EQ(rb.code, 2);
   EXPECT_NE(rb.err.find("initial_equilibrium.tone: 'pose' is given"), std::string::npos) << rb.err;
   fs::remove_all(root);
