@@ -40,6 +40,11 @@ const std::string& BinaryIdentity() {
   return id;
 }
 
+// What a stored file is stored under: the caller's key and the binary that made the surface.
+std::string FullKey(const std::string& key) {
+  return key + '\n' + BinaryIdentity();
+}
+
 // FNV-1a, 64 bits: a file name, not a check (the whole key is stored and compared).
 std::uint64_t Fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ull;
@@ -134,7 +139,7 @@ std::optional<fs::path> ReconstructionStoreDir() {
 fs::path StoredReconstructionFile(const fs::path& dir, const std::string& key) {
   char name[32];
   std::snprintf(name, sizeof name, "%016llx.surface",
-                static_cast<unsigned long long>(Fnv1a(key + '\n' + BinaryIdentity())));
+                static_cast<unsigned long long>(Fnv1a(FullKey(key))));
   return dir / name;
 }
 
@@ -142,7 +147,7 @@ TriMesh StoredReconstruction(const std::optional<fs::path>& dir, const std::stri
                              const std::function<TriMesh()>& make, bool* read) {
   if (read) *read = false;
   if (!dir || BinaryIdentity().empty()) return make();
-  const std::string full = key + '\n' + BinaryIdentity();
+  const std::string full = FullKey(key);
   const fs::path file = StoredReconstructionFile(*dir, key);
   if (std::optional<TriMesh> m = Read(file, full)) {
     if (read) *read = true;
