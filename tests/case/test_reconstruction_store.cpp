@@ -93,12 +93,15 @@ TEST(ReconstructionStore, WhatIsStoredIsReadBackBitForBitAndABrokenFileIsMadeAga
   StoredReconstruction(dir, "key a", make);
   EXPECT_EQ(made, 4);
 
-  // no store: made every time, nothing written
-  const fs::path none = ScratchDir("none");
-  StoredReconstruction(std::nullopt, "key a", make);
+  // no store: made every time, never said to be read back
+  bool read = true;
+  StoredReconstruction(std::nullopt, "key a", make, &read);
+  EXPECT_FALSE(read);
   StoredReconstruction(std::nullopt, "key a", make);
   EXPECT_EQ(made, 6);
-  EXPECT_FALSE(fs::exists(none));
+  StoredReconstruction(dir, "key a", make, &read);  // the store's file, read back
+  EXPECT_TRUE(read);
+  EXPECT_EQ(made, 6);
   fs::remove_all(dir);
 }
 
