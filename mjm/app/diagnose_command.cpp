@@ -144,21 +144,24 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
     const diagnose::Channel& ch = channel(located["channel"].get<std::string>());
     return studies::ExactNumber(v / ch.abscissa_scale) + " " + ch.abscissa_unit;
   };
+  auto located_lines = [&](const nlohmann::json& located) {
+    std::string lines;
+    for (const auto& l : located)
+      lines += "- " + l["channel"].get<std::string>() + ": " +
+               std::to_string(l["rms_over_noise"].get<double>()) + " x noise, " +
+               std::to_string(l["windows"].size()) + " window(s) beyond 3 noise levels; bias " +
+               std::to_string(l["structure"]["bias_over_noise"].get<double>()) + " noise, lag " +
+               shown(l, l["structure"]["lag"].get<double>()) +
+               (l["structure"]["periodic"].get<bool>()
+                    ? ", periodic (period " + shown(l, l["structure"]["period"].get<double>()) + ")"
+                    : "") +
+               "\n";
+    return lines;
+  };
   for (const auto& it : j["iterations"]) {
     report += "## Iteration\n\nRMS of the residual over the noise: " +
               studies::ExactNumber(it["rms_over_noise"].get<double>()) + "\n\n";
-    for (const auto& l : it["located"]) {
-      report +=
-          "- " + l["channel"].get<std::string>() + ": " +
-          std::to_string(l["rms_over_noise"].get<double>()) + " x noise, " +
-          std::to_string(l["windows"].size()) + " window(s) beyond 3 noise levels; bias " +
-          std::to_string(l["structure"]["bias_over_noise"].get<double>()) + " noise, lag " +
-          shown(l, l["structure"]["lag"].get<double>()) +
-          (l["structure"]["periodic"].get<bool>()
-               ? ", periodic (period " + shown(l, l["structure"]["period"].get<double>()) + ")"
-               : "") +
-          "\n";
-    }
+    report += located_lines(it["located"]);
     if (it.contains("candidates")) {
       report +=
           "\n| candidate | parameters | dAICc | held-out RMS/noise | verdict "
@@ -179,6 +182,11 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
                 it["chosen"]["meaning"].get<std::string>() + "\n\n";
     if (it.contains("verdict")) report += "\n" + it["verdict"].get<std::string>() + "\n\n";
   }
+  report += "## Where it ends\n\nRMS of the residual over the noise: " +
+            studies::ExactNumber(j["final"]["rms_over_noise"].get<double>()) +
+            (j["final"]["significant"].get<bool>() ? " (significant)" : " (within the noise)") +
+            "\n\n" + located_lines(j["final"]["located"]) + "\n";
+  std::string images;  // after the table, which an image line would break
   report +=
       "## Gap per channel\n\n| channel | NRMSE before | after | max error before | after | "
       "within 2 SD before | after |\n|---|---:|---:|---:|---:|---:|---:|\n";
@@ -209,7 +217,7 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
     series("measured", "measured", "#555555", false);
     series("baseline", "baseline", "#d62728", true);
     series("final", "diagnosed", "#1f77b4", false);
-    report += "\n![" + name + "](" + name + ".svg)\n\n";
+    images += "\n![" + name + "](" + name + ".svg)\n";
     try {
       WriteFileAtomic((fs::path(out_dir) / (name + ".svg")).string(), RenderSvg(p));
     } catch (const std::exception& e) {
@@ -217,6 +225,7 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
       return kExitBadInput;
     }
   }
+  report += images;
   try {
     WriteFileAtomic((fs::path(out_dir) / "report.md").string(), report);
     WriteFileAtomic((fs::path(out_dir) / "diagnosis.json").string(), j.dump(2) + "\n");
@@ -244,7 +253,9 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
       std::printf(": %s\n", it["verdict"].get<std::string>().c_str());
     }
   }
-  for (const auto& g : j["gap"]) {
+  for (size_t c = 0; c < j["gap"].size(); ++c) {
+    const auto& g = j["gap"][c];
+    const auto& l = j["final"]["located"][c];  // the same channels in the same order
     const char* what = "NRMSE";
     double before = g["before"]["nrmse"].get<double>(), after = g["after"]["nrmse"].get<double>();
     if (!std::isfinite(before)) {  // point data: no range to normalise by
@@ -252,10 +263,12 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
       before = g["before"]["max_error"].get<double>();
       after = g["after"]["max_error"].get<double>();
     }
-    std::printf("  %s: %s %.3g -> %.3g, within 2 SD %.0f %% -> %.0f %%\n",
-                g["channel"].get<std::string>().c_str(), what, before, after,
-                100 * g["before"]["within_2sd"].get<double>(),
-                100 * g["after"]["within_2sd"].get<double>());
+    std::printf(
+        "  %s: %s %.3g -> %.3g, within 2 SD %.0f %% -> %.0f %%; at the end %.3g x noise, "
+        "bias %.3g\n",
+        g["channel"].get<std::string>().c_str(), what, before, after,
+        100 * g["before"]["within_2sd"].get<double>(), 100 * g["after"]["within_2sd"].get<double>(),
+        l["rms_over_noise"].get<double>(), l["structure"]["bias_over_noise"].get<double>());
   }
   if (j.contains("refit")) {
     std::printf("  refitted baseline parameters:");

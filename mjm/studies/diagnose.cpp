@@ -92,7 +92,7 @@ double AtFirstCrossing(const std::vector<double>& x, const std::vector<double>& 
 }
 
 // The output columns a channel reads, each with the place in the measured file that asks for
-// it: its column (a twist: the body's qw and q_axis), minus's, and the abscissa's.
+// it: its column (a twist: the body's qw and q_axis), minus's, plus's, and the abscissa's.
 std::vector<std::pair<std::string, std::string>> ChannelColumns(const Channel& c) {
   std::vector<std::pair<std::string, std::string>> out;
   for (const std::string* col : {&c.model_column, &c.minus_column}) {
@@ -104,6 +104,7 @@ std::vector<std::pair<std::string, std::string>> ChannelColumns(const Channel& c
       out.push_back({*col, c.model_place});
     }
   }
+  for (const std::string& col : c.plus_columns) out.push_back({col, c.model_place});
   if (!c.abscissa_model.empty()) out.push_back({c.abscissa_model, c.abscissa_place});
   return out;
 }
@@ -124,7 +125,8 @@ std::vector<std::string> RawColumns(Measured& m) {
 }
 
 // The channel's model series from the raw columns (SI, at the run's samples):
-//   scale · (column − minus), or the unwrapped twists' difference, less the first with zero_start.
+//   scale · (column + Σ plus − minus), or the unwrapped twists' difference, less the first with
+//   zero_start.
 std::vector<double> ModelSeries(const Channel& c, const std::vector<std::vector<double>>& raw) {
   std::vector<double> y, minus;
   size_t k = 0;
@@ -139,6 +141,10 @@ std::vector<double> ModelSeries(const Channel& c, const std::vector<std::vector<
   } else {
     y = next();
     if (!c.minus_column.empty()) minus = next();
+    for (size_t p = 0; p < c.plus_columns.size(); ++p) {
+      const std::vector<double>& add = next();
+      for (size_t i = 0; i < y.size(); ++i) y[i] += add[i];
+    }
   }
   return ScaledDifference(std::move(y), minus, c.model_scale, c.zero_start);
 }
@@ -877,7 +883,7 @@ Measured ReadMeasured(const std::string& path) {
     Channel ch;
     ch.name = r.Str(c, "name");
     if (const YAML::Node m = c["model"]; m && m.IsMap()) {
-      r.Keys(m, {"column", "minus", "twist", "zero_start", "scale"});
+      r.Keys(m, {"column", "minus", "plus", "twist", "zero_start", "scale"});
       ch.model_column = r.Str(m, "column");
       if (m["minus"]) ch.minus_column = r.Str(m, "minus");
       if (const YAML::Node a = m["twist"]) {
@@ -885,6 +891,15 @@ Measured ReadMeasured(const std::string& path) {
         if (ax != "x" && ax != "y" && ax != "z")
           r.Fail(a, "'twist' is x, y or z (the world axis; 'column' and 'minus' name bodies)");
         ch.twist = ax[0];
+      }
+      if (const YAML::Node p = m["plus"]) {
+        if (!p.IsSequence() || p.size() == 0)
+          r.Fail(p, "'plus' is a list of model columns added to 'column'");
+        if (ch.twist) r.Fail(p, "'plus' adds columns; it does not go with 'twist'");
+        for (const YAML::Node& q : p) {
+          if (!q.IsScalar()) r.Fail(q, "'plus' is a list of model columns added to 'column'");
+          ch.plus_columns.push_back(q.as<std::string>());
+        }
       }
       if (m["zero_start"]) ch.zero_start = r.Bool(m["zero_start"], "", "zero_start");
       if (m["scale"]) ch.model_scale = r.Quantity(m["scale"], "scale", dim::kNone);
@@ -1692,6 +1707,16 @@ nlohmann::json Diagnose(const YAML::Node& root, const std::string& case_label,
              elapsed() + ")");
     j["added"].push_back(chosen);
     j["iterations"].push_back(it);
+  }
+  // where the disagreement stands at the end (after the effects added, or none: with
+  // --max-effects 0 this is the location alone)
+  {
+    const Eigen::VectorXd r_end = Residuals(measured, now, Part::kAll);
+    nlohmann::json fin = {{"rms_over_noise", Rms(r_end)}, {"significant", Significant(r_end)}};
+    fin["located"] = nlohmann::json::array();
+    for (size_t c = 0; c < measured.channels.size(); ++c)
+      fin["located"].push_back(Locate(measured.channels[c], now.y[c]));
+    j["final"] = fin;
   }
   // the effects with their final values (each refitted with those added after it)
   {

@@ -24,11 +24,12 @@ namespace mjm::diagnose {
 struct Channel {
   std::string name;
   std::string model_column;  // column of bodies.csv / tissues.csv / contacts.csv
-  // `model: {column, minus, twist, zero_start, scale}` (as `mjm compare`'s reference files):
-  //   y = scale · (column − minus), less its first sample with zero_start; with twist (x|y|z)
-  //   column and minus name bodies and y is their rotation about that world axis from the
-  //   quaternion, unwrapped (UnwrappedTwist) [rad]
+  // `model: {column, minus, plus, twist, zero_start, scale}` (as `mjm compare`'s reference
+  //   files): y = scale · (column + Σ plus − minus), less its first sample with zero_start; with
+  //   twist (x|y|z) column and minus name bodies and y is their rotation about that world axis
+  //   from the quaternion, unwrapped (UnwrappedTwist) [rad]; plus does not go with twist
   std::string minus_column;
+  std::vector<std::string> plus_columns;
   char twist = 0;
   bool zero_start = false;
   double model_scale = 1;   // [-]

@@ -259,6 +259,19 @@ TEST(Diagnose, APeriodicDisagreementIsLocatedWithItsPeriod) {
   const auto& st = j["iterations"][0]["located"][0]["structure"];
   EXPECT_TRUE(st["periodic"].get<bool>()) << st.dump();
   EXPECT_NEAR(st["period"].get<double>(), 0.25, 0.0125) << st.dump();  // 5 %
+  // --max-effects 0 locates the disagreement and fits nothing: its "final" location is the one
+  // the first iteration made before any candidate (the same case and data)
+  const auto j0 = Diagnose(dir, kPendulum, "--max-effects 0 --overwrite");
+  EXPECT_TRUE(j0["iterations"].empty());
+  EXPECT_TRUE(j0["final"]["significant"].get<bool>());
+  EXPECT_EQ(j0["final"]["rms_over_noise"], j["iterations"][0]["rms_over_noise"]);
+  EXPECT_EQ(j0["final"]["located"], j["iterations"][0]["located"]);
+  // report.md: the gap table's rows are consecutive (an image line between them ends a table)
+  const std::string report = Slurp(dir / "out" / "report.md");
+  const size_t table = report.find("| z |"), image = report.find("![z](z.svg)");
+  ASSERT_NE(table, std::string::npos) << report;
+  EXPECT_LT(table, image) << report;
+  EXPECT_NE(report.find("## Where it ends"), std::string::npos) << report;
   // and the negative control's residual (noise only) is not periodic
   const fs::path d2 = Dir("aperiodic");
   MakeMeasured(d2, kPendulum, {{"z", "bob.z", 1e-3}}, true, 4);
@@ -819,12 +832,13 @@ TEST(Diagnose, ChannelsReadRotationsPastNinetyDegreesAndRelativeMotion) {
     std::normal_distribution<double> gauss(0.0, 1.0);
     std::ofstream out(dir / "measured.csv");
     out.precision(12);
-    out << "t,wheel_deg,relative_deg,gap_m,gap_lower_m,gap_upper_m\n";
+    out << "t,wheel_deg,relative_deg,gap_m,gap_lower_m,gap_upper_m,sum_m\n";
     for (int i = 0; i <= 100; ++i) {
       const double t = 0.01 * i, mid = 0.8 * t + sd_gap * gauss(rng);
       out << t << "," << w_wheel * t * 180 / M_PI + sd_deg * gauss(rng) << ","
           << 2 * (w_wheel - w_hub) * t * 180 / M_PI + sd_deg * gauss(rng) << ","
-          << 0.8 * t + sd_gap * gauss(rng) << "," << mid - sd_gap << "," << mid + sd_gap << "\n";
+          << 0.8 * t + sd_gap * gauss(rng) << "," << mid - sd_gap << "," << mid + sd_gap << ","
+          << 0.5 + 1.2 * t + sd_gap * gauss(rng) << "\n";  // wheel x t plus hub x 0.5 + 0.2 t
     }
   }
   const std::string channels =
@@ -835,7 +849,10 @@ TEST(Diagnose, ChannelsReadRotationsPastNinetyDegreesAndRelativeMotion) {
       "     model: {column: wheel.x, minus: hub.x, zero_start: true}}\n"
       // a corridor's bounds: its mid-line the value, its half-width the sd
       "  - {name: gap_corridor, file: measured.csv, lower_column: gap_lower_m,\n"
-      "     upper_column: gap_upper_m, model: {column: wheel.x, minus: hub.x, zero_start: true}}\n";
+      "     upper_column: gap_upper_m, model: {column: wheel.x, minus: hub.x, zero_start: true}}\n"
+      // columns added (the twist test's torsion moment: tissue + damping + contact)
+      "  - {name: sum, file: measured.csv, value_column: sum_m, sd: 0.1 mm,\n"
+      "     model: {column: wheel.x, plus: [hub.x]}}\n";
   std::ofstream(dir / "measured.yaml")
       << "channels:\n"
          "  - {name: wheel, file: measured.csv, value_column: wheel_deg, unit: deg, sd: 0.1 "
@@ -950,6 +967,37 @@ TEST(Diagnose, ShippedMeasuredFilesAreTheirCompareReferences) {
       EXPECT_EQ(checked, ch.t.size());
     }
   }
+  // the twist: one specimen, so the raw record's calculated moment (monotonic in time, unlike the
+  // digitised curve the comparison reads) with an SD of 10 % of its peak over 0-0.2 s, through
+  // the comparison's model expression
+  SCOPED_TRACE("pmhs_kang2018_twist_diagnose.yaml");
+  const mjm::diagnose::Measured m =
+      mjm::diagnose::ReadMeasured((ref / "pmhs_kang2018_twist_diagnose.yaml").string());
+  const YAML::Node d = YAML::LoadFile((ref / "pmhs_kang2018_twist_diagnose.yaml").string());
+  const YAML::Node c = YAML::LoadFile((ref / "pmhs_kang2018_twist.yaml").string())["channels"];
+  ASSERT_EQ(m.channels.size(), 1u);
+  EXPECT_EQ(flow(d["channels"][0]["model"]), flow(c[1]["model"]));
+  EXPECT_EQ(c[1]["name"].as<std::string>(), "torsion_moment");
+  const mjm::CsvTable csv =
+      mjm::ReadCsv(std::string(MJM_SOURCE_DIR) +
+                       "/../shared/reference/pmhs_headneck/kang2018_pmhs_twist/"
+                       "twist_test_time_history.csv",
+                   "twist");
+  const std::vector<double>&t = *csv.Find("t_s"), &mz = *csv.Find("calculated_mz_Nm");
+  double peak = 0;
+  for (size_t k = 0; k < t.size(); ++k)
+    if (t[k] >= 0 && t[k] <= 0.2) peak = std::max(peak, std::abs(mz[k]));
+  const mjm::diagnose::Channel& ch = m.channels[0];
+  EXPECT_NEAR(ch.sd.front(), 0.1 * peak, 0.005);  // written to 3 digits
+  size_t checked = 0;
+  for (size_t k = 0; k < t.size(); ++k) {
+    if (t[k] < 1e-3 - 1e-12 || t[k] > 0.199 + 1e-12) continue;
+    ASSERT_LT(checked, ch.t.size());
+    EXPECT_NEAR(ch.t[checked], t[k], 1e-15);
+    EXPECT_EQ(ch.y[checked], mz[k]);
+    ++checked;
+  }
+  EXPECT_EQ(checked, ch.t.size());
 }
 
 TEST(Diagnose, BadMeasuredFilesAreOneLineWithThePlace) {
@@ -983,6 +1031,12 @@ TEST(Diagnose, BadMeasuredFilesAreOneLineWithThePlace) {
       {"channels:\n  - {name: z, file: m12.csv, value_column: z, sd: 1 mm,\n"
        "     model: {column: bob.z, offset: 1}}\n",
        "offset"},
+      {"channels:\n  - {name: z, file: m12.csv, value_column: z, sd: 1 mm,\n"
+       "     model: {column: bob, twist: y, plus: [bob.x]}}\n",
+       "bad.yaml:3:43: 'plus' adds columns; it does not go with 'twist'"},
+      {"channels:\n  - {name: z, file: m12.csv, value_column: z, sd: 1 mm,\n"
+       "     model: {column: bob.z, plus: bob.x}}\n",
+       "bad.yaml:3:35: 'plus' is a list of model columns"},
       {"channels:\n  - {name: z, file: m12.csv, value_column: z, sd: 1 mm,\n"
        "     model: {column: bob.z, zero_start: maybe}}\n",
        "'zero_start' must be true or false"},
