@@ -174,6 +174,14 @@ std::pair<Vec3, double> BoundingSphere(const MeshQuery& q) {
 }
 }  // namespace
 
+namespace {
+// Blankevoort et al. (1991)'s nonlinear foundation p = −K ln(1 − x), x = δ/h, diverges as the
+// layer closes; from x_c = 0.99 on it continues along its tangent (slope K/(1 − x_c) = 100 K per
+// unit x), so the pressure keeps rising, with a continuous slope, as the bones meet, and the
+// energy stays its integral.
+constexpr double kNonlinearCap = 0.99;  // [-] δ/h
+}  // namespace
+
 double ContactLaw::Elastic(double d, double h) const {
   if (d <= 0) return 0.0;
   const double K = youngs_modulus * (1 - poisson) / ((1 + poisson) * (1 - 2 * poisson));
@@ -182,8 +190,11 @@ double ContactLaw::Elastic(double d, double h) const {
       return stiffness * d;
     case Kind::kElasticFoundation:
       return K * d / h;
-    case Kind::kElasticFoundationNonlinear:
-      return -K * std::log(1 - std::min(d / h, 0.99));
+    case Kind::kElasticFoundationNonlinear: {
+      const double x = d / h, xc = kNonlinearCap;
+      if (x <= xc) return -K * std::log(1 - x);
+      return K * (-std::log(1 - xc) + (x - xc) / (1 - xc));
+    }
     case Kind::kHuntCrossley:
       return stiffness * d * std::sqrt(d);
   }
@@ -199,8 +210,12 @@ double ContactLaw::Energy(double d, double h) const {
     case Kind::kElasticFoundation:
       return 0.5 * K * d * d / h;
     case Kind::kElasticFoundationNonlinear: {
-      const double x = std::min(d / h, 0.99);
-      return K * h * ((1 - x) * std::log(1 - x) + x);
+      // h ∫ p dx: K h ((1 − x) ln(1 − x) + x), then the tangent's integral beyond x_c
+      const double x = d / h, xc = kNonlinearCap;
+      if (x <= xc) return K * h * ((1 - x) * std::log(1 - x) + x);
+      const double e = x - xc;
+      return K * h *
+             ((1 - xc) * std::log(1 - xc) + xc - std::log(1 - xc) * e + 0.5 * e * e / (1 - xc));
     }
     case Kind::kHuntCrossley:
       return 0.4 * stiffness * d * d * std::sqrt(d);

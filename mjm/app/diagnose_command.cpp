@@ -14,6 +14,7 @@
 #include "mjm/case/spec_reader.hpp"
 #include "mjm/case/surface_cache.hpp"
 #include "mjm/case/units.hpp"
+#include "mjm/core/format.hpp"
 #include "mjm/forearm/surrogate.hpp"
 #include "mjm/io/csv.hpp"
 #include "mjm/io/svg_plot.hpp"
@@ -142,7 +143,7 @@ int CmdDiagnose(const DiagnoseOptions& opt) {
   // a located lag or period in the unit its channel's abscissa is shown in
   auto shown = [&](const nlohmann::json& located, double v) {
     const diagnose::Channel& ch = channel(located["channel"].get<std::string>());
-    return studies::ExactNumber(v / ch.abscissa_scale) + " " + ch.abscissa_unit;
+    return FormatNumber(v / ch.abscissa_scale) + " " + ch.abscissa_unit;  // 6 digits
   };
   auto located_lines = [&](const nlohmann::json& located) {
     std::string lines;

@@ -288,6 +288,35 @@ TEST(MeshContact, RestingBallCarriesItsWeightWithoutChatter) {
   EXPECT_LT(fmax - fmin, 0.005 * W);               // and has settled: no chatter
 }
 
+TEST(MeshContact, NonlinearFoundationRisesPastItsCapAndStoresItsIntegral) {
+  // p = −K ln(1 − δ/h) (Blankevoort et al. 1991) to δ/h = 0.99, then its tangent (100 K per unit
+  // δ/h): against the closed form, continuous in value and slope at the cap, still rising as
+  // the bones meet (until session 34 it stayed at 4.6 K), and the energy its integral
+  // (composite Simpson, a second method)
+  ContactLaw law;
+  law.kind = ContactLaw::Kind::kElasticFoundationNonlinear;
+  law.youngs_modulus = 5e6;
+  law.poisson = 0.45;
+  const double K = AggregateModulus(law), h = 0.8e-3;
+  EXPECT_NEAR(law.Elastic(0.5 * h, h), K * std::log(2.0), 1e-9 * K);
+  const double xc = 0.99, at = law.Elastic(xc * h, h), eps = 1e-7;
+  EXPECT_NEAR(at, -K * std::log(0.01), 1e-9 * K);
+  EXPECT_NEAR(law.Elastic((xc + eps) * h, h), at, 1e-4 * K);
+  const double slope_in = (at - law.Elastic((xc - eps) * h, h)) / eps;
+  const double slope_out = (law.Elastic((xc + eps) * h, h) - at) / eps;
+  EXPECT_NEAR(slope_in, 100 * K, 1e-3 * 100 * K);
+  EXPECT_NEAR(slope_out, 100 * K, 1e-9 * 100 * K);
+  EXPECT_NEAR(law.Elastic(1.2 * h, h), K * (-std::log(0.01) + 0.21 / 0.01), 1e-9 * K);
+  for (const double x : {0.3, 0.9, 0.99, 1.05, 1.3}) {
+    const int n = 20000;  // even; the integrand's log singularity lies beyond x = 1
+    const double d = x * h, step = d / n;
+    double integral = law.Elastic(0, h) + law.Elastic(d, h);
+    for (int i = 1; i < n; ++i) integral += (i % 2 ? 4 : 2) * law.Elastic(i * step, h);
+    integral *= step / 3;
+    EXPECT_NEAR(law.Energy(d, h), integral, 1e-6 * integral) << x;
+  }
+}
+
 TEST(MeshContact, PerSurfaceLayersAddUpToTheCombinedThickness) {
   ContactLaw law;
   law.kind = ContactLaw::Kind::kElasticFoundationNonlinear;
