@@ -79,6 +79,11 @@ HEAD_GYRATION = (68.9, 71.8, 58.5)   # [mm] mean radii of gyration, Beier et al.
 # 121:657, knee); thickness 0.4 mm per layer: assumed, the order of the cryomicrotomy measurements of
 # Yoganandan et al. 2003 (Spine 28:2317), whose values are not at hand
 E_CART, NU_CART, H_CART = 5.0, 0.45, 0.4     # [MPa], [-], [mm]
+# The layers' law: Blankevoort et al. (1991, J Biomech Eng 113:263)'s nonlinear foundation,
+# p = -K ln(1 - d/h), which rises without bound as the layers close (past d/h = 0.99 along its
+# tangent). The linear foundation (until session 34) let the bones pass through each other: in
+# the twist test C4-C5 and C5-C6's layers closed to 1.06-1.41 mm of their 0.8 mm at 20-33 MPa.
+FACET_LAW = 'elastic_foundation_nonlinear'
 CLEARANCE = 0.1                              # [mm] the least gap left between the layers
 REACH = 3.0                                  # [mm] an articulation's vertices
 GROW = 6.0                                   # [mm] the contact regions beyond the articulations
@@ -233,7 +238,7 @@ def contact_lines(header, lo, up, box, centre, rel):
     return ['  - name: %s' % header,
             '    body1: %s' % lo,
             '    body2: %s' % up,
-            '    law: elastic_foundation',
+            '    law: %s    # Blankevoort et al. 1991: the layers close, the bones do not meet' % FACET_LAW,
             '    youngs_modulus: %g MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)' % E_CART,
             '    poisson: %g' % NU_CART,
             '    surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside',

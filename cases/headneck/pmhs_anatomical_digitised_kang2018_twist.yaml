@@ -1044,7 +1044,7 @@ contacts:
   - name: C7T1_left                # 79 + 56 vertices within 3 mm
     body1: T1
     body2: C7
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1055,7 +1055,7 @@ contacts:
   - name: C7T1_right                # 88 + 95 vertices within 3 mm
     body1: T1
     body2: C7
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1066,7 +1066,7 @@ contacts:
   - name: C6C7_left                # 110 + 148 vertices within 3 mm
     body1: C7
     body2: C6
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1077,7 +1077,7 @@ contacts:
   - name: C6C7_right                # 123 + 183 vertices within 3 mm
     body1: C7
     body2: C6
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1088,7 +1088,7 @@ contacts:
   - name: C5C6_left                # 149 + 90 vertices within 3 mm
     body1: C6
     body2: C5
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1099,7 +1099,7 @@ contacts:
   - name: C5C6_right                # 100 + 66 vertices within 3 mm
     body1: C6
     body2: C5
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1110,7 +1110,7 @@ contacts:
   - name: C4C5_left                # 138 + 167 vertices within 3 mm
     body1: C5
     body2: C4
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1121,7 +1121,7 @@ contacts:
   - name: C4C5_right                # 85 + 108 vertices within 3 mm
     body1: C5
     body2: C4
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1132,7 +1132,7 @@ contacts:
   - name: C3C4_left                # 56 + 77 vertices within 3 mm
     body1: C4
     body2: C3
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1143,7 +1143,7 @@ contacts:
   - name: C3C4_right                # 73 + 75 vertices within 3 mm
     body1: C4
     body2: C3
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1154,7 +1154,7 @@ contacts:
   - name: C2C3_left                # 77 + 51 vertices within 3 mm
     body1: C3
     body2: C2
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1165,7 +1165,7 @@ contacts:
   - name: C2C3_right                # 24 + 8 vertices within 3 mm
     body1: C3
     body2: C2
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1176,7 +1176,7 @@ contacts:
   - name: C1C2_left                # 88 + 101 vertices within 3 mm
     body1: C2
     body2: C1
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1187,7 +1187,7 @@ contacts:
   - name: C1C2_right                # 59 + 82 vertices within 3 mm
     body1: C2
     body2: C1
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1198,7 +1198,7 @@ contacts:
   - name: C1C2_dens                # 89 + 81 vertices within 3 mm
     body1: C2
     body2: C1
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1209,7 +1209,7 @@ contacts:
   - name: C0C1_left                # 32 + 52 vertices within 3 mm
     body1: C1
     body2: head
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1220,7 +1220,7 @@ contacts:
   - name: C0C1_right                # 84 + 91 vertices within 3 mm
     body1: C1
     body2: head
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside

@@ -1034,7 +1034,7 @@ contacts:
   - name: C7T1_left                # 79 + 56 vertices within 3 mm
     body1: T1
     body2: C7
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1045,7 +1045,7 @@ contacts:
   - name: C7T1_right                # 88 + 95 vertices within 3 mm
     body1: T1
     body2: C7
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1056,7 +1056,7 @@ contacts:
   - name: C6C7_left                # 110 + 148 vertices within 3 mm
     body1: C7
     body2: C6
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1067,7 +1067,7 @@ contacts:
   - name: C6C7_right                # 123 + 183 vertices within 3 mm
     body1: C7
     body2: C6
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1078,7 +1078,7 @@ contacts:
   - name: C5C6_left                # 149 + 90 vertices within 3 mm
     body1: C6
     body2: C5
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1089,7 +1089,7 @@ contacts:
   - name: C5C6_right                # 100 + 66 vertices within 3 mm
     body1: C6
     body2: C5
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1100,7 +1100,7 @@ contacts:
   - name: C4C5_left                # 138 + 167 vertices within 3 mm
     body1: C5
     body2: C4
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1111,7 +1111,7 @@ contacts:
   - name: C4C5_right                # 85 + 108 vertices within 3 mm
     body1: C5
     body2: C4
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1122,7 +1122,7 @@ contacts:
   - name: C3C4_left                # 56 + 77 vertices within 3 mm
     body1: C4
     body2: C3
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1133,7 +1133,7 @@ contacts:
   - name: C3C4_right                # 73 + 75 vertices within 3 mm
     body1: C4
     body2: C3
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1144,7 +1144,7 @@ contacts:
   - name: C2C3_left                # 77 + 51 vertices within 3 mm
     body1: C3
     body2: C2
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1155,7 +1155,7 @@ contacts:
   - name: C2C3_right                # 24 + 8 vertices within 3 mm
     body1: C3
     body2: C2
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1166,7 +1166,7 @@ contacts:
   - name: C1C2_left                # 88 + 101 vertices within 3 mm
     body1: C2
     body2: C1
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1177,7 +1177,7 @@ contacts:
   - name: C1C2_right                # 59 + 82 vertices within 3 mm
     body1: C2
     body2: C1
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1188,7 +1188,7 @@ contacts:
   - name: C1C2_dens                # 89 + 81 vertices within 3 mm
     body1: C2
     body2: C1
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1199,7 +1199,7 @@ contacts:
   - name: C0C1_left                # 32 + 52 vertices within 3 mm
     body1: C1
     body2: head
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside
@@ -1210,7 +1210,7 @@ contacts:
   - name: C0C1_right                # 84 + 91 vertices within 3 mm
     body1: C1
     body2: head
-    law: elastic_foundation
+    law: elastic_foundation_nonlinear    # Blankevoort et al. 1991: the layers close, the bones do not meet
     youngs_modulus: 5 MPa          # cartilage, Li et al. 1999 (knee; none for the spine at hand)
     poisson: 0.45
     surfaces: bone                  # BodyParts3D bones carry no cartilage: the layers lie outside

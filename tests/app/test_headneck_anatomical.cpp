@@ -555,20 +555,20 @@ TEST(HeadNeckAnatomical, CalibratedC2C3AndC3C4FollowTheirTargetsWithTheFacets) {
 
 // C4-C5 … C7-T1. At C4-C5 … C6-C7 the facets (and ligaments) alone carry more than Panjabi's
 // whole segment in extension: the bushing law sits at its slope floor and the segment stays
-// short of the target, by 1.37°, 0.42° and 0.53° (measured, session 28, recalibrated with the
-// contact normal the distance's gradient; C6-C7's 0.53° was left out before as next to an
-// unsettled level); C5-C6 is also too stiff at the edge of its flexion neutral zone (0.77° at
-// 0.34 N m). The bounds (the measured misses and about 10 %) keep them from growing unnoticed;
+// short of the target, by 1.54°, 0.54° and 0.71° (measured, session 34, the facets' layers
+// Blankevoort's nonlinear foundation, stiffer than the linear one at every depth: 1.37°, 0.42°
+// and 0.53° in session 28 with the linear layers); C5-C6 is also too stiff at the edge of its
+// flexion neutral zone (0.77° at 0.34 N m). The bounds (the measured misses and about 10 %) keep them from growing unnoticed;
 // C7-T1 and the other sides are within 0.25°. The unsettled load levels are counted as
 // measured: neither solver settles C5-C6 at its largest extension moment (three there and five
 // at C6-C7 until session 28); an unsettled rotation is not an equilibrium, and SideError leaves
 // out the target points next to it. Three tests (measured: 10, 4.9 and 3.0 s; 24, 36 and 21 s
 // in session 27's CI).
 TEST(HeadNeckAnatomical, CalibratedC4C5AndC5C6MissExtensionByTheirFacets) {
-  ExpectLevels("c4c6", {{"C4C5", 0.25, 1.5, 0}, {"C5C6", 0.85, 0.46, 1}});
+  ExpectLevels("c4c6", {{"C4C5", 0.25, 1.70, 0}, {"C5C6", 0.85, 0.60, 1}});
 }
 TEST(HeadNeckAnatomical, CalibratedC6C7MissesExtensionByItsFacets) {
-  ExpectLevels("c6c7", {{"C6C7", 0.25, 0.59, 0}});
+  ExpectLevels("c6c7", {{"C6C7", 0.25, 0.78, 0}});
 }
 TEST(HeadNeckAnatomical, CalibratedC7T1FollowsItsTargetWithTheFacets) {
   ExpectLevels("c7t1", {{"C7T1", 0.25, 0.25, 0}});
@@ -578,8 +578,9 @@ TEST(HeadNeckAnatomical, CalibratedC7T1FollowsItsTargetWithTheFacets) {
 // level to ±1 N·m, left and right averaged (scripts/panjabi2001_lateral_axial.py), each disc
 // carrying at least half the target (min_share 0.5; Moroney et al. 1988). Where the facets and
 // capsular fibres alone carry more than the other half the segment is stiffer than Panjabi's
-// (measured, the larger side: rx C0-C1 1.91°, C2-C3 0.90°, C3-C4 1.24°, C4-C5 1.93°, C5-C6
-// 1.41°, C6-C7 0.62°, C7-T1 0.56°; rz C4-C5 0.98°), and C1-C2's axial rotation reaches 17.6°
+// (measured, the larger side, session 34 with the nonlinear layers: rx C0-C1 1.93°, C2-C3
+// 0.90°, C3-C4 1.27°, C4-C5 1.97°, C5-C6 1.42°, C6-C7 0.65°, C7-T1 0.57°; rz C4-C5 1.02°; with
+// the linear layers 0.00-0.04° less), and C1-C2's axial rotation reaches 17.6°
 // at 1 N·m of its 27.4° (13.4° short: its capsules and the dens hold it). The bounds are the
 // measured misses and about 10 %, so that none grows unnoticed; the other sides within the
 // calibration's 0.25°. Two tests (measured, session 28: 8.6 and 29 s).
