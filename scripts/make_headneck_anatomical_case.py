@@ -82,7 +82,7 @@ E_CART, NU_CART, H_CART = 5.0, 0.45, 0.4     # [MPa], [-], [mm]
 # The layers' law: Blankevoort et al. (1991, J Biomech Eng 113:263)'s nonlinear foundation,
 # p = -K ln(1 - d/h), which rises without bound as the layers close (past d/h = 0.99 along its
 # tangent). The linear foundation (until session 34) let the bones pass through each other: in
-# the twist test C4-C5 and C5-C6's layers closed to 1.06-1.41 mm of their 0.8 mm at 20-33 MPa.
+# the twist test C4-C5 and C5-C6's layers closed by 0.90-1.21 mm of their 0.8 mm at 20-29 MPa.
 FACET_LAW = 'elastic_foundation_nonlinear'
 CLEARANCE = 0.1                              # [mm] the least gap left between the layers
 REACH = 3.0                                  # [mm] an articulation's vertices
