@@ -164,7 +164,7 @@ mjm_test(test_forearm unit forearm/test_surrogate.cpp)
 target_link_libraries(test_forearm PRIVATE mjm_forearm mjm_analysis)
 target_compile_definitions(test_forearm PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-mjm_test(test_studies unit studies/test_case_variants.cpp)
+mjm_test(test_studies unit studies/test_case_variants.cpp studies/test_model_expression.cpp)
 target_compile_definitions(test_studies PRIVATE MJM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The Python package's tests (pytest, Debian's python3-pytest), one ctest per file, against the

@@ -49,26 +49,13 @@ ReferenceSpec ReadReferenceSpec(const std::string& path) {
     s.t1 = r.Quantity(c["window"][1], "window", dim::kTime);
     if (!(s.t1 > s.t0)) r.Fail(c["window"], "'window' must end after it begins");
     const YAML::Node m = c["model"];
-    if (!m || !m.IsMap()) r.Fail(c, "missing 'model: {column, …}'");
-    r.Keys(m, {"file", "column", "unit", "minus", "plus", "zero_start", "scale", "time_shift",
-               "twist"});
-    if (m["twist"]) {
-      const std::string a = m["twist"].IsScalar() ? m["twist"].as<std::string>() : "";
-      if (a != "x" && a != "y" && a != "z") r.Fail(m["twist"], "'twist' is x, y or z");
-      s.twist = a[0];
+    if (!m) r.Fail(c, "missing 'model: {column, …}'");
+    s.model = ReadModelExpression(r, m, {"file", "unit", "time_shift"});
+    if (m.IsMap()) {
+      if (m["file"]) s.model_file = r.Str(m, "file");
+      s.model_unit = r.AnyUnit(m, "unit", 1.0);
+      if (m["time_shift"]) s.time_shift = r.Quantity(m["time_shift"], "time_shift", dim::kTime);
     }
-    if (m["file"]) s.model_file = m["file"].as<std::string>();
-    s.model_column = r.Str(m, "column");
-    s.model_unit = r.AnyUnit(m, "unit", 1.0);
-    if (m["minus"]) s.minus_column = m["minus"].as<std::string>();
-    if (const YAML::Node p = m["plus"]) {
-      if (!p.IsSequence()) r.Fail(p, "'plus' is a list of model columns");
-      if (s.twist) r.Fail(p, "'plus' adds columns; it does not go with 'twist'");
-      for (const YAML::Node& q : p) s.plus_columns.push_back(q.as<std::string>());
-    }
-    if (m["zero_start"]) s.zero_start = r.Bool(m["zero_start"], "", "zero_start");
-    if (m["scale"]) s.scale = r.Quantity(m["scale"], "scale", dim::kNone);
-    if (m["time_shift"]) s.time_shift = r.Quantity(m["time_shift"], "time_shift", dim::kTime);
     out.push_back(s);
   }
   if (const YAML::Node ps = root["paths"]) {
@@ -95,12 +82,6 @@ const std::vector<double>& Column(const CsvTable& t, const std::string& name,
   throw InputError(where + " has no column '" + name + "' (channel " + channel + ")");
 }
 
-// The body's rotation about a world axis from its quaternion (UnwrappedTwist).
-std::vector<double> Twist(const CsvTable& t, const std::string& body, char axis,
-                          const std::string& where, const std::string& channel) {
-  return UnwrappedTwist(Column(t, body + ".qw", where, channel),
-                        Column(t, body + ".q" + std::string(1, axis), where, channel));
-}
 }  // namespace
 
 ReferenceSignal LoadReferenceSignal(const ChannelSpec& s) {
@@ -130,21 +111,12 @@ ReferenceSignal LoadReferenceSignal(const ChannelSpec& s) {
 }
 
 Signal ModelSignal(const ChannelSpec& s, const CsvTable& mt, const std::string& path) {
-  std::vector<double> y, minus;
-  if (s.twist) {  // `column` and `minus` name bodies
-    y = Twist(mt, s.model_column, s.twist, path, s.name);
-    if (!s.minus_column.empty()) minus = Twist(mt, s.minus_column, s.twist, path, s.name);
-  } else {
-    y = Column(mt, s.model_column, path, s.name);
-    for (const std::string& p : s.plus_columns) {
-      const std::vector<double>& v = Column(mt, p, path, s.name);
-      for (size_t i = 0; i < y.size(); ++i) y[i] += v[i];
-    }
-    if (!s.minus_column.empty()) minus = Column(mt, s.minus_column, path, s.name);
-  }
+  std::vector<const std::vector<double>*> columns;
+  for (const std::string& name : s.model.Columns())
+    columns.push_back(&Column(mt, name, path, s.name));
   Signal sim;
-  for (size_t i = 0; i < y.size(); ++i) sim.t.push_back(mt.columns[0][i] + s.time_shift);
-  sim.y = ScaledDifference(std::move(y), minus, s.scale, s.zero_start, s.model_unit);
+  sim.y = s.model.Evaluate(columns, s.model_unit);
+  for (size_t i = 0; i < sim.y.size(); ++i) sim.t.push_back(mt.columns[0][i] + s.time_shift);
   return sim;
 }
 

@@ -8,6 +8,7 @@
 
 #include "mjm/analysis/compare.hpp"
 #include "mjm/io/csv.hpp"
+#include "mjm/studies/model_expression.hpp"
 
 namespace mjm {
 
@@ -16,14 +17,11 @@ struct ChannelSpec {
   std::string lower_column, upper_column;  // corridor bounds (both or neither)
   double corridor_margin = 0;              // bounds widened by this fraction of max|mean| [-]
   std::string unit_text;
-  double time_unit = 1, unit = 1;                                     // factors to SI
-  double t0 = 0, t1 = 0;                                              // window [s]
-  std::string model_file = "bodies.csv", model_column, minus_column;  // with twist: bodies
-  std::vector<std::string> plus_columns;  // added to `column` (e.g. a wrench's categories)
-  double model_unit = 1, scale = 1, time_shift = 0;
-  bool zero_start = false;
-  char twist = 0;  // 'x' | 'y' | 'z': the body's rotation about that world axis from its
-                   // quaternion, 2 atan2(q_axis, q_w), unwrapped [rad] (no Cardan gimbal lock)
+  double time_unit = 1, unit = 1;         // factors to SI
+  double t0 = 0, t1 = 0;                  // window [s]
+  std::string model_file = "bodies.csv";  // the run's table the model expression reads
+  ModelExpression model;                  // with compare's own keys file, unit, time_shift
+  double model_unit = 1, time_shift = 0;  // the columns' SI factor [-], the shift [s]
 };
 
 // A planar path made of two channels (the head's x and z displacement: its trajectory).

@@ -92,19 +92,10 @@ double AtFirstCrossing(const std::vector<double>& x, const std::vector<double>& 
 }
 
 // The output columns a channel reads, each with the place in the measured file that asks for
-// it: its column (a twist: the body's qw and q_axis), minus's, plus's, and the abscissa's.
+// it: its model expression's (ModelExpression::Columns), then the abscissa's.
 std::vector<std::pair<std::string, std::string>> ChannelColumns(const Channel& c) {
   std::vector<std::pair<std::string, std::string>> out;
-  for (const std::string* col : {&c.model_column, &c.minus_column}) {
-    if (col->empty()) continue;
-    if (c.twist) {
-      out.push_back({*col + ".qw", c.model_place});
-      out.push_back({*col + ".q" + std::string(1, c.twist), c.model_place});
-    } else {
-      out.push_back({*col, c.model_place});
-    }
-  }
-  for (const std::string& col : c.plus_columns) out.push_back({col, c.model_place});
+  for (const std::string& col : c.model.Columns()) out.push_back({col, c.model.place});
   if (!c.abscissa_model.empty()) out.push_back({c.abscissa_model, c.abscissa_place});
   return out;
 }
@@ -124,29 +115,11 @@ std::vector<std::string> RawColumns(Measured& m) {
   return cols;
 }
 
-// The channel's model series from the raw columns (SI, at the run's samples):
-//   scale · (column + Σ plus − minus), or the unwrapped twists' difference, less the first with
-//   zero_start.
+// The channel's model series from the raw columns (SI, at the run's samples).
 std::vector<double> ModelSeries(const Channel& c, const std::vector<std::vector<double>>& raw) {
-  std::vector<double> y, minus;
-  size_t k = 0;
-  auto next = [&]() -> const std::vector<double>& { return raw[c.raw[k++]]; };
-  if (c.twist) {
-    const std::vector<double>& qw = next();
-    y = UnwrappedTwist(qw, next());
-    if (!c.minus_column.empty()) {
-      const std::vector<double>& mw = next();
-      minus = UnwrappedTwist(mw, next());
-    }
-  } else {
-    y = next();
-    if (!c.minus_column.empty()) minus = next();
-    for (size_t p = 0; p < c.plus_columns.size(); ++p) {
-      const std::vector<double>& add = next();
-      for (size_t i = 0; i < y.size(); ++i) y[i] += add[i];
-    }
-  }
-  return ScaledDifference(std::move(y), minus, c.model_scale, c.zero_start);
+  std::vector<const std::vector<double>*> columns;
+  for (size_t k = 0; k < c.model.Columns().size(); ++k) columns.push_back(&raw[c.raw[k]]);
+  return c.model.Evaluate(columns);
 }
 
 // The model's channels at the measured times (NaN where the run did not reach).
@@ -882,31 +855,8 @@ Measured ReadMeasured(const std::string& path) {
                "sd_column", "lower_column", "upper_column", "corridor_margin", "model", "window"});
     Channel ch;
     ch.name = r.Str(c, "name");
-    if (const YAML::Node m = c["model"]; m && m.IsMap()) {
-      r.Keys(m, {"column", "minus", "plus", "twist", "zero_start", "scale"});
-      ch.model_column = r.Str(m, "column");
-      if (m["minus"]) ch.minus_column = r.Str(m, "minus");
-      if (const YAML::Node a = m["twist"]) {
-        const std::string ax = a.IsScalar() ? a.as<std::string>() : "";
-        if (ax != "x" && ax != "y" && ax != "z")
-          r.Fail(a, "'twist' is x, y or z (the world axis; 'column' and 'minus' name bodies)");
-        ch.twist = ax[0];
-      }
-      if (const YAML::Node p = m["plus"]) {
-        if (!p.IsSequence() || p.size() == 0)
-          r.Fail(p, "'plus' is a list of model columns added to 'column'");
-        if (ch.twist) r.Fail(p, "'plus' adds columns; it does not go with 'twist'");
-        for (const YAML::Node& q : p) {
-          if (!q.IsScalar()) r.Fail(q, "'plus' is a list of model columns added to 'column'");
-          ch.plus_columns.push_back(q.as<std::string>());
-        }
-      }
-      if (m["zero_start"]) ch.zero_start = r.Bool(m["zero_start"], "", "zero_start");
-      if (m["scale"]) ch.model_scale = r.Quantity(m["scale"], "scale", dim::kNone);
-    } else {
-      ch.model_column = r.Str(c, "model");
-    }
-    ch.model_place = r.Place(c["model"]);
+    if (!c["model"]) r.Fail(c, "missing 'model'");
+    ch.model = ReadModelExpression(r, c["model"]);
     const std::string file = r.DataFile(c, "file");
     CsvTable table;
     try {

@@ -17,24 +17,18 @@
 #include <nlohmann/json.hpp>
 
 #include "mjm/studies/case_variants.hpp"
+#include "mjm/studies/model_expression.hpp"
 
 namespace mjm::diagnose {
 
 // One measured channel, resampled nowhere: the model is interpolated at the measured times.
 struct Channel {
   std::string name;
-  std::string model_column;  // column of bodies.csv / tissues.csv / contacts.csv
-  // `model: {column, minus, plus, twist, zero_start, scale}` (as `mjm compare`'s reference
-  //   files): y = scale · (column + Σ plus − minus), less its first sample with zero_start; with
-  //   twist (x|y|z) column and minus name bodies and y is their rotation about that world axis
-  //   from the quaternion, unwrapped (UnwrappedTwist) [rad]; plus does not go with twist
-  std::string minus_column;
-  std::vector<std::string> plus_columns;
-  char twist = 0;
-  bool zero_start = false;
-  double model_scale = 1;   // [-]
-  std::vector<size_t> raw;  // the output columns it reads (Measured::columns), in order
-  std::string model_place, abscissa_place;  // FILE:LINE:COL of `model` keys, for errors
+  // `model:` (as `mjm compare`'s reference files): a column of bodies.csv / tissues.csv /
+  // contacts.csv, or {column, plus, minus, twist, scale, zero_start} (ModelExpression)
+  ModelExpression model;
+  std::vector<size_t> raw;     // the output columns it reads (Measured::columns), in order
+  std::string abscissa_place;  // FILE:LINE:COL of `abscissa.model`, for errors
   // measured, SI, inside the window; t is the abscissa: time [s], or the driving variable
   std::vector<double> t, y;
   // The driving variable as the abscissa (e.g. the pronation angle): the model column whose

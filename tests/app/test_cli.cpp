@@ -511,6 +511,14 @@ TEST(Cli, CompareReportsEveryChannelAndRefusesABadReference) {
   EXPECT_NE(res.out.find("ISO/TS 18571 "), std::string::npos) << res.out;
   EXPECT_TRUE(fs::exists(run / "compare" / "hx.svg"));
   EXPECT_TRUE(fs::exists(run / "compare" / "report.html"));
+  // the column name alone is the same expression (the reader diagnose's measured files share)
+  std::ofstream(spec) << "channels:\n  - {name: hx, file: ref.csv, time_column: time_ms, "
+                         "time_unit: ms, unit: mm, window: [0 ms, 200 ms], model: head.x}\n";
+  res = Mjm("compare " + run.string() + " --reference " + spec.string());
+  ASSERT_EQ(res.code, 0) << res.err;
+  const auto bare = nlohmann::json::parse(Slurp(run / "compare" / "compare.json"));
+  EXPECT_EQ(bare["channels"]["hx"]["peak_sim"], j["channels"]["hx"]["peak_sim"]);
+  EXPECT_EQ(bare["channels"]["hx"]["nrmse"], j["channels"]["hx"]["nrmse"]);
   // a model column that does not exist: one line, exit 2
   std::ofstream(spec) << "channels:\n  - {name: hx, file: ref.csv, time_column: time_ms, "
                          "time_unit: ms, unit: mm, window: [0 ms, 200 ms], model: {column: "
