@@ -33,12 +33,21 @@ fs::path Write(const fs::path& dir, const std::string& text) {
   return dir / "case.yaml";
 }
 
+// mjm run on a case file, its outputs in `out`, its log beside them (out_log).
+mjm::test::CliResult RunCase(const fs::path& kase, const fs::path& out,
+                             const std::string& flags = "") {
+  return RunMjm("run " + kase.string() + " -o " + out.string() + flags, out.string() + "_log");
+}
+
 // mjm run on text written to root/name/case.yaml, its outputs in root/name_out.
 mjm::test::CliResult RunText(const fs::path& root, const std::string& name,
                              const std::string& text) {
-  return RunMjm(
-      "run " + Write(root / name, text).string() + " -o " + (root / (name + "_out")).string(),
-      root / (name + "_log"));
+  return RunCase(Write(root / name, text), root / (name + "_out"));
+}
+
+// A table the run wrote into `out` (bodies.csv, contacts.csv, tissues.csv).
+mjm::CsvTable Table(const fs::path& out, const std::string& file) {
+  return mjm::ReadCsv((out / file).string(), file);
 }
 
 const std::vector<double>& Column(const mjm::CsvTable& t, const std::string& name) {
@@ -50,6 +59,15 @@ const std::vector<double>& Column(const mjm::CsvTable& t, const std::string& nam
 Eigen::Quaterniond Orientation(const mjm::CsvTable& b, const std::string& body, size_t row) {
   return Eigen::Quaterniond(Column(b, body + ".qw")[row], Column(b, body + ".qx")[row],
                             Column(b, body + ".qy")[row], Column(b, body + ".qz")[row]);
+}
+
+// Both radio-ulnar joints carry load at row k of contacts.csv: more than 5 N over more than 10
+// elements each.
+void ExpectBothJointsLoaded(const mjm::CsvTable& c, size_t k, const std::string& at) {
+  for (const std::string joint : {"pruj", "druj"}) {
+    EXPECT_GT(Column(c, joint + ".f")[k], 5.0) << joint << " at " << at;
+    EXPECT_GT(Column(c, joint + ".elements")[k], 10) << joint << " at " << at;
+  }
 }
 
 // A block on a spring and a wheel on a torsion spring, loaded by ramps: x = F/k, θ = τ/k_θ at
@@ -72,9 +90,9 @@ TEST(StaticSweep, SpringsUnderRampLoadsFollowHooke) {
                               "     magnitude: {type: ramp, start: 0 s, end: 2 s, to: 6 N}}\n"
                               "  - {name: twist, type: torque, body: block, direction: [0, 0, 1],\n"
                               "     magnitude: {type: ramp, start: 0 s, end: 2 s, to: 0.2 N*m}}\n");
-  const auto r = RunMjm("run " + kase.string() + " -o " + (root / "out").string(), root / "log");
+  const auto r = RunCase(kase, root / "out");
   ASSERT_EQ(r.code, 0) << r.err;
-  const mjm::CsvTable b = mjm::ReadCsv((root / "out/bodies.csv").string(), "bodies.csv");
+  const mjm::CsvTable b = Table(root / "out", "bodies.csv");
   ASSERT_EQ(Column(b, "t").size(), 5u);
   for (size_t k = 0; k < 5; ++k) {
     const double f = 0.25 * k;  // share of the final loads
@@ -125,9 +143,9 @@ TEST(StaticSweep, ContactRegionKeepsOnlyTheElementsInsideIt) {
   };
   const fs::path in =
       Write(root / "in", text("{min: [-10 mm, -10 mm, 30 mm], max: [10 mm, 10 mm, 50 mm]}"));
-  const auto r = RunMjm("run " + in.string() + " -o " + (root / "in/out").string(), root / "log");
+  const auto r = RunCase(in, root / "in/out");
   ASSERT_EQ(r.code, 0) << r.err;
-  const mjm::CsvTable c = mjm::ReadCsv((root / "in/out/contacts.csv").string(), "contacts.csv");
+  const mjm::CsvTable c = Table(root / "in/out", "contacts.csv");
   for (size_t k = 0; k < 3; ++k) {
     // on the base: the load, to the residual floor of mesh contact (an element appearing on
     // the coarser surface switches the pair from one surface's estimate to both sides' mean:
@@ -137,8 +155,7 @@ TEST(StaticSweep, ContactRegionKeepsOnlyTheElementsInsideIt) {
   }
   const fs::path out =
       Write(root / "out", text("{min: [20 mm, -10 mm, 30 mm], max: [30 mm, 10 mm, 50 mm]}"));
-  const auto r2 =
-      RunMjm("run " + out.string() + " -o " + (root / "out/out").string(), root / "log2");
+  const auto r2 = RunCase(out, root / "out/out");
   EXPECT_EQ(r2.code, 3) << r2.err;
   EXPECT_NE(r2.err.find("no equilibrium at step 0"), std::string::npos) << r2.err;
   fs::remove_all(root);
@@ -156,10 +173,10 @@ TEST(StaticSweep, ContactRegionKeepsOnlyTheElementsInsideIt) {
 TEST(ForearmContact, RadiusTurnsAboutTheClassicalAxisWithBothJointsLoaded) {
   const fs::path root = ScratchRoot("forearm_contact");
   const std::string kase = std::string(MJM_SOURCE_DIR) + "/cases/forearm/contact_seed000.yaml";
-  const auto r = RunMjm("run " + kase + " -o " + (root / "out").string(), root / "log");
+  const auto r = RunCase(kase, root / "out");
   ASSERT_EQ(r.code, 0) << r.err;
-  const mjm::CsvTable b = mjm::ReadCsv((root / "out/bodies.csv").string(), "bodies.csv");
-  const mjm::CsvTable c = mjm::ReadCsv((root / "out/contacts.csv").string(), "contacts.csv");
+  const mjm::CsvTable b = Table(root / "out", "bodies.csv");
+  const mjm::CsvTable c = Table(root / "out", "contacts.csv");
   const size_t n = Column(b, "t").size();
   ASSERT_EQ(n, 37u);
   const Eigen::Vector3d S(-0.025, 0, 0), D(0, -0.269, 0), axis = (S - D).normalized();
@@ -170,10 +187,7 @@ TEST(ForearmContact, RadiusTurnsAboutTheClassicalAxisWithBothJointsLoaded) {
     worst = std::max(worst, Orientation(b, "radius", k).angularDistance(classical) / kDeg);
     const Eigen::Matrix3d R_U = Orientation(b, "ulna", k).toRotationMatrix();
     sway = std::max(sway, std::abs(std::atan2(R_U(1, 0), R_U(0, 0))) / kDeg);
-    for (const char* joint : {"pruj", "druj"}) {
-      EXPECT_GT(Column(c, std::string(joint) + ".f")[k], 5.0) << joint << " at " << phi_star;
-      EXPECT_GT(Column(c, std::string(joint) + ".elements")[k], 10) << joint << " at " << phi_star;
-    }
+    ExpectBothJointsLoaded(c, k, "phi* " + std::to_string(phi_star) + " deg");
   }
   EXPECT_LT(worst, 0.5);
   EXPECT_LT(sway, 0.3);
@@ -237,7 +251,7 @@ tissues:
     body2: block
     stiffness: ["1e5 N/m", "1e5 N/m", "1e5 N/m", "100 N*m/rad", "100 N*m/rad", "100 N*m/rad"]
 )");
-  const auto r = RunMjm("run " + kase.string() + " -o " + (root / "out").string(), root / "log");
+  const auto r = RunCase(kase, root / "out");
   ASSERT_EQ(r.code, 0) << r.err;
   auto h = ReadAxes(root / "out/helical_axes.csv");
   ASSERT_EQ(h["t"].size(), 5u);
@@ -274,19 +288,16 @@ tissues:
 TEST(ForearmAnatomical, SweepsWithBothJointsLoadedAboutTheClassicalAxis) {
   const fs::path root = ScratchRoot("forearm_anatomical");
   const std::string kase = std::string(MJM_SOURCE_DIR) + "/cases/forearm/anatomical_seed000.yaml";
-  const auto r = RunMjm("run " + kase + " -o " + (root / "out").string(), root / "log");
+  const auto r = RunCase(kase, root / "out");
   ASSERT_EQ(r.code, 0) << r.err;
-  const mjm::CsvTable b = mjm::ReadCsv((root / "out/bodies.csv").string(), "bodies.csv");
-  const mjm::CsvTable c = mjm::ReadCsv((root / "out/contacts.csv").string(), "contacts.csv");
+  const mjm::CsvTable b = Table(root / "out", "bodies.csv");
+  const mjm::CsvTable c = Table(root / "out", "contacts.csv");
   auto h = ReadAxes(root / "out/helical_axes.csv");
   const size_t n = Column(b, "t").size();
   ASSERT_EQ(n, 37u);  // every step converged (a step without equilibrium ends the run)
   double axis = 0, at_H = 0, sway = 0;
   for (size_t k = 0; k < n; ++k) {
-    for (const char* joint : {"pruj", "druj"}) {
-      EXPECT_GT(Column(c, std::string(joint) + ".f")[k], 5.0) << joint << " at step " << k;
-      EXPECT_GT(Column(c, std::string(joint) + ".elements")[k], 10) << joint << " at step " << k;
-    }
+    ExpectBothJointsLoaded(c, k, "step " + std::to_string(k));
     if (k > 0) {
       axis = std::max(axis, h["radius.step_axis_angle"][k] / kDeg);
       at_H = std::max(at_H, h["radius.step_d_from"][k]);
@@ -336,10 +347,9 @@ contacts:
   - {name: radioulnar, body1: ulna, body2: radius, law: elastic_foundation,
      youngs_modulus: 5 MPa, surfaces: bone, thickness1: 1 mm, thickness2: 1 mm}
 )");
-  const auto r =
-      RunMjm("run " + kase.string() + " -o " + (root / "out").string() + " --vtk", root / "log");
+  const auto r = RunCase(kase, root / "out", " --vtk");
   ASSERT_EQ(r.code, 0) << r.err;
-  const mjm::CsvTable c = mjm::ReadCsv((root / "out/contacts.csv").string(), "contacts.csv");
+  const mjm::CsvTable c = Table(root / "out", "contacts.csv");
   EXPECT_GT(Column(c, "radioulnar.f")[1], 0.1);
   EXPECT_GE(Column(c, "radioulnar.elements")[1], 1);  // the closest of the coarse bones' vertices
   for (const char* f : {"radius_000000.vtp", "ulna_000001.vtp"}) {
@@ -375,10 +385,9 @@ tissues:
 )";
   auto z_range = [&](const std::string& name, const std::string& yaml) {
     const fs::path kase = Write(root / name, yaml);
-    const auto r = RunMjm("run " + kase.string() + " -o " + (root / name / "out").string(),
-                          root / (name + "_log"));
+    const auto r = RunCase(kase, root / name / "out");
     EXPECT_EQ(r.code, 0) << r.err;
-    const mjm::CsvTable b = mjm::ReadCsv((root / name / "out/bodies.csv").string(), "bodies");
+    const mjm::CsvTable b = Table(root / name / "out", "bodies.csv");
     const std::vector<double>& z = Column(b, "block.z");
     return std::pair{*std::min_element(z.begin(), z.end()), *std::max_element(z.begin(), z.end())};
   };
@@ -417,7 +426,7 @@ tissues:
   - {name: cord, type: ligament, path: [{body: ceiling, point: [0, 0, 0]}, {body: block, point: [0, 0, 0]}],
      law: {type: linear, stiffness: 1000 N/m}, slack_length: 0.1 m}
 )");
-  const auto r = RunMjm("run " + kase.string() + " -o " + (root / "out").string(), root / "log");
+  const auto r = RunCase(kase, root / "out");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json s = nlohmann::json::parse(Slurp(root / "out/summary.json"));
   EXPECT_LT(s.at("initial_equilibrium").at("residual_force").get<double>(), 1e-7);
@@ -449,13 +458,12 @@ tissues:
      max_force: 200 N, optimal_length: 0.1 m, initial_activation: 0.1, excitation: 0.1,
      reflex: {length_gain: 2, velocity_gain: 50 ms, delay: 20 ms}}
 )");
-  const auto r =
-      RunMjm("run " + kase.string() + " -o " + (root / "out").string(), root / "tone_log");
+  const auto r = RunCase(kase, root / "out");
   ASSERT_EQ(r.code, 0) << r.err;
   const double l_eq = 1 - std::sqrt(-0.45 * std::log(1.5 * 9.81 / (200 * 0.1)));
-  const mjm::CsvTable b = mjm::ReadCsv((root / "out/bodies.csv").string(), "bodies");
+  const mjm::CsvTable b = Table(root / "out", "bodies.csv");
   for (double z : Column(b, "block.z")) EXPECT_NEAR(z, -0.1 * l_eq, 1e-9);
-  const mjm::CsvTable t = mjm::ReadCsv((root / "out/tissues.csv").string(), "tissues");
+  const mjm::CsvTable t = Table(root / "out", "tissues.csv");
   for (double v : Column(t, "m.reflex")) EXPECT_LT(std::abs(v), 1e-9);
   for (double v : Column(t, "m.force")) EXPECT_NEAR(v, 1.5 * 9.81, 1e-6);
   const nlohmann::json s = nlohmann::json::parse(Slurp(root / "out/summary.json"));
@@ -487,7 +495,7 @@ tissues:
      point2: [0, 0, 0], max_force: 200 N, optimal_length: initial, min_activation: 0}
 )";
   const fs::path kase = Write(root / "v", text);
-  const auto r = RunMjm("run " + kase.string() + " -o " + (root / "out").string(), root / "v_log");
+  const auto r = RunCase(kase, root / "out");
   ASSERT_EQ(r.code, 0) << r.err;
   const double F = 9.81 / std::sqrt(2.0);
   const nlohmann::json s = nlohmann::json::parse(Slurp(root / "out/summary.json"));
@@ -496,9 +504,9 @@ tissues:
   EXPECT_NEAR(tone.at("activations").at("right").get<double>(), F / 200, 1e-9);
   EXPECT_NEAR(tone.at("force_without_tone").get<double>(), 9.81, 1e-9);
   EXPECT_LT(tone.at("force_with_tone").get<double>(), 1e-6);
-  const mjm::CsvTable b = mjm::ReadCsv((root / "out/bodies.csv").string(), "bodies");
+  const mjm::CsvTable b = Table(root / "out", "bodies.csv");
   for (double z : Column(b, "block.z")) EXPECT_NEAR(z, -0.1, 1e-9);
-  const mjm::CsvTable t = mjm::ReadCsv((root / "out/tissues.csv").string(), "tissues");
+  const mjm::CsvTable t = Table(root / "out", "tissues.csv");
   for (double f : Column(t, "left.force")) EXPECT_NEAR(f, F, 1e-6);
   // a muscle the case lacks, one line
   std::string bad = text;
@@ -563,8 +571,7 @@ tissues:
   const double W = 2 * 9.81, x_c = 0.02, z_c = 0.1, k_z = 1e4, k_theta = 5;
   auto run = [&](const std::string& name, const std::string& yaml) {
     const fs::path kase = Write(root / name, yaml);
-    const auto r = RunMjm("run " + kase.string() + " -o " + (root / name / "out").string(),
-                          root / (name + "_log"));
+    const auto r = RunCase(kase, root / name / "out");
     EXPECT_EQ(r.code, 0) << r.err;
     return nlohmann::json::parse(Slurp(root / name / "out/summary.json"));
   };
@@ -591,7 +598,7 @@ tissues:
   EXPECT_NEAR(e.at("tone").at("force_without_tone").get<double>(), W, 1e-9);
   EXPECT_LT(e.at("tone").at("force_with_tone").get<double>(), 1e-9);
   // the run starts there and stays (the tone constant, nothing else acting)
-  const mjm::CsvTable b = mjm::ReadCsv((root / "solved/out/bodies.csv").string(), "bodies");
+  const mjm::CsvTable b = Table(root / "solved/out", "bodies.csv");
   const std::vector<double>& z = Column(b, "column.z");
   for (double v : z) EXPECT_NEAR(v, z.front(), 1e-9);
   // at the pose given: no tone, and the column leans to the bushing's balance
