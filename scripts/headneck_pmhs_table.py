@@ -12,7 +12,8 @@ impacts take about 20 s each, the Kang runs 0.5 and 2.5 min; a run is stopped af
 600 s), the facets' share of each level's extension moment at the head's peak in the rear
 impacts, and its variants (the uncovertebral joints as contact in the Kang tests; the discs'
 lateral and axial laws 3 and 10 times stiffer beyond Panjabi's +-1 N m, where the case
-extrapolates them; the neck built in the rigs' posture, scripts/headneck_rig_posture.py)."""
+extrapolates them; the discs' damping 5 times larger; the neck built in the rigs' posture,
+scripts/headneck_rig_posture.py)."""
 import argparse, csv, json, os, re, subprocess
 
 root = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..')
@@ -71,6 +72,13 @@ def anatomical_variants(out):
                      'kang2018_lateral', beyond_panjabi(out, 'rx', factor)))
         out_.append(('axial rotation laws beyond +-1 N m %gx stiffer (every level)' % factor,
                      'kang2018_twist', beyond_panjabi(out, 'rz', factor)))
+    # the discs' damping (assumed: 200 N s/m, 1 N m s/rad, no cited value at hand) 5 times larger:
+    # the rear impact's retraction is the head lagging T1 before the neck has turned, so the
+    # force the neck passes on early is its rate-dependent part (session 35)
+    damping = [(r'damping: \["200 N\*s/m", "200 N\*s/m", "200 N\*s/m", "1 N\*m\*s/rad", "1 N\*m\*s/rad", "1 N\*m\*s/rad"\]',
+                'damping: ["1000 N*s/m", "1000 N*s/m", "1000 N*s/m", "5 N*m*s/rad", "5 N*m*s/rad", "5 N*m*s/rad"]')]
+    for test in ('stemper2004_rear_1p8ms', 'stemper2004_rear_2p6ms', 'kang2018_lateral', 'kang2018_twist'):
+        out_.append(("the discs' damping 5x (1000 N s/m, 5 N m s/rad; every level)", test, damping))
     # the rigs' posture (scripts/headneck_rig_posture.py): the neck built in it by the generator;
     # not the twist, whose rig turned T1 about an axis the data do not give
     rig = os.path.join(out, 'rig')
