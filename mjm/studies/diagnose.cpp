@@ -1076,6 +1076,42 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::string& base_d
       };
       out.push_back(e);
     }
+    // 1b. the bushings' damping (a disc's, a joint capsule's): their six coefficients, translations
+    // [N s/m] and rotations [N m s/rad], scaled by one factor for all bushings of a type, since
+    // the two kinds of coefficient have no common unit; bushings without damping are left out
+    for (const char* group : {"bushing", "nonlinear_bushing"}) {
+      struct Coefficient {
+        std::string path;
+        double value;  // SI
+        const char* unit;
+      };
+      std::vector<Coefficient> cs;
+      for (const YAML::Node& t : tissues) {
+        if (!t["type"] || t["type"].as<std::string>() != group || !t["name"]) continue;
+        const YAML::Node d = t["damping"];
+        if (!d || !d.IsSequence() || d.size() != 6) continue;
+        for (size_t i = 0; i < 6; ++i) {
+          const std::string at =
+              "tissues." + t["name"].as<std::string>() + ".damping." + std::to_string(i);
+          const double v = number(at);
+          if (std::isfinite(v) && v > 0) cs.push_back({at, v, i < 3 ? "N*s/m" : "N*m*s/rad"});
+        }
+      }
+      if (cs.empty()) continue;
+      Effect e;
+      e.id = std::string("damping:") + group;
+      e.family = "viscous damping in a tissue group";
+      e.meaning = std::string("the ") + group +
+                  " elements dissipate more (or less) energy in proportion to their rates than "
+                  "the case's coefficients say: every coefficient times the factor";
+      e.parameters.push_back({"factor", "", 0.0, 20.0, 2.0});
+      e.values = [cs](const std::vector<double>& th) {
+        std::vector<studies::ValueEdit> edits;
+        for (const Coefficient& c : cs) edits.push_back({c.path, Q(th[0] * c.value, c.unit)});
+        return edits;
+      };
+      out.push_back(e);
+    }
     for (const YAML::Node& t : tissues) {
       if (!t["type"] || !t["name"]) continue;
       const std::string type = t["type"].as<std::string>(), name = t["name"].as<std::string>();

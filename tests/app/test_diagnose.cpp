@@ -436,6 +436,38 @@ loads:)";
   ExpectGapClosed(j);
 }
 
+// The hinge of the joint-limit scenario; the truth's bushing damps 4 times as much as the
+// baseline's (all six coefficients: about z 0.04 N·m·s/rad, a damping ratio 0.4 on its
+// 0.5 N·m/rad and 5e-3 kg·m² instead of 0.1). Its joint limit, friction, a mass error and
+// gravity are the other candidates. The bushing's one factor is named and fitted to the truth's 4;
+// the comparison channel leaves the translations' coefficients unobserved, so only the factor on
+// all six can be asked.
+TEST(Diagnose, HiddenBushingDampingIsNamedWithItsFactor) {
+  const std::string& base = kHinge;
+  const std::string truth = Replace(
+      base,
+      R"(damping: ["10 N*s/m", "10 N*s/m", "10 N*s/m", "0.05 N*m*s/rad", "0.05 N*m*s/rad", "0.01 N*m*s/rad"])",
+      R"(damping: ["40 N*s/m", "40 N*s/m", "40 N*s/m", "0.2 N*m*s/rad", "0.2 N*m*s/rad", "0.04 N*m*s/rad"])");
+  ASSERT_NE(truth, base);
+  const fs::path dir = Dir("bushing_damping");
+  MakeMeasured(dir, truth, {{"angle", "bar.rz", 0.2}}, true, 17);
+  const auto j = Diagnose(dir, base);
+  ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["added"][0]["id"], "damping:bushing");
+  EXPECT_NEAR(Param(j["added"][0], "factor"), 4.0, 0.2);  // 5 %
+  // the diagnosed case carries the scaled coefficients: z's 0.01 N·m·s/rad times the factor
+  const std::string diagnosed = Slurp(dir / "base.diagnosed.yaml");
+  const size_t z = diagnosed.find("damping: [");
+  ASSERT_NE(z, std::string::npos) << diagnosed;
+  const std::string line = diagnosed.substr(z, diagnosed.find('\n', z) - z);
+  const size_t last = line.rfind(", ") + 2;
+  const std::string rz = line.substr(last);
+  EXPECT_NEAR(std::strtod(rz.c_str() + (rz[0] == '"' ? 1 : 0), nullptr),
+              0.01 * Param(j["added"][0], "factor"), 1e-12)
+      << line;
+  ExpectGapClosed(j);
+}
+
 // A 20 mm ball (mesh) hangs on a soft spring above a fixed 40 mm ball (mesh) and drops 1 mm
 // onto it: in the truth the two surfaces meet (penalty contact, 3·10⁹ Pa/m), in the baseline the
 // ball passes through and sinks to where the spring holds it. Spring damping, rest length and
