@@ -621,6 +621,16 @@ std::string Q(double v, const std::string& unit) {
   return studies::WithUnit(v, unit);
 }
 
+// A candidate of the family "viscous damping in a tissue group" for the tissues of type `group`:
+// its id and meaning ("the GROUP" + what), its parameters still to come.
+Effect GroupDamping(const std::string& group, const std::string& what) {
+  Effect e;
+  e.id = "damping:" + group;
+  e.family = "viscous damping in a tissue group";
+  e.meaning = "the " + group + what;
+  return e;
+}
+
 // The case's numbers as its reader read them (SI, units checked), by dotted path; NaN where
 // the spec does not hold one typed, or the case does not parse (the baseline then says why).
 class CaseNumbers {
@@ -1048,12 +1058,9 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::string& base_d
         if (t["damping"]) c_now = std::max(c_now, number(at + "damping"));
       }
       if (names.empty()) continue;
-      Effect e;
-      e.id = std::string("damping:") + group;
-      e.family = "viscous damping in a tissue group";
-      e.meaning = std::string("the ") + group +
-                  " elements dissipate energy in proportion to their lengthening rate "
-                  "(Kelvin-Voigt), which the model leaves out or underestimates";
+      Effect e = GroupDamping(group,
+                              " elements dissipate energy in proportion to their lengthening rate "
+                              "(Kelvin-Voigt), which the model leaves out or underestimates");
       // up to four times critical for the stiffest element on the heaviest body
       const double c_max =
           std::isfinite(k_max) && k_max > 0 && m_max > 0 ? 4 * std::sqrt(k_max * m_max) : 1e3;
@@ -1098,12 +1105,10 @@ std::vector<Effect> Candidates(const YAML::Node& root, const std::string& base_d
         }
       }
       if (cs.empty()) continue;
-      Effect e;
-      e.id = std::string("damping:") + group;
-      e.family = "viscous damping in a tissue group";
-      e.meaning = std::string("the ") + group +
-                  " elements dissipate more (or less) energy in proportion to their rates than "
-                  "the case's coefficients say: every coefficient times the factor";
+      Effect e = GroupDamping(group,
+                              " elements dissipate more (or less) energy in proportion to their "
+                              "rates than the case's coefficients say: every coefficient times "
+                              "the factor");
       e.parameters.push_back({"factor", "", 0.0, 20.0, 2.0});
       e.values = [cs](const std::vector<double>& th) {
         std::vector<studies::ValueEdit> edits;
