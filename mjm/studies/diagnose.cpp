@@ -117,8 +117,9 @@ std::vector<std::string> RawColumns(Measured& m) {
 
 // The channel's model series from the raw columns (SI, at the run's samples).
 std::vector<double> ModelSeries(const Channel& c, const std::vector<std::vector<double>>& raw) {
+  const size_t n = c.model.Columns().size();  // the expression's come first in c.raw
   std::vector<const std::vector<double>*> columns;
-  for (size_t k = 0; k < c.model.Columns().size(); ++k) columns.push_back(&raw[c.raw[k]]);
+  for (size_t k = 0; k < n; ++k) columns.push_back(&raw[c.raw[k]]);
   return c.model.Evaluate(columns);
 }
 
