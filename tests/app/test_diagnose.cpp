@@ -454,7 +454,9 @@ TEST(Diagnose, HiddenBushingDampingIsNamedWithItsFactor) {
   const auto j = Diagnose(dir, base);
   ASSERT_EQ(j["added"].size(), 1u) << j.dump(1);
   EXPECT_EQ(j["added"][0]["id"], "damping:bushing");
-  EXPECT_NEAR(Param(j["added"][0], "factor"), 4.0, 0.2);  // 5 %
+  EXPECT_NEAR(Param(j["added"][0], "factor"), 4.0, 0.2);  // 5 %, as the friction test (3.9991 seen)
+  std::printf("[measured] bushing damping factor = %.5g (truth 4)\n",
+              Param(j["added"][0], "factor"));
   // the diagnosed case carries the scaled coefficients: z's 0.01 N·m·s/rad times the factor
   const std::string diagnosed = Slurp(dir / "base.diagnosed.yaml");
   const size_t z = diagnosed.find("damping: [");
