@@ -12,8 +12,9 @@ impacts take about 20 s each, the Kang runs 0.5 and 2.5 min; a run is stopped af
 600 s), the facets' share of each level's extension moment at the head's peak in the rear
 impacts, and its variants (the uncovertebral joints as contact in the Kang tests; the discs'
 lateral and axial laws 3 and 10 times stiffer beyond Panjabi's +-1 N m, where the case
-extrapolates them; the discs' damping 5 times larger; the neck built in the rigs' posture,
-scripts/headneck_rig_posture.py)."""
+extrapolates them; the discs' damping 5 times larger; the discs' laws at the dynamic stiffness
+of Voo et al. 1998, also on the NBDL run; the neck built in the rigs' posture,
+scripts/headneck_rig_posture.py). --only TEXT runs only the variants whose label holds TEXT."""
 import argparse, csv, json, os, re, subprocess
 
 root = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..')
@@ -35,11 +36,10 @@ VARIANTS = [('lateral bending stiffness x10 (rx 200 N m/rad)', 'kang2018_lateral
 LEVELS = ('C0C1', 'C1C2', 'C2C3', 'C3C4', 'C4C5', 'C5C6', 'C6C7', 'C7T1')
 
 
-def beyond_panjabi(out, axis, factor):
-    """Substitutions for a variant: every level's calibrated AXIS law with its slope beyond the
-    table's ends (Panjabi et al. 2001's +-1 N m, where the case continues with the end slopes)
-    times FACTOR -- a point 30 deg beyond each end -- written to OUT/laws_AXIS_xFACTOR/."""
-    d = os.path.abspath(os.path.join(out, 'laws_%s_x%g' % (axis, factor)))
+def rewrite_laws(out, tag, axis, transform):
+    """Substitutions for a variant: every level's calibrated AXIS law, its (rotation [deg],
+    moment [N m]) points passed through TRANSFORM, written to OUT/laws_TAG/."""
+    d = os.path.abspath(os.path.join(out, 'laws_' + tag))
     os.makedirs(d, exist_ok=True)
     subs = []
     for level in LEVELS:
@@ -48,12 +48,40 @@ def beyond_panjabi(out, axis, factor):
             lines = f.read().split('\n')
         head = [l for l in lines if l.startswith('#')] + ['rotation_deg,moment_Nm']
         pts = [tuple(map(float, l.split(','))) for l in lines if l and l[0] in '-0123456789']
+        with open(os.path.join(d, name), 'w') as f:
+            f.write('\n'.join(head + ['%.6g,%.6g' % p for p in transform(pts)]) + '\n')
+        subs.append((r'file: calibrated/anatomical/%s' % re.escape(name), 'file: ' + os.path.join(d, name)))
+    return subs
+
+
+def beyond_panjabi(out, axis, factor):
+    """Every level's AXIS law with its slope beyond the table's ends (Panjabi et al. 2001's
+    +-1 N m, where the case continues with the end slopes) times FACTOR: a point 30 deg beyond
+    each end."""
+    def extend(pts):
         (x0, m0), (x1, m1), (xa, ma), (xb, mb) = pts[0], pts[1], pts[-2], pts[-1]
         lo = (x0 - 30, m0 - factor * (m1 - m0) / (x1 - x0) * 30)
         hi = (xb + 30, mb + factor * (mb - ma) / (xb - xa) * 30)
-        with open(os.path.join(d, name), 'w') as f:
-            f.write('\n'.join(head + ['%.6g,%.6g' % p for p in [lo] + pts + [hi]]) + '\n')
-        subs.append((r'file: calibrated/anatomical/%s' % re.escape(name), 'file: ' + os.path.join(d, name)))
+        return [lo] + pts + [hi]
+    return rewrite_laws(out, '%s_x%g' % (axis, factor), axis, extend)
+
+
+# Voo et al. (1998, J Biomech Eng 120:693), mid-lower cervical intervertebral joints in flexion:
+# dynamic stiffness 1.50 +- 0.17 N m/deg against 1.03 +- 0.11 quasi-static (5 specimens, one
+# high-speed load each). The calibrated laws are quasi-static (Panjabi 2001, Nightingale 2007).
+VOO_DYNAMIC_NMPDEG, VOO_QUASISTATIC_NMPDEG = 1.50, 1.03
+
+
+def dynamic_laws(out, axes):
+    """Every level's disc laws about AXES at Voo's dynamic stiffness: moments times
+    1.50/1.03, and the flexion slope beyond the table 1.50 N m/deg instead of 1.03."""
+    ratio = VOO_DYNAMIC_NMPDEG / VOO_QUASISTATIC_NMPDEG
+    subs = []
+    for axis in axes:
+        subs += rewrite_laws(out, '%s_voo_dynamic' % axis, axis,
+                             lambda pts: [(x, ratio * m) for x, m in pts])
+    if 'ry' in axes:
+        subs.append((r'slope_above: 1\.03 N\*m/deg', 'slope_above: %.2f N*m/deg' % VOO_DYNAMIC_NMPDEG))
     return subs
 
 
@@ -79,6 +107,20 @@ def anatomical_variants(out):
                 'damping: ["1000 N*s/m", "1000 N*s/m", "1000 N*s/m", "5 N*m*s/rad", "5 N*m*s/rad", "5 N*m*s/rad"]')]
     for test in ('stemper2004_rear_1p8ms', 'stemper2004_rear_2p6ms', 'kang2018_lateral', 'kang2018_twist'):
         out_.append(("the discs' damping 5x (1000 N s/m, 5 N m s/rad; every level)", test, damping))
+    # which half of it (session 36): the rotational coefficients alone, and the translational alone
+    rotational = [(damping[0][0], 'damping: ["200 N*s/m", "200 N*s/m", "200 N*s/m", "5 N*m*s/rad", "5 N*m*s/rad", "5 N*m*s/rad"]')]
+    translational = [(damping[0][0], 'damping: ["1000 N*s/m", "1000 N*s/m", "1000 N*s/m", "1 N*m*s/rad", "1 N*m*s/rad", "1 N*m*s/rad"]')]
+    for test in ('stemper2004_rear_1p8ms', 'stemper2004_rear_2p6ms', 'kang2018_lateral', 'kang2018_twist', NBDL):
+        out_.append(("the discs' rotational damping 5x alone (5 N m s/rad)", test, rotational))
+    out_.append(("the discs' translational damping 5x alone (1000 N s/m)", 'stemper2004_rear_2p6ms', translational))
+    # the discs at the dynamic stiffness Voo et al. (1998) measured, a cited rate effect: the
+    # flexion-extension laws (what they tested), then all three rotations (extrapolated)
+    flexion, rotations = dynamic_laws(out, ('ry',)), dynamic_laws(out, ('rx', 'ry', 'rz'))
+    for test in ('stemper2004_rear_1p8ms', 'stemper2004_rear_2p6ms', 'kang2018_lateral', 'kang2018_twist'):
+        out_.append(("the discs' flexion-extension laws x1.46, Voo 1998's dynamic/quasi-static", test, flexion))
+    out_.append(("the discs' flexion-extension laws x1.46, Voo 1998's dynamic/quasi-static", NBDL, flexion))
+    for test in ('kang2018_lateral', 'kang2018_twist'):
+        out_.append(("the discs' three rotational laws x1.46 (Voo 1998, flexion, extrapolated)", test, rotations))
     # the rigs' posture (scripts/headneck_rig_posture.py): the neck built in it by the generator;
     # not the twist, whose rig turned T1 about an axis the data do not give
     rig = os.path.join(out, 'rig')
@@ -94,20 +136,23 @@ def anatomical_variants(out):
     return out_
 
 
+NBDL = 'nbdl_15g'  # the volunteers' test, run as a variant's fifth test
 PREFIX = ''   # '' the synthetic neck, 'anatomical_' the BodyParts3D one (--neck)
 TIMEOUT = 600  # [s] a run's wall time before it is reported as not finished
 
 
 def run(mjm, out, test, subs=(), tag=None, source=None):
-    """`source`: another case than cases/headneck/pmhs_PREFIXtest.yaml (a generated variant)."""
-    source = source or os.path.join(hn, 'pmhs_%s%s.yaml' % (PREFIX, test))
+    """`source`: another case than cases/headneck/pmhs_PREFIXtest.yaml (a generated variant).
+    TEST 'nbdl_15g' is the volunteers' run, PREFIXnbdl_15g.yaml against reference/nbdl_15g.yaml."""
+    case_name = ('%snbdl_15g' if test == NBDL else 'pmhs_%s%s') % ((PREFIX,) if test == NBDL else (PREFIX, test))
+    source = source or os.path.join(hn, case_name + '.yaml')
     with open(source) as f:
         text = f.read()
     folder = os.path.dirname(os.path.abspath(source))
     for pattern, repl in subs:
         text, n = re.subn(pattern, repl, text)
         if n == 0:
-            raise SystemExit('no %r in pmhs_%s%s.yaml' % (pattern, PREFIX, test))
+            raise SystemExit('no %r in %s' % (pattern, source))
     # the case written elsewhere: its relative file names made absolute
     text = re.sub(r'file: (?!/|shared:)', 'file: ' + folder + '/', text)
     case = os.path.join(out, '%s_%s.yaml' % (test, len(subs) if tag is None else tag))
@@ -122,7 +167,7 @@ def run(mjm, out, test, subs=(), tag=None, source=None):
             last = f.read().strip().split('\n')[-1].split(',')[0]
         return {'(run)': {'stopped': 'did not finish in %d s: at %.0f ms' % (TIMEOUT, 1e3 * float(last))}}
     subprocess.run([mjm, 'compare', d, '--reference',
-                    os.path.join(hn, 'reference', 'pmhs_%s.yaml' % test)], check=True,
+                    os.path.join(hn, 'reference', ('%s.yaml' if test == NBDL else 'pmhs_%s.yaml') % test)], check=True,
                    stdout=subprocess.DEVNULL)
     with open(os.path.join(d, 'compare', 'compare.json')) as f:
         return json.load(f)['channels']
@@ -175,11 +220,28 @@ def main():
                     help='the neck of the cases: pmhs_*.yaml or pmhs_anatomical_*.yaml')
     ap.add_argument('--timeout', type=float, default=TIMEOUT,
                     help='wall seconds a run may take before it is reported as not finished')
+    ap.add_argument('--only', metavar='TEXT',
+                    help='run only the variants whose label contains TEXT, not the table itself')
     a = ap.parse_args()
     TIMEOUT = a.timeout
     PREFIX = 'anatomical_' if a.neck == 'anatomical' else ''
     a.out = os.path.join(a.out, a.neck) if a.neck != 'synthetic' else a.out
     os.makedirs(a.out, exist_ok=True)
+    if not a.only:
+        table(a)
+    print('| variant (not shipped) | channel | model peak | reference peak | inside the corridor '
+          '| ISO/TS 18571 rating (grade): corridor, phase, magnitude, slope | verdict |')
+    print('|---|---|---|---|---|---|---|')
+    for k, (label, test, subs, *case) in enumerate(anatomical_variants(a.out) if PREFIX else VARIANTS):
+        if a.only and a.only not in label:
+            continue
+        for name, c in run(a.mjm, a.out, test, subs, 'v%d' % k, *case).items():
+            if name != 't1_rotation':
+                print(row('%s (%s)' % (label, test), name, c))
+
+
+def table(a):
+    """Every channel of every test with the shipped case, and the facets' shares."""
     print('| test | channel | model peak | reference peak (mid-line or mean) | inside the corridor '
           '| ISO/TS 18571 rating (grade): corridor, phase, magnitude, slope | verdict |')
     print('|---|---|---|---|---|---|---|')
@@ -192,13 +254,6 @@ def main():
             print('Facets at 125 ms, Stemper 2004 rear %s:' % speed.replace('p', '.').replace('ms', ' m/s'))
             facet_shares(a.out, 'stemper2004_rear_' + speed, 125)
             print()
-    print('| variant (not shipped) | channel | model peak | reference peak | inside the corridor '
-          '| ISO/TS 18571 rating (grade): corridor, phase, magnitude, slope | verdict |')
-    print('|---|---|---|---|---|---|---|')
-    for k, (label, test, subs, *case) in enumerate(anatomical_variants(a.out) if PREFIX else VARIANTS):
-        for name, c in run(a.mjm, a.out, test, subs, 'v%d' % k, *case).items():
-            if name != 't1_rotation':
-                print(row(label, name, c))
 
 
 main()
