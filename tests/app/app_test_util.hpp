@@ -43,9 +43,12 @@ struct CliResult {
 // Runs `mjm ARGS` (a shell command line); stdout and stderr pass through files in log_dir.
 inline CliResult RunMjm(const std::string& args, const std::filesystem::path& log_dir) {
   std::filesystem::create_directories(log_dir);
-  const std::string cmd = std::string(MJM_EXE) + " " + args + " >" + (log_dir / "out").string() +
-                          " 2>" + (log_dir / "err").string();
-  const int status = std::system(cmd.c_str());
+  // a stream, not `std::string(MJM_EXE) + ...`: GCC 12 warns -Warray-bounds on that (a false
+  // positive in libstdc++'s inlined memcpy, GCC bug 105329)
+  std::ostringstream cmd;
+  cmd << MJM_EXE << ' ' << args << " >" << (log_dir / "out").string() << " 2>"
+      << (log_dir / "err").string();
+  const int status = std::system(cmd.str().c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(log_dir / "out"),
           Slurp(log_dir / "err")};
 }

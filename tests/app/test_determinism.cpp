@@ -19,7 +19,7 @@ TEST(Cli, RunsAreBitIdenticalAndMatchTheirRecordedHash) {
   // here, so this test also fails when another build (Release, the sanitizer build of
   // .ci/run) computes different numbers. mjm steps on one thread: thread count plays no part.
   // Regenerate a hash on purpose by printing Fnv1a of the file after a deliberate change.
-  const std::string examples = std::string(MJM_SOURCE_DIR) + "/cases/examples/";
+  const std::string examples = (std::filesystem::path(MJM_SOURCE_DIR) / "cases/examples/").string();
   const struct {
     const char* kase;
     const char* file;

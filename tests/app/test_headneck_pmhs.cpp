@@ -6,7 +6,6 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -86,9 +85,11 @@ TEST(HeadNeckPmhs, CasesAreTheValidationCaseWithOnlyTheTestsBoundaryConditions) 
       const std::string text = Slurp(kHeadNeck / (prefix + std::string(k) + ".yaml"));
       EXPECT_EQ(Folded(text), base) << prefix << k << ": a parameter differs from " << validation;
       // every muscle passive: as many excitations as in the validation case, all zero
-      const std::regex any("\n    excitation: "), zero("\n    excitation: 0 ");
-      const auto count = [](const std::string& s, const std::regex& re) {
-        return std::distance(std::sregex_iterator(s.begin(), s.end(), re), std::sregex_iterator());
+      const std::string any = "\n    excitation: ", zero = "\n    excitation: 0 ";
+      const auto count = [](const std::string& s, const std::string& what) {
+        int n = 0;
+        for (size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
+        return n;
       };
       EXPECT_EQ(count(text, zero), count(text, any)) << k;
       EXPECT_EQ(count(text, any), 26) << k;

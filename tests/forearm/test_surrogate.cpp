@@ -3,7 +3,9 @@
 // the identification against stiffnesses it must recover from synthetic noisy data.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <random>
+#include <string>
 
 #include "geometry/mass_properties.hpp"
 #include "geometry/mesh_io.hpp"
@@ -303,8 +305,9 @@ TEST(ForearmMultibody, SecondSubjectBySeed001ScalingMatchesTheScaledBones) {
   // integration of the scaled mesh.
   const Vec3 e(0.95, 1.03, 1.12);
   for (const char* bone : {"ulna", "radius"}) {
-    const TriMesh mesh =
-        geometry::ReadMesh(std::string(MJM_SOURCE_DIR) + "/cases/geometry/" + bone + ".stl", 1e-3);
+    const TriMesh mesh = geometry::ReadMesh(
+        std::filesystem::path(MJM_SOURCE_DIR) / "cases/geometry" / (std::string(bone) + ".stl"),
+        1e-3);
     const geometry::MassProperties p1 = geometry::ComputeMassProperties(mesh, 1140);
     const geometry::MassProperties scaled = geometry::ScaleMassProperties(p1, e);
     const geometry::MassProperties direct =
