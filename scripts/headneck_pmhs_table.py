@@ -85,6 +85,20 @@ def dynamic_laws(out, axes):
     return subs
 
 
+def dynamic_excess(out, axes):
+    """Every level's disc laws about AXES plus Voo's dynamic excess as a linear stiffness from
+    neutral, (1.50 - 1.03) N m/deg: a Maxwell branch whose relaxation is slow beside an impact's
+    100 ms acts as that spring (its relaxation time not at hand); beyond the flexion table the
+    segment at Voo's dynamic 1.50 N m/deg."""
+    k = VOO_DYNAMIC_NMPDEG - VOO_QUASISTATIC_NMPDEG  # [N m/deg]
+    subs = []
+    for axis in axes:
+        subs += rewrite_laws(out, '%s_voo_excess' % axis, axis, lambda pts: [(x, m + k * x) for x, m in pts])
+    if 'ry' in axes:
+        subs.append((r'slope_above: 1\.03 N\*m/deg', 'slope_above: %.2f N*m/deg' % VOO_DYNAMIC_NMPDEG))
+    return subs
+
+
 def anatomical_variants(out):
     """The anatomical neck's variants: the uncovertebral joints as contact (the generator's
     --uncovertebral block inserted at the top of the contacts), in the lateral and twist tests;
@@ -119,6 +133,13 @@ def anatomical_variants(out):
     for test in ('stemper2004_rear_1p8ms', 'stemper2004_rear_2p6ms', 'kang2018_lateral', 'kang2018_twist'):
         out_.append(("the discs' flexion-extension laws x1.46, Voo 1998's dynamic/quasi-static", test, flexion))
     out_.append(("the discs' flexion-extension laws x1.46, Voo 1998's dynamic/quasi-static", NBDL, flexion))
+    excess_ry, excess_all = dynamic_excess(out, ('ry',)), dynamic_excess(out, ('rx', 'ry', 'rz'))
+    for test in ('stemper2004_rear_1p8ms', 'stemper2004_rear_2p6ms', 'kang2018_lateral', 'kang2018_twist', NBDL):
+        out_.append(("the discs' flexion-extension laws + 0.47 N m/deg from neutral, Voo 1998's dynamic excess",
+                     test, excess_ry))
+    for test in ('kang2018_lateral', 'kang2018_twist'):
+        out_.append(("the discs' three rotational laws + 0.47 N m/deg from neutral, Voo 1998's dynamic excess extrapolated",
+                     test, excess_all))
     for test in ('kang2018_lateral', 'kang2018_twist'):
         out_.append(("the discs' three rotational laws x1.46 (Voo 1998, flexion, extrapolated)", test, rotations))
     # the rigs' posture (scripts/headneck_rig_posture.py): the neck built in it by the generator;
