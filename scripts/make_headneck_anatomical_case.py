@@ -56,7 +56,7 @@ BodyParts3D gives them (closed, 2-manifold, no self-intersections)."""
 import argparse, math, os, shutil, subprocess, sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from meshlib import Mesh, add, centroid, cross, dot, mass_properties, matvec, mul, norm, read_stl, rot_y, sub, unit
+from meshlib import Mesh, add, centroid, mass_properties, matvec, mul, norm, read_stl, rot_y, sub, unit
 from panjabi2001_lateral_axial import AXIAL_ROTATION, LATERAL_BENDING, symmetric_target
 from headneck_muscles import MUSCLE_EXCITATION, TONE_SOLVED, Neck, neck_muscles, osim_neck_muscles
 import headneck_rig_posture as rig_posture

@@ -8,7 +8,7 @@ data or the parameters below:  python3 scripts/make_headneck_case.py
   python3 scripts/make_headneck_case.py --muscles BASE.yaml OUT.yaml EXCITATION
 also writes a muscle variant of BASE with another excitation (a time function of the case
 format, e.g. '{type: smooth_step, start: 50 ms, end: 70 ms, to: 0.5}')."""
-import csv, math, os, re, sys
+import csv, os, re, sys
 from headneck_muscles import MUSCLE_EXCITATION, Neck, neck_muscles, osim_neck_muscles
 
 root = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..')
