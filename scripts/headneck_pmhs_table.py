@@ -277,4 +277,5 @@ def table(a):
             print()
 
 
-main()
+if __name__ == '__main__':
+    main()
