@@ -165,7 +165,7 @@ TIMEOUT = 600  # [s] a run's wall time before it is reported as not finished
 def run(mjm, out, test, subs=(), tag=None, source=None):
     """`source`: another case than cases/headneck/pmhs_PREFIXtest.yaml (a generated variant).
     TEST 'nbdl_15g' is the volunteers' run, PREFIXnbdl_15g.yaml against reference/nbdl_15g.yaml."""
-    case_name = ('%snbdl_15g' if test == NBDL else 'pmhs_%s%s') % ((PREFIX,) if test == NBDL else (PREFIX, test))
+    case_name = PREFIX + NBDL if test == NBDL else 'pmhs_%s%s' % (PREFIX, test)
     source = source or os.path.join(hn, case_name + '.yaml')
     with open(source) as f:
         text = f.read()
