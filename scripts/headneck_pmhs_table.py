@@ -15,7 +15,7 @@ lateral and axial laws 3 and 10 times stiffer beyond Panjabi's +-1 N m, where th
 extrapolates them; the discs' damping 5 times larger; the discs' laws at the dynamic stiffness
 of Voo et al. 1998, also on the NBDL run; the neck built in the rigs' posture,
 scripts/headneck_rig_posture.py). --only TEXT runs only the variants whose label holds TEXT."""
-import argparse, csv, json, os, re, subprocess
+import argparse, csv, json, math, os, re, subprocess
 
 root = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..')
 hn = os.path.abspath(os.path.join(root, 'cases/headneck'))
@@ -142,6 +142,16 @@ def anatomical_variants(out):
                      test, excess_all))
     for test in ('kang2018_lateral', 'kang2018_twist'):
         out_.append(("the discs' three rotational laws x1.46 (Voo 1998, flexion, extrapolated)", test, rotations))
+    # Voo's excess as a relaxing branch (a standard linear solid, the calibrated law its relaxed
+    # spring): k_m = (1.50 - 1.03) N m/deg on the three rotations, relaxation times bracketing
+    # an impact's (none cited); its damping at slow rates is k_m tau (session 36)
+    k_m = (VOO_DYNAMIC_NMPDEG - VOO_QUASISTATIC_NMPDEG) * 180 / math.pi  # [N m/rad]
+    for tau_ms in (10, 30, 100):
+        branch = [(damping[0][0], lambda m, t=tau_ms: m.group(0) + '\n    relaxation: {stiffness: [0, 0, 0, '
+                   '%.4g N*m/rad, %.4g N*m/rad, %.4g N*m/rad], time: %g ms}' % (k_m, k_m, k_m, t))]
+        for test in ('stemper2004_rear_1p8ms', 'stemper2004_rear_2p6ms', 'kang2018_lateral', 'kang2018_twist', NBDL):
+            out_.append(("the discs relaxing: Voo 1998's excess %.1f N m/rad on the rotations, tau %d ms"
+                         % (k_m, tau_ms), test, branch))
     # the rigs' posture (scripts/headneck_rig_posture.py): the neck built in it by the generator;
     # not the twist, whose rig turned T1 about an axis the data do not give
     rig = os.path.join(out, 'rig')

@@ -1,6 +1,7 @@
 #include "tissues/nonlinear_bushing.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "tissues/linear_bushing.hpp"
 
@@ -8,21 +9,34 @@ namespace mjm {
 
 NonlinearBushing::NonlinearBushing(std::string name, BushingFrames frames,
                                    std::array<ForceLawPtr, 6> laws, const Mat6& coupling,
-                                   const Mat6& damping)
+                                   const Mat6& damping, const Vec6& relaxation_stiffness,
+                                   double relaxation_time)
     : ForceElement(std::move(name)),
       frames_(frames),
       laws_(std::move(laws)),
       kc_(coupling),
-      c_(damping) {
+      c_(damping),
+      km_(relaxation_stiffness),
+      tau_(relaxation_time) {
   CheckSymmetricPsd(coupling, "coupling stiffness");
   CheckSymmetricPsd(damping, "damping");
+  for (int i = 0; i < 6; ++i) {
+    if (!(km_[i] >= 0)) throw std::invalid_argument("relaxation stiffness must be >= 0");
+    if (km_[i] > 0) relax_axes_.push_back(i);
+  }
+  if (!relax_axes_.empty() && !(tau_ > 0))
+    throw std::invalid_argument("relaxation time must be > 0");
+}
+
+void NonlinearBushing::InitialStates(double* x) const {
+  for (size_t j = 0; j < relax_axes_.size(); ++j) x[j] = 0;  // relaxed at the initial pose
 }
 
 std::vector<std::string> NonlinearBushing::OutputNames() const {
   return BushingOutputNames();
 }
 
-ElementEnergy NonlinearBushing::Apply(const Model&, Data& data, const double*, double*,
+ElementEnergy NonlinearBushing::Apply(const Model&, Data& data, const double* x, double* xdot,
                                       double* out) const {
   const BushingFrames::State s = frames_.Evaluate(data);
   Vec6 f_el = kc_ * s.u;
@@ -32,12 +46,22 @@ ElementEnergy NonlinearBushing::Apply(const Model&, Data& data, const double*, d
     f_el[i] += laws_[i]->Force(s.u[i]);
     V += laws_[i]->Energy(s.u[i]);
   }
+  // the Maxwell branches: the spring's stretch w = u − q carries k_m w through the dashpot
+  double relaxing = 0;  // the power the dashpots dissipate [W]
+  for (size_t j = 0; j < relax_axes_.size(); ++j) {
+    const int i = relax_axes_[j];
+    const double w = s.u[i] - x[j];
+    f_el[i] += km_[i] * w;
+    V += 0.5 * km_[i] * w * w;
+    xdot[j] = w / tau_;
+    relaxing += km_[i] * w * w / tau_;
+  }
   const Vec6 f_d = c_ * s.udot;
   frames_.Apply(data, s, f_el, kTissue);
   frames_.Apply(data, s, f_d, kDamping);
   const Vec6 f = f_el + f_d;
   WriteBushingOutputs(s.u, f, f.dot(s.udot), out);
-  return {V, s.udot.dot(f_d), 0.0};
+  return {V, s.udot.dot(f_d) + relaxing, 0.0};
 }
 
 void NonlinearBushing::StiffnessLinks(const Model&, std::vector<StiffnessLink>& links) const {
@@ -50,6 +74,7 @@ void NonlinearBushing::StiffnessLinks(const Model&, std::vector<StiffnessLink>& 
       kmax[i] = std::max(kmax[i], laws_[i]->Stiffness(range * j / 100.0));
   }
   StiffnessLink l = frames_.Link();
+  kmax += km_;  // the branches' springs act at once
   l.k = kmax.head<3>().maxCoeff() + MaxEigen3(kc_.topLeftCorner<3, 3>());
   l.k_rot = kmax.tail<3>().maxCoeff() + MaxEigen3(kc_.bottomRightCorner<3, 3>());
   l.c = MaxEigen3(c_.topLeftCorner<3, 3>());

@@ -557,6 +557,19 @@ void ParseNonlinearBushing(const YamlReader& r, const YAML::Node& n, TissueSpec&
                            .law;
   if (n["coupling"]) s.coupling = Stiffness6(r, n["coupling"], p, "coupling");
   s.damping = Damping6(r, n, p);
+  if (const YAML::Node rn = n["relaxation"]) {
+    const std::string rp = p + ".relaxation";
+    r.RequireMap(rn, p, "'relaxation'");
+    r.CheckKeys(rn, rp, {"stiffness", "time"});
+    const YAML::Node kn = r.Required(rn, "stiffness", rp);
+    const Mat6 k = Stiffness6(r, kn, rp, "stiffness");
+    if (!(k - Mat6(k.diagonal().asDiagonal())).isZero(0))
+      r.Fail(kn, rp, "'stiffness' takes 6 diagonal entries, one branch per axis");
+    if ((k.diagonal().array() < 0).any())
+      r.Fail(kn, rp, "'stiffness' entries must be >= 0");
+    s.relaxation_stiffness = k.diagonal();
+    s.relaxation_time = r.Positive(r.Required(rn, "time", rp), dim::kTime, rp, "time");
+  }
   t.params = s;
 }
 
@@ -569,6 +582,13 @@ SpecValue NonlinearBushingValue(TissueSpec& t, const Keys& k) {
         return LawValue(s.axis_laws[a], Keys(k.begin() + 2, k.end()),
                         a < 3 ? dim::kForce : dim::kTorque, a < 3);
   if (SpecValue v = Diagonal(k, "coupling", s.coupling, dim::kStiffness, dim::kTorque)) return v;
+  if (k.size() == 2 && k[0] == "relaxation" && k[1] == "time")
+    return {&s.relaxation_time, dim::kTime, Rule::kPositive};
+  if (k.size() == 3 && k[0] == "relaxation" && k[1] == "stiffness" && k[2].size() == 1 &&
+      k[2][0] >= '0' && k[2][0] <= '5') {
+    const int i = k[2][0] - '0';
+    return {&s.relaxation_stiffness[i], i < 3 ? dim::kStiffness : dim::kTorque, Rule::kNonNegative};
+  }
   return Diagonal(k, "damping", s.damping, dim::kDamping, dim::kRotDamping);
 }
 
@@ -578,7 +598,7 @@ std::unique_ptr<ForceElement> BuildNonlinearBushing(const TissueBuild& b) {
   for (int a = 0; a < 6; ++a)
     if (s.axis_laws[a].kind != ForceLawSpec::Kind::kNone) laws[a] = b.Law(s.axis_laws[a]);
   return std::make_unique<NonlinearBushing>(b.tissue.name, Frames(b, s.frames), laws, s.coupling,
-                                            s.damping);
+                                            s.damping, s.relaxation_stiffness, s.relaxation_time);
 }
 
 // ---- joint_limit: Winters & Stark (1985), seed 003 ----
@@ -874,7 +894,9 @@ std::vector<TissueType> MakeTypes() {
        With(kFrames,
             {{"axes", "{x, y, z, rx, ry, rz: force law}", "two-sided laws; a missing axis is free"},
              {"coupling", "6 diagonal entries or {matrix}", "k_c, as a bushing's stiffness (zero)"},
-             kDamping6}),
+             kDamping6,
+             {"relaxation", "{stiffness: 6 diagonal entries, time}",
+              "a Maxwell branch k_m in series with a dashpot k_m tau per axis (none)"}}),
        ParseNonlinearBushing, BuildNonlinearBushing, NonlinearBushingValue});
   types.push_back(
       {"joint_limit",

@@ -58,6 +58,9 @@ struct NonlinearBushingSpec {
   std::array<ForceLawSpec, 6> axis_laws;  // x y z [N of m], rx ry rz [N·m of rad]; none: free
   Mat6 coupling = Mat6::Zero();           // linear stiffness added to the axis laws
   Mat6 damping = Mat6::Zero();
+  // relaxation: a Maxwell branch per axis (tissues/nonlinear_bushing.hpp); zero: none
+  Vec6 relaxation_stiffness = Vec6::Zero();  // k_m [N/m ×3, N·m/rad ×3]
+  double relaxation_time = 0;                // τ [s]
 };
 
 struct JointLimitSpec {

@@ -727,6 +727,39 @@ TEST(CaseParser, TableLawFromACsvFileAndItsErrors) {
             "rotational stiffness (N*m, N*m/rad), but '1.03 N' is a force (N)");
 }
 
+// A nonlinear bushing's relaxation branches: read into the element's states, and each refusal
+// one line at its place.
+TEST(CaseParser, BushingRelaxationAndItsErrors) {
+  const std::string disc =
+      "    type: nonlinear_bushing\n"
+      "    axes: {ry: {type: linear, stiffness: 2 N*m/rad}}\n"
+      "    relaxation: {stiffness: [0, 0, 0, 0, 5 N*m/rad, 0], time: 80 ms}\n";
+  const std::string ok =
+      Replace(Replace(kBase, "    type: spring_dashpot\n", disc), "    stiffness: 100 N/m\n", "");
+  EXPECT_EQ(ErrorIn(ok, "."), "");
+  const CaseSpec spec = ParseCaseString(ok, "case.yaml", ".");
+  const auto& b = spec.tissues.at(0).Params<NonlinearBushingSpec>();
+  EXPECT_EQ(b.relaxation_stiffness[4], 5.0);
+  EXPECT_EQ(b.relaxation_stiffness.sum(), 5.0);
+  EXPECT_NEAR(b.relaxation_time, 0.08, 1e-15);
+  EXPECT_EQ(Compile(spec).num_element_states, 1);  // one branch, one state
+  EXPECT_EQ(ErrorIn(Replace(ok, ", time: 80 ms", ""), "."),
+            "case.yaml:16:17: tissues[0] 'spring'.relaxation: missing required key 'time'");
+  EXPECT_EQ(ErrorIn(Replace(ok, "time: 80 ms", "time: -1 s"), "."),
+            "case.yaml:16:63: tissues[0] 'spring'.relaxation: 'time' must be positive, got '-1 s'");
+  EXPECT_EQ(ErrorIn(Replace(ok, "5 N*m/rad, 0]", "-5 N*m/rad, 0]"), "."),
+            "case.yaml:16:29: tissues[0] 'spring'.relaxation: 'stiffness' entries must be >= 0");
+  EXPECT_EQ(ErrorIn(Replace(ok, "[0, 0, 0, 0, 5 N*m/rad, 0]", "{matrix: [[1, 0, 0, 0, 0, 0], [0, 1, "
+                                "0, 0, 0, 0], [0, 0, 1, 0, 0, 0], [0, 0, 0, 1, 0.5, 0], [0, 0, 0, "
+                                "0.5, 1, 0], [0, 0, 0, 0, 0, 1]]}"),
+                    "."),
+            "case.yaml:16:29: tissues[0] 'spring'.relaxation: 'stiffness' takes 6 diagonal "
+            "entries, one branch per axis");
+  EXPECT_EQ(ErrorIn(Replace(ok, "time: 80 ms", "time: 80 ms, tau: 1 s"), "."),
+            "case.yaml:16:70: tissues[0] 'spring'.relaxation: unknown key 'tau' (allowed: "
+            "stiffness time)");
+}
+
 // An inline table of [time, value] pairs, each with its unit, and its errors.
 TEST(CaseParser, InlineTablePoints) {
   const std::string load =

@@ -4,11 +4,16 @@
 // wrenches on the two bodies balance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "mjm/core/body_state.hpp"
 #include "test_util.hpp"
 #include "tissues/linear_bushing.hpp"
+#include "tissues/nonlinear_bushing.hpp"
 
 using namespace mjm;
 using namespace mjm::test;
@@ -131,4 +136,49 @@ TEST(LinearBushing, RejectsAsymmetricOrIndefiniteMatrices) {
   EXPECT_THROW(LinearBushing("x", m, 0, Vec3::Zero(), Quat::Identity(), 1, Vec3::Zero(),
                              Quat::Identity(), k, Mat6::Zero()),
                std::invalid_argument);
+}
+
+// A nonlinear bushing's relaxation branch (a standard linear solid) against the closed form of
+// its linear ODE: a free mass on a linear law k0 along x with a branch k_m, τ in parallel,
+// launched at v0: z = [x, v, q], ż = A z, z(t) = exp(A t) z0 (Eigen's matrix exponential, not
+// the integrator). Its dissipated energy is ∫ k_m (x − q)²/τ dt, so the mass's energy decays.
+TEST(NonlinearBushing, RelaxationBranchIsAStandardLinearSolid) {
+  const double mass = 2.0, k0 = 1000.0, km = 3000.0, tau = 0.02, v0 = 0.5;  // kg, N/m, N/m, s, m/s
+  Model m;
+  m.bodies.push_back(FixedBody("ground"));
+  m.bodies.push_back(FreeBody("bone", mass, Vec3(1e-3, 1e-3, 1e-3)));
+  m.bodies[1].v_WBo0 = Vec3(v0, 0, 0);
+  std::array<ForceLawPtr, 6> laws;
+  laws[0] = MakePolynomialLaw({k0});
+  Vec6 k_m = Vec6::Zero();
+  k_m[0] = km;
+  m.elements.push_back(std::make_unique<NonlinearBushing>(
+      "disc", BushingFrames(m, 0, Vec3::Zero(), Quat::Identity(), 1, Vec3::Zero(), Quat::Identity()),
+      laws, Mat6::Zero(), Mat6::Zero(), k_m, tau));
+  m.settings.integrator = IntegratorKind::kDormandPrince;
+  m.settings.rtol = 1e-10;
+  m.settings.atol = 1e-13;
+  m.settings.dt = 1e-4;
+  m.settings.t_end = 0.2;
+  m.settings.output_dt = 1e-3;
+  m.Finalize();
+  ASSERT_EQ(m.num_element_states, 1);
+  Data d(m);
+  Recorder rec([](const Model& mm, const Data& data) {
+    return std::vector<double>{data.kin[1].p_WBcm[0],  // x of the COM, q
+                               data.x[mm.num_body_states + mm.element_state_offset[0]]};
+  });
+  ASSERT_EQ(Simulate(m, d, rec, {}).status, "completed");
+  Eigen::Matrix3d A;
+  A << 0, 1, 0, -(k0 + km) / mass, 0, km / mass, 1 / tau, 0, -1 / tau;
+  double max_err = 0, max_x = 0;
+  for (size_t i = 0; i < rec.t.size(); ++i) {
+    const Eigen::Vector3d z = (A * rec.t[i]).exp() * Eigen::Vector3d(0, v0, 0);
+    max_err = std::max({max_err, std::abs(rec.rows[i][0] - z[0]), std::abs(rec.rows[i][1] - z[2])});
+    max_x = std::max(max_x, std::abs(z[0]));
+  }
+  EXPECT_LT(max_err, 1e-8 * max_x) << "largest |x| " << max_x;
+  // the branch has relaxed part of the way: q follows x with a lag, and energy has gone
+  EXPECT_GT(max_x, 0.005);
+  EXPECT_LT(std::abs(rec.rows.back()[0]), 0.5 * max_x);
 }

@@ -3,7 +3,9 @@
 // Also force = −dV/dL for the spring-dashpot.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <string>
 
 #include "test_util.hpp"
 #include "tissues/joint_friction.hpp"
@@ -164,6 +166,27 @@ TEST(EnergyBalance, NonlinearBushingJointLimitFrictionAndWrappedDampedLigament) 
   EXPECT_GT(peak[lig_force], 0.1);
   EXPECT_EQ(peak[lig_wrapped], 1.0);
   EXPECT_GT(peak[m.element_output_offset[4] + 1], 0.01);  // friction slipped (|τ| near 0.02)
+}
+
+// The relaxation branches' stored energy ½ k_m (u − q)² and their dashpots' k_m (u − q)²/τ
+// enter the balance like every other element's.
+TEST(EnergyBalance, NonlinearBushingWithRelaxationBranches) {
+  Model m = TwoBodyChain(false);
+  m.elements.clear();
+  std::array<ForceLawPtr, 6> laws;
+  for (int i = 0; i < 3; ++i) laws[i] = MakePolynomialLaw({3e3, 0.0, 4e7});
+  for (int i = 3; i < 6; ++i) laws[i] = MakePolynomialLaw({15.0, 0.0, 300.0});
+  Vec6 k_m;
+  k_m << 2e3, 0, 1e3, 10, 25, 0;  // branches on four axes [N/m, N·m/rad]
+  for (int e = 0; e < 2; ++e)
+    m.elements.push_back(std::make_unique<NonlinearBushing>(
+        "disc" + std::to_string(e),
+        BushingFrames(m, e, Vec3(0, 0, e ? 0.06 : 0.05), Quat::Identity(), e + 1,
+                      e ? Vec3(-0.02, -0.01, -0.06) : Vec3(0, 0, -0.05), Quat::Identity()),
+        laws, Mat6::Zero(), Mat6::Zero(), k_m, e ? 0.05 : 0.01));
+  m.Finalize();
+  ASSERT_EQ(m.num_element_states, 8);
+  CheckBalance(m);  // the only dissipation is the branches': its total must be > 0
 }
 
 TEST(SpringDashpot, ForceIsMinusDerivativeOfPotential) {
