@@ -8,6 +8,7 @@
 
 #include "geometry/mesh_io.hpp"
 #include "mjm/case/case_spec.hpp"
+#include "mjm/case/spec_value.hpp"
 #include "mjm/case/tissue_types.hpp"
 #include "mjm/core/dynamics.hpp"
 #include "mjm/io/csv.hpp"
@@ -743,6 +744,12 @@ TEST(CaseParser, BushingRelaxationAndItsErrors) {
   EXPECT_EQ(b.relaxation_stiffness.sum(), 5.0);
   EXPECT_NEAR(b.relaxation_time, 0.08, 1e-15);
   EXPECT_EQ(Compile(spec).num_element_states, 1);  // one branch, one state
+  // typed values for sweeps and fits: the spec's own fields
+  CaseSpec typed = spec;
+  auto& tb = typed.tissues.at(0).Params<NonlinearBushingSpec>();
+  EXPECT_EQ(FindSpecValue(typed, "tissues.spring.relaxation.time").value, &tb.relaxation_time);
+  EXPECT_EQ(FindSpecValue(typed, "tissues.spring.relaxation.stiffness.4").value,
+            &tb.relaxation_stiffness[4]);
   EXPECT_EQ(ErrorIn(Replace(ok, ", time: 80 ms", ""), "."),
             "case.yaml:16:17: tissues[0] 'spring'.relaxation: missing required key 'time'");
   EXPECT_EQ(ErrorIn(Replace(ok, "time: 80 ms", "time: -1 s"), "."),
