@@ -42,9 +42,9 @@ class NonlinearBushing final : public ForceElement {
   BushingFrames frames_;
   std::array<ForceLawPtr, 6> laws_;
   Mat6 kc_, c_;
-  Vec6 km_;                       // the branches' stiffness [N/m, N·m/rad]
-  double tau_ = 0;                // their relaxation time [s]
-  std::vector<int> relax_axes_;   // the axes with a branch, in state order
+  Vec6 km_;                      // the branches' stiffness [N/m, N·m/rad]
+  double tau_ = 0;               // their relaxation time [s]
+  std::vector<int> relax_axes_;  // the axes with a branch, in state order
 };
 
 }  // namespace mjm

@@ -565,8 +565,7 @@ void ParseNonlinearBushing(const YamlReader& r, const YAML::Node& n, TissueSpec&
     const Mat6 k = Stiffness6(r, kn, rp, "stiffness");
     if (!(k - Mat6(k.diagonal().asDiagonal())).isZero(0))
       r.Fail(kn, rp, "'stiffness' takes 6 diagonal entries, one branch per axis");
-    if ((k.diagonal().array() < 0).any())
-      r.Fail(kn, rp, "'stiffness' entries must be >= 0");
+    if ((k.diagonal().array() < 0).any()) r.Fail(kn, rp, "'stiffness' entries must be >= 0");
     s.relaxation_stiffness = k.diagonal();
     s.relaxation_time = r.Positive(r.Required(rn, "time", rp), dim::kTime, rp, "time");
   }

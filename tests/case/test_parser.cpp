@@ -756,9 +756,10 @@ TEST(CaseParser, BushingRelaxationAndItsErrors) {
             "case.yaml:16:63: tissues[0] 'spring'.relaxation: 'time' must be positive, got '-1 s'");
   EXPECT_EQ(ErrorIn(Replace(ok, "5 N*m/rad, 0]", "-5 N*m/rad, 0]"), "."),
             "case.yaml:16:29: tissues[0] 'spring'.relaxation: 'stiffness' entries must be >= 0");
-  EXPECT_EQ(ErrorIn(Replace(ok, "[0, 0, 0, 0, 5 N*m/rad, 0]", "{matrix: [[1, 0, 0, 0, 0, 0], [0, 1, "
-                                "0, 0, 0, 0], [0, 0, 1, 0, 0, 0], [0, 0, 0, 1, 0.5, 0], [0, 0, 0, "
-                                "0.5, 1, 0], [0, 0, 0, 0, 0, 1]]}"),
+  EXPECT_EQ(ErrorIn(Replace(ok, "[0, 0, 0, 0, 5 N*m/rad, 0]",
+                            "{matrix: [[1, 0, 0, 0, 0, 0], [0, 1, "
+                            "0, 0, 0, 0], [0, 0, 1, 0, 0, 0], [0, 0, 0, 1, 0.5, 0], [0, 0, 0, "
+                            "0.5, 1, 0], [0, 0, 0, 0, 0, 1]]}"),
                     "."),
             "case.yaml:16:29: tissues[0] 'spring'.relaxation: 'stiffness' takes 6 diagonal "
             "entries, one branch per axis");

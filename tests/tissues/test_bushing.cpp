@@ -153,8 +153,9 @@ TEST(NonlinearBushing, RelaxationBranchIsAStandardLinearSolid) {
   Vec6 k_m = Vec6::Zero();
   k_m[0] = km;
   m.elements.push_back(std::make_unique<NonlinearBushing>(
-      "disc", BushingFrames(m, 0, Vec3::Zero(), Quat::Identity(), 1, Vec3::Zero(), Quat::Identity()),
-      laws, Mat6::Zero(), Mat6::Zero(), k_m, tau));
+      "disc",
+      BushingFrames(m, 0, Vec3::Zero(), Quat::Identity(), 1, Vec3::Zero(), Quat::Identity()), laws,
+      Mat6::Zero(), Mat6::Zero(), k_m, tau));
   m.settings.integrator = IntegratorKind::kDormandPrince;
   m.settings.rtol = 1e-10;
   m.settings.atol = 1e-13;
