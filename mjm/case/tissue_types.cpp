@@ -123,14 +123,17 @@ double* Opt(std::optional<double>& v) {
   return v ? &*v : nullptr;
 }
 
+// A six-axis entry's index in a typed path ("4" of "stiffness.4"); −1 when the key is none.
+int AxisIndex(const std::string& key) {
+  return key.size() == 1 && key[0] >= '0' && key[0] <= '5' ? key[0] - '0' : -1;
+}
+
 // Entry i of a 6×6 matrix given as six diagonal values ("stiffness.4"), with the block's
 // dimension (translation, rotation); the matrix form {matrix: …} is not typed.
 SpecValue Diagonal(const Keys& keys, const char* key, Mat6& m, Dimension translation,
                    Dimension rotation) {
-  if (keys.size() != 2 || keys[0] != key || keys[1].size() != 1 || keys[1][0] < '0' ||
-      keys[1][0] > '5')
-    return {};
-  const int i = keys[1][0] - '0';
+  const int i = keys.size() == 2 && keys[0] == key ? AxisIndex(keys[1]) : -1;
+  if (i < 0) return {};
   return {&m(i, i), i < 3 ? translation : rotation, Rule::kAny};
 }
 
@@ -583,11 +586,10 @@ SpecValue NonlinearBushingValue(TissueSpec& t, const Keys& k) {
   if (SpecValue v = Diagonal(k, "coupling", s.coupling, dim::kStiffness, dim::kTorque)) return v;
   if (k.size() == 2 && k[0] == "relaxation" && k[1] == "time")
     return {&s.relaxation_time, dim::kTime, Rule::kPositive};
-  if (k.size() == 3 && k[0] == "relaxation" && k[1] == "stiffness" && k[2].size() == 1 &&
-      k[2][0] >= '0' && k[2][0] <= '5') {
-    const int i = k[2][0] - '0';
+  if (const int i =
+          k.size() == 3 && k[0] == "relaxation" && k[1] == "stiffness" ? AxisIndex(k[2]) : -1;
+      i >= 0)
     return {&s.relaxation_stiffness[i], i < 3 ? dim::kStiffness : dim::kTorque, Rule::kNonNegative};
-  }
   return Diagonal(k, "damping", s.damping, dim::kDamping, dim::kRotDamping);
 }
 
