@@ -72,31 +72,29 @@ def beyond_panjabi(out, axis, factor):
 VOO_DYNAMIC_NMPDEG, VOO_QUASISTATIC_NMPDEG = 1.50, 1.03
 
 
-def dynamic_laws(out, axes):
-    """Every level's disc laws about AXES at Voo's dynamic stiffness: moments times
-    1.50/1.03, and the flexion slope beyond the table 1.50 N m/deg instead of 1.03."""
-    ratio = VOO_DYNAMIC_NMPDEG / VOO_QUASISTATIC_NMPDEG
+def voo_laws(out, axes, tag, transform):
+    """Every level's disc laws about AXES rewritten by TRANSFORM (OUT/laws_AXIS_TAG/), and, with
+    ry among them, the flexion slope beyond the table Voo's dynamic 1.50 N m/deg instead of 1.03."""
     subs = []
     for axis in axes:
-        subs += rewrite_laws(out, '%s_voo_dynamic' % axis, axis,
-                             lambda pts: [(x, ratio * m) for x, m in pts])
+        subs += rewrite_laws(out, '%s_%s' % (axis, tag), axis, transform)
     if 'ry' in axes:
         subs.append((r'slope_above: 1\.03 N\*m/deg', 'slope_above: %.2f N*m/deg' % VOO_DYNAMIC_NMPDEG))
     return subs
+
+
+def dynamic_laws(out, axes):
+    """The disc laws at Voo's dynamic stiffness: moments times 1.50/1.03."""
+    ratio = VOO_DYNAMIC_NMPDEG / VOO_QUASISTATIC_NMPDEG
+    return voo_laws(out, axes, 'voo_dynamic', lambda pts: [(x, ratio * m) for x, m in pts])
 
 
 def dynamic_excess(out, axes):
-    """Every level's disc laws about AXES plus Voo's dynamic excess as a linear stiffness from
-    neutral, (1.50 - 1.03) N m/deg: a Maxwell branch whose relaxation is slow beside an impact's
-    100 ms acts as that spring (its relaxation time not at hand); beyond the flexion table the
-    segment at Voo's dynamic 1.50 N m/deg."""
+    """The disc laws plus Voo's dynamic excess as a linear stiffness from neutral, (1.50 - 1.03)
+    N m/deg: a Maxwell branch whose relaxation is slow beside an impact's 100 ms acts as that
+    spring (its relaxation time not at hand)."""
     k = VOO_DYNAMIC_NMPDEG - VOO_QUASISTATIC_NMPDEG  # [N m/deg]
-    subs = []
-    for axis in axes:
-        subs += rewrite_laws(out, '%s_voo_excess' % axis, axis, lambda pts: [(x, m + k * x) for x, m in pts])
-    if 'ry' in axes:
-        subs.append((r'slope_above: 1\.03 N\*m/deg', 'slope_above: %.2f N*m/deg' % VOO_DYNAMIC_NMPDEG))
-    return subs
+    return voo_laws(out, axes, 'voo_excess', lambda pts: [(x, m + k * x) for x, m in pts])
 
 
 def anatomical_variants(out):
