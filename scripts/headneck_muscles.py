@@ -128,6 +128,110 @@ OSIM_MUSCLES = [
      [('ribcage', (-0.019063, 0.296293, 0.047145)), ('cerv4', (0.007788, 0.008629, 0.025373))])]
 
 
+# --- The rest of that model's cervical muscles (session 37): the cervical erector spinae
+# (longissimus capitis and cervicis, iliocostalis cervicis), the suboccipitals (rectus capitis
+# posterior major and minor, obliquus capitis superior and inferior), longus capitis, longus colli's
+# two lower parts and scalenus medius and posterior. Of the model's neck muscles only these were
+# missing; its trapezius and levator scapulae are left out (the case has seed 004's, above), and
+# its hyoid muscles (they need a hyoid body). Numbers as in the model's scaled distribution
+# ("HYOID_Scaled", credits J. Mortensen, Mortensen et al. 2018; the copy read is
+# osim_files/HYOID_HeadNeckNeural_Model_Detailed.osim of github.com/utkuoguzman/
+# HeadNeck_Control_w_Sensors_Opensim4_6), whose bodies are the ones above each scaled uniformly
+# (OpenSim's scale tool): every point and joint offset of a body is OSIM_MUSCLES's times one factor
+# per body, and l_opt, l_ts follow the path length. SCALED_ANCHOR gives each factor from a number
+# both copies hold; tests/python/test_headneck_muscles.py maps the muscles both hold back onto
+# OSIM_MUSCLES (points to 3 um, lengths to 0.1 %).
+SCALED_ANCHOR = {  # body: (its number in the scaled copy, the same in the tables above)
+    'spine': (-0.0475, OSIM_J7[0]),       # the T1-C7 joint's x in the spine frame
+    'cerv': (0.00684, OSIM_CHAIN[0][1][0]),  # C7's lower joint offset, x (all seven vertebrae alike)
+    'skull': (-0.06164, -0.058358)}      # splenius capitis's skull point, x
+# (name, F_max [N], l_opt [m], l_ts [m], [(osim body, point [m])...]) -- right side, scaled copy
+OSIM_MORE_SCALED = [
+    ('longissimus_capitis', 43.652, 0.07185, 0.023946,
+     [('cerv6', (-0.00817, 0.01515, 0.02759)), ('skull', (-0.0344, 0.0051, 0.055))]),
+    ('longissimus_cervicis', 28.07, 0.131813, 0.042329,
+     [('spine', (-0.10994, 0.27586, 0.03215)), ('spine', (-0.10918, 0.30238, 0.03041)),
+      ('spine', (-0.09978, 0.32692, 0.02919)), ('spine', (-0.0813, 0.373, 0.0279)),
+      ('cerv4', (-0.00709, 0.01157, 0.0261))]),
+    ('iliocostalis_cervicis', 28.07, 0.080895, 0.025706,
+     [('spine', (-0.10349, 0.32797, 0.0533)), ('spine', (-0.08374, 0.37638, 0.04035)),
+      ('cerv5', (-0.0094, 0.01258, 0.026))]),
+    ('rectus_capitis_posterior_major', 45.668, 0.037, 0.022832,
+     [('cerv2', (-0.03637, -0.00647, 0.0024)), ('skull', (-0.0604, 0.009, 0.023))]),
+    ('rectus_capitis_posterior_minor', 25.088, 0.019, 0.016897,
+     [('cerv1', (0.00007, 0.0009, 0.0061)), ('skull', (-0.0667, 0.009, 0.0145))]),
+    ('obliquus_capitis_superior', 51.107, 0.025, 0.020417,
+     [('cerv1', (0.03505, 0.00385, 0.042)), ('skull', (-0.04758, 0.00931, 0.03818))]),
+    ('obliquus_capitis_inferior', 63.406, 0.038, 0.015607,
+     [('cerv2', (-0.03637, -0.00647, 0.00547)), ('cerv1', (0.02996, 0.00349, 0.03791))]),
+    ('longus_capitis', 89.964, 0.038, 0.041297,
+     [('cerv4', (0.00652, 0.01164, 0.0242)), ('cerv3', (0.01197, 0.01009, 0.01897)),
+      ('cerv2', (0.0172, 0.00829, 0.01477)), ('cerv1', (0.05818, 0.00309, 0.01159)),
+      ('skull', (0.0098, 0.01596, 0.0036))]),
+    ('longus_colli_c1c5', 32.319, 0.03592, 0.035239,
+     [('cerv5', (0.00669, 0.00889, 0.0238)), ('cerv4', (0.01121, 0.00749, 0.0207)),
+      ('cerv2', (0.01739, 0.00159, 0.01365)), ('cerv1', (0.05725, 0.00482, 0.0062))]),
+    ('longus_colli_c5thx', 32.319, 0.05758, 0.054794,
+     [('spine', (-0.04981, 0.30296, 0.0068)), ('spine', (-0.04825, 0.32027, 0.01022)),
+      ('spine', (-0.04566, 0.33463, 0.01337)), ('spine', (-0.04466, 0.3436, 0.01508)),
+      ('spine', (-0.04239, 0.35783, 0.01778)), ('cerv7', (0.01111, 0.00731, 0.01979)),
+      ('cerv6', (0.00961, 0.00713, 0.02216)), ('cerv5', (0.00669, 0.00889, 0.0238))]),
+    ('scalenus_medius', 100.94, 0.05, 0.061508,
+     [('ribcage', (-0.03398, 0.34333, 0.0627)), ('cerv3', (-0.00902, 0.00981, 0.02119))]),
+    ('scalenus_posterior', 76.93, 0.062, 0.072845,
+     [('ribcage', (-0.03638, 0.3127, 0.1062)), ('cerv5', (-0.0032, 0.01371, 0.0257))])]
+# the muscles both copies hold, as the scaled copy has them (tests/python/test_headneck_muscles.py)
+OSIM_SHARED_SCALED = [
+    ('scalenus_anterior', 138.915, 0.042, 0.053421,
+     [('ribcage', (-0.02139, 0.33246, 0.0529)), ('cerv4', (0.00713, 0.0079, 0.02323))]),
+    ('splenius_capitis_c6', 69.314, 0.095, 0.026013,
+     [('cerv6', (-0.0486, 0.01647, 0.00305)), ('skull', (-0.06164, 0.01918, 0.044))]),
+    ('semispinalis_capitis_thx', 89.67, 0.068, 0.06889,
+     [('spine', (-0.08539, 0.37732, 0.0347)), ('skull', (-0.07671, 0.02, 0.0111))]),
+    ('longus_colli_c1thx', 32.319, 0.08913, 0.087519,
+     [('spine', (-0.04888, 0.30334, 0.0037)), ('cerv7', (0.0232, 0.0011, 0.004)),
+      ('cerv6', (0.02314, 0.00231, 0.00402)), ('cerv5', (0.02228, 0.00228, 0.0039)),
+      ('cerv4', (0.02205, 0.00331, 0.00379)), ('cerv3', (0.02212, 0.00603, 0.00368)),
+      ('cerv2', (0.02122, 0.00973, 0.00356)), ('cerv1', (0.05825, 0.00482, 0.0031))])]
+
+
+# OSIM_MORE_SCALED in groups, for make_headneck_anatomical_case.py --more-muscles GROUP,...
+MORE_GROUPS = {
+    'erector': ('longissimus_capitis', 'longissimus_cervicis', 'iliocostalis_cervicis'),
+    'suboccipital': ('rectus_capitis_posterior_major', 'rectus_capitis_posterior_minor',
+                     'obliquus_capitis_superior', 'obliquus_capitis_inferior'),
+    'longus_capitis': ('longus_capitis',),
+    'longus_colli': ('longus_colli_c1c5', 'longus_colli_c5thx'),
+    'scalenus': ('scalenus_medius', 'scalenus_posterior')}
+
+
+def more_muscles(groups):
+    """OSIM_MORE_SCALED's muscles of the named groups ('all': every one), in OSIM_MUSCLES's
+    frames."""
+    names = set(sum(MORE_GROUPS.values(), ())) if 'all' in groups else \
+        set(sum((MORE_GROUPS[g] for g in groups), ()))
+    return unscaled([m for m in OSIM_MORE_SCALED if m[0] in names])
+
+
+def scale_factor(body):
+    """The scaled copy's lengths on `body` over the tables' (one per body)."""
+    key = 'spine' if body in ('spine', 'ribcage') else 'skull' if body == 'skull' else 'cerv'
+    scaled, ours = SCALED_ANCHOR[key]
+    return scaled / ours
+
+
+def unscaled(muscles):
+    """Muscles of the scaled copy in OSIM_MUSCLES's frames: points divided by their body's factor,
+    l_opt and l_ts by the path's length ratio (OpenSim scales them with the path)."""
+    out = []
+    for name, fmax, lopt, lts, pts in muscles:
+        ours = [(b, tuple(c / scale_factor(b) for c in p)) for b, p in pts]
+        scaled_pts = [scaled_osim_point(b, p) for b, p in pts]
+        k = path_length([osim_point(b, p) for b, p in ours]) / path_length(scaled_pts)
+        out.append((name, fmax, lopt * k, lts * k, ours))
+    return out
+
+
 def osim_frames():
     """Origins and lower-joint centres of the OpenSim bodies in its spine frame, neutral pose."""
     origin = {'spine': (0.0, 0.0), 'ribcage': (0.0, 0.0)}
@@ -155,6 +259,27 @@ def osim_point(body, p):
         return (-0.010516 + x, 0.298824 + y, 0.019607 + z)
     o = OSIM_ORIGIN[body]
     return (o[0] + p[0], o[1] + p[1], p[2])
+
+
+def scaled_osim_point(body, p):
+    """A point of the scaled copy in its spine frame, neutral pose: OSIM_ORIGIN's chain with every
+    body's offsets times its factor (the spine's and the ribcage's origin stay at 0)."""
+    if body in ('spine', 'ribcage'):
+        return p
+    origin = (0.0, 0.0)
+    j = tuple(c * scale_factor('spine') for c in OSIM_J7)
+    below = None
+    for link in OSIM_CHAIN:
+        b = link[0]
+        if below is not None:
+            up = link[1]
+            j = (origin[0] + up[0] * scale_factor(below), origin[1] + up[1] * scale_factor(below))
+        low = link[1] if below is None else link[2]
+        origin = (j[0] - low[0] * scale_factor(b), j[1] - low[1] * scale_factor(b))
+        if b == body:
+            return (origin[0] + p[0], origin[1] + p[1], p[2])
+        below = b
+    raise KeyError(body)
 
 
 def mapped_point(neck, body, p, side):
@@ -190,11 +315,12 @@ def curved_path(neck, points, bodies):
     return out_p + [b], out_b + [bodies[1]]
 
 
-def osim_neck_muscles(neck, excitation, tone=NO_TONE, passive=None):
-    """Tissues for OSIM_MUSCLES, both sides: l_opt and l_ts scaled by our neutral path length
-    over the OpenSim one, so that the normalised fibre length at the neutral pose is the model's."""
+def osim_neck_muscles(neck, excitation, tone=NO_TONE, passive=None, muscles=None):
+    """Tissues for OSIM_MUSCLES (or `muscles`, in its frames), both sides: l_opt and l_ts scaled by
+    our neutral path length over the OpenSim one, so that the normalised fibre length at the
+    neutral pose is the model's."""
     out = []
-    for name, fmax, lopt, lts, pts in OSIM_MUSCLES:
+    for name, fmax, lopt, lts, pts in (OSIM_MUSCLES if muscles is None else muscles):
         for side, tag in ((1, 'r'), (-1, 'l')):
             ours = [mapped_point(neck, b, p, side) for b, p in pts]
             theirs = [osim_point(b, p) for b, p in pts]

@@ -14,7 +14,8 @@ impacts, and its variants (the uncovertebral joints as contact in the Kang tests
 lateral and axial laws 3 and 10 times stiffer beyond Panjabi's +-1 N m, where the case
 extrapolates them; the discs' damping 5 times larger; the discs' laws at the dynamic stiffness
 of Voo et al. 1998, also on the NBDL run; the neck built in the rigs' posture,
-scripts/headneck_rig_posture.py). --only TEXT runs only the variants whose label holds TEXT."""
+scripts/headneck_rig_posture.py; the OpenSim model's other cervical muscles added, --more-muscles
+of make_headneck_anatomical_case.py). --only TEXT runs only the variants whose label holds TEXT."""
 import argparse, csv, json, math, os, re, subprocess
 
 root = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..')
@@ -150,6 +151,24 @@ def anatomical_variants(out):
         for test in ('stemper2004_rear_1p8ms', 'stemper2004_rear_2p6ms', 'kang2018_lateral', 'kang2018_twist', NBDL):
             out_.append(("the discs relaxing: Voo 1998's excess %.1f N m/rad on the rotations, tau %d ms"
                          % (k_m, tau_ms), test, branch))
+    # the rest of the Mortensen et al. 2018 model's cervical muscles (session 37: erector spinae,
+    # suboccipitals, longus capitis, longus colli's lower parts, scalenus medius and posterior;
+    # scripts/headneck_muscles.py), passive in the PMHS tests; the NBDL run with all of them, and
+    # with all but longus colli's lower parts (the largest set whose tone under gravity is found)
+    for groups, tag in (('all', 'all'), ('erector,suboccipital,longus_capitis,scalenus', 'most')):
+        folder = os.path.join(out, 'more_muscles_' + tag)
+        base = os.path.join(folder, 'anatomical_more_nbdl_15g.yaml')
+        subprocess.run(['python3', os.path.join(root, 'scripts', 'make_headneck_anatomical_case.py'),
+                        '--more-muscles', groups, '--out', base], check=True, stdout=subprocess.DEVNULL)
+        label = ("the Mortensen model's other cervical muscles: %s" %
+                 ('all 12 pairs' if tag == 'all' else "all but longus colli's two lower parts"))
+        out_.append((label, NBDL, [], base))
+        if tag != 'all':
+            continue
+        subprocess.run(['python3', os.path.join(root, 'scripts', 'make_headneck_pmhs_cases.py'), '--base',
+                        base, '--prefix', 'anatomical_more_'], check=True, stdout=subprocess.DEVNULL)
+        for test in ('stemper2004_rear_1p8ms', 'stemper2004_rear_2p6ms', 'kang2018_lateral', 'kang2018_twist'):
+            out_.append((label, test, [], os.path.join(folder, 'pmhs_anatomical_more_%s.yaml' % test)))
     # the rigs' posture (scripts/headneck_rig_posture.py): the neck built in it by the generator;
     # not the twist, whose rig turned T1 about an axis the data do not give
     rig = os.path.join(out, 'rig')
@@ -189,8 +208,10 @@ def run(mjm, out, test, subs=(), tag=None, source=None):
         f.write(text)
     d = case[:-5]
     try:
-        subprocess.run([mjm, 'run', case, '-o', d, '--overwrite'], check=True,
-                       stdout=subprocess.DEVNULL, timeout=TIMEOUT)
+        p = subprocess.run([mjm, 'run', case, '-o', d, '--overwrite'], stdout=subprocess.DEVNULL,
+                           stderr=subprocess.PIPE, text=True, timeout=TIMEOUT)
+        if p.returncode != 0:  # e.g. no static start: the case's one-line error
+            return {'(run)': {'stopped': 'did not run (exit %d): %s' % (p.returncode, p.stderr.strip().split('\n')[-1])}}
     except subprocess.TimeoutExpired:  # how far it got: the last row of the partial output
         with open(os.path.join(d, 'bodies.csv.partial')) as f:
             last = f.read().strip().split('\n')[-1].split(',')[0]
@@ -211,7 +232,8 @@ def verdict(c):
 
 def row(label, name, c):
     if 'stopped' in c:
-        return '| %s | every channel | %s | | | | **not run to the end** |' % (label, c['stopped'])
+        return '| %s | every channel | %s | | | | **%s** |' % (
+            label, c['stopped'], 'not run' if c['stopped'].startswith('did not run') else 'not run to the end')
     inside = '%.0f %%' % (100 * c['in_corridor']) if 'in_corridor' in c else '-'
     iso = c['iso_18571']
     return '| %s | %s | %.4g at %.0f ms | %.4g at %.0f ms | %s | %.2f (%s): %.2f %.2f %.2f %.2f | **%s** |' % (

@@ -8,7 +8,8 @@ tolerances (1e-5, scripts/tolerance_study.py): the T1 drive, the disc bushings' 
 lateral laws and damping, the Mattucci ligament law, the neck muscles
 (scripts/headneck_muscles.py, placed by this neck's joints) and their excitation. Rerun after
 changing a rule:  python3 scripts/make_headneck_anatomical_case.py
-(--uncovertebral: print a variant's uncovertebral contacts instead, for headneck_pmhs_table.py)
+(--uncovertebral: print a variant's uncovertebral contacts instead, for headneck_pmhs_table.py;
+--more-muscles GROUP,... --out FILE: a variant with the OpenSim model's other cervical muscles)
 
 Axes (model = world at the neutral pose): x = -y of the meshes (forward), y = x of the meshes
 (the subject's left), z = z (up); origin the centre of T1's vertebral body. Landmarks, each found
@@ -58,7 +59,8 @@ import argparse, math, os, shutil, subprocess, sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from meshlib import Mesh, add, centroid, mass_properties, matvec, mul, norm, read_stl, rot_y, sub, unit
 from panjabi2001_lateral_axial import AXIAL_ROTATION, LATERAL_BENDING, symmetric_target
-from headneck_muscles import MUSCLE_EXCITATION, TONE_SOLVED, Neck, neck_muscles, osim_neck_muscles
+from headneck_muscles import (MORE_GROUPS, MUSCLE_EXCITATION, TONE_SOLVED, Neck, more_muscles,
+                              neck_muscles, osim_neck_muscles)
 import headneck_rig_posture as rig_posture
 
 root = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..')
@@ -518,6 +520,10 @@ def rig_build():
     return g
 
 
+# the variant --more-muscles: groups of the rest of the Mortensen model's cervical muscles too
+MORE_MUSCLES = ()
+
+
 def case_text(g, digitised=False):
     M, O, mp, joints, facets, ligs = g['M'], g['O'], g['mp'], g['joints'], g['facets'], g['ligs']
     rel = lambda b, p: mm(sub(p, O[b]))
@@ -679,6 +685,9 @@ def case_text(g, digitised=False):
         neck = Neck(neck_joints(joints), O)
     L.extend(neck_muscles(neck, MUSCLE_EXCITATION, TONE_SOLVED, PASSIVE_STRAIN))
     L.extend(osim_neck_muscles(neck, MUSCLE_EXCITATION, TONE_SOLVED, PASSIVE_STRAIN))
+    if MORE_MUSCLES:
+        L.extend(osim_neck_muscles(neck, MUSCLE_EXCITATION, TONE_SOLVED, PASSIVE_STRAIN,
+                                   more_muscles(MORE_MUSCLES)))
     w('contacts:')
     for level, lo, up in LEVELS:
         c = joints[level][0]
@@ -794,6 +803,16 @@ def print_report(report, indent=''):
               % ((indent, level, before, after) + tuple(d)))
 
 
+def copy_laws(folder):
+    """A copy of the assembled neck's calibrated disc laws, which a case names, in FOLDER
+    (a variant's case written there finds them as the committed case does)."""
+    laws = os.path.join(folder, 'calibrated', 'anatomical')
+    os.makedirs(laws, exist_ok=True)
+    src = os.path.join(root, 'cases', 'headneck', 'calibrated', 'anatomical')
+    for name in sorted(os.listdir(src)):
+        shutil.copyfile(os.path.join(src, name), os.path.join(laws, name))
+
+
 if __name__ == '__main__':
     ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     ap.add_argument('--uncovertebral', action='store_true',
@@ -812,7 +831,21 @@ if __name__ == '__main__':
                          "scripts/headneck_rig_posture.py)")
     ap.add_argument('--out', default=os.path.join(root, 'out', 'headneck_rig', 'anatomical_rig_nbdl_15g.yaml'),
                     help='where --posture rig writes its case')
+    ap.add_argument('--more-muscles', metavar='GROUP,...',
+                    help="add groups of the rest of the Mortensen et al. 2018 model's cervical "
+                         "muscles (%s, or all: headneck_muscles.MORE_GROUPS); a variant written "
+                         "to --out with the disc laws it names" % ', '.join(MORE_GROUPS))
     a = ap.parse_args()
+    if a.more_muscles:
+        MORE_MUSCLES = tuple(a.more_muscles.split(','))
+        unknown = [x for x in MORE_MUSCLES if x != 'all' and x not in MORE_GROUPS]
+        if unknown:
+            ap.error('--more-muscles: no group %s (%s, all)' % (', '.join(unknown), ', '.join(MORE_GROUPS)))
+        g = build()
+        copy_laws(os.path.dirname(os.path.abspath(a.out)))
+        open(a.out, 'w').write(case_text(g))
+        print('wrote', a.out, 'and beside it the disc laws it names')
+        sys.exit(0)
     if a.posture == 'rig':
         g = rig_build()
         print('the rigs\' posture: T1 turned %.2f deg, each subaxial level %.2f deg, C1-C2 and C0-C1 '
@@ -822,11 +855,7 @@ if __name__ == '__main__':
         # and its calibration, so that `mjm calibrate DIR/calibration_anatomical_rig.yaml --update`
         # recalibrates the discs in this posture without touching cases/
         folder = os.path.dirname(os.path.abspath(a.out))
-        laws = os.path.join(folder, 'calibrated', 'anatomical')
-        os.makedirs(laws, exist_ok=True)
-        src = os.path.join(root, 'cases', 'headneck', 'calibrated', 'anatomical')
-        for name in sorted(os.listdir(src)):
-            shutil.copyfile(os.path.join(src, name), os.path.join(laws, name))
+        copy_laws(folder)
         open(a.out, 'w').write(case_text(g))
         cal = os.path.join(folder, 'calibration_anatomical_rig.yaml')
         open(cal, 'w').write(calibration_text().replace('\ncase: anatomical_nbdl_15g.yaml\n',
