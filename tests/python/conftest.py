@@ -1,5 +1,6 @@
 # Shared set-up of the Python package's tests (run by ctest: tests/CMakeLists.txt sets
 # MJM_EXE, MJM_SOURCE_DIR and PYTHONPATH to the build's package).
+import importlib.util
 import os
 import subprocess
 
@@ -29,3 +30,11 @@ def read_csv_text(path):
 @pytest.fixture
 def tmp(tmp_path):
     return str(tmp_path)
+
+
+def script_module(name):
+    """scripts/NAME.py loaded as a module (its main guarded), for tests of a script's functions."""
+    spec = importlib.util.spec_from_file_location(name, os.path.join(SOURCE, "scripts", name + ".py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module

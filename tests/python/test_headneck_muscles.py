@@ -3,21 +3,15 @@
 # (OSIM_MUSCLES) by one factor per body and the path length's ratio. The four muscles both copies
 # hold are the check: mapped back, each point lands on the first copy's (transcribed from the
 # other file) and l_opt, l_ts on its lengths. A factor 1 % off moves a skull point by > 0.5 mm.
-import importlib.util
 import math
-import os
 
 import pytest
 
-from conftest import SOURCE
+from conftest import script_module
 
 
 def muscles_module():
-    spec = importlib.util.spec_from_file_location(
-        "headneck_muscles", os.path.join(SOURCE, "scripts", "headneck_muscles.py"))
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return script_module("headneck_muscles")
 
 
 def largest_point_error(a, b):

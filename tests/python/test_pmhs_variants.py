@@ -2,23 +2,18 @@
 # calibrated table (read here on its own) scaled by Voo et al. 1998's 1.50/1.03, shifted by the
 # excess 0.47 N m/deg times the rotation, and extended 30 deg beyond its ends at FACTOR times the
 # end slopes; and the substitutions that point a case at the rewritten files.
-import importlib.util
 import os
 import re
 
 import pytest
 
-from conftest import SOURCE
+from conftest import SOURCE, script_module
 
 LEVELS = ("C0C1", "C1C2", "C2C3", "C3C4", "C4C5", "C5C6", "C6C7", "C7T1")
 
 
 def table_script():
-    spec = importlib.util.spec_from_file_location(
-        "headneck_pmhs_table", os.path.join(SOURCE, "scripts", "headneck_pmhs_table.py"))
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return script_module("headneck_pmhs_table")
 
 
 def points(path):
