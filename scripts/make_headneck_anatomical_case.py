@@ -829,14 +829,18 @@ if __name__ == '__main__':
                     help="the bones as the data set assembles them (the committed cases), or in the "
                          "PMHS rigs' posture (a variant written to --out only: "
                          "scripts/headneck_rig_posture.py)")
-    ap.add_argument('--out', default=os.path.join(root, 'out', 'headneck_rig', 'anatomical_rig_nbdl_15g.yaml'),
-                    help='where --posture rig writes its case')
+    ap.add_argument('--out', help='where --posture rig (default out/headneck_rig/anatomical_rig_nbdl_15g.yaml) '
+                                  'or --more-muscles (out/headneck_more_muscles/anatomical_more_nbdl_15g.yaml) '
+                                  'writes its case')
     ap.add_argument('--more-muscles', metavar='GROUP,...',
                     help="add groups of the rest of the Mortensen et al. 2018 model's cervical "
                          "muscles (%s, or all: headneck_muscles.MORE_GROUPS); a variant written "
                          "to --out with the disc laws it names" % ', '.join(MORE_GROUPS))
     a = ap.parse_args()
     if a.more_muscles:
+        if a.posture == 'rig':
+            ap.error('--more-muscles: the assembled posture only (not with --posture rig)')
+        a.out = a.out or os.path.join(root, 'out', 'headneck_more_muscles', 'anatomical_more_nbdl_15g.yaml')
         MORE_MUSCLES = tuple(a.more_muscles.split(','))
         unknown = [x for x in MORE_MUSCLES if x != 'all' and x not in MORE_GROUPS]
         if unknown:
@@ -847,6 +851,7 @@ if __name__ == '__main__':
         print('wrote', a.out, 'and beside it the disc laws it names')
         sys.exit(0)
     if a.posture == 'rig':
+        a.out = a.out or os.path.join(root, 'out', 'headneck_rig', 'anatomical_rig_nbdl_15g.yaml')
         g = rig_build()
         print('the rigs\' posture: T1 turned %.2f deg, each subaxial level %.2f deg, C1-C2 and C0-C1 '
               '%.2f deg (flexion positive)' % tuple(math.degrees(x) for x in g['posture']))
