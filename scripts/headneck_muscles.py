@@ -224,26 +224,29 @@ def unscaled(muscles):
     """Muscles of the scaled copy in OSIM_MUSCLES's frames: points divided by their body's factor,
     l_opt and l_ts by the path's length ratio (OpenSim scales them with the path)."""
     out = []
+    scaled_origin = osim_frames(scale_factor)[0]
     for name, fmax, lopt, lts, pts in muscles:
         ours = [(b, tuple(c / scale_factor(b) for c in p)) for b, p in pts]
-        scaled_pts = [scaled_osim_point(b, p) for b, p in pts]
+        scaled_pts = [osim_point(b, p, scaled_origin) for b, p in pts]
         k = path_length([osim_point(b, p) for b, p in ours]) / path_length(scaled_pts)
         out.append((name, fmax, lopt * k, lts * k, ours))
     return out
 
 
-def osim_frames():
-    """Origins and lower-joint centres of the OpenSim bodies in its spine frame, neutral pose."""
+def osim_frames(factor=lambda body: 1.0):
+    """Origins and lower-joint centres of the OpenSim bodies in its spine frame, neutral pose;
+    with `factor`, of a copy whose every body's offsets are the tables' times factor(body)."""
+    j7 = tuple(c * factor('spine') for c in OSIM_J7)
     origin = {'spine': (0.0, 0.0), 'ribcage': (0.0, 0.0)}
-    joint = {'spine': OSIM_J7, 'ribcage': OSIM_J7, 'clavicle': OSIM_J7}
+    joint = {'spine': j7, 'ribcage': j7, 'clavicle': j7}
     body, off = OSIM_CHAIN[0]
-    joint[body] = OSIM_J7
-    origin[body] = (OSIM_J7[0] - off[0], OSIM_J7[1] - off[1])
+    joint[body] = j7
+    origin[body] = (j7[0] - off[0] * factor(body), j7[1] - off[1] * factor(body))
     below = body
     for body, up, low in OSIM_CHAIN[1:]:
-        j = (origin[below][0] + up[0], origin[below][1] + up[1])
+        j = (origin[below][0] + up[0] * factor(below), origin[below][1] + up[1] * factor(below))
         joint[body] = j
-        origin[body] = (j[0] - low[0], j[1] - low[1])
+        origin[body] = (j[0] - low[0] * factor(body), j[1] - low[1] * factor(body))
         below = body
     return origin, joint
 
@@ -251,35 +254,15 @@ def osim_frames():
 OSIM_ORIGIN, OSIM_JOINT = osim_frames()
 
 
-def osim_point(body, p):
-    """A point of the OpenSim model in its spine frame, neutral pose (x forward, y up, z right)."""
+def osim_point(body, p, origin=OSIM_ORIGIN):
+    """A point of the OpenSim model in its spine frame, neutral pose (x forward, y up, z right);
+    `origin`: another copy's body origins (the scaled one's: osim_frames(scale_factor)[0])."""
     if body == 'clavicle':
         c, s_ = math.cos(0.139626), math.sin(0.139626)
         x, y, z = p[0] * c + p[2] * s_, p[1], -p[0] * s_ + p[2] * c
         return (-0.010516 + x, 0.298824 + y, 0.019607 + z)
-    o = OSIM_ORIGIN[body]
+    o = origin[body]
     return (o[0] + p[0], o[1] + p[1], p[2])
-
-
-def scaled_osim_point(body, p):
-    """A point of the scaled copy in its spine frame, neutral pose: OSIM_ORIGIN's chain with every
-    body's offsets times its factor (the spine's and the ribcage's origin stay at 0)."""
-    if body in ('spine', 'ribcage'):
-        return p
-    origin = (0.0, 0.0)
-    j = tuple(c * scale_factor('spine') for c in OSIM_J7)
-    below = None
-    for link in OSIM_CHAIN:
-        b = link[0]
-        if below is not None:
-            up = link[1]
-            j = (origin[0] + up[0] * scale_factor(below), origin[1] + up[1] * scale_factor(below))
-        low = link[1] if below is None else link[2]
-        origin = (j[0] - low[0] * scale_factor(b), j[1] - low[1] * scale_factor(b))
-        if b == body:
-            return (origin[0] + p[0], origin[1] + p[1], p[2])
-        below = b
-    raise KeyError(body)
 
 
 def mapped_point(neck, body, p, side):
