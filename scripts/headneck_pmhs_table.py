@@ -98,16 +98,21 @@ def dynamic_excess(out, axes):
     return voo_laws(out, axes, 'voo_excess', lambda pts: [(x, m + k * x) for x, m in pts])
 
 
-def anatomical_variants(out):
+def anatomical_variants(out, only=None):
     """The anatomical neck's variants: the uncovertebral joints as contact (the generator's
     --uncovertebral block inserted at the top of the contacts), in the lateral and twist tests;
     and the discs' lateral (axial) laws stiffer beyond Panjabi's +-1 N m, where the case
-    extrapolates them (no data at hand there), in the lateral (twist) test."""
+    extrapolates them (no data at hand there), in the lateral (twist) test. The generated cases
+    (the uncovertebral block, the extra muscles', the rigs') are made only for the variants whose
+    label holds `only` (all without it): each costs the generator's 12 s."""
+    def wanted(label):
+        return only is None or only in label
+    uncovertebral = 'uncovertebral joints as contact (C2-C3 ... C7-T1)'
     block = subprocess.run(['python3', os.path.join(root, 'scripts', 'make_headneck_anatomical_case.py'),
-                            '--uncovertebral'], check=True, capture_output=True, text=True).stdout
+                            '--uncovertebral'], check=True, capture_output=True,
+                           text=True).stdout if wanted(uncovertebral) else ''
     subs = [(r'\ncontacts:\n', lambda m: '\ncontacts:\n' + block)]
-    out_ = [('uncovertebral joints as contact (C2-C3 ... C7-T1)', 'kang2018_lateral', subs),
-            ('uncovertebral joints as contact (C2-C3 ... C7-T1)', 'kang2018_twist', subs)]
+    out_ = [(uncovertebral, 'kang2018_lateral', subs), (uncovertebral, 'kang2018_twist', subs)]
     for factor in (3, 10):
         out_.append(('lateral bending laws beyond +-1 N m %gx stiffer (every level)' % factor,
                      'kang2018_lateral', beyond_panjabi(out, 'rx', factor)))
@@ -158,29 +163,33 @@ def anatomical_variants(out):
     for groups, tag in (('all', 'all'), ('erector,suboccipital,longus_capitis,scalenus', 'most')):
         folder = os.path.join(out, 'more_muscles_' + tag)
         base = os.path.join(folder, 'anatomical_more_nbdl_15g.yaml')
-        subprocess.run(['python3', os.path.join(root, 'scripts', 'make_headneck_anatomical_case.py'),
-                        '--more-muscles', groups, '--out', base], check=True, stdout=subprocess.DEVNULL)
         label = ("the Mortensen model's other cervical muscles: %s" %
                  ('all 12 pairs' if tag == 'all' else "all but longus colli's two lower parts"))
-        out_.append((label, NBDL, [], base))
-        if tag != 'all':
-            continue
-        subprocess.run(['python3', os.path.join(root, 'scripts', 'make_headneck_pmhs_cases.py'), '--base',
-                        base, '--prefix', 'anatomical_more_'], check=True, stdout=subprocess.DEVNULL)
-        for test in ('stemper2004_rear_1p8ms', 'stemper2004_rear_2p6ms', 'kang2018_lateral', 'kang2018_twist'):
-            out_.append((label, test, [], os.path.join(folder, 'pmhs_anatomical_more_%s.yaml' % test)))
+        tests = [NBDL] + (['stemper2004_rear_1p8ms', 'stemper2004_rear_2p6ms', 'kang2018_lateral',
+                           'kang2018_twist'] if tag == 'all' else [])
+        if wanted(label):
+            subprocess.run(['python3', os.path.join(root, 'scripts', 'make_headneck_anatomical_case.py'),
+                            '--more-muscles', groups, '--out', base], check=True, stdout=subprocess.DEVNULL)
+            if len(tests) > 1:
+                subprocess.run(['python3', os.path.join(root, 'scripts', 'make_headneck_pmhs_cases.py'),
+                                '--base', base, '--prefix', 'anatomical_more_'], check=True,
+                               stdout=subprocess.DEVNULL)
+        for test in tests:
+            out_.append((label, test, [], base if test == NBDL else
+                         os.path.join(folder, 'pmhs_anatomical_more_%s.yaml' % test)))
     # the rigs' posture (scripts/headneck_rig_posture.py): the neck built in it by the generator;
     # not the twist, whose rig turned T1 about an axis the data do not give
     rig = os.path.join(out, 'rig')
-    subprocess.run(['python3', os.path.join(root, 'scripts', 'make_headneck_anatomical_case.py'), '--posture',
-                    'rig', '--out', os.path.join(rig, 'anatomical_rig_nbdl_15g.yaml')], check=True,
-                   stdout=subprocess.DEVNULL)
-    subprocess.run(['python3', os.path.join(root, 'scripts', 'make_headneck_pmhs_cases.py'), '--base',
-                    os.path.join(rig, 'anatomical_rig_nbdl_15g.yaml'), '--prefix', 'anatomical_rig_'],
-                   check=True, stdout=subprocess.DEVNULL)
+    label = "the rigs' posture (T1 at 24.5 deg, the condyles above it, the head level)"
+    if wanted(label):
+        subprocess.run(['python3', os.path.join(root, 'scripts', 'make_headneck_anatomical_case.py'), '--posture',
+                        'rig', '--out', os.path.join(rig, 'anatomical_rig_nbdl_15g.yaml')], check=True,
+                       stdout=subprocess.DEVNULL)
+        subprocess.run(['python3', os.path.join(root, 'scripts', 'make_headneck_pmhs_cases.py'), '--base',
+                        os.path.join(rig, 'anatomical_rig_nbdl_15g.yaml'), '--prefix', 'anatomical_rig_'],
+                       check=True, stdout=subprocess.DEVNULL)
     for test in ('stemper2004_rear_1p8ms', 'stemper2004_rear_2p6ms', 'kang2018_lateral'):
-        out_.append(("the rigs' posture (T1 at 24.5 deg, the condyles above it, the head level)", test, [],
-                     os.path.join(rig, 'pmhs_anatomical_rig_%s.yaml' % test)))
+        out_.append((label, test, [], os.path.join(rig, 'pmhs_anatomical_rig_%s.yaml' % test)))
     return out_
 
 
@@ -283,7 +292,7 @@ def main():
     print('| variant (not shipped) | channel | model peak | reference peak | inside the corridor '
           '| ISO/TS 18571 rating (grade): corridor, phase, magnitude, slope | verdict |')
     print('|---|---|---|---|---|---|---|')
-    for k, (label, test, subs, *case) in enumerate(anatomical_variants(a.out) if PREFIX else VARIANTS):
+    for k, (label, test, subs, *case) in enumerate(anatomical_variants(a.out, a.only) if PREFIX else VARIANTS):
         if a.only and a.only not in label:
             continue
         for name, c in run(a.mjm, a.out, test, subs, 'v%d' % k, *case).items():
