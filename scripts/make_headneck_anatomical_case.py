@@ -520,11 +520,9 @@ def rig_build():
     return g
 
 
-# the variant --more-muscles: groups of the rest of the Mortensen model's cervical muscles too
-MORE_MUSCLES = ()
-
-
-def case_text(g, digitised=False):
+def case_text(g, digitised=False, more=()):
+    """The case of build()'s g; `more`: groups of the Mortensen model's other cervical
+    muscles added (headneck_muscles.MORE_GROUPS; the variant --more-muscles)."""
     M, O, mp, joints, facets, ligs = g['M'], g['O'], g['mp'], g['joints'], g['facets'], g['ligs']
     rel = lambda b, p: mm(sub(p, O[b]))
     L = []
@@ -685,9 +683,9 @@ def case_text(g, digitised=False):
         neck = Neck(neck_joints(joints), O)
     L.extend(neck_muscles(neck, MUSCLE_EXCITATION, TONE_SOLVED, PASSIVE_STRAIN))
     L.extend(osim_neck_muscles(neck, MUSCLE_EXCITATION, TONE_SOLVED, PASSIVE_STRAIN))
-    if MORE_MUSCLES:
+    if more:
         L.extend(osim_neck_muscles(neck, MUSCLE_EXCITATION, TONE_SOLVED, PASSIVE_STRAIN,
-                                   more_muscles(MORE_MUSCLES)))
+                                   more_muscles(more)))
     w('contacts:')
     for level, lo, up in LEVELS:
         c = joints[level][0]
@@ -841,13 +839,13 @@ if __name__ == '__main__':
         if a.posture == 'rig':
             ap.error('--more-muscles: the assembled posture only (not with --posture rig)')
         a.out = a.out or os.path.join(root, 'out', 'headneck_more_muscles', 'anatomical_more_nbdl_15g.yaml')
-        MORE_MUSCLES = tuple(a.more_muscles.split(','))
-        unknown = [x for x in MORE_MUSCLES if x != 'all' and x not in MORE_GROUPS]
+        groups = a.more_muscles.split(',')
+        unknown = [x for x in groups if x != 'all' and x not in MORE_GROUPS]
         if unknown:
             ap.error('--more-muscles: no group %s (%s, all)' % (', '.join(unknown), ', '.join(MORE_GROUPS)))
         g = build()
         copy_laws(os.path.dirname(os.path.abspath(a.out)))
-        open(a.out, 'w').write(case_text(g))
+        open(a.out, 'w').write(case_text(g, more=groups))
         print('wrote', a.out, 'and beside it the disc laws it names')
         sys.exit(0)
     if a.posture == 'rig':
